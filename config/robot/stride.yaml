@@ -1,0 +1,105 @@
+# STRIDE robot description: the single source of truth for the model library, the generated MJCF,
+# the simulation's motor and sensor models, and (later) the firmware's limits.
+#
+# Frames and units: SI, radians. x forward along the track, z up, y to the robot's left.
+# All joint axes are +y (pitch-positive rotates a hanging foot backward, as MuJoCo's +y rotation).
+# Joint zero = straight legs hanging down. Positions are of the child frame in its parent frame.
+#
+# Sources: masses, COMs, inertias and geometry are the upstream MJCF
+# (well-robotics/STRIDE ba9b1f0, description/model/planarBiped/STRIDE.xml; see
+# shared/reference/stride-upstream.md §4.1), re-expressed in a pelvis frame whose origin is the
+# boom pitch axis: upstream's hinge sits at (-0.02, 0, -0.022) in its pelvis frame, so every
+# pelvis-frame point below is upstream's point minus that offset (e.g. pelvis COM
+# (-0.026461, 0.0042068, -0.046589) - (-0.02, 0, -0.022) = (-0.006461, 0.0042068, -0.024589)).
+name: stride
+
+pelvis:
+  mass_kg: 1.5566
+  com_m: [-0.006461, 0.0042068, -0.024589]
+  # Inertia about the COM in the pelvis frame: [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg m^2).
+  inertia_kgm2: [1.2868e-3, 6.588e-4, 1.0812e-3, 1.3256e-7, 6.9038e-7, -1.9643e-9]
+  imu_position_m: [0.02, 0.0, 0.022]   # upstream's pelvis origin, where its IMU site is
+
+legs:
+  right:
+    hip_position_m: [-0.0065, -0.014, -0.0475]     # upstream (-0.0265, -0.014, -0.0695)
+    thigh:
+      mass_kg: 0.59051
+      com_m: [0.0011327, -0.038539, -0.08282]
+      inertia_kgm2: [2.5849e-4, 2.4995e-4, 1.6407e-4, 0.0, 0.0, 0.0]
+    knee_position_m: [0.0, -0.0153, -0.168]         # thigh length 0.168 m
+    shin:
+      mass_kg: 0.20666
+      com_m: [0.0011432, -0.027083, -0.084517]
+      inertia_kgm2: [1.0722e-4, 1.0827e-4, 3.7864e-5, 0.0, 0.0, 0.0]
+    foot_center_m: [-0.0025, -0.0232, -0.24714861]  # knee to foot-disc centre 0.2471 m
+  left:
+    hip_position_m: [-0.0065, 0.014, -0.0475]
+    thigh:
+      mass_kg: 0.59051
+      com_m: [0.0010867, 0.038493, -0.08282]
+      inertia_kgm2: [2.5903e-4, 2.4953e-4, 1.6396e-4, 0.0, 0.0, 0.0]
+    knee_position_m: [0.0, 0.0153, -0.168]
+    shin:
+      mass_kg: 0.20666
+      com_m: [0.001146, 0.02848, -0.08451]
+      inertia_kgm2: [1.0721e-4, 1.0827e-4, 3.7864e-5, 0.0, 0.0, 0.0]
+    foot_center_m: [-0.0025, 0.0232, -0.24714861]
+
+foot:
+  radius_m: 0.03          # 3D-printed curved foot: a disc in the sagittal plane
+  friction: 1.0           # sliding friction coefficient of the foot material
+
+# The boom (four-bar linkage on a fixed base) is modelled as three planar DOFs of the pitch axis:
+# x slide (along the track), z slide (height of the pitch axis), pitch hinge. Left out: the circular
+# path (radius below), the four-bar's own mass and inertia and its counterweights; the
+# armature terms below are where a measured effective boom mass goes.
+boom:
+  radius_m: 1.30                 # pivot to robot, upstream BAR_LENGTH; boom IMU rate -> speed
+  x_damping_Ns_per_m: 2.0        # bearing friction, upstream MJCF
+  z_damping_Ns_per_m: 1.0
+  pitch_damping_Nms_per_rad: 0.0
+  x_armature_kg: 0.0             # effective boom mass along x (not measured yet)
+  z_armature_kg: 0.0
+  z_range_m: [0.09, 0.59]        # upstream slide range -0.35..0.15 around a 0.438 m pivot height
+  pitch_range_rad: [-1.5, 1.5]
+
+joints:
+  # Upstream firmware set-point clamps (checkBound), hardware convention.
+  hip:
+    range_rad: [-1.7, 1.7]
+  knee:
+    range_rad: [-1.7, 2.2]
+  viscous_damping_Nms_per_rad: 0.0   # gearbox friction beyond back-EMF (not measured yet)
+  rotor_inertia_kgm2: 0.0            # motor rotor inertia (x N^2 at the joint); not in datasheet
+
+# goBILDA 5203-2402-0071 Yellow Jacket planetary gearmotor (71.2:1), datasheet values at 12 V.
+# The electrical constants are derived from these in code (model/robot_description.cpp):
+#   R       = V / I_stall                            = 12 / 9.2              = 1.3043 ohm
+#   k_t N   = tau_stall / I_stall                    = 9.1790 / 9.2          = 0.99772 N m / A
+#   k_e N   = (V - I_noload R) / omega_noload        = (12 - 0.25 R) / 8.7965 = 1.3271 V s / rad
+#   omega_noload = 84 rpm * 2 pi / 60 = 8.7965 rad/s;  tau_stall = 93.6 kg cm * 9.80665 / 100.
+# k_e N > k_t N because the no-load point includes gearbox friction; the motor map uses each where
+# it belongs (paper eq. 11: V = k_e N w + I R, tau/N = k_t I). Back-EMF damping at the joint
+# (k_t N)(k_e N)/R = 1.015 N m s/rad.
+motor:
+  gear_ratio: 71.2
+  voltage_nominal_V: 12.0
+  no_load_speed_rpm: 84.0
+  no_load_current_A: 0.25
+  stall_torque_kgcm: 93.6
+  stall_current_A: 9.2
+  duty_max: 1.0                      # VNH5019 duty limit used by the servo
+
+sensors:
+  encoder_counts_per_rev: 1993.6     # goBILDA: 28 counts/motor rev x 71.2, quadrature 4x
+  contact_switch:
+    force_threshold_N: 2.0           # upstream sim used touch > 2 N
+    debounce_s: 0.004
+  pelvis_imu:
+    pitch_noise_rad: 0.002           # orientation-filter output noise (1 sigma)
+    pitch_bias_rad: 0.0
+    gyro_noise_radps: 0.005          # ICM-20948 0.015 dps/sqrt(Hz) over ~200 Hz bandwidth
+    gyro_bias_radps: 0.0
+    accel_noise_mps2: 0.03           # 230 ug/sqrt(Hz) over ~200 Hz
+  boom_speed_noise_mps: 0.01

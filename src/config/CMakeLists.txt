@@ -1,0 +1,2 @@
+add_library(stride_config STATIC config.cpp)
+target_link_libraries(stride_config PUBLIC stride_core yaml-cpp)

@@ -1,0 +1,104 @@
+// A resolved, validated configuration tree.
+//
+// Config files are YAML. A map of the form `{include: path, key: override, ...}` is replaced by the
+// YAML file at `path` (relative to the including file) with the other keys deep-merged on top.
+// Every leaf remembers the file (or "--set") it came from, so that an error can name file, key and
+// the allowed range. Modules read their parameters through Section's typed getters, which check
+// ranges; Config::check_all_used() then rejects any leaf nobody read (a misspelled key).
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <initializer_list>
+#include <map>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace stride::config {
+
+/// A bad configuration: the message is one line naming file, key and what is allowed.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Section;
+
+/// The whole resolved tree of one run (what `config.yaml` in a run folder shows).
+class Config {
+ public:
+  /// Loads a YAML file and resolves its includes. Throws ConfigError (missing file, bad YAML).
+  static Config load_file(const std::filesystem::path& path);
+  /// Parses YAML text; `source_name` is used in error messages and for relative includes' base.
+  static Config from_string(std::string_view yaml, std::string source_name,
+                            const std::filesystem::path& base_dir = ".");
+
+  /// Replaces the scalar or sequence at a dotted path (e.g. "controller.hlip.z0_m") by `value`
+  /// (parsed as YAML). Throws ConfigError naming the path if it does not exist in the tree.
+  void set(std::string_view dotted_path, std::string_view value, std::string source = "--set");
+
+  /// A typed, range-checked view of the map at a dotted path ("" = root).
+  Section section(std::string_view dotted_path) const;
+  bool has(std::string_view dotted_path) const;
+
+  /// Throws ConfigError for the first leaf no Section getter has read (typo or obsolete key).
+  void check_all_used() const;
+
+  /// The resolved tree as YAML: a standalone file that reproduces this configuration.
+  std::string to_yaml() const;
+  /// The file a leaf (or the nearest enclosing node) came from.
+  std::string source_of(std::string_view dotted_path) const;
+
+ private:
+  friend class Section;
+  struct State {
+    YAML::Node root;
+    std::map<std::string, std::string> leaf_source;  // dotted leaf path -> file or "--set"
+    std::set<std::string> used;
+  };
+  std::shared_ptr<State> state_ = std::make_shared<State>();
+};
+
+/// A view onto one map of the tree. Getters throw ConfigError on a missing key, wrong type or
+/// out-of-range value, with file, dotted key and allowed range in the message.
+class Section {
+ public:
+  const std::string& path() const { return path_; }
+  std::string key_path(std::string_view key) const;
+  bool has(std::string_view key) const;
+  /// Keys of this map, in file order.
+  std::vector<std::string> keys() const;
+
+  double number(std::string_view key, double min, double max) const;
+  /// Like number(), but returns `fallback` when the key is absent.
+  double number_or(std::string_view key, double fallback, double min, double max) const;
+  int integer(std::string_view key, int min, int max) const;
+  bool boolean(std::string_view key) const;
+  std::string string(std::string_view key) const;
+  /// A string that must be one of `allowed`.
+  std::string choice(std::string_view key, std::initializer_list<std::string_view> allowed) const;
+  /// A sequence of exactly `count` numbers, each in [min, max].
+  std::vector<double> numbers(std::string_view key, std::size_t count, double min,
+                              double max) const;
+  Section child(std::string_view key) const;
+  /// Throws ConfigError "file: section.key: what" (for checks that span several keys).
+  [[noreturn]] void fail(std::string_view key, const std::string& what) const;
+
+ private:
+  friend class Config;
+  Section(std::shared_ptr<Config::State> state, YAML::Node node, std::string path)
+      : state_(std::move(state)), node_(std::move(node)), path_(std::move(path)) {}
+  YAML::Node get(std::string_view key, const char* expected) const;
+  void mark_used(std::string_view key) const;
+
+  std::shared_ptr<Config::State> state_;
+  YAML::Node node_;
+  std::string path_;
+};
+
+}  // namespace stride::config

@@ -1,0 +1,121 @@
+#include "config/config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace stride::config {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = std::filesystem::temp_directory_path() /
+            ("stride_config_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    const auto p = path_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p;
+  }
+
+ private:
+  static inline int counter_ = 0;
+  std::filesystem::path path_;
+};
+
+TEST(Config, TypedGettersCheckRanges) {
+  auto c = Config::from_string("a: {x: 1.5, n: 3, flag: true, mode: p1, v: [1, 2]}", "t.yaml");
+  const auto a = c.section("a");
+  EXPECT_DOUBLE_EQ(a.number("x", 0, 2), 1.5);
+  EXPECT_EQ(a.integer("n", 0, 5), 3);
+  EXPECT_TRUE(a.boolean("flag"));
+  EXPECT_EQ(a.choice("mode", {"p1", "p2"}), "p1");
+  EXPECT_EQ(a.numbers("v", 2, 0, 5), (std::vector<double>{1, 2}));
+  EXPECT_NO_THROW(c.check_all_used());
+}
+
+TEST(Config, OutOfRangeNamesFileKeyAndRange) {
+  auto c = Config::from_string("a: {x: 7}", "t.yaml");
+  const auto msg = error_of([&] { c.section("a").number("x", 0, 2); });
+  EXPECT_THAT(msg, HasSubstr("t.yaml"));
+  EXPECT_THAT(msg, HasSubstr("a.x"));
+  EXPECT_THAT(msg, HasSubstr("[0, 2]"));
+}
+
+TEST(Config, MissingAndWrongType) {
+  auto c = Config::from_string("a: {x: hello}", "t.yaml");
+  EXPECT_THAT(error_of([&] { c.section("a").number("y", 0, 1); }), HasSubstr("a.y: missing"));
+  EXPECT_THAT(error_of([&] { c.section("a").number("x", 0, 1); }), HasSubstr("got 'hello'"));
+  EXPECT_THAT(error_of([&] { c.section("a").choice("x", {"p1", "p2"}); }),
+              HasSubstr("one of: p1, p2"));
+  EXPECT_THAT(error_of([&] { c.section("b"); }), HasSubstr("b: missing section"));
+}
+
+TEST(Config, UnusedKeyIsRejectedWithSuggestion) {
+  auto c = Config::from_string("a: {speed_mps: 1, sped_mps: 2}", "t.yaml");
+  c.section("a").number("speed_mps", 0, 5);
+  const auto msg = error_of([&] { c.check_all_used(); });
+  EXPECT_THAT(msg, HasSubstr("t.yaml: a.sped_mps: unknown key"));
+  EXPECT_THAT(msg, HasSubstr("did you mean a.speed_mps"));
+}
+
+TEST(Config, SetReplacesValueAndRejectsUnknownPaths) {
+  auto c = Config::from_string("a: {b: {c: 1.0}}", "t.yaml");
+  c.set("a.b.c", "2.5");
+  EXPECT_DOUBLE_EQ(c.section("a.b").number("c", 0, 5), 2.5);
+  EXPECT_EQ(c.source_of("a.b.c"), "--set");
+  EXPECT_THAT(error_of([&] { c.set("a.b.d", "1"); }), HasSubstr("a.b.d: unknown key"));
+  EXPECT_THAT(error_of([&] { c.set("a.b.cc", "1"); }), HasSubstr("did you mean a.b.c"));
+  EXPECT_THAT(error_of([&] { c.set("a.b", "1"); }), HasSubstr("is a section"));
+  // A bad value set on the command line is reported against --set.
+  c.set("a.b.c", "fast");
+  EXPECT_THAT(error_of([&] { c.section("a.b").number("c", 0, 5); }), HasSubstr("--set: a.b.c"));
+}
+
+TEST(Config, IncludesResolveRelativeAndOverridesMerge) {
+  TempDir dir;
+  dir.write("robot/r.yaml", "mass: 3.0\nleg: {len: 0.2, width: 0.01}\n");
+  const auto scenario =
+      dir.write("scenarios/s.yaml", "robot: {include: ../robot/r.yaml, leg: {len: 0.3}}\n");
+  auto c = Config::load_file(scenario);
+  const auto r = c.section("robot");
+  EXPECT_DOUBLE_EQ(r.number("mass", 0, 10), 3.0);
+  EXPECT_DOUBLE_EQ(r.child("leg").number("len", 0, 1), 0.3);
+  EXPECT_DOUBLE_EQ(r.child("leg").number("width", 0, 1), 0.01);
+  EXPECT_THAT(c.source_of("robot.mass"), HasSubstr("r.yaml"));
+  EXPECT_THAT(c.source_of("robot.leg.len"), HasSubstr("s.yaml"));
+  // The dump is standalone: it reloads to the same values without the include.
+  auto again = Config::from_string(c.to_yaml(), "config.yaml");
+  EXPECT_DOUBLE_EQ(again.section("robot.leg").number("len", 0, 1), 0.3);
+  EXPECT_FALSE(again.has("robot.include"));
+}
+
+TEST(Config, MissingFileAndBadYaml) {
+  EXPECT_THAT(error_of([] { Config::load_file("/nonexistent/x.yaml"); }),
+              HasSubstr("/nonexistent/x.yaml: cannot open file"));
+  TempDir dir;
+  const auto bad = dir.write("bad.yaml", "a: [1, 2\n");
+  EXPECT_THAT(error_of([&] { Config::load_file(bad); }), HasSubstr("invalid YAML"));
+  const auto inc = dir.write("inc.yaml", "robot: {include: nothere.yaml}\n");
+  EXPECT_THAT(error_of([&] { Config::load_file(inc); }), HasSubstr("nothere.yaml: cannot open"));
+}
+
+}  // namespace
+}  // namespace stride::config
