@@ -1,0 +1,20 @@
+# Paper §V-A: rigid-ground walking with the H-LIP stepping controller, P1 orbit,
+# z0 = 0.34 m, v_des = 0.2 m/s, step period 0.3 s.
+scenario:
+  name: rigid_walk
+  description: rigid ground, H-LIP P1, z0 0.34 m, v_des 0.2 m/s, T 0.3 s (paper V-A)
+  duration_s: 20
+  seed: 1
+robot:
+  include: ../robot/stride.yaml
+controller:
+  include: ../controller/hlip_walk.yaml
+  hlip:
+    z0_m: 0.34
+    t_ssp_s: 0.3
+    orbit: p1
+    velocity_desired_mps: 0.2
+  velocity_integrator:
+    enabled: true
+sim:
+  include: ../sim/default.yaml

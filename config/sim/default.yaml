@@ -1,0 +1,28 @@
+# MuJoCo simulation settings (physics numerics, sensors as reported, the start sequence).
+physics:
+  timestep_s: 0.0005          # the joint servo runs every physics step (2 kHz)
+  integrator: Euler           # implicit in joint damping, which carries the motors' back-EMF
+  solver: PGS
+  iterations: 50
+  gravity_mps2: 9.81
+floor:
+  friction_overrides_foot: false  # false: the foot's friction (robot description) applies
+  friction: 1.0
+  solref: [0.02, 1.0]             # MuJoCo defaults: contact time constant (s), damping ratio
+  solimp: [0.9, 0.95, 0.001, 0.5, 2.0]
+sensors:
+  noise: true                     # IMU/boom noise and bias from the robot description
+  ideal_joint_sensing: false      # true: exact joint angles/velocities (debugging, teaching)
+  # Firmware joint velocity: difference over a window of servo samples, then a low-pass.
+  encoder_velocity_window_samples: 20   # 10 ms at 2 kHz: one encoder count is 0.3 rad/s
+  encoder_velocity_cutoff_hz: 100
+motors:
+  bus_voltage_V: 12.0
+  servo_limit_margin_rad: 0.2     # servo falls back to damping this far past a joint limit
+  safe_damping_kd_Nms_per_rad: 1.0
+fall_height_m: 0.15               # pitch axis below this height: collapsed
+start:                            # the operator's hands
+  hold_s: 0.5                     # held still in the air
+  clearance_m: 0.02               # foot clearance (straight legs) while held
+  lower_speed_mps: 0.1
+  release_delay_s: 0.1            # x and pitch let go this long after the first foot contact

@@ -1,0 +1,5 @@
+add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp)
+target_link_libraries(stride PRIVATE stride_runtime)
+target_compile_definitions(stride PRIVATE STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}")
+# The tool lands at the top of the build tree: build/release/stride
+set_target_properties(stride PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,89 @@
+#include <charconv>
+#include <cstdio>
+#include <stdexcept>
+
+#include "app/commands.hpp"
+#include "config/config.hpp"
+#include "runtime/scenario.hpp"
+
+namespace stride::app {
+namespace fs = std::filesystem;
+
+fs::path resolve_scenario(const std::string& arg) {
+  if (fs::exists(arg)) return arg;
+  const bool looks_like_path = arg.find('/') != std::string::npos || arg.ends_with(".yaml");
+  std::vector<fs::path> dirs = {fs::path("config") / "scenarios",
+                                fs::path(STRIDE_CONFIG_DIR) / "scenarios"};
+  if (!looks_like_path) {
+    for (const auto& d : dirs) {
+      if (fs::exists(d / (arg + ".yaml"))) return d / (arg + ".yaml");
+    }
+  }
+  std::string known;
+  for (const auto& d : dirs) {
+    if (!fs::is_directory(d)) continue;
+    for (const auto& e : fs::directory_iterator(d)) {
+      if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
+    }
+    if (!known.empty()) break;
+  }
+  throw config::ConfigError(arg + ": no such scenario file or name (known scenarios: " + known +
+                            ")");
+}
+
+int cmd_sim(const std::vector<std::string>& args) {
+  std::string scenario_arg, out_dir;
+  std::vector<std::pair<std::string, std::string>> sets;
+  bool log = true;
+  try {
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      auto value = [&](const char* opt) -> std::string {
+        if (i + 1 >= args.size()) throw config::ConfigError(std::string(opt) + ": needs a value");
+        return args[++i];
+      };
+      if (a == "--duration") {
+        sets.emplace_back("scenario.duration_s", value("--duration"));
+      } else if (a == "--seed") {
+        sets.emplace_back("scenario.seed", value("--seed"));
+      } else if (a == "--out") {
+        out_dir = value("--out");
+      } else if (a == "--no-log") {
+        log = false;
+      } else if (a == "--set") {
+        const std::string kv = value("--set");
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) {
+          throw config::ConfigError("--set " + kv + ": expected key=value");
+        }
+        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      } else if (a.starts_with("--")) {
+        throw config::ConfigError(a + ": unknown option (see: stride help)");
+      } else if (scenario_arg.empty()) {
+        scenario_arg = a;
+      } else {
+        throw config::ConfigError(a + ": unexpected argument (one scenario per run)");
+      }
+    }
+    if (scenario_arg.empty()) throw config::ConfigError("stride sim: missing <scenario.yaml>");
+    const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(scenario_arg), sets);
+    if (out_dir.empty()) out_dir = (fs::path("runs") / scenario.name).string();
+    const runtime::RunOutput out = runtime::run_simulation(scenario, log ? fs::path(out_dir) : "");
+    const auto& s = out.summary;
+    std::printf(
+        "%s: %s after %.1f s, %d steps, v = %.3f m/s (desired %.3f, error %.3f), step %.3f m, "
+        "RTF %.1fx%s%s\n",
+        scenario.name.c_str(), s.fell ? "FELL" : "walked", s.duration_s, s.steps,
+        s.mean_velocity_mps, s.velocity_desired_mps, s.velocity_error_mps, s.step_length_mean_m,
+        s.real_time_factor, log ? " -> " : "", log ? out_dir.c_str() : "");
+    return s.fell ? 1 : 0;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "stride sim: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride sim: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace stride::app

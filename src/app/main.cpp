@@ -1,0 +1,46 @@
+// The `stride` command-line tool.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+
+namespace {
+
+void usage(std::FILE* f) {
+  std::fputs(
+      "usage: stride <command> [options]\n"
+      "\n"
+      "commands:\n"
+      "  sim <scenario.yaml|name> [--duration S] [--seed N] [--out DIR] [--no-log]\n"
+      "                           [--set key=value]...\n"
+      "        run a scenario headless in MuJoCo; writes DIR/summary.json, DIR/config.yaml,\n"
+      "        DIR/cycles.csv (default DIR: runs/<scenario name>)\n"
+      "  bench [--json]           time the controller tick, the closed loop and bare mj_step\n"
+      "  help                     this text\n"
+      "\n"
+      "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files)\n",
+      f);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  std::vector<std::string> args(argv + 2, argv + argc);
+  if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+    usage(stdout);
+    return 0;
+  }
+  if (cmd == "sim") return stride::app::cmd_sim(args);
+  if (cmd == "bench") return stride::app::cmd_bench(args);
+  std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
+  return 2;
+}

@@ -1,0 +1,48 @@
+#include "control/lip_estimator.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+#include <stdexcept>
+
+#include "control/hlip.hpp"
+
+namespace stride::control {
+
+LipStateEstimator::LipStateEstimator(const LipEstimatorParams& p) {
+  if (!(p.lambda_per_s > 0) || !(p.dt_s > 0) || !(p.accel_noise_mps2 > 0) ||
+      !(p.position_noise_m > 0) || !(p.velocity_noise_mps > 0)) {
+    throw std::invalid_argument("LipStateEstimator: all parameters must be positive");
+  }
+  transition_ = ssp_transition(p.lambda_per_s, p.dt_s);
+  const double dt = p.dt_s, q = p.accel_noise_mps2 * p.accel_noise_mps2;
+  Eigen::Matrix2d Q;
+  Q << q * dt * dt * dt / 3.0, q * dt * dt / 2.0, q * dt * dt / 2.0, q * dt;
+  const Eigen::Matrix2d R = Eigen::Vector2d(p.position_noise_m * p.position_noise_m,
+                                            p.velocity_noise_mps * p.velocity_noise_mps)
+                                .asDiagonal();
+  // Riccati iteration of the filter to its steady state (converges geometrically). Without the
+  // velocity measurement H = [1 0]: the gain's second column is zero.
+  Eigen::Matrix2d H = Eigen::Matrix2d::Identity();
+  if (!p.fuse_kinematic_velocity) H(1, 1) = 0.0;
+  Eigen::Matrix2d P = R;
+  Eigen::Matrix2d K = Eigen::Matrix2d::Zero();
+  for (int i = 0; i < 100000; ++i) {
+    const Eigen::Matrix2d P_pred = transition_ * P * transition_.transpose() + Q;
+    Eigen::Matrix2d S = H * P_pred * H.transpose() + R;
+    K = P_pred * H.transpose() * S.inverse();
+    const Eigen::Matrix2d P_next = (Eigen::Matrix2d::Identity() - K * H) * P_pred;
+    const double change = (P_next - P).cwiseAbs().maxCoeff();
+    P = P_next;
+    if (change <= 1e-15 * std::max(1.0, P.cwiseAbs().maxCoeff())) break;
+  }
+  if (!K.allFinite()) throw std::invalid_argument("LipStateEstimator: gain did not converge");
+  gain_ = K;
+}
+
+const Eigen::Vector2d& LipStateEstimator::update(const Eigen::Vector2d& z) {
+  x_ = transition_ * x_;
+  if (z.allFinite()) x_ += gain_ * (z - x_);  // unfused v: its gain column is zero
+  return x_;
+}
+
+}  // namespace stride::control

@@ -1,0 +1,48 @@
+// State estimation of the H-LIP state x = [p, v] (COM position and velocity relative to the
+// stance foot) from what the hardware measures.
+//
+// The kinematic measurement (encoders + pelvis IMU pitch -> COM minus stance foot) gives p to
+// about a millimetre but v only as well as the encoder velocity estimate allows (one count of a
+// 1993.6 cpr encoder over 10 ms is 0.3 rad/s at a joint, ~0.1 m/s at the COM), and a windowed
+// difference lags: during a step the swing joints accelerate at hundreds of rad/s^2, so a 5 ms lag
+// is a 1-2 rad/s error, which walked the robot backwards in simulation. A steady-state Kalman
+// filter with the LIP as process model (p'' = lambda^2 p + w, w white acceleration noise) and the
+// precise kinematic p as measurement estimates v without that lag; the kinematic v can be fused
+// too (fuse_kinematic_velocity), for encoders fine enough to make it useful.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace stride::control {
+
+struct LipEstimatorParams {
+  double lambda_per_s = 5.37;          ///< LIP natural frequency sqrt(g / z0)
+  double dt_s = 0.001;                 ///< update period
+  double accel_noise_mps2 = 3.0;       ///< process noise density (m/s^2 per sqrt(Hz)): non-LIP-ness
+  double position_noise_m = 0.002;     ///< 1-sigma noise of the kinematic p
+  double velocity_noise_mps = 0.15;    ///< 1-sigma noise of the kinematic v (if fused)
+  bool fuse_kinematic_velocity = false;  ///< also correct with the kinematic v
+};
+
+class LipStateEstimator {
+ public:
+  /// Computes the steady-state gain; throws std::invalid_argument on bad parameters.
+  explicit LipStateEstimator(const LipEstimatorParams& params);
+  /// Restarts at a measured state.
+  void reset(const Eigen::Vector2d& x) { x_ = x; }
+  /// One predict + correct step with the kinematic measurement z = [p, v]; returns the estimate.
+  /// A non-finite z is ignored (prediction only).
+  const Eigen::Vector2d& update(const Eigen::Vector2d& z);
+  /// Re-expresses the estimate relative to a new stance foot `step_m` ahead of the old one.
+  void change_stance(double step_m) { x_[0] -= step_m; }
+  const Eigen::Vector2d& state() const { return x_; }
+  /// The steady-state Kalman gain on [p, v] measurements (second column 0 unless v is fused).
+  const Eigen::Matrix2d& gain() const { return gain_; }
+
+ private:
+  Eigen::Matrix2d transition_;
+  Eigen::Matrix2d gain_;
+  Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
+};
+
+}  // namespace stride::control

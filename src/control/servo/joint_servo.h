@@ -1,0 +1,166 @@
+// The joint servo below the controller: one joint's PD + feed-forward set-point to an H-bridge
+// duty cycle, with the motor's back-EMF compensated (paper eq. 12). It runs at the physics rate in
+// simulation and at the loop rate on the Arduino Mega, from this same source.
+//
+// Freestanding (see motor_model.h): C++11 subset, no std::, no heap, no exceptions, float only.
+#pragma once
+
+#include <stdint.h>  // C header on purpose: avr-libc has no <cstdint>
+
+#include "control/servo/motor_model.h"
+
+namespace stride {
+namespace servo {
+
+/// Values of ServoCommand::mode. They equal stride::JointMode (core/types.hpp, host-only C++20,
+/// which this header must not include): kDisabled = 0, kDamping = 1, kActive = 2, so the host
+/// converts with static_cast<uint8_t>(JointMode) and the wire carries the same byte.
+enum ServoMode : uint8_t {
+  kModeDisabled = 0,  ///< H-bridge braked to ground (INA = INB = 0), duty 0
+  kModeDamping = 1,   ///< tau = -kd qd (safe state); q_des, qd_des, kp, tau_ff ignored
+  kModeActive = 2,    ///< tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff
+};
+
+/// One joint's set-point from the controller (output-shaft quantities, SI units).
+struct ServoCommand {
+  uint8_t mode;  ///< a ServoMode value; anything else is rejected as invalid input
+  float q_des;   ///< desired joint angle (rad), clamped into the joint limits
+  float qd_des;  ///< desired joint velocity (rad/s)
+  float kp;      ///< position gain (N m/rad), >= 0
+  float kd;      ///< velocity gain (N m s/rad), >= 0; also the damping-mode gain
+  float tau_ff;  ///< feed-forward torque (N m)
+};
+
+/// One joint's safety envelope (output shaft).
+struct JointLimits {
+  float q_min_rad;         ///< lower joint limit (rad); q_des is clamped to it
+  float q_max_rad;         ///< upper joint limit (rad), >= q_min_rad
+  float tau_max_Nm;        ///< |torque| limit (N m), >= 0
+  float duty_max;          ///< |duty| limit, in [0, 1]
+  float limit_margin_rad;  ///< active mode falls back to damping once q is this far past a limit
+};
+
+/// Bits of ServoOutput::flags.
+enum ServoFlag : uint8_t {
+  kFlagTorqueClamped = 1u << 0,  ///< |tau| was limited to tau_max_Nm
+  kFlagDutySaturated = 1u << 1,  ///< |duty| was limited by duty_max or the motor voltage limit
+  kFlagPositionLimit = 1u << 2,  ///< q is beyond [q_min, q_max] by more than limit_margin_rad
+  kFlagInvalidInput = 1u << 3,   ///< NaN/inf or out-of-domain input; output is duty 0 (a fault)
+};
+
+/// What the servo asks of the H-bridge this tick.
+struct ServoOutput {
+  float voltage_V;   ///< terminal voltage the duty produces at this bus voltage (V), duty * bus
+  float duty;        ///< signed H-bridge duty in [-duty_max, duty_max]; sign = direction
+  float tau_cmd_Nm;  ///< servo torque after the torque clamp, before voltage saturation (N m)
+  uint8_t flags;     ///< ServoFlag bits
+};
+
+/// Encoder resolution at the output shaft.
+struct EncoderConfig {
+  float counts_per_rev;  ///< counts per output revolution as counted (4x quadrature: 1993.6)
+};
+
+/// Joint angle (rad) of an encoder count; 0 if counts_per_rev is not positive and finite.
+inline float counts_to_rad(int32_t counts, const EncoderConfig& cfg) {
+  if (!(cfg.counts_per_rev > 0.0f) || !is_finite(cfg.counts_per_rev)) return 0.0f;
+  // float holds integers exactly up to 2^24 counts, i.e. ~8400 output turns: far beyond the legs.
+  return static_cast<float>(counts) * (2.0f * kPi / cfg.counts_per_rev);
+}
+
+namespace detail {
+
+/// True if the command, measurement, limits, motor and bus are all usable this tick.
+inline bool servo_inputs_valid(const ServoCommand& cmd, float q_meas, float qd_meas,
+                               const JointLimits& lim, const MotorParams& motor,
+                               float bus_voltage_V) {
+  if (cmd.mode != kModeDisabled && cmd.mode != kModeDamping && cmd.mode != kModeActive) {
+    return false;
+  }
+  if (!is_finite(cmd.q_des) || !is_finite(cmd.qd_des) || !is_finite(cmd.kp) || !is_finite(cmd.kd) ||
+      !is_finite(cmd.tau_ff) || !is_finite(q_meas) || !is_finite(qd_meas)) {
+    return false;
+  }
+  // Negative gains destabilise the joint: a corrupted or mis-signed command, never intended.
+  if (cmd.kp < 0.0f || cmd.kd < 0.0f) return false;
+  if (!is_finite(lim.q_min_rad) || !is_finite(lim.q_max_rad) || !is_finite(lim.tau_max_Nm) ||
+      !is_finite(lim.limit_margin_rad) || !is_finite(lim.duty_max)) {
+    return false;
+  }
+  if (lim.q_min_rad > lim.q_max_rad || lim.tau_max_Nm < 0.0f || lim.limit_margin_rad < 0.0f ||
+      lim.duty_max < 0.0f || lim.duty_max > 1.0f) {
+    return false;
+  }
+  // A zero bus voltage would divide by zero below; a negative one is a wiring or sensing fault.
+  if (!(bus_voltage_V > 0.0f) || !is_finite(bus_voltage_V)) return false;
+  return motor_params_valid(motor);
+}
+
+}  // namespace detail
+
+/// One servo tick for one joint: command + measured q (rad), qd (rad/s) + bus voltage (V) to duty.
+///
+/// Active: q_des is clamped into the limits, tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff,
+/// |tau| <= tau_max; damping: tau = -kd qd, |tau| <= tau_max. Then V = torque_to_voltage(tau, qd)
+/// compensates the back-EMF with the measured velocity (eq. 12), and duty = V / bus is limited to
+/// min(duty_max, voltage_limit_V / bus).
+/// Disabled: duty 0. The VNH5019 with INA = INB = 0 brakes the winding to ground, so the shorted
+/// motor still brakes with its back-EMF damping; in simulation, V = 0 is exactly that state.
+/// Any NaN/inf (or negative gain, unknown mode, invalid limits/motor, bus <= 0): duty 0 and
+/// kFlagInvalidInput; the firmware latches that as a fault. Active with q beyond a limit by more
+/// than limit_margin_rad: runs as damping and sets kFlagPositionLimit (the flag is reported in
+/// every mode).
+inline ServoOutput servo_update(const ServoCommand& cmd, float q_meas, float qd_meas,
+                                const JointLimits& lim, const MotorParams& motor,
+                                float bus_voltage_V) {
+  ServoOutput out = {0.0f, 0.0f, 0.0f, 0u};
+  if (!detail::servo_inputs_valid(cmd, q_meas, qd_meas, lim, motor, bus_voltage_V)) {
+    out.flags = kFlagInvalidInput;
+    return out;
+  }
+
+  uint8_t mode = cmd.mode;
+  if (q_meas < lim.q_min_rad - lim.limit_margin_rad ||
+      q_meas > lim.q_max_rad + lim.limit_margin_rad) {
+    out.flags |= kFlagPositionLimit;
+    // Pushing further against a hard stop (or a miscounted encoder) is worse than going limp.
+    if (mode == kModeActive) mode = kModeDamping;
+  }
+  if (mode == kModeDisabled) return out;
+
+  float tau_Nm;
+  if (mode == kModeActive) {
+    const float q_des = clamp_f(cmd.q_des, lim.q_min_rad, lim.q_max_rad);
+    tau_Nm = cmd.kp * (q_des - q_meas) + cmd.kd * (cmd.qd_des - qd_meas) + cmd.tau_ff;
+  } else {
+    tau_Nm = -cmd.kd * qd_meas;
+  }
+  // Huge finite gains can still overflow to inf or NaN (inf - inf): fail safe, don't guess.
+  if (!is_finite(tau_Nm)) {
+    out.flags |= kFlagInvalidInput;
+    return out;
+  }
+  if (abs_f(tau_Nm) > lim.tau_max_Nm) {
+    tau_Nm = tau_Nm > 0.0f ? lim.tau_max_Nm : -lim.tau_max_Nm;
+    out.flags |= kFlagTorqueClamped;
+  }
+
+  const float voltage_V = torque_to_voltage(motor, tau_Nm, qd_meas);
+  const float duty_limit = min_f(lim.duty_max, motor.voltage_limit_V / bus_voltage_V);
+  float duty = voltage_V / bus_voltage_V;
+  if (!is_finite(duty)) {  // only if qd_meas is absurdly large; fail safe rather than saturate
+    out.flags |= kFlagInvalidInput;
+    return out;
+  }
+  if (abs_f(duty) > duty_limit) {
+    duty = duty > 0.0f ? duty_limit : -duty_limit;
+    out.flags |= kFlagDutySaturated;
+  }
+  out.duty = duty;
+  out.voltage_V = duty * bus_voltage_V;
+  out.tau_cmd_Nm = tau_Nm;
+  return out;
+}
+
+}  // namespace servo
+}  // namespace stride

@@ -1,0 +1,302 @@
+#include "control/walking_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace stride::control {
+namespace {
+
+bool finite(const Observation& o) {
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (!std::isfinite(o.joint_position_rad[j]) || !std::isfinite(o.joint_velocity_radps[j])) {
+      return false;
+    }
+  }
+  return std::isfinite(o.time_s) && std::isfinite(o.pelvis_pitch_rad) &&
+         std::isfinite(o.pelvis_pitch_rate_radps) && std::isfinite(o.boom_forward_speed_mps);
+}
+
+bool contact_of(const Observation& o, Side s) {
+  return s == Side::kRight ? o.contact_right : o.contact_left;
+}
+
+Eigen::RowVector2d nominal_gain(const HlipModel& m, const WalkingParams& p) {
+  if (p.gain == GainType::kLqr) {
+    const LqrResult r = lqr_gain(m.A, m.B, p.lqr_q, p.lqr_r);
+    if (r.status != LqrStatus::kConverged) {
+      throw std::invalid_argument("controller.hlip: LQR Riccati iteration did not converge");
+    }
+    return r.K;
+  }
+  const auto k = deadbeat_gain(m.A, m.B);
+  if (!k) throw std::invalid_argument("controller.hlip: H-LIP (A, B) is not controllable");
+  return *k;
+}
+
+}  // namespace
+
+WalkingController::WalkingController(const model::RobotDescription& robot,
+                                     const WalkingParams& params)
+    : robot_(robot),
+      model_(model::make_planar_model(robot, params.hlip.gravity_mps2)),
+      params_(params),
+      hlip_(make_hlip_model(params.hlip)),
+      gain_nominal_(nominal_gain(hlip_, params)),
+      estimator_([&] {
+        LipEstimatorParams e = params.estimator;
+        e.lambda_per_s = hlip_.lambda_per_s;
+        e.dt_s = 1.0 / params.rate_hz;
+        return e;
+      }()) {
+  validate_gait_params(params_.gait);
+  if (params_.adaptive) {
+    AdaptiveS2SParams ap;
+    ap.gamma = params_.adaptive_gamma * Eigen::Matrix4d::Identity();
+    ap.max_abs_param = params_.adaptive_max_abs_param;
+    adaptive_.emplace(hlip_, ap);
+  } else {
+    adaptive_.emplace(hlip_);  // kept for logging/inspection, never used to plan
+  }
+}
+
+void WalkingController::reset(const Observation& first) {
+  state_ = ControllerState{};
+  state_.walk_state = WalkState::kHold;
+  state_.stance = params_.first_stance;
+  stop_requested_ = false;
+  have_ik_seed_ = false;
+  ik_failures_ = 0;
+  v_cmd_ = 0.0;
+  v_correction_ = 0.0;
+  have_prev_impact_ = false;
+  adaptive_->reset();
+  t_ = first.time_s;
+  t_state_start_ = first.time_s;
+  t_step_start_ = first.time_s;
+}
+
+void WalkingController::estimate(const Observation& obs) {
+  // Base x and z drop out of every stance-relative quantity; the boom speed is kept for logs.
+  q_.setZero();
+  qd_.setZero();
+  q_[model::kDofPitch] = obs.pelvis_pitch_rad;
+  qd_[model::kDofX] = obs.boom_forward_speed_mps;
+  qd_[model::kDofPitch] = obs.pelvis_pitch_rate_radps;
+  for (int j = 0; j < kNumJoints; ++j) {
+    q_[model::dof_of_joint(j)] = obs.joint_position_rad[j];
+    qd_[model::dof_of_joint(j)] = obs.joint_velocity_radps[j];
+  }
+  model::compute_jacobians(model_, q_, qd_, data_);
+}
+
+Eigen::Vector2d WalkingController::kinematic_hlip_state() const {
+  const auto rel = model::com_relative_to_foot(data_, state_.stance);
+  return {rel.position_m.x(), rel.velocity_mps.x()};
+}
+
+void WalkingController::begin_step(double t, Side stance) {
+  state_.stance = stance;
+  boom_speed_sum_ = 0.0;
+  boom_speed_count_ = 0;
+  t_step_start_ = t;
+  const Eigen::Vector2d swing = model::foot_relative_to_foot(data_, other(stance), stance);
+  x_sw_plus_ = swing.x();
+  z_sw_plus_ = swing.y();
+  z_com_plus_ = model::com_relative_to_foot(data_, stance).position_m.y();
+  plan_step_targets();
+}
+
+void WalkingController::plan_step_targets() {
+  const double T = hlip_.step_period_s;
+  const double v_goal = stop_requested_ ? 0.0 : params_.velocity_desired_mps;
+  const double dv = params_.velocity_ramp_mps2 * T;
+  v_cmd_ += std::clamp(v_goal - v_cmd_, -dv, dv);
+  const double v = v_cmd_ + v_correction_;
+  state_.velocity_desired_mps = v_goal;
+  if (params_.orbit == Orbit::kP2) {
+    const P2Orbit o = p2_orbit(hlip_, v, params_.p2_left_stance_step_m);
+    const int s = static_cast<int>(state_.stance);
+    u_star_ = o.u_m[s];
+    x_star_ = o.x_star[s];
+    gain_ = gain_nominal_;
+    return;
+  }
+  const P1Orbit o = p1_orbit(hlip_, v);
+  u_star_ = o.u_star_m;
+  if (params_.adaptive) {
+    // Start from the nominal target; the estimate moves it to where stepping u* is periodic.
+    const Eigen::Vector2d x_prev = adaptive_->accepted_updates() > 0 ? x_star_ : o.x_star;
+    const Eigen::RowVector2d k_prev =
+        adaptive_->accepted_updates() > 0 ? gain_ : gain_nominal_;
+    const AdaptiveStepPlan plan = adaptive_step_plan(*adaptive_, u_star_, x_prev, k_prev);
+    x_star_ = plan.x_star;
+    gain_ = plan.K;
+  } else {
+    x_star_ = o.x_star;
+    gain_ = gain_nominal_;
+  }
+}
+
+JointCommand WalkingController::fall(std::uint32_t fault) {
+  state_.walk_state = WalkState::kFallen;
+  state_.fault_flags |= fault;
+  JointCommand cmd;
+  cmd.mode = JointMode::kDamping;
+  cmd.kd_Nms_per_rad.fill(params_.damping_kd_Nms_per_rad);
+  return cmd;
+}
+
+JointCommand WalkingController::track(const Output5& y_des, const Output5& yd_des,
+                                      bool right_contact, bool left_contact) {
+  const IkResult ik = solve_ik(model_, robot_, state_.stance, y_des, yd_des,
+                               have_ik_seed_ ? ik_seed_ : q_, params_.ik, ik_work_);
+  state_.ik_ok = ik.ok;
+  state_.ik_error = ik.error;
+  state_.ik_iterations = ik.iterations;
+  model::Vector7 q_des = ik.q;
+  if (ik.ok) {
+    ik_failures_ = 0;
+    ik_seed_ = ik.q;
+    have_ik_seed_ = true;
+  } else {
+    ++ik_failures_;
+    have_ik_seed_ = false;  // restart from the measurement next tick
+    if (!q_des.allFinite()) q_des = q_;
+  }
+  Output5 y_act;
+  Eigen::Matrix<double, kNumOutputs, model::kNq> J;
+  walking_outputs(data_, state_.stance, y_act, J);
+  for (int i = 0; i < kNumOutputs; ++i) {
+    state_.output_desired[i] = y_des[i];
+    state_.output_actual[i] = y_act[i];
+  }
+  JointCommand cmd;
+  cmd.mode = JointMode::kActive;
+  cmd.kp_Nm_per_rad = params_.kp;
+  cmd.kd_Nms_per_rad = params_.kd;
+  GravityCompensation gc;
+  if (params_.gravity_compensation) {
+    gc = gravity_compensation(model_, q_des, right_contact, left_contact, ik_work_);
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    const auto range = robot_.joint_range(j);
+    cmd.q_des_rad[j] = std::clamp(q_des[model::dof_of_joint(j)], range.min, range.max);
+    cmd.qd_des_radps[j] = ik.qd[model::dof_of_joint(j)];
+    cmd.tau_ff_Nm[j] = params_.gravity_compensation ? gc.tau_Nm[j] : 0.0;
+  }
+  state_.q_des_rad = cmd.q_des_rad;
+  state_.qd_des_radps = cmd.qd_des_radps;
+  state_.tau_ff_Nm = cmd.tau_ff_Nm;
+  if (ik_failures_ > params_.ik_failures_max) return fall(kFaultIk);
+  return cmd;
+}
+
+JointCommand WalkingController::update(const Observation& obs) {
+  if (state_.walk_state == WalkState::kFallen) return fall(0);
+  if (!finite(obs) || !obs.link_ok) return fall(kFaultObservation);
+  t_ = obs.time_s;
+  estimate(obs);
+  const Eigen::Vector2d x_kin = kinematic_hlip_state();
+  // Walking: the filtered state; standing: the filter just follows the measurement.
+  const bool walking = state_.walk_state == WalkState::kWalking;
+  if (!walking || !params_.lip_estimator) estimator_.reset(x_kin);
+  const Eigen::Vector2d x = walking && params_.lip_estimator ? estimator_.update(x_kin) : x_kin;
+  state_.hlip_p_m = x[0];
+  state_.hlip_v_mps = x[1];
+
+  const double z0 = params_.hlip.z0_m;
+  const double pitch = params_.pitch_desired_rad;
+  Output5 y_des, yd_des;
+  switch (state_.walk_state) {
+    case WalkState::kHold:
+    case WalkState::kTouchdown:
+    case WalkState::kStopped: {
+      // Standing posture: COM over the stance foot at the walking height, other foot beside it.
+      y_des << 0.0, z0, params_.hold_foot_spacing_m, 0.0, pitch;
+      yd_des.setZero();
+      state_.phase_time_s = t_ - t_state_start_;
+      const bool down = obs.contact_right || obs.contact_left;
+      const bool hold = state_.walk_state == WalkState::kHold;
+      if (hold && down) {
+        state_.walk_state = WalkState::kTouchdown;
+        t_state_start_ = t_;
+      } else if (state_.walk_state == WalkState::kTouchdown &&
+                 t_ - t_state_start_ >= params_.settle_s && !stop_requested_) {
+        state_.walk_state = WalkState::kWalking;
+        t_state_start_ = t_;
+        begin_step(t_, params_.first_stance);
+        break;
+      }
+      // In the air the base is carried; standing, both feet bear the weight.
+      const bool carried = state_.walk_state == WalkState::kHold;
+      return track(y_des, yd_des, !carried, !carried);
+    }
+    case WalkState::kWalking:
+    case WalkState::kFallen:
+      break;
+  }
+
+  // --- walking ---
+  const double t_ssp = params_.hlip.t_ssp_s;
+  double t_phase = t_ - t_step_start_;
+  const Side swing = other(state_.stance);
+  const bool swing_down = contact_of(obs, swing);
+  if ((t_phase >= params_.touchdown_min_phase * t_ssp && swing_down) ||
+      t_phase >= params_.step_timeout_phase * t_ssp) {
+    // Touchdown of the swing foot: x is the pre-impact state in the old stance frame.
+    const double u_real = model::foot_relative_to_foot(data_, swing, state_.stance).x();
+    if (params_.adaptive && have_prev_impact_) adaptive_->update(x_prev_impact_, u_prev_impact_, x);
+    x_prev_impact_ = x;
+    u_prev_impact_ = u_real;
+    have_prev_impact_ = true;
+    if (params_.velocity_integrator && boom_speed_count_ > 0) {
+      const double v_step = boom_speed_sum_ / static_cast<double>(boom_speed_count_);
+      const double lim = params_.velocity_integrator_limit_mps;
+      v_correction_ = std::clamp(
+          v_correction_ + params_.velocity_integrator_gain * (v_cmd_ - v_step), -lim, lim);
+    }
+    state_.last_step_length_m = u_real;
+    ++state_.steps;
+    estimator_.change_stance(u_real);
+    begin_step(t_, swing);
+    t_phase = 0.0;
+    if (stop_requested_ && std::abs(v_cmd_) < 1e-9 && std::abs(x[1]) < 0.1) {
+      state_.walk_state = WalkState::kStopped;
+      t_state_start_ = t_;
+    }
+  }
+  state_.phase_time_s = t_phase;
+  boom_speed_sum_ += obs.boom_forward_speed_mps;
+  ++boom_speed_count_;
+
+  const Eigen::Vector2d xs = params_.lip_estimator ? estimator_.state() : kinematic_hlip_state();
+  const Eigen::Vector2d x_pred = predict_pre_impact(hlip_, xs, t_phase);
+  const double u_max = params_.step_length_max_m;
+  const double u = std::clamp(step_length(gain_, x_pred, x_star_, u_star_), -u_max, u_max);
+  state_.hlip_p_pred_m = x_pred[0];
+  state_.hlip_v_pred_mps = x_pred[1];
+  state_.step_length_m = u;
+
+  const OutputTargets g = gait_outputs(params_.gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_,
+                                       u, pitch);
+  double swing_z = g.swing_z_m, swing_zd = g.swing_z_dot_mps;
+  if (t_phase > t_ssp) {
+    // Late touchdown: keep reaching for the ground instead of hovering at the end point.
+    swing_z = params_.gait.swing_z_end_m - params_.late_descent_mps * (t_phase - t_ssp);
+    swing_zd = -params_.late_descent_mps;
+  }
+  // COM x follows the measurement: the pendulum moves it; the stance leg holds height and pitch.
+  const double p_kin = kinematic_hlip_state()[0];
+  y_des << p_kin, g.com_z_m, g.swing_x_m, swing_z, g.pitch_rad;
+  yd_des << xs[1], g.com_z_dot_mps, g.swing_x_dot_mps, swing_zd, g.pitch_dot_radps;
+
+  if (std::abs(obs.pelvis_pitch_rad - pitch) > params_.pitch_limit_rad) return fall(kFaultPitch);
+  if (model::com_relative_to_foot(data_, state_.stance).position_m.y() <
+      params_.com_height_min_m) {
+    return fall(kFaultComLow);
+  }
+  return track(y_des, yd_des, state_.stance == Side::kRight, state_.stance == Side::kLeft);
+}
+
+}  // namespace stride::control

@@ -1,0 +1,138 @@
+// The H-LIP walking controller of paper §IV: state estimation from what the hardware measures,
+// a named walking state machine, the H-LIP stepping controller (P1/P2, deadbeat/LQR, optional
+// adaptive S2S and step-to-step speed integrator), Bezier output trajectories, Newton-Raphson IK,
+// and PD + least-squares gravity compensation as the JointCommand for the servos below.
+#pragma once
+
+#include <optional>
+
+#include "config/config.hpp"
+#include "control/adaptive_s2s.hpp"
+#include "control/bezier.hpp"
+#include "control/gravity_compensation.hpp"
+#include "control/hlip.hpp"
+#include "control/ik.hpp"
+#include "control/lip_estimator.hpp"
+#include "core/interfaces.hpp"
+#include "model/planar_model.hpp"
+#include "model/robot_description.hpp"
+
+namespace stride::control {
+
+enum class Orbit { kP1, kP2 };
+enum class GainType { kDeadbeat, kLqr };
+
+/// Every tunable number of the walking controller (config/controller/*.yaml).
+struct WalkingParams {
+  double rate_hz = 1000.0;
+  HlipParams hlip;
+  Orbit orbit = Orbit::kP1;
+  double p2_left_stance_step_m = 0.0;   ///< P2: step taken at the end of a left-stance step
+  GainType gain = GainType::kDeadbeat;
+  Eigen::Matrix2d lqr_q = Eigen::Matrix2d::Identity();
+  double lqr_r = 1.0;
+  double velocity_desired_mps = 0.2;
+  double velocity_ramp_mps2 = 0.5;      ///< desired speed ramps from 0 at the first step
+  double step_length_max_m = 0.25;      ///< |u| clamp
+  /// Once-per-step integral of the speed error; the step's speed is the mean boom-IMU forward
+  /// speed over it (contact-point step lengths miss the rolling of the curved feet).
+  bool velocity_integrator = false;
+  double velocity_integrator_gain = 0.3;   ///< fraction of the step's speed error added per step
+  double velocity_integrator_limit_mps = 0.15;
+  bool adaptive = false;                ///< adaptive S2S (paper eq. 2-3)
+  double adaptive_gamma = 0.4;          ///< Gamma = gamma I
+  double adaptive_max_abs_param = 100.0;
+  GaitParams gait;
+  double pitch_desired_rad = 0.0;
+  double touchdown_min_phase = 0.5;     ///< swing contact accepted after this fraction of t_ssp
+  double step_timeout_phase = 1.5;      ///< stance switches anyway after this fraction
+  double late_descent_mps = 0.2;        ///< swing target keeps descending after t_ssp
+  IkParams ik;
+  bool lip_estimator = true;            ///< Kalman-filter [p, v] with the LIP (else kinematic)
+  LipEstimatorParams estimator;         ///< (lambda and dt are filled from hlip and rate_hz)
+  JointArray kp{};                      ///< joint PD gains (JointIndex order)
+  JointArray kd{};
+  double damping_kd_Nms_per_rad = 1.0;  ///< kd of the safe (damping) state
+  bool gravity_compensation = true;
+  double settle_s = 0.3;                ///< standing time between touchdown and the first step
+  Side first_stance = Side::kRight;
+  double hold_foot_spacing_m = 0.0;     ///< in hold/standing: swing foot x rel. stance foot
+  double pitch_limit_rad = 0.7;
+  double com_height_min_m = 0.2;
+  int ik_failures_max = 50;             ///< consecutive failed IK solves before "fallen"
+};
+
+/// Reads and validates `controller` (file, key and range in every error).
+WalkingParams parse_walking_params(const config::Section& controller);
+
+/// Fault bits of ControllerState::fault_flags.
+enum WalkFault : std::uint32_t {
+  kFaultPitch = 1u << 0,         ///< |pitch| beyond pitch_limit_rad
+  kFaultComLow = 1u << 1,        ///< COM below com_height_min_m over the stance foot
+  kFaultIk = 1u << 2,            ///< ik_failures_max consecutive IK failures
+  kFaultObservation = 1u << 3,   ///< non-finite measurement or lost link
+};
+
+class WalkingController final : public Controller {
+ public:
+  /// Throws std::invalid_argument / ConfigError for inconsistent parameters.
+  WalkingController(const model::RobotDescription& robot, const WalkingParams& params);
+
+  void reset(const Observation& first) override;
+  JointCommand update(const Observation& obs) override;
+  void request_stop() override { stop_requested_ = true; }
+  const ControllerState& state() const override { return state_; }
+
+  /// Changes the desired speed (takes effect at the next step, through the ramp).
+  void set_velocity_desired(double v_mps) { params_.velocity_desired_mps = v_mps; }
+  const WalkingParams& params() const { return params_; }
+  const AdaptiveS2S& adaptive_estimator() const { return *adaptive_; }
+  double velocity_correction_mps() const { return v_correction_; }
+
+ private:
+  void estimate(const Observation& obs);
+  void begin_step(double t, Side stance);
+  void plan_step_targets();
+  JointCommand track(const Output5& y_des, const Output5& yd_des, bool right_contact,
+                     bool left_contact);
+  JointCommand fall(std::uint32_t fault);
+  /// Kinematic H-LIP state [p, v] of the current stance from the measurement.
+  Eigen::Vector2d kinematic_hlip_state() const;
+
+  model::RobotDescription robot_;
+  model::PlanarModel model_;
+  WalkingParams params_;
+  HlipModel hlip_;
+  Eigen::RowVector2d gain_nominal_;
+  std::optional<AdaptiveS2S> adaptive_;
+  LipStateEstimator estimator_;
+
+  // Workspaces (no allocation per tick).
+  model::ModelData data_;
+  model::ModelData ik_work_;
+  model::Vector7 q_ = model::Vector7::Zero(), qd_ = model::Vector7::Zero();
+  model::Vector7 ik_seed_ = model::Vector7::Zero();
+  bool have_ik_seed_ = false;
+  int ik_failures_ = 0;
+
+  ControllerState state_;
+  bool stop_requested_ = false;
+  double t_ = 0.0;
+  double t_state_start_ = 0.0;   // when the current walk state began
+  double t_step_start_ = 0.0;
+  double v_cmd_ = 0.0;           // ramped desired speed used by the current step
+  double v_correction_ = 0.0;    // speed-integrator output
+  double boom_speed_sum_ = 0.0;  // boom-IMU forward speed summed over the step in progress
+  long boom_speed_count_ = 0;
+  // Per-step constants.
+  double x_sw_plus_ = 0.0, z_sw_plus_ = 0.0, z_com_plus_ = 0.0;
+  double u_star_ = 0.0;
+  Eigen::Vector2d x_star_ = Eigen::Vector2d::Zero();
+  Eigen::RowVector2d gain_ = Eigen::RowVector2d::Zero();
+  // Adaptive S2S bookkeeping: the previous pre-impact state and realised step.
+  bool have_prev_impact_ = false;
+  Eigen::Vector2d x_prev_impact_ = Eigen::Vector2d::Zero();
+  double u_prev_impact_ = 0.0;
+};
+
+}  // namespace stride::control

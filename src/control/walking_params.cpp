@@ -1,0 +1,89 @@
+#include <cmath>
+
+#include "control/walking_controller.hpp"
+
+namespace stride::control {
+
+WalkingParams parse_walking_params(const config::Section& c) {
+  WalkingParams p;
+  p.rate_hz = c.number("rate_hz", 50.0, 10000.0);
+
+  const auto h = c.child("hlip");
+  p.hlip.z0_m = h.number("z0_m", 0.15, 0.6);
+  p.hlip.t_ssp_s = h.number("t_ssp_s", 0.1, 2.0);
+  p.hlip.t_dsp_s = h.number("t_dsp_s", 0.0, 1.0);
+  p.hlip.gravity_mps2 = h.number("gravity_mps2", 0.1, 100.0);
+  p.orbit = h.choice("orbit", {"p1", "p2"}) == "p1" ? Orbit::kP1 : Orbit::kP2;
+  p.p2_left_stance_step_m = h.number("p2_left_stance_step_m", -0.3, 0.3);
+  p.gain = h.choice("gain", {"deadbeat", "lqr"}) == "deadbeat" ? GainType::kDeadbeat
+                                                              : GainType::kLqr;
+  const auto q = h.numbers("lqr_q_diag", 2, 0.0, 1e6);
+  p.lqr_q = Eigen::Vector2d(q[0], q[1]).asDiagonal();
+  p.lqr_r = h.number("lqr_r", 1e-9, 1e6);
+  p.velocity_desired_mps = h.number("velocity_desired_mps", -0.6, 0.6);
+  p.velocity_ramp_mps2 = h.number("velocity_ramp_mps2", 0.01, 10.0);
+  p.step_length_max_m = h.number("step_length_max_m", 0.01, 0.4);
+
+  const auto vi = c.child("velocity_integrator");
+  p.velocity_integrator = vi.boolean("enabled");
+  p.velocity_integrator_gain = vi.number("gain", 0.0, 1.0);
+  p.velocity_integrator_limit_mps = vi.number("limit_mps", 0.0, 0.5);
+
+  const auto ad = c.child("adaptive");
+  p.adaptive = ad.boolean("enabled");
+  p.adaptive_gamma = ad.number("gamma", 0.0, 1.99);
+  p.adaptive_max_abs_param = ad.number("max_abs_param", 1e-3, 1e6);
+  if (p.adaptive && p.orbit != Orbit::kP1) {
+    ad.fail("enabled", "adaptive S2S is implemented for the P1 orbit only (hlip.orbit: p1)");
+  }
+
+  const auto g = c.child("gait");
+  p.gait.t_ssp_s = p.hlip.t_ssp_s;
+  p.gait.z0_m = p.hlip.z0_m;
+  p.gait.swing_height_m = g.number("swing_height_m", 0.005, 0.2);
+  p.gait.swing_z_end_m = g.number("swing_z_end_m", -0.05, 0.0);
+  p.pitch_desired_rad = g.number("pitch_desired_rad", -0.5, 0.5);
+  p.touchdown_min_phase = g.number("touchdown_min_phase", 0.0, 1.0);
+  p.step_timeout_phase = g.number("step_timeout_phase", 1.0, 3.0);
+  p.late_descent_mps = g.number("late_descent_mps", 0.0, 2.0);
+
+  const auto ik = c.child("ik");
+  p.ik.max_iterations = ik.integer("max_iterations", 1, 100);
+  p.ik.tolerance = ik.number("tolerance", 1e-12, 1e-2);
+  p.ik.max_step_rad = ik.number("max_step_rad", 0.01, 3.0);
+  p.ik.damping = ik.number("damping", 0.0, 1.0);
+
+  const auto es = c.child("estimator");
+  p.lip_estimator = es.boolean("lip_filter");
+  p.estimator.accel_noise_mps2 = es.number("accel_noise_mps2", 1e-3, 1e3);
+  p.estimator.position_noise_m = es.number("position_noise_m", 1e-6, 1.0);
+  p.estimator.velocity_noise_mps = es.number("velocity_noise_mps", 1e-6, 10.0);
+  p.estimator.fuse_kinematic_velocity = es.boolean("fuse_kinematic_velocity");
+
+  const auto pd = c.child("joint_pd");
+  const double kp_hip = pd.number("kp_hip_Nm_per_rad", 0.0, 1000.0);
+  const double kp_knee = pd.number("kp_knee_Nm_per_rad", 0.0, 1000.0);
+  const double kd_hip = pd.number("kd_hip_Nms_per_rad", 0.0, 50.0);
+  const double kd_knee = pd.number("kd_knee_Nms_per_rad", 0.0, 50.0);
+  p.kp = {kp_hip, kp_knee, kp_hip, kp_knee};
+  p.kd = {kd_hip, kd_knee, kd_hip, kd_knee};
+  p.damping_kd_Nms_per_rad = pd.number("safe_damping_kd_Nms_per_rad", 0.0, 50.0);
+  p.gravity_compensation = pd.boolean("gravity_compensation");
+
+  const auto st = c.child("startup");
+  p.settle_s = st.number("settle_s", 0.0, 10.0);
+  p.first_stance = st.choice("first_stance", {"right", "left"}) == "right" ? Side::kRight
+                                                                          : Side::kLeft;
+  p.hold_foot_spacing_m = st.number("foot_spacing_m", -0.2, 0.2);
+
+  const auto sf = c.child("safety");
+  p.pitch_limit_rad = sf.number("pitch_limit_rad", 0.05, 1.5);
+  p.com_height_min_m = sf.number("com_height_min_m", 0.0, 0.5);
+  p.ik_failures_max = sf.integer("ik_failures_max", 0, 100000);
+  if (p.com_height_min_m >= p.hlip.z0_m) {
+    sf.fail("com_height_min_m", "must be below controller.hlip.z0_m");
+  }
+  return p;
+}
+
+}  // namespace stride::control

@@ -1,0 +1,109 @@
+#include "runtime/metrics.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace stride::runtime {
+
+MetricsAccumulator::MetricsAccumulator(double total_mass_kg, double voltage_limit_V,
+                                       double control_period_s)
+    : mass_kg_(total_mass_kg), v_limit_V_(voltage_limit_V), dt_s_(control_period_s) {
+  base_x_.reserve(1 << 16);
+  steps_.reserve(1 << 12);
+}
+
+void MetricsAccumulator::add(const Observation& obs, const ControllerState& st,
+                             const Diagnostics* diag) {
+  ++cycles_;
+  final_state_ = static_cast<int>(st.walk_state);
+  v_des_ = st.velocity_desired_mps;
+  if (st.walk_state == WalkState::kFallen) {
+    fell_ = true;
+    faults_ |= st.fault_flags;
+  }
+  if (st.steps > last_steps_) {
+    steps_.emplace_back(obs.time_s, st.last_step_length_m);
+    last_steps_ = st.steps;
+  }
+  if (st.walk_state == WalkState::kWalking) {
+    ++walking_cycles_;
+    for (int i = 0; i < kNumOutputs; ++i) {
+      const double e = st.output_desired[i] - st.output_actual[i];
+      out_sq_[i] += e * e;
+    }
+    double jsq = 0.0;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double e = st.q_des_rad[j] - obs.joint_position_rad[j];
+      jsq += e * e;
+    }
+    joint_sq_ += jsq / kNumJoints;
+    ++ik_cycles_;
+    ik_sq_ += st.ik_error * st.ik_error;
+    if (!st.ik_ok) ++ik_failures_;
+  }
+  if (diag != nullptr) {
+    fell_ |= diag->collapsed;
+    bool saturated = false;
+    for (int j = 0; j < kNumJoints; ++j) {
+      energy_J_ += std::max(0.0, diag->voltage_V[j] * diag->current_A[j]) * dt_s_;
+      peak_tau_ = std::max(peak_tau_, std::abs(diag->torque_Nm[j]));
+      saturated |= std::abs(diag->voltage_V[j]) >= v_limit_V_ * 0.999;
+    }
+    saturated_cycles_ += saturated;
+    if (!have_x0_) {
+      x0_ = diag->base_x_m;
+      have_x0_ = true;
+    }
+    x_last_ = diag->base_x_m;
+    // 100 Hz is plenty for a mean over seconds and keeps the trace small.
+    if (base_x_.empty() || obs.time_s - base_x_.back().t >= 0.01 - 1e-12) {
+      base_x_.push_back({obs.time_s, diag->base_x_m});
+    }
+  }
+}
+
+Summary MetricsAccumulator::finish(double duration_s, double wall_time_s) const {
+  Summary s;
+  s.fell = fell_;
+  s.fault_flags = faults_;
+  s.final_state = final_state_;
+  s.duration_s = duration_s;
+  s.steps = last_steps_;
+  s.velocity_desired_mps = v_des_;
+  s.wall_time_s = wall_time_s;
+  s.real_time_factor = wall_time_s > 0.0 ? duration_s / wall_time_s : 0.0;
+  const double t_half = duration_s / 2.0;
+  if (base_x_.size() >= 2) {
+    std::size_t i0 = 0;
+    while (i0 + 1 < base_x_.size() && base_x_[i0].t < t_half) ++i0;
+    const auto& a = base_x_[i0];
+    const auto& b = base_x_.back();
+    if (b.t > a.t) s.mean_velocity_mps = (b.x - a.x) / (b.t - a.t);
+  }
+  s.velocity_error_mps = std::abs(s.mean_velocity_mps - v_des_);
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& [t, u] : steps_) {
+    if (t >= t_half) {
+      sum += u;
+      ++n;
+    }
+  }
+  s.step_length_mean_m = n > 0 ? sum / n : 0.0;
+  for (int i = 0; i < kNumOutputs; ++i) {
+    s.output_rms[i] = walking_cycles_ > 0 ? std::sqrt(out_sq_[i] / walking_cycles_) : 0.0;
+  }
+  s.ik_error_rms = ik_cycles_ > 0 ? std::sqrt(ik_sq_ / ik_cycles_) : 0.0;
+  s.ik_failures = ik_failures_;
+  s.joint_error_rms_rad = walking_cycles_ > 0 ? std::sqrt(joint_sq_ / walking_cycles_) : 0.0;
+  s.energy_J = energy_J_;
+  s.distance_m = std::abs(x_last_ - x0_);
+  s.cot = s.distance_m > 0.05 ? energy_J_ / (mass_kg_ * 9.81 * s.distance_m)
+                              : std::numeric_limits<double>::quiet_NaN();
+  s.peak_torque_Nm = peak_tau_;
+  s.voltage_saturation_fraction =
+      cycles_ > 0 ? static_cast<double>(saturated_cycles_) / static_cast<double>(cycles_) : 0.0;
+  return s;
+}
+
+}  // namespace stride::runtime

@@ -1,0 +1,65 @@
+// Run metrics: accumulated once per control cycle, summarised at the end of a run.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/interfaces.hpp"
+#include "core/types.hpp"
+
+namespace stride::runtime {
+
+/// The numbers `summary.json` reports (issue "Walking STRIDE in simulation").
+struct Summary {
+  bool fell = false;
+  double duration_s = 0.0;
+  int steps = 0;
+  double velocity_desired_mps = 0.0;
+  double mean_velocity_mps = 0.0;       ///< boom-axis x displacement / time, last half of the run
+  double velocity_error_mps = 0.0;      ///< |mean - v_des| over the same window
+  double step_length_mean_m = 0.0;      ///< realised step lengths, last half of the run
+  std::array<double, kNumOutputs> output_rms{};  ///< desired - actual while walking
+  double ik_error_rms = 0.0;
+  int ik_failures = 0;
+  double joint_error_rms_rad = 0.0;     ///< q_des - q (measured) while walking
+  double energy_J = 0.0;                ///< electrical energy drawn by the motors, sum max(V I, 0)
+  double distance_m = 0.0;              ///< |x displacement| over the whole run
+  double cot = 0.0;                     ///< energy / (m g distance); NaN when distance is ~0
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;
+  double peak_torque_Nm = 0.0;
+  double voltage_saturation_fraction = 0.0;  ///< share of cycles with some |V| at the limit
+  std::uint32_t fault_flags = 0;
+  int final_state = 0;                  ///< WalkState at the end
+};
+
+/// Accumulates per-cycle data. No allocation per cycle except amortised step-list growth.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(double total_mass_kg, double voltage_limit_V, double control_period_s);
+  void add(const Observation& obs, const ControllerState& st, const Diagnostics* diag);
+  /// The summary over everything added; `duration_s` is the simulated (or run) time.
+  Summary finish(double duration_s, double wall_time_s) const;
+
+ private:
+  struct Sample {
+    double t, x;
+  };
+  double mass_kg_, v_limit_V_, dt_s_;
+  std::vector<Sample> base_x_;  // decimated trajectory of the boom axis, for windowed means
+  std::vector<std::pair<double, double>> steps_;  // (time, realised step length)
+  int last_steps_ = 0;
+  long walking_cycles_ = 0, ik_cycles_ = 0, cycles_ = 0, saturated_cycles_ = 0;
+  std::array<double, kNumOutputs> out_sq_{};
+  double ik_sq_ = 0.0, joint_sq_ = 0.0, energy_J_ = 0.0, peak_tau_ = 0.0;
+  int ik_failures_ = 0;
+  bool fell_ = false;
+  std::uint32_t faults_ = 0;
+  int final_state_ = 0;
+  double v_des_ = 0.0;
+  bool have_x0_ = false;
+  double x0_ = 0.0, x_last_ = 0.0;
+};
+
+}  // namespace stride::runtime

@@ -1,0 +1,49 @@
+// A scenario: one YAML file (robot, controller, sim, run settings) resolved, overridden and
+// validated into the objects of one run, and the run itself with its run folder.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config/config.hpp"
+#include "control/walking_controller.hpp"
+#include "model/robot_description.hpp"
+#include "runtime/metrics.hpp"
+#include "sim/mujoco_backend.hpp"
+
+namespace stride::runtime {
+
+struct Scenario {
+  config::Config config;  ///< the resolved tree (what config.yaml shows)
+  std::string name;
+  std::string description;
+  double duration_s = 0.0;
+  std::uint64_t seed = 0;
+  model::RobotDescription robot;
+  control::WalkingParams controller;
+  sim::SimParams sim;
+};
+
+/// Loads `path`, applies `sets` ("dotted.key", "value") in order, validates everything and
+/// rejects unknown keys. Throws config::ConfigError with file, key and allowed range.
+Scenario load_scenario(const std::filesystem::path& path,
+                       const std::vector<std::pair<std::string, std::string>>& sets);
+/// Validates an already-resolved tree (e.g. a run folder's config.yaml).
+Scenario scenario_from_config(config::Config config);
+
+struct RunOutput {
+  Summary summary;
+  long cycles = 0;
+};
+
+/// Runs the scenario in simulation. With a non-empty out_dir, writes summary.json, config.yaml
+/// and cycles.csv there (the folder is created).
+RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir);
+
+/// summary.json content.
+std::string summary_json(const Scenario& scenario, const Summary& summary);
+
+}  // namespace stride::runtime

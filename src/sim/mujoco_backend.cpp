@@ -1,0 +1,278 @@
+#include "sim/mujoco_backend.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "control/servo/velocity_estimator.h"
+
+namespace stride::sim {
+namespace {
+
+constexpr int kDofX = model::kDofX, kDofZ = model::kDofZ, kDofPitch = model::kDofPitch;
+
+std::array<EncoderModel, kNumJoints> make_encoders(const model::RobotDescription& r,
+                                                   const SimParams& p) {
+  EncoderParams e;
+  e.counts_per_rev = r.sensors.encoder_counts_per_rev;
+  e.sample_period_s = p.mjcf.timestep_s;  // the servo samples its encoder every physics step
+  e.velocity_cutoff_hz = p.encoder_velocity_cutoff_hz;
+  e.velocity_window_samples = p.encoder_velocity_window_samples;
+  return {EncoderModel(e), EncoderModel(e), EncoderModel(e), EncoderModel(e)};
+}
+
+ImuNoiseParams imu_noise(const model::RobotDescription& r, bool noise) {
+  ImuNoiseParams n;
+  if (!noise) return n;
+  n.pitch_bias_rad = r.sensors.pelvis_imu.pitch_bias_rad;
+  n.pitch_noise_std_rad = r.sensors.pelvis_imu.pitch_noise_rad;
+  n.gyro_bias_radps = r.sensors.pelvis_imu.gyro_bias_radps;
+  n.gyro_noise_std_radps = r.sensors.pelvis_imu.gyro_noise_radps;
+  n.accel_noise_std_mps2 = r.sensors.pelvis_imu.accel_noise_mps2;
+  return n;
+}
+
+BoomSpeedNoiseParams boom_noise(const model::RobotDescription& r, bool noise) {
+  BoomSpeedNoiseParams n;
+  if (noise) n.noise_std_mps = r.sensors.boom_speed_noise_mps;
+  return n;
+}
+
+ContactSwitchParams switch_params(const model::RobotDescription& r) {
+  return {r.sensors.contact_force_threshold_N, r.sensors.contact_debounce_s};
+}
+
+// Independent, reproducible streams per sensor from one run seed (splitmix64 finaliser).
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+SimParams parse_sim_params(const config::Section& s, double control_period_s) {
+  SimParams p;
+  p.control_period_s = control_period_s;
+  const auto ph = s.child("physics");
+  p.mjcf.timestep_s = ph.number("timestep_s", 1e-5, 0.01);
+  p.mjcf.integrator = ph.choice("integrator", {"Euler", "RK4", "implicit"});
+  p.mjcf.solver = ph.choice("solver", {"PGS", "CG", "Newton"});
+  p.mjcf.iterations = ph.integer("iterations", 1, 1000);
+  p.mjcf.gravity_mps2 = ph.number("gravity_mps2", 0.0, 100.0);
+  const auto fl = s.child("floor");
+  p.mjcf.floor_friction_overrides = fl.boolean("friction_overrides_foot");
+  p.mjcf.floor_friction = fl.number("friction", 0.0, 5.0);
+  const auto sr = fl.numbers("solref", 2, 1e-4, 10.0);
+  p.mjcf.contact_solref = {sr[0], sr[1]};
+  const auto si = fl.numbers("solimp", 5, 0.0, 10.0);
+  for (int i = 0; i < 5; ++i) p.mjcf.contact_solimp[i] = si[i];
+  const double ratio = control_period_s / p.mjcf.timestep_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 1.0) {
+    ph.fail("timestep_s", "the control period (1/controller.rate_hz = " +
+                              std::to_string(control_period_s) +
+                              " s) must be a whole multiple of it");
+  }
+  const auto se = s.child("sensors");
+  p.sensor_noise = se.boolean("noise");
+  p.ideal_joint_sensing = se.boolean("ideal_joint_sensing");
+  p.encoder_velocity_cutoff_hz = se.number("encoder_velocity_cutoff_hz", 0.0, 100000.0);
+  p.encoder_velocity_window_samples = se.integer("encoder_velocity_window_samples", 1,
+                                                 servo::kVelocityWindowMax - 1);
+  const auto mo = s.child("motors");
+  p.bus_voltage_V = mo.number("bus_voltage_V", 1.0, 60.0);
+  p.servo_limit_margin_rad = mo.number("servo_limit_margin_rad", 0.0, 1.0);
+  p.safe_damping_kd_Nms_per_rad = mo.number("safe_damping_kd_Nms_per_rad", 0.0, 50.0);
+  p.fall_height_m = s.number("fall_height_m", 0.0, 1.0);
+  const auto st = s.child("start");
+  p.start.hold_s = st.number("hold_s", 0.0, 60.0);
+  p.start.clearance_m = st.number("clearance_m", 0.0, 0.3);
+  p.start.lower_speed_mps = st.number("lower_speed_mps", 0.001, 2.0);
+  p.start.release_delay_s = st.number("release_delay_s", 0.0, 5.0);
+  return p;
+}
+
+MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const SimParams& params,
+                             std::uint64_t seed)
+    : robot_(robot),
+      params_(params),
+      planar_(model::make_planar_model(robot, params.mjcf.gravity_mps2)),
+      model_(load_mjcf_string(model::generate_mjcf(robot, params.mjcf))),
+      data_(make_data(model_.get())),
+      encoders_(make_encoders(robot, params)),
+      imu_(imu_noise(robot, params.sensor_noise), derive_seed(seed, 1)),
+      boom_speed_(boom_noise(robot, params.sensor_noise), derive_seed(seed, 2)),
+      switches_{ContactSwitchModel(switch_params(robot)), ContactSwitchModel(switch_params(robot))} {
+  substeps_ = static_cast<int>(std::lround(params_.control_period_s / model_->opt.timestep));
+  for (int s = 0; s < 2; ++s) {
+    foot_geom_[s] = mj_name2id(model_.get(), mjOBJ_GEOM, model::kMjcfFootGeoms[s].data());
+    if (foot_geom_[s] < 0) throw std::runtime_error("generated MJCF has no foot geom");
+  }
+  const int accel = mj_name2id(model_.get(), mjOBJ_SENSOR, model::kMjcfImuAccelSensor.data());
+  if (accel < 0) throw std::runtime_error("generated MJCF has no IMU accelerometer");
+  accel_adr_ = model_->sensor_adr[accel];
+
+  const auto& m = robot_.motor;
+  motor_ = {static_cast<float>(m.resistance_ohm), static_cast<float>(m.torque_constant_Nm_per_A),
+            static_cast<float>(m.back_emf_constant_Vs_per_rad), static_cast<float>(m.gear_ratio),
+            static_cast<float>(m.voltage_limit_V)};
+  for (int j = 0; j < kNumJoints; ++j) {
+    const auto r = robot_.joint_range(j);
+    limits_[j] = {static_cast<float>(r.min), static_cast<float>(r.max),
+                  static_cast<float>(m.torque_max_Nm()), static_cast<float>(m.duty_max),
+                  static_cast<float>(params_.servo_limit_margin_rad)};
+    servo_cmd_[j] = {servo::kModeDisabled, 0.f, 0.f, 0.f, 0.f, 0.f};
+  }
+
+  // Start: straight legs, held so that the feet clear the floor by clearance_m.
+  mj_resetData(model_.get(), data_.get());
+  model::ModelData pd;
+  model::forward_kinematics(planar_, model::Vector7::Zero(), pd);
+  const double lowest =
+      std::min(pd.foot_contact_m[0].y(), pd.foot_contact_m[1].y());  // (x, z) pairs
+  hold_z_m_ = -lowest + params_.start.clearance_m;
+  data_->qpos[kDofZ] = hold_z_m_;
+  mj_forward(model_.get(), data_.get());
+  for (int j = 0; j < kNumJoints; ++j) encoders_[j].reset(0.0, 0.0);
+  update_truth();
+}
+
+void MujocoBackend::foot_forces(std::array<double, 2>& out) const {
+  out = {0.0, 0.0};
+  mjtNum f[6];
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& c = data_->contact[i];
+    for (int s = 0; s < 2; ++s) {
+      if (c.geom1 == foot_geom_[s] || c.geom2 == foot_geom_[s]) {
+        mj_contactForce(model_.get(), data_.get(), i, f);
+        out[s] += std::abs(f[0]);  // normal component in the contact frame
+      }
+    }
+  }
+}
+
+void MujocoBackend::physics_step() {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  const double t = d->time;
+  // The operator's hands: x and pitch held, z held then lowered, all let go after touchdown.
+  if (!released_) {
+    if (t >= params_.start.hold_s && !lowering_done_) {
+      hold_z_m_ -= params_.start.lower_speed_mps * m->opt.timestep;
+    }
+    d->qpos[kDofX] = 0.0;
+    d->qvel[kDofX] = 0.0;
+    d->qpos[kDofPitch] = 0.0;
+    d->qvel[kDofPitch] = 0.0;
+    if (!lowering_done_) {
+      d->qpos[kDofZ] = hold_z_m_;
+      d->qvel[kDofZ] = t >= params_.start.hold_s ? -params_.start.lower_speed_mps : 0.0;
+    }
+    if (first_contact_s_ < 0.0 && (diag_.foot_force_N[0] > 0.0 || diag_.foot_force_N[1] > 0.0)) {
+      first_contact_s_ = t;
+      lowering_done_ = true;  // the weight goes onto the feet; z is free from here
+    }
+    if (first_contact_s_ >= 0.0 && t - first_contact_s_ >= params_.start.release_delay_s) {
+      released_ = true;
+    }
+  }
+  // Joint servo at the physics rate, on what the encoders report (as on the Arduino).
+  std::uint32_t flags = 0;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int dof = model::dof_of_joint(j);
+    encoders_[j].update(t, d->qpos[dof]);
+    const bool ideal = params_.ideal_joint_sensing;
+    const double q_meas = ideal ? d->qpos[dof] : encoders_[j].position_rad();
+    const double qd_meas = ideal ? d->qvel[dof] : encoders_[j].velocity_radps();
+    const servo::ServoOutput out = servo::servo_update(
+        servo_cmd_[j], static_cast<float>(q_meas), static_cast<float>(qd_meas), limits_[j], motor_,
+        static_cast<float>(params_.bus_voltage_V));
+    d->ctrl[j] = out.voltage_V;
+    flags |= out.flags;
+  }
+  diag_.servo_flags |= flags;
+  for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = 0.0;
+  d->qfrc_applied[kDofX] = pelvis_force_[0];
+  d->qfrc_applied[kDofZ] = pelvis_force_[1];
+  mj_step(m, d);
+  // Contact switches see every physics step.
+  foot_forces(diag_.foot_force_N);
+  switches_[0].update(d->time, diag_.foot_force_N[0]);
+  switches_[1].update(d->time, diag_.foot_force_N[1]);
+}
+
+void MujocoBackend::update_truth() {
+  const mjData* d = data_.get();
+  model::Vector7 q, qd;
+  for (int i = 0; i < model::kNq; ++i) {
+    q[i] = d->qpos[i];
+    qd[i] = d->qvel[i];
+  }
+  model::compute_jacobians(planar_, q, qd, planar_data_);
+  diag_.base_x_m = q[kDofX];
+  diag_.base_z_m = q[kDofZ];
+  diag_.base_xd_mps = qd[kDofX];
+  diag_.pitch_rad = q[kDofPitch];
+  diag_.collapsed = released_ && q[kDofZ] < params_.fall_height_m;
+  diag_.com_x_m = planar_data_.com_m.x();
+  diag_.com_z_m = planar_data_.com_m.y();
+  diag_.com_xd_mps = (planar_data_.com_jacobian.row(0) * qd)(0);
+  for (int s = 0; s < 2; ++s) diag_.foot_x_m[s] = planar_data_.foot_contact_m[s].x();
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int dof = model::dof_of_joint(j);
+    const double v = d->ctrl[j];
+    const double w = d->qvel[dof];
+    diag_.q_rad[j] = q[dof];
+    diag_.qd_radps[j] = w;
+    diag_.voltage_V[j] = v;
+    diag_.torque_Nm[j] = servo::voltage_to_torque(motor_, static_cast<float>(v), static_cast<float>(w));
+    diag_.current_A[j] = servo::current_A(motor_, static_cast<float>(v), static_cast<float>(w));
+  }
+}
+
+Observation MujocoBackend::read() {
+  const mjData* d = data_.get();
+  Observation o;
+  o.time_s = d->time;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int dof = model::dof_of_joint(j);
+    o.joint_position_rad[j] = params_.ideal_joint_sensing ? d->qpos[dof] : encoders_[j].position_rad();
+    o.joint_velocity_radps[j] =
+        params_.ideal_joint_sensing ? d->qvel[dof] : encoders_[j].velocity_radps();
+  }
+  ImuTruth truth;
+  truth.pitch_rad = d->qpos[kDofPitch];
+  truth.pitch_rate_radps = d->qvel[kDofPitch];
+  for (int k = 0; k < 3; ++k) truth.accel_mps2[k] = d->sensordata[accel_adr_ + k];
+  const ImuReading imu = imu_.sample(truth);
+  o.pelvis_pitch_rad = imu.pitch_rad;
+  o.pelvis_pitch_rate_radps = imu.pitch_rate_radps;
+  o.pelvis_accel_mps2 = imu.accel_mps2;
+  o.boom_forward_speed_mps = boom_speed_.sample(d->qvel[kDofX]);
+  o.contact_right = switches_[static_cast<int>(Side::kRight)].pressed();
+  o.contact_left = switches_[static_cast<int>(Side::kLeft)].pressed();
+  o.bus_voltage_V = params_.bus_voltage_V;
+  o.link_ok = true;
+  return o;
+}
+
+void MujocoBackend::write(const JointCommand& command) {
+  for (int j = 0; j < kNumJoints; ++j) {
+    servo_cmd_[j] = {static_cast<std::uint8_t>(command.mode),
+                     static_cast<float>(command.q_des_rad[j]),
+                     static_cast<float>(command.qd_des_radps[j]),
+                     static_cast<float>(command.kp_Nm_per_rad[j]),
+                     static_cast<float>(command.kd_Nms_per_rad[j]),
+                     static_cast<float>(command.tau_ff_Nm[j])};
+  }
+  diag_.servo_flags = 0;
+  for (int i = 0; i < substeps_; ++i) physics_step();
+  update_truth();
+}
+
+void MujocoBackend::stop() noexcept {
+  const float kd = static_cast<float>(params_.safe_damping_kd_Nms_per_rad);
+  for (auto& c : servo_cmd_) c = {servo::kModeDamping, 0.f, 0.f, 0.f, kd, 0.f};
+}
+
+}  // namespace stride::sim

@@ -1,0 +1,102 @@
+// MuJoCo back-end: the simulated STRIDE behind the same Backend interface as the hardware.
+//
+// Physics: the generated MJCF (model/mjcf.hpp) on MuJoCo 2.2.2. The boom is the x/z slides and
+// pitch hinge of the pelvis (left out: the boom's circular path, its four-bar mass and inertia,
+// the counterweights). Motors: DC motors with a 12 V limit and back-EMF: the voltage part of the
+// motor law is the actuator (ctrl = terminal voltage), the back-EMF part is joint damping that
+// MuJoCo integrates implicitly. The joint servo (control/servo, the firmware's source) turns each
+// JointCommand into voltages at every physics step from encoder-quantized positions. Sensors are
+// reported as the hardware reports them (encoder counts, IMU noise and bias, debounced contact
+// switches). write() advances one control period: the loop is lockstep and deterministic.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "config/config.hpp"
+#include "control/servo/joint_servo.h"
+#include "core/interfaces.hpp"
+#include "model/mjcf.hpp"
+#include "model/planar_model.hpp"
+#include "model/robot_description.hpp"
+#include "sim/mujoco_loader.hpp"
+#include "sim/sensor_models.hpp"
+
+namespace stride::sim {
+
+/// How the simulated operator holds the robot at the start: held in the air (x, pitch fixed),
+/// lowered until a foot touches, then let go.
+struct StartParams {
+  double hold_s = 0.5;            ///< time held still in the air
+  double clearance_m = 0.02;      ///< foot clearance (straight legs) while held
+  double lower_speed_mps = 0.1;   ///< lowering speed after hold_s
+  double release_delay_s = 0.1;   ///< x and pitch are let go this long after the first contact
+};
+
+struct SimParams {
+  model::MjcfOptions mjcf;
+  double control_period_s = 0.001;
+  bool sensor_noise = true;              ///< false: exact (but still quantized) sensors
+  bool ideal_joint_sensing = false;      ///< true: true joint angles and velocities (no encoder)
+  double encoder_velocity_cutoff_hz = 200.0;  ///< firmware velocity low-pass
+  int encoder_velocity_window_samples = 20;   ///< firmware velocity difference window
+  double bus_voltage_V = 12.0;
+  double servo_limit_margin_rad = 0.2;
+  double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
+  double fall_height_m = 0.15;           ///< pitch axis below this: the robot has collapsed
+  StartParams start;
+};
+
+/// Reads `sim` (physics, sensors, start) given the controller's period.
+SimParams parse_sim_params(const config::Section& sim, double control_period_s);
+
+class MujocoBackend final : public Backend {
+ public:
+  /// Builds the model from the description; throws std::runtime_error on a bad model.
+  MujocoBackend(const model::RobotDescription& robot, const SimParams& params, std::uint64_t seed);
+
+  Observation read() override;
+  void write(const JointCommand& command) override;
+  void stop() noexcept override;
+  const Diagnostics* diagnostics() const override { return &diag_; }
+
+  const mjModel* model() const { return model_.get(); }
+  const mjData* data() const { return data_.get(); }
+  /// Applies an external force (N) on the pelvis at the pitch axis for the next control period.
+  void set_pelvis_force(double fx_N, double fz_N) { pelvis_force_ = {fx_N, fz_N}; }
+  /// True once the operator has let go of the robot.
+  bool released() const { return released_; }
+  /// Physics steps per control period.
+  int substeps() const { return substeps_; }
+
+ private:
+  void physics_step();
+  void update_truth();
+  void foot_forces(std::array<double, 2>& out) const;
+
+  model::RobotDescription robot_;
+  SimParams params_;
+  model::PlanarModel planar_;
+  model::ModelData planar_data_;
+  MjModelPtr model_;
+  MjDataPtr data_;
+  int substeps_ = 1;
+  std::array<int, 2> foot_geom_{};
+  int accel_adr_ = -1;
+  servo::MotorParams motor_{};
+  std::array<servo::JointLimits, kNumJoints> limits_{};
+  std::array<EncoderModel, kNumJoints> encoders_;
+  PelvisImuModel imu_;
+  BoomSpeedModel boom_speed_;
+  std::array<ContactSwitchModel, 2> switches_;
+  std::array<servo::ServoCommand, kNumJoints> servo_cmd_{};
+  Diagnostics diag_;
+  std::array<double, 2> pelvis_force_{};
+  // Start sequence state.
+  double hold_z_m_ = 0.0;
+  bool lowering_done_ = false;
+  double first_contact_s_ = -1.0;
+  bool released_ = false;
+};
+
+}  // namespace stride::sim

@@ -1,0 +1,152 @@
+#include "sim/sensor_models.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace stride::sim {
+
+void GaussianNoise::reseed(std::uint64_t seed) {
+  engine_.seed(seed);
+  spare_ = 0.0;
+  has_spare_ = false;
+}
+
+double GaussianNoise::next() {
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  // 53 random bits per uniform; u1 in (0, 1] keeps log() finite, u2 in [0, 1).
+  constexpr double kTwoPowMinus53 = 1.0 / 9007199254740992.0;
+  const double u1 = static_cast<double>((engine_() >> 11) + 1) * kTwoPowMinus53;
+  const double u2 = static_cast<double>(engine_() >> 11) * kTwoPowMinus53;
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  const double phi = 2.0 * std::numbers::pi * u2;
+  spare_ = r * std::sin(phi);
+  has_spare_ = true;
+  return r * std::cos(phi);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+// Physics times are sums of a fixed step; absorb their rounding when comparing against schedules.
+constexpr double kTimeTolerance_s = 1e-9;
+}  // namespace
+
+EncoderModel::EncoderModel(const EncoderParams& params)
+    : params_(params),
+      config_{static_cast<float>(params.counts_per_rev)},
+      filter_{static_cast<float>(params.velocity_cutoff_hz),
+              static_cast<std::uint8_t>(params.velocity_window_samples)} {}
+
+std::int32_t EncoderModel::counts(double q_true_rad) const {
+  const double c = std::floor((q_true_rad - params_.zero_offset_rad) * params_.counts_per_rev /
+                              (2.0 * std::numbers::pi));
+  // A real 32-bit counter wraps; the legs never get near that, so saturate instead of UB.
+  if (std::isnan(c)) return 0;
+  constexpr double kMax = 2147483647.0;
+  return static_cast<std::int32_t>(std::clamp(c, -kMax, kMax));
+}
+
+double EncoderModel::counts_to_rad(std::int32_t c) const {
+  return static_cast<double>(servo::counts_to_rad(c, config_));
+}
+
+double EncoderModel::resolution_rad() const {
+  return 2.0 * std::numbers::pi / params_.counts_per_rev;
+}
+
+void EncoderModel::reset(double time_s, double q_true_rad) {
+  last_counts_ = counts(q_true_rad);
+  position_rad_ = counts_to_rad(last_counts_);
+  servo::velocity_estimator_reset(estimator_, static_cast<float>(position_rad_));
+  last_sample_time_s_ = time_s;
+  next_sample_time_s_ = time_s + params_.sample_period_s;
+  started_ = true;
+}
+
+void EncoderModel::update(double time_s, double q_true_rad) {
+  if (!started_) {
+    reset(time_s, q_true_rad);
+    return;
+  }
+  if (params_.sample_period_s > 0.0 && time_s + kTimeTolerance_s < next_sample_time_s_) return;
+  sample(time_s, q_true_rad);
+}
+
+void EncoderModel::sample(double time_s, double q_true_rad) {
+  last_counts_ = counts(q_true_rad);
+  position_rad_ = counts_to_rad(last_counts_);
+  // The firmware differences over its own measured dt, which the simulation knows exactly.
+  const auto dt_s = static_cast<float>(time_s - last_sample_time_s_);
+  servo::velocity_estimator_update(estimator_, filter_, static_cast<float>(position_rad_), dt_s);
+  last_sample_time_s_ = time_s;
+  if (params_.sample_period_s > 0.0) {
+    next_sample_time_s_ += params_.sample_period_s;
+    // Called less often than the period: resume the schedule from now instead of bursting.
+    if (next_sample_time_s_ <= time_s + kTimeTolerance_s) {
+      next_sample_time_s_ = time_s + params_.sample_period_s;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+PelvisImuModel::PelvisImuModel(const ImuNoiseParams& params, std::uint64_t seed)
+    : params_(params), noise_(seed) {}
+
+ImuReading PelvisImuModel::sample(const ImuTruth& truth) {
+  ImuReading r;
+  r.pitch_rad = truth.pitch_rad + params_.pitch_bias_rad + noise_.next(params_.pitch_noise_std_rad);
+  r.pitch_rate_radps =
+      truth.pitch_rate_radps + params_.gyro_bias_radps + noise_.next(params_.gyro_noise_std_radps);
+  for (int i = 0; i < 3; ++i) {
+    r.accel_mps2[i] = truth.accel_mps2[i] + params_.accel_bias_mps2[i] +
+                      noise_.next(params_.accel_noise_std_mps2);
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+BoomSpeedModel::BoomSpeedModel(const BoomSpeedNoiseParams& params, std::uint64_t seed)
+    : params_(params), noise_(seed) {}
+
+double BoomSpeedModel::sample(double true_speed_mps) {
+  return true_speed_mps + params_.bias_mps + noise_.next(params_.noise_std_mps);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ContactSwitchModel::ContactSwitchModel(const ContactSwitchParams& params, bool initially_pressed)
+    : params_(params) {
+  reset(initially_pressed);
+}
+
+void ContactSwitchModel::reset(bool pressed) {
+  reported_ = pressed;
+  raw_ = pressed;
+  pending_ = false;
+  pending_since_s_ = 0.0;
+}
+
+bool ContactSwitchModel::update(double time_s, double normal_force_N) {
+  raw_ = normal_force_N > params_.threshold_N;  // NaN force reads as open
+  if (raw_ == reported_) {
+    pending_ = false;  // a bounce shorter than debounce_s: nothing reported
+    return reported_;
+  }
+  if (!pending_) {
+    pending_ = true;
+    pending_since_s_ = time_s;
+  }
+  if (time_s - pending_since_s_ + kTimeTolerance_s >= params_.debounce_s) {
+    reported_ = raw_;
+    pending_ = false;
+  }
+  return reported_;
+}
+
+}  // namespace stride::sim

@@ -1,0 +1,188 @@
+// Sensor models for the simulation back-end: true values in, what the hardware reports out.
+// Pure C++ (no MuJoCo): the back-end feeds them with true joint angles, pelvis motion, boom speed
+// and foot normal forces. Every model is deterministic: noise comes from a std::mt19937_64 per
+// sensor seeded by the caller, and Gaussian samples are drawn with an in-house Box-Muller so the
+// sequence does not depend on the standard library's unspecified std::normal_distribution.
+// Zero noise parameters give exact outputs (truth + bias, or the quantized value).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <random>
+
+#include "control/servo/joint_servo.h"
+#include "control/servo/velocity_estimator.h"
+
+namespace stride::sim {
+
+/// Deterministic standard-normal source (seeded mt19937_64 + Box-Muller), one per sensor.
+class GaussianNoise {
+ public:
+  /// Seeds the generator; equal seeds give bit-identical sequences (same libm for log/sin/cos).
+  explicit GaussianNoise(std::uint64_t seed) : engine_(seed) {}
+  /// Restarts the sequence from seed.
+  void reseed(std::uint64_t seed);
+  /// Next N(0, 1) sample.
+  double next();
+  /// sigma * N(0, 1); exactly 0 when sigma == 0 (a sample is still drawn, keeping streams aligned).
+  double next(double sigma) { return sigma * next(); }
+
+ private:
+  std::mt19937_64 engine_;
+  double spare_ = 0.0;  // Box-Muller makes two samples per pair of uniforms
+  bool has_spare_ = false;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Encoder
+
+/// One joint's quadrature encoder and the motor controller's view of it.
+struct EncoderParams {
+  double counts_per_rev = 0.0;      ///< counts per output turn as counted (from config; 4x: 1993.6)
+  double zero_offset_rad = 0.0;     ///< true joint angle (rad) at which the counter reads 0
+  double sample_period_s = 0.0;     ///< firmware sampling period (s); <= 0: every update() call
+  double velocity_cutoff_hz = 0.0;  ///< velocity low-pass cutoff (Hz); <= 0: raw difference
+  int velocity_window_samples = 1;  ///< velocity difference window (samples, 1..31)
+};
+
+/// Encoder counts -> quantized angle and the firmware's velocity estimate for one joint.
+class EncoderModel {
+ public:
+  explicit EncoderModel(const EncoderParams& params);
+
+  /// Counter value at true angle q_true_rad (rad): floor((q - zero_offset) cpr / 2 pi), like an
+  /// up/down counter that changes on each edge (no rounding to the nearest edge).
+  std::int32_t counts(double q_true_rad) const;
+  /// Angle (rad) the firmware reports for a counter value (stride::servo::counts_to_rad, float).
+  double counts_to_rad(std::int32_t counts) const;
+  /// Quantized angle (rad) the firmware reports at true angle q_true_rad (rad).
+  double quantized_rad(double q_true_rad) const { return counts_to_rad(counts(q_true_rad)); }
+  /// Angle quantum (rad): 2 pi / counts_per_rev.
+  double resolution_rad() const;
+
+  /// Restarts at time_s (s) with the joint at q_true_rad (rad) and zero velocity.
+  void reset(double time_s, double q_true_rad);
+  /// Advances to time_s (s) with the true angle q_true_rad (rad); samples counts and updates the
+  /// velocity estimate whenever a firmware sample is due. Call every physics step.
+  void update(double time_s, double q_true_rad);
+
+  /// Last sampled quantized angle (rad).
+  double position_rad() const { return position_rad_; }
+  /// Last velocity estimate (rad/s), as the firmware computes it.
+  double velocity_radps() const { return estimator_.qd_radps; }
+  /// Last sampled counter value.
+  std::int32_t last_counts() const { return last_counts_; }
+
+ private:
+  void sample(double time_s, double q_true_rad);
+
+  EncoderParams params_;
+  servo::EncoderConfig config_;
+  servo::VelocityEstimatorParams filter_;
+  servo::VelocityEstimator estimator_{};
+  double last_sample_time_s_ = 0.0;
+  double next_sample_time_s_ = 0.0;
+  double position_rad_ = 0.0;
+  std::int32_t last_counts_ = 0;
+  bool started_ = false;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Pelvis IMU
+
+/// Pelvis IMU error model: constant bias + white noise per channel (standard deviations per
+/// sample).
+struct ImuNoiseParams {
+  double pitch_bias_rad = 0.0;              ///< orientation-filter pitch bias (rad)
+  double pitch_noise_std_rad = 0.0;         ///< orientation-filter pitch noise std (rad)
+  double gyro_bias_radps = 0.0;             ///< gyro y bias (rad/s)
+  double gyro_noise_std_radps = 0.0;        ///< gyro y noise std (rad/s)
+  std::array<double, 3> accel_bias_mps2{};  ///< accelerometer bias per pelvis axis (m/s^2)
+  double accel_noise_std_mps2 = 0.0;        ///< accelerometer noise std, each axis (m/s^2)
+};
+
+/// True pelvis motion the IMU senses.
+struct ImuTruth {
+  double pitch_rad = 0.0;              ///< pelvis pitch, +y rotation (rad)
+  double pitch_rate_radps = 0.0;       ///< pelvis angular rate about y (rad/s)
+  std::array<double, 3> accel_mps2{};  ///< specific force (a - g) in the pelvis frame (m/s^2)
+};
+
+/// What the pelvis IMU reports (same fields and frames as ImuTruth).
+struct ImuReading {
+  double pitch_rad = 0.0;              ///< orientation-filter pitch (rad)
+  double pitch_rate_radps = 0.0;       ///< gyro y (rad/s)
+  std::array<double, 3> accel_mps2{};  ///< accelerometer, pelvis frame (m/s^2)
+};
+
+/// Pelvis IMU: pitch from the orientation filter, gyro y and accelerometer, each truth + bias +
+/// white noise. One call is one IMU sample; the caller holds it between sensor ticks.
+class PelvisImuModel {
+ public:
+  PelvisImuModel(const ImuNoiseParams& params, std::uint64_t seed);
+  /// Restarts the noise sequence.
+  void reseed(std::uint64_t seed) { noise_.reseed(seed); }
+  /// One IMU sample of truth. Draws exactly 5 normals (pitch, gyro, accel x/y/z) per call.
+  ImuReading sample(const ImuTruth& truth);
+
+ private:
+  ImuNoiseParams params_;
+  GaussianNoise noise_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Boom forward speed
+
+/// Boom IMU forward-speed error model.
+struct BoomSpeedNoiseParams {
+  double bias_mps = 0.0;       ///< forward-speed bias (m/s)
+  double noise_std_mps = 0.0;  ///< forward-speed white noise std (m/s)
+};
+
+/// Boom IMU forward speed (yaw rate x boom radius): true boom x velocity + bias + noise.
+class BoomSpeedModel {
+ public:
+  BoomSpeedModel(const BoomSpeedNoiseParams& params, std::uint64_t seed);
+  /// Restarts the noise sequence.
+  void reseed(std::uint64_t seed) { noise_.reseed(seed); }
+  /// One sample (m/s) of the true forward speed true_speed_mps (m/s); draws one normal.
+  double sample(double true_speed_mps);
+
+ private:
+  BoomSpeedNoiseParams params_;
+  GaussianNoise noise_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Foot contact switch
+
+/// Foot contact switch threshold and debounce.
+struct ContactSwitchParams {
+  double threshold_N = 0.0;  ///< raw switch closes when the foot normal force exceeds this (N)
+  double debounce_s = 0.0;   ///< a raw state must persist this long before it is reported (s)
+};
+
+/// Debounced foot contact switch. The reported state changes at the first update() whose time is
+/// >= (time the raw state changed) + debounce_s, so the latency is debounce_s rounded up to the
+/// caller's update grid; a raw state that flips back sooner is never reported.
+class ContactSwitchModel {
+ public:
+  explicit ContactSwitchModel(const ContactSwitchParams& params, bool initially_pressed = false);
+  /// Forgets any pending change and reports pressed from now on.
+  void reset(bool pressed);
+  /// Advances to time_s (s) with foot normal force normal_force_N (N); returns the reported state.
+  bool update(double time_s, double normal_force_N);
+  /// Reported (debounced) state.
+  bool pressed() const { return reported_; }
+  /// Raw switch state at the last update (force > threshold).
+  bool raw_pressed() const { return raw_; }
+
+ private:
+  ContactSwitchParams params_;
+  bool reported_ = false;
+  bool raw_ = false;
+  bool pending_ = false;  // raw differs from reported since pending_since_s_
+  double pending_since_s_ = 0.0;
+};
+
+}  // namespace stride::sim

@@ -1,0 +1,4 @@
+# model_test: planar model and generated MJCF, checked against MuJoCo 2.2.2.
+stride_add_test(model_test
+  SOURCES planar_model_test.cpp mjcf_test.cpp model_test_support.cpp
+  LIBS stride_model stride_sim_loader)

@@ -1,0 +1,274 @@
+#include "sim/sensor_models.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+namespace stride::sim {
+namespace {
+
+constexpr double kCpr = 1993.6;
+constexpr double kStep_rad = 2.0 * std::numbers::pi / kCpr;
+constexpr double kPhysicsDt_s = 0.0005;
+
+// --- Encoder -------------------------------------------------------------------------------
+
+TEST(EncoderModel, QuantizationStepIsTwoPiOverCpr) {
+  const EncoderModel enc({.counts_per_rev = kCpr});
+  EXPECT_DOUBLE_EQ(enc.resolution_rad(), kStep_rad);
+  EXPECT_NEAR(kStep_rad, 3.1517e-3, 1e-7);
+  for (int k = -3000; k <= 3000; k += 7) {
+    EXPECT_NEAR(enc.counts_to_rad(k + 1) - enc.counts_to_rad(k), kStep_rad, 2e-6) << k;
+  }
+}
+
+TEST(EncoderModel, CountsFloorLikeACounter) {
+  const EncoderModel enc({.counts_per_rev = kCpr});
+  EXPECT_EQ(enc.counts(0.0), 0);
+  EXPECT_EQ(enc.counts(0.999 * kStep_rad), 0);
+  EXPECT_EQ(enc.counts(1.001 * kStep_rad), 1);
+  EXPECT_EQ(enc.counts(-1e-9), -1);
+  EXPECT_EQ(enc.counts(-1.001 * kStep_rad), -2);
+  EXPECT_EQ(enc.counts(2.0 * std::numbers::pi + 1e-9), 1993);  // 1993.6 cpr: no whole count
+  EXPECT_EQ(enc.counts(std::nan("")), 0);
+  // Quantized angle is never above the truth and within one step below it.
+  for (double q = -2.5; q <= 2.5; q += 0.001234) {
+    const double err = q - enc.quantized_rad(q);
+    EXPECT_GE(err, -1e-6) << q;  // float counts_to_rad rounding
+    EXPECT_LT(err, kStep_rad + 1e-6) << q;
+  }
+}
+
+TEST(EncoderModel, ZeroOffsetShiftsTheCounterZero) {
+  const EncoderModel enc({.counts_per_rev = kCpr, .zero_offset_rad = 0.05});
+  EXPECT_EQ(enc.counts(0.05 + 1e-9), 0);
+  EXPECT_EQ(enc.counts(0.05 - 1e-9), -1);
+  EXPECT_NEAR(enc.quantized_rad(0.55), 0.5, kStep_rad);
+}
+
+TEST(EncoderModel, ExactWithoutNoiseAtCountBoundaries) {
+  const EncoderModel enc({.counts_per_rev = kCpr});
+  for (int k = -500; k <= 500; ++k) {
+    const double q = enc.counts_to_rad(k);
+    EXPECT_EQ(enc.quantized_rad(enc.counts_to_rad(k) + 0.5 * kStep_rad), q) << k;
+  }
+}
+
+TEST(EncoderModel, VelocityIsTheServoEstimatorAtTheFirmwareRate) {
+  const EncoderParams params{
+      .counts_per_rev = kCpr, .sample_period_s = 0.001, .velocity_cutoff_hz = 20.0};
+  EncoderModel enc(params);
+  const servo::EncoderConfig cfg{static_cast<float>(kCpr)};
+  servo::VelocityEstimator ref{};
+  const double v = 1.0;
+  enc.reset(0.0, 0.0);
+  servo::velocity_estimator_reset(ref, 0.0f);
+  int samples = 0;
+  double sum = 0.0;
+  const int n = 4000;  // 2 s of physics
+  for (int i = 1; i <= n; ++i) {
+    const double t = i * kPhysicsDt_s;
+    const double q = v * t;
+    const double before = enc.position_rad();
+    enc.update(t, q);
+    if (i % 2 == 0) {  // firmware samples every 1 ms = every second physics step
+      ++samples;
+      const std::int32_t c = enc.counts(q);
+      ASSERT_EQ(enc.last_counts(), c) << i;
+      servo::velocity_estimator_update(ref, {20.0f, 1}, servo::counts_to_rad(c, cfg), 0.001f);
+      ASSERT_EQ(enc.velocity_radps(), ref.qd_radps) << i;  // bit-identical to the firmware code
+    } else {
+      ASSERT_EQ(enc.position_rad(), before) << i;  // held between firmware samples
+    }
+    if (t > 1.0) sum += enc.velocity_radps();
+  }
+  EXPECT_EQ(samples, n / 2);
+  EXPECT_NEAR(sum / (n / 2), v, 0.01);
+}
+
+TEST(EncoderModel, EverySampleWhenPeriodIsZero) {
+  EncoderModel enc({.counts_per_rev = kCpr});
+  enc.reset(0.0, 0.0);
+  enc.update(kPhysicsDt_s, 10.0 * kStep_rad + 1e-9);
+  EXPECT_EQ(enc.last_counts(), 10);
+  EXPECT_NEAR(enc.velocity_radps(), 10.0 * kStep_rad / kPhysicsDt_s, 1e-3);
+}
+
+// --- Noise -----------------------------------------------------------------------------------
+
+ImuTruth some_truth(int i) {
+  ImuTruth t;
+  t.pitch_rad = 0.01 * i;
+  t.pitch_rate_radps = -0.2 + 0.001 * i;
+  t.accel_mps2 = {0.1 * i, 0.0, 9.81 - 0.01 * i};
+  return t;
+}
+
+ImuNoiseParams noisy_imu() {
+  return ImuNoiseParams{.pitch_bias_rad = 0.01,
+                        .pitch_noise_std_rad = 0.002,
+                        .gyro_bias_radps = -0.02,
+                        .gyro_noise_std_radps = 0.01,
+                        .accel_bias_mps2 = {0.05, -0.05, 0.1},
+                        .accel_noise_std_mps2 = 0.08};
+}
+
+TEST(PelvisImuModel, ZeroNoiseIsExact) {
+  PelvisImuModel imu(ImuNoiseParams{}, 42);
+  for (int i = 0; i < 100; ++i) {
+    const ImuTruth t = some_truth(i);
+    const ImuReading r = imu.sample(t);
+    EXPECT_EQ(r.pitch_rad, t.pitch_rad);
+    EXPECT_EQ(r.pitch_rate_radps, t.pitch_rate_radps);
+    EXPECT_EQ(r.accel_mps2, t.accel_mps2);
+  }
+}
+
+TEST(PelvisImuModel, SameSeedIsBitIdenticalDifferentSeedDiffers) {
+  PelvisImuModel a(noisy_imu(), 7), b(noisy_imu(), 7), c(noisy_imu(), 8);
+  int differ = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const ImuReading ra = a.sample(some_truth(i));
+    const ImuReading rb = b.sample(some_truth(i));
+    const ImuReading rc = c.sample(some_truth(i));
+    ASSERT_EQ(ra.pitch_rad, rb.pitch_rad);
+    ASSERT_EQ(ra.pitch_rate_radps, rb.pitch_rate_radps);
+    ASSERT_EQ(ra.accel_mps2, rb.accel_mps2);
+    differ += ra.pitch_rad != rc.pitch_rad;
+  }
+  EXPECT_EQ(differ, 1000);
+  // Reseeding restarts the sequence.
+  a.reseed(7);
+  PelvisImuModel fresh(noisy_imu(), 7);
+  EXPECT_EQ(a.sample(some_truth(0)).pitch_rad, fresh.sample(some_truth(0)).pitch_rad);
+}
+
+TEST(PelvisImuModel, ChannelStreamsDoNotDependOnOtherChannelsNoise) {
+  ImuNoiseParams pitch_only{};
+  pitch_only.pitch_noise_std_rad = 0.002;
+  ImuNoiseParams all = noisy_imu();
+  all.pitch_bias_rad = 0.0;
+  PelvisImuModel a(pitch_only, 3), b(all, 3);
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_EQ(a.sample(some_truth(i)).pitch_rad, b.sample(some_truth(i)).pitch_rad);
+  }
+}
+
+struct Stats {
+  double mean = 0.0;
+  double std = 0.0;
+};
+
+Stats stats(const std::vector<double>& x) {
+  Stats s;
+  for (double v : x) s.mean += v;
+  s.mean /= static_cast<double>(x.size());
+  for (double v : x) s.std += (v - s.mean) * (v - s.mean);
+  s.std = std::sqrt(s.std / static_cast<double>(x.size() - 1));
+  return s;
+}
+
+TEST(PelvisImuModel, NoiseStatistics) {
+  const ImuNoiseParams p = noisy_imu();
+  PelvisImuModel imu(p, 12345);
+  const int n = 200000;
+  std::vector<double> pitch, gyro, ax, az;
+  for (int i = 0; i < n; ++i) {
+    const ImuReading r = imu.sample(
+        ImuTruth{.pitch_rad = 0.3, .pitch_rate_radps = 1.0, .accel_mps2 = {0.0, 0.0, 9.81}});
+    pitch.push_back(r.pitch_rad - 0.3);
+    gyro.push_back(r.pitch_rate_radps - 1.0);
+    ax.push_back(r.accel_mps2[0]);
+    az.push_back(r.accel_mps2[2] - 9.81);
+  }
+  auto check = [](const std::vector<double>& x, double bias, double sigma) {
+    const Stats s = stats(x);
+    EXPECT_NEAR(s.mean, bias, 5.0 * sigma / std::sqrt(static_cast<double>(x.size())));
+    EXPECT_NEAR(s.std, sigma, 0.01 * sigma);  // ~6 sigma of the std estimate
+  };
+  check(pitch, p.pitch_bias_rad, p.pitch_noise_std_rad);
+  check(gyro, p.gyro_bias_radps, p.gyro_noise_std_radps);
+  check(ax, p.accel_bias_mps2[0], p.accel_noise_std_mps2);
+  check(az, p.accel_bias_mps2[2], p.accel_noise_std_mps2);
+  // Gaussian shape: ~68.3 % within one sigma.
+  int inside = 0;
+  for (double g : gyro) inside += std::fabs(g - p.gyro_bias_radps) < p.gyro_noise_std_radps;
+  EXPECT_NEAR(inside / static_cast<double>(n), 0.6827, 0.005);
+}
+
+TEST(BoomSpeedModel, NoiseAndDeterminism) {
+  BoomSpeedModel exact(BoomSpeedNoiseParams{}, 1);
+  EXPECT_EQ(exact.sample(0.2345), 0.2345);
+  const BoomSpeedNoiseParams p{.bias_mps = 0.003, .noise_std_mps = 0.02};
+  BoomSpeedModel a(p, 99), b(p, 99), c(p, 100);
+  std::vector<double> x;
+  int differ = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const double va = a.sample(0.2);
+    ASSERT_EQ(va, b.sample(0.2));
+    differ += va != c.sample(0.2);
+    x.push_back(va - 0.2);
+  }
+  EXPECT_EQ(differ, 100000);
+  const Stats s = stats(x);
+  EXPECT_NEAR(s.mean, 0.003, 5.0 * 0.02 / std::sqrt(100000.0));
+  EXPECT_NEAR(s.std, 0.02, 0.015 * 0.02);
+}
+
+// --- Contact switch --------------------------------------------------------------------------
+
+TEST(ContactSwitchModel, ThresholdIsStrict) {
+  ContactSwitchModel sw({.threshold_N = 5.0, .debounce_s = 0.0});
+  EXPECT_FALSE(sw.update(0.0, 5.0));
+  EXPECT_TRUE(sw.update(0.001, 5.0001));
+  EXPECT_FALSE(sw.update(0.002, 4.9));
+  EXPECT_FALSE(sw.update(0.003, std::nan("")));
+}
+
+TEST(ContactSwitchModel, DebounceLatencyIsExact) {
+  ContactSwitchModel sw({.threshold_N = 5.0, .debounce_s = 0.010});
+  // Force rises at step 200 (t = 0.1 s); reported pressed exactly 20 steps (10 ms) later.
+  int pressed_at = -1, released_at = -1;
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = i * kPhysicsDt_s;
+    const double force = (i >= 200 && i < 600) ? 20.0 : 0.0;
+    const bool p = sw.update(t, force);
+    if (p && pressed_at < 0) pressed_at = i;
+    if (!p && pressed_at >= 0 && released_at < 0) released_at = i;
+    EXPECT_EQ(sw.raw_pressed(), force > 5.0);
+  }
+  EXPECT_EQ(pressed_at, 220);
+  EXPECT_EQ(released_at, 620);
+}
+
+TEST(ContactSwitchModel, BouncesShorterThanDebounceAreIgnored) {
+  ContactSwitchModel sw({.threshold_N = 5.0, .debounce_s = 0.010});
+  // 9.5 ms on, 0.5 ms off, repeated: never 10 ms stable, never reported.
+  for (int i = 0; i <= 2000; ++i) {
+    const bool on = (i % 20) != 19;
+    EXPECT_FALSE(sw.update(i * kPhysicsDt_s, on ? 20.0 : 0.0)) << i;
+  }
+  // Pressed at start, a 5 ms lift is not reported as a release.
+  ContactSwitchModel stance({.threshold_N = 5.0, .debounce_s = 0.010}, true);
+  for (int i = 0; i <= 100; ++i) {
+    EXPECT_TRUE(stance.update(i * kPhysicsDt_s, (i >= 10 && i < 20) ? 0.0 : 20.0)) << i;
+  }
+}
+
+TEST(ContactSwitchModel, CoarseUpdatesReportAtTheFirstDueTick) {
+  // Updated at 200 Hz with a 12 ms debounce: 12 ms rounds up to the next 5 ms tick, 15 ms.
+  ContactSwitchModel sw({.threshold_N = 1.0, .debounce_s = 0.012});
+  EXPECT_FALSE(sw.update(0.000, 0.0));
+  EXPECT_FALSE(sw.update(0.005, 3.0));
+  EXPECT_FALSE(sw.update(0.010, 3.0));
+  EXPECT_FALSE(sw.update(0.015, 3.0));
+  EXPECT_TRUE(sw.update(0.020, 3.0));
+  sw.reset(false);
+  EXPECT_FALSE(sw.pressed());
+}
+
+}  // namespace
+}  // namespace stride::sim
