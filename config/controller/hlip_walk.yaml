@@ -48,7 +48,7 @@ ik:
 # encoder velocity estimate) lags during steps; fusing it walked the simulated robot backwards.
 estimator:
   lip_filter: true
-  accel_noise_mps2: 10.0         # process noise density: how far the robot is from a LIP
+  accel_noise_mps2: 5.0          # process noise density: how far the robot is from a LIP
   position_noise_m: 0.002        # kinematic p noise (1 sigma)
   fuse_kinematic_velocity: false
   velocity_noise_mps: 0.15       # kinematic v noise (1 sigma), used only when fused

@@ -1,4 +1,4 @@
-add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp)
+add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp bench_measure.cpp)
 target_link_libraries(stride PRIVATE stride_runtime)
 target_compile_definitions(stride PRIVATE STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}")
 # The tool lands at the top of the build tree: build/release/stride

@@ -1,12 +1,247 @@
-#include <cstdio>
+// `stride bench`: times the controller tick, the whole closed loop and bare mj_step (see
+// app/bench_measure.hpp for what each number is) and prints them as aligned lines or one JSON
+// object.
+#include <mujoco/mujoco.h>
+#include <sched.h>
 
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/bench_measure.hpp"
 #include "app/commands.hpp"
+#include "config/config.hpp"
+#include "runtime/scenario.hpp"
 
 namespace stride::app {
+namespace {
 
-int cmd_bench(const std::vector<std::string>&) {
-  std::fprintf(stderr, "stride bench: not built yet\n");
-  return 2;
+constexpr const char* kUsage =
+    "usage: stride bench [--json] [--scenario NAME] [--seconds S] [--repetitions N]";
+
+struct BenchArgs {
+  bool json = false;
+  std::string scenario = "rigid_walk";
+  BenchSettings settings;
+};
+
+// A bad argument: reported as one line, exit code 2.
+class ArgError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+double parse_number(const std::string& opt, const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) || v < lo ||
+      v > hi) {
+    throw ArgError(opt + " " + text + ": expected a number in [" + std::to_string(lo) + ", " +
+                   std::to_string(hi) + "]");
+  }
+  return v;
+}
+
+BenchArgs parse_args(const std::vector<std::string>& args) {
+  BenchArgs b;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw ArgError(a + ": needs a value");
+      return args[++i];
+    };
+    if (a == "--json") {
+      b.json = true;
+    } else if (a == "--scenario") {
+      b.scenario = value();
+    } else if (a == "--seconds") {
+      // Upper bound: an hour of simulated walking is already far past the 60 s budget.
+      b.settings.seconds = parse_number(a, value(), 0.01, 3600.0);
+    } else if (a == "--repetitions") {
+      const double n = parse_number(a, value(), 1, 1000);
+      if (n != std::floor(n)) throw ArgError(a + ": expected a whole number");
+      b.settings.repetitions = static_cast<int>(n);
+    } else {
+      throw ArgError(a + ": unknown argument");
+    }
+  }
+  return b;
+}
+
+// What `nproc` prints: the CPUs this process may run on.
+int cpus_available() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) return CPU_COUNT(&set);
+  return static_cast<int>(std::thread::hardware_concurrency());
+}
+
+// x86 names the CPU in "model name"; ARM (the Raspberry Pi) in "Model" or "Hardware".
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, fallback;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string key = line.substr(0, colon);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    std::string value = line.substr(colon + 1);
+    value.erase(0, value.find_first_not_of(" \t"));
+    if (key == "model name") return value;
+    if ((key == "Model" || key == "Hardware") && fallback.empty()) fallback = value;
+  }
+  return fallback.empty() ? "unknown" : fallback;
+}
+
+double load_average_1min() {
+  std::ifstream in("/proc/loadavg");
+  double v = std::nan("");
+  in >> v;
+  return v;
+}
+
+std::string compiler() {
+#if defined(__clang__)
+  return std::string("clang ") + __clang_version__;
+#elif defined(__GNUC__)
+  return std::string("gcc ") + __VERSION__;
+#else
+  return __VERSION__;
+#endif
+}
+
+// The CMake build type is not passed to this file; what it changes is visible in the macros.
+std::string build_type() {
+  std::string s;
+#if defined(__OPTIMIZE__) && defined(NDEBUG)
+  s = "Release (optimized, NDEBUG)";
+#elif defined(__OPTIMIZE__)
+  s = "optimized with assertions";
+#else
+  s = "Debug (unoptimized)";
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+  s += " + ASan";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  s += " + ASan";
+#endif
+#endif
+  return s;
+}
+
+struct Line {
+  std::string name;
+  nlohmann::json value;
+  std::string unit;
+  int decimals = 0;  // plain output only
+};
+
+std::vector<Line> result_lines(const BenchArgs& args, const BenchResult& r, double wall_s) {
+  auto num = [](double v) -> nlohmann::json {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  return {
+      {"scenario", args.scenario, "", 0},
+      {"seconds", num(args.settings.seconds), "s (simulated, per timed window)", 2},
+      {"repetitions", args.settings.repetitions, "(+1 warm-up, median reported)", 0},
+      {"warmup_sim_s", num(r.warmup_sim_s), "s (simulated, before each window)", 3},
+      {"control_rate_hz", num(r.control_rate_hz), "Hz", 0},
+      {"physics_steps_per_control_cycle", r.physics_steps_per_cycle, "", 0},
+      {"controller_update_samples", r.timed_cycles, "calls per repetition", 0},
+      {"controller_update_ns_median", num(r.update.median_ns), "ns (replay)", 0},
+      {"controller_update_ns_p90", num(r.update.p90_ns), "ns (replay)", 0},
+      {"controller_update_ns_p99", num(r.update.p99_ns), "ns (replay)", 0},
+      {"controller_update_ns_max", num(r.update.max_ns), "ns (replay)", 0},
+      {"controller_update_live_ns_median", num(r.update_live.median_ns), "ns (in closed loop)", 0},
+      {"controller_update_live_ns_p99", num(r.update_live.p99_ns), "ns (in closed loop)", 0},
+      {"controller_update_live_ns_max", num(r.update_live.max_ns), "ns (in closed loop)", 0},
+      {"replay_matches_live", r.replay_matches_live, "", 0},
+      {"ik_iterations_mean", num(r.ik_iterations_mean), "per tick", 2},
+      {"timer_overhead_ns", num(r.timer_overhead_ns), "ns (steady_clock::now pair)", 0},
+      {"sim_closed_loop_steps_per_s", num(r.closed_loop_steps_per_s), "steps/s", 0},
+      {"mj_step_raw_steps_per_s", num(r.raw_steps_per_s), "steps/s", 0},
+      {"raw_over_closed_loop_ratio", num(r.raw_over_closed_loop), "x", 2},
+      {"real_time_factor", num(r.real_time_factor), "x (closed loop)", 1},
+      {"closed_loop_contacts_mean", num(r.closed_loop_contacts_mean), "contacts", 2},
+      {"mj_step_raw_contacts_mean", num(r.raw_contacts_mean), "contacts", 2},
+      {"nproc", cpus_available(), "", 0},
+      {"cpu_model", cpu_model(), "", 0},
+      {"load_average_1min", num(load_average_1min()), "", 2},
+      {"compiler", compiler(), "", 0},
+      {"build_type", build_type(), "", 0},
+      {"mujoco_version", mj_versionString(), "", 0},
+      {"bench_wall_time_s", num(wall_s), "s", 2},
+  };
+}
+
+void print_plain(const std::vector<Line>& lines) {
+  for (const auto& l : lines) {
+    std::string v;
+    if (l.value.is_string()) {
+      v = l.value.get<std::string>();
+    } else if (l.value.is_boolean()) {
+      v = l.value.get<bool>() ? "true" : "false";
+    } else if (l.value.is_null()) {
+      v = "n/a";
+    } else {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%.*f", l.decimals, l.value.get<double>());
+      v = buf;
+    }
+    std::printf("%-34s %14s  %s\n", l.name.c_str(), v.c_str(), l.unit.c_str());
+  }
+}
+
+void print_json(const std::vector<Line>& lines, const BenchResult& r) {
+  nlohmann::json j;
+  for (const auto& l : lines) j[l.name] = l.value;
+  // The individual repetitions, to judge how noisy the medians are.
+  j["per_repetition"] = {{"controller_update_ns_median", r.per_rep_update_median_ns},
+                         {"sim_closed_loop_steps_per_s", r.per_rep_closed_loop_steps_per_s},
+                         {"mj_step_raw_steps_per_s", r.per_rep_raw_steps_per_s}};
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+}  // namespace
+
+int cmd_bench(const std::vector<std::string>& argv) {
+  BenchArgs args;
+  try {
+    args = parse_args(argv);
+  } catch (const ArgError& e) {
+    std::fprintf(stderr, "stride bench: %s (%s)\n", e.what(), kUsage);
+    return 2;
+  }
+  try {
+    const runtime::Scenario scenario =
+        runtime::load_scenario(resolve_scenario(args.scenario), {});
+    const auto t0 = std::chrono::steady_clock::now();
+    const BenchResult r = run_bench(scenario, args.settings);
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto lines = result_lines(args, r, wall_s);
+    if (args.json) {
+      print_json(lines, r);
+    } else {
+      print_plain(lines);
+    }
+    return 0;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "stride bench: %s\n", e.what());
+    return 2;
+  } catch (const BenchWalkError& e) {
+    std::fprintf(stderr, "stride bench: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride bench: error: %s\n", e.what());
+    return 2;
+  }
 }
 
 }  // namespace stride::app

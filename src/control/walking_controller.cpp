@@ -114,6 +114,7 @@ void WalkingController::plan_step_targets() {
   v_cmd_ += std::clamp(v_goal - v_cmd_, -dv, dv);
   const double v = v_cmd_ + v_correction_;
   state_.velocity_desired_mps = v_goal;
+  state_.velocity_command_mps = v;
   if (params_.orbit == Orbit::kP2) {
     const P2Orbit o = p2_orbit(hlip_, v, params_.p2_left_stance_step_m);
     const int s = static_cast<int>(state_.stance);

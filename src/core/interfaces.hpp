@@ -73,6 +73,7 @@ struct ControllerState {
   int steps = 0;                    ///< completed steps (stance switches while walking)
   double phase_time_s = 0.0;        ///< time since the current step began
   double velocity_desired_mps = 0.0;
+  double velocity_command_mps = 0.0;  ///< speed the step planner uses: ramp + speed integrator
   std::array<double, kNumOutputs> output_desired{};  ///< stance-foot-relative, m / rad
   std::array<double, kNumOutputs> output_actual{};
   double hlip_p_m = 0.0;            ///< COM x relative to the stance foot (measured)

@@ -18,7 +18,7 @@ struct Row {
 }  // namespace
 
 std::string CsvLog::header() {
-  std::string h = "time_s,state,stance,steps,phase_s,v_des_mps";
+  std::string h = "time_s,state,stance,steps,phase_s,v_des_mps,v_cmd_mps";
   for (auto o : kOutputNames) h += ",y_des_" + std::string(o);
   for (auto o : kOutputNames) h += ",y_act_" + std::string(o);
   for (auto j : kJointNames) h += ",q_des_" + std::string(j) + "_rad";
@@ -63,6 +63,7 @@ void CsvLog::write(const Observation& obs, const JointCommand& cmd, const Contro
   r.add_int(st.steps);
   r.add(st.phase_time_s);
   r.add(st.velocity_desired_mps);
+  r.add(st.velocity_command_mps);
   for (double v : st.output_desired) r.add(v);
   for (double v : st.output_actual) r.add(v);
   for (double v : cmd.q_des_rad) r.add(v);

@@ -1,0 +1,65 @@
+// The measurements behind `stride bench`: the controller tick, the whole closed loop and bare
+// mj_step on the same generated model, each repeated and summarised by the median of the
+// repetitions. Self-contained timing (std::chrono::steady_clock), no benchmark framework, so the
+// CLI can run it anywhere the simulator runs.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "runtime/scenario.hpp"
+
+namespace stride::app {
+
+struct BenchSettings {
+  double seconds = 10.0;  ///< simulated walking time of each timed window
+  int repetitions = 5;    ///< timed repetitions per measurement (one more is run as warm-up)
+};
+
+/// The robot did not reach, or did not keep, a steady walk: numbers would not describe walking.
+class BenchWalkError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Per-call time distribution of one repetition.
+struct CallTimes {
+  double median_ns = 0.0;
+  double p90_ns = 0.0;
+  double p99_ns = 0.0;
+  double max_ns = 0.0;
+};
+
+/// Every value is the median over the repetitions; per_rep_* keep the individual repetitions.
+struct BenchResult {
+  double control_rate_hz = 0.0;
+  int physics_steps_per_cycle = 0;
+  long timed_cycles = 0;  ///< control cycles in one timed window
+  double warmup_sim_s = 0.0;  ///< simulated time before each timed window (start + settling)
+
+  // WalkingController::update() replayed on recorded walking observations.
+  CallTimes update;
+  bool replay_matches_live = true;  ///< every replayed command equals the live run's
+  double ik_iterations_mean = 0.0;
+  // The same call timed inside the live closed loop (physics in between: colder caches).
+  CallTimes update_live;
+  double timer_overhead_ns = 0.0;  ///< median of two back-to-back steady_clock::now()
+
+  double closed_loop_steps_per_s = 0.0;
+  double raw_steps_per_s = 0.0;
+  double raw_over_closed_loop = 0.0;  ///< per repetition raw / closed loop, then the median
+  double real_time_factor = 0.0;
+  double closed_loop_contacts_mean = 0.0;  ///< mean mjData::ncon after each control cycle
+  double raw_contacts_mean = 0.0;          ///< mean ncon after each bare mj_step
+
+  std::vector<double> per_rep_update_median_ns;
+  std::vector<double> per_rep_closed_loop_steps_per_s;
+  std::vector<double> per_rep_raw_steps_per_s;
+};
+
+/// Runs all measurements on `scenario` (its robot, controller, sim and seed; its duration is not
+/// used). Throws BenchWalkError if the robot does not walk, std::runtime_error on model errors.
+BenchResult run_bench(const runtime::Scenario& scenario, const BenchSettings& settings);
+
+}  // namespace stride::app
