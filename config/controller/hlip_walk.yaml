@@ -63,8 +63,11 @@ joint_pd:
 
 startup:
   settle_s: 0.3                # standing after touchdown before the first step
+  stop_speed_mps: 0.1          # after a stop request, stand still at a touchdown slower than this
   first_stance: right
-  foot_spacing_m: 0.0          # swing foot x relative to stance foot while standing
+  foot_spacing_m: -0.1         # standing (and the last step of a stop): the other foot's x
+                               # relative to the stance foot; a point-foot biped stands only
+                               # with its feet apart
 
 safety:
   pitch_limit_rad: 0.7

@@ -100,8 +100,8 @@ struct LiveRun {
       const JointCommand cmd = cycle();
       each(o, cmd);
       if (controller.state().walk_state == WalkState::kFallen) {
-        throw BenchWalkError("the robot fell during the warm-up at t = " +
-                             std::to_string(obs.time_s) + " s");
+        throw BenchWalkError(
+            "the robot fell during the warm-up at t = " + std::to_string(obs.time_s) + " s");
       }
     }
   }
@@ -119,6 +119,43 @@ void require_walked(long not_walking_cycles, const char* what) {
   }
 }
 
+// The physics state at the start of every timed cycle and the motor voltages of its last physics
+// step: what bare mj_step needs to redo the walk's own physics (same states, same contacts).
+class PhysicsTrace {
+ public:
+  void reserve(const mjModel* m, long cycles) {
+    stride_ = 1 + 2 * m->nv + m->nq + m->na + m->nu;
+    values_.reserve(static_cast<std::size_t>(cycles) * stride_);
+  }
+  // Called before a cycle's physics (state) ...
+  void push_state(const mjModel* m, const mjData* d) {
+    values_.push_back(d->time);
+    values_.insert(values_.end(), d->qpos, d->qpos + m->nq);
+    values_.insert(values_.end(), d->qvel, d->qvel + m->nv);
+    values_.insert(values_.end(), d->act, d->act + m->na);
+    values_.insert(values_.end(), d->qacc_warmstart, d->qacc_warmstart + m->nv);
+  }
+  // ... and after it (the servo's last voltages).
+  void push_ctrl(const mjModel* m, const mjData* d) {
+    values_.insert(values_.end(), d->ctrl, d->ctrl + m->nu);
+  }
+  std::size_t cycles() const { return stride_ == 0 ? 0 : values_.size() / stride_; }
+  // Puts cycle k's start state and voltages into d.
+  void restore(const mjModel* m, std::size_t k, mjData* d) const {
+    const double* v = values_.data() + k * stride_;
+    d->time = *v++;
+    v = std::copy_n(v, m->nq, d->qpos);
+    v = std::copy_n(v, m->nv, d->qvel);
+    v = std::copy_n(v, m->na, d->act);
+    v = std::copy_n(v, m->nv, d->qacc_warmstart);
+    std::copy_n(v, m->nu, d->ctrl);
+  }
+
+ private:
+  std::size_t stride_ = 0;
+  std::vector<double> values_;
+};
+
 // The observations (and the live commands) of a whole walk from its first cycle, so a fresh
 // controller fed the same sequence passes through exactly the same states.
 struct Recording {
@@ -126,14 +163,16 @@ struct Recording {
   std::vector<JointCommand> commands;
   std::size_t first_timed = 0;  // index of the first cycle of the timed window
   std::vector<std::int64_t> live_update_ns;
+  PhysicsTrace physics;  // of the timed window
 };
 
 Recording record_walk(const runtime::Scenario& s, long timed_cycles) {
   LiveRun run(s);
   Recording rec;
   // Pre-reserved so that no reallocation happens inside the timed window.
-  const auto capacity = static_cast<std::size_t>(
-      (kMaxStartS + kSettleWalkingS) * s.controller.rate_hz + static_cast<double>(timed_cycles) + 16);
+  const auto capacity =
+      static_cast<std::size_t>((kMaxStartS + kSettleWalkingS) * s.controller.rate_hz +
+                               static_cast<double>(timed_cycles) + 16);
   rec.observations.reserve(capacity);
   rec.commands.reserve(capacity);
   rec.live_update_ns.reserve(static_cast<std::size_t>(timed_cycles));
@@ -142,9 +181,12 @@ Recording record_walk(const runtime::Scenario& s, long timed_cycles) {
     rec.commands.push_back(c);
   });
   rec.first_timed = rec.observations.size();
+  const mjModel* m = run.backend.model();
+  rec.physics.reserve(m, timed_cycles);
   long not_walking = 0;
   for (long i = 0; i < timed_cycles; ++i) {
     rec.observations.push_back(run.obs);
+    rec.physics.push_state(m, run.backend.data());
     const auto t0 = Clock::now();
     const JointCommand cmd = run.controller.update(run.obs);
     const auto t1 = Clock::now();
@@ -152,6 +194,7 @@ Recording record_walk(const runtime::Scenario& s, long timed_cycles) {
     rec.commands.push_back(cmd);
     if (!is_walking(run.controller)) ++not_walking;
     run.backend.write(cmd);
+    rec.physics.push_ctrl(m, run.backend.data());
     run.obs = run.backend.read();
   }
   require_walked(not_walking, "recording run");
@@ -166,8 +209,7 @@ struct ReplayRep {
 
 // A fresh controller replays the recorded walk: the cycles before the window untimed (to bring
 // it into the live run's state), then update() alone timed on each walking observation.
-ReplayRep replay(const runtime::Scenario& s, const Recording& rec,
-                 std::vector<std::int64_t>& ns) {
+ReplayRep replay(const runtime::Scenario& s, const Recording& rec, std::vector<std::int64_t>& ns) {
   control::WalkingController c(s.robot, s.controller);
   c.reset(rec.observations.front());
   for (std::size_t i = 0; i < rec.first_timed; ++i) c.update(rec.observations[i]);
@@ -196,6 +238,8 @@ struct LoopRep {
   double real_time_factor = 0.0;
   double closed_loop_contacts_mean = 0.0;
   double raw_contacts_mean = 0.0;
+  double replay_steps_per_s = 0.0;
+  double replay_contacts_mean = 0.0;
   double warmup_sim_s = 0.0;
   int substeps = 0;
 };
@@ -203,7 +247,12 @@ struct LoopRep {
 // The whole closed loop over the timed window, then bare mj_step from the state the window
 // started in, for as many physics steps, with zero control (the motors' back-EMF damping stays,
 // it is part of the model) and no applied forces.
-LoopRep closed_loop_and_raw(const runtime::Scenario& s, long timed_cycles) {
+//
+// Then bare mj_step on the walk's own physics: each recorded cycle's start state restored and
+// stepped substeps() times with that cycle's last voltages. The restore (about 30 doubles) is
+// inside the timing; it is tiny next to a physics step.
+LoopRep closed_loop_and_raw(const runtime::Scenario& s, const PhysicsTrace& trace,
+                            long timed_cycles) {
   LiveRun run(s);
   run.warm_up([](const Observation&, const JointCommand&) {});
   const mjModel* m = run.backend.model();
@@ -240,8 +289,25 @@ LoopRep closed_loop_and_raw(const runtime::Scenario& s, long timed_cycles) {
     raw_contacts += raw->ncon;
   }
   const auto r1 = Clock::now();
-  out.raw_steps_per_s = static_cast<double>(steps) / (1e-9 * static_cast<double>(elapsed_ns(r0, r1)));
+  out.raw_steps_per_s =
+      static_cast<double>(steps) / (1e-9 * static_cast<double>(elapsed_ns(r0, r1)));
   out.raw_contacts_mean = static_cast<double>(raw_contacts) / static_cast<double>(steps);
+
+  sim::MjDataPtr replay = sim::make_data(m);
+  const int substeps = run.backend.substeps();
+  long replay_contacts = 0;
+  const auto p0 = Clock::now();
+  for (std::size_t k = 0; k < trace.cycles(); ++k) {
+    trace.restore(m, k, replay.get());
+    for (int i = 0; i < substeps; ++i) {
+      mj_step(m, replay.get());
+      replay_contacts += replay->ncon;
+    }
+  }
+  const auto p1 = Clock::now();
+  const auto replay_steps = static_cast<double>(trace.cycles() * substeps);
+  out.replay_steps_per_s = replay_steps / (1e-9 * static_cast<double>(elapsed_ns(p0, p1)));
+  out.replay_contacts_mean = static_cast<double>(replay_contacts) / replay_steps;
   return out;
 }
 
@@ -284,9 +350,9 @@ BenchResult run_bench(const runtime::Scenario& s, const BenchSettings& settings)
   r.ik_iterations_mean = median(ik_reps);
 
   // Closed loop and raw mj_step, paired within each repetition (the first is warm-up).
-  std::vector<double> ratio, rtf, contacts, raw_contacts;
+  std::vector<double> ratio, rtf, contacts, raw_contacts, replay_ratio, replay_contacts;
   for (int k = 0; k <= settings.repetitions; ++k) {
-    const LoopRep rep = closed_loop_and_raw(s, r.timed_cycles);
+    const LoopRep rep = closed_loop_and_raw(s, rec.physics, r.timed_cycles);
     r.warmup_sim_s = rep.warmup_sim_s;
     r.physics_steps_per_cycle = rep.substeps;
     if (k == 0) continue;
@@ -296,6 +362,9 @@ BenchResult run_bench(const runtime::Scenario& s, const BenchSettings& settings)
     rtf.push_back(rep.real_time_factor);
     contacts.push_back(rep.closed_loop_contacts_mean);
     raw_contacts.push_back(rep.raw_contacts_mean);
+    r.per_rep_replay_steps_per_s.push_back(rep.replay_steps_per_s);
+    replay_ratio.push_back(rep.replay_steps_per_s / rep.closed_loop_steps_per_s);
+    replay_contacts.push_back(rep.replay_contacts_mean);
   }
   r.closed_loop_steps_per_s = median(r.per_rep_closed_loop_steps_per_s);
   r.raw_steps_per_s = median(r.per_rep_raw_steps_per_s);
@@ -303,6 +372,9 @@ BenchResult run_bench(const runtime::Scenario& s, const BenchSettings& settings)
   r.real_time_factor = median(rtf);
   r.closed_loop_contacts_mean = median(contacts);
   r.raw_contacts_mean = median(raw_contacts);
+  r.replay_steps_per_s = median(r.per_rep_replay_steps_per_s);
+  r.replay_over_closed_loop = median(replay_ratio);
+  r.replay_contacts_mean = median(replay_contacts);
   return r;
 }
 

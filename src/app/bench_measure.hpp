@@ -35,7 +35,7 @@ struct CallTimes {
 struct BenchResult {
   double control_rate_hz = 0.0;
   int physics_steps_per_cycle = 0;
-  long timed_cycles = 0;  ///< control cycles in one timed window
+  long timed_cycles = 0;      ///< control cycles in one timed window
   double warmup_sim_s = 0.0;  ///< simulated time before each timed window (start + settling)
 
   // WalkingController::update() replayed on recorded walking observations.
@@ -47,8 +47,15 @@ struct BenchResult {
   double timer_overhead_ns = 0.0;  ///< median of two back-to-back steady_clock::now()
 
   double closed_loop_steps_per_s = 0.0;
+  /// Bare mj_step, zero control, from the state the timed window starts in. Unsupported, the
+  /// robot slumps: its contacts differ from walking (see raw_contacts_mean).
   double raw_steps_per_s = 0.0;
   double raw_over_closed_loop = 0.0;  ///< per repetition raw / closed loop, then the median
+  /// Bare mj_step redoing the walk's own physics (each cycle's recorded start state and
+  /// voltages): the physics share of the closed loop, on the same contacts.
+  double replay_steps_per_s = 0.0;
+  double replay_over_closed_loop = 0.0;
+  double replay_contacts_mean = 0.0;
   double real_time_factor = 0.0;
   double closed_loop_contacts_mean = 0.0;  ///< mean mjData::ncon after each control cycle
   double raw_contacts_mean = 0.0;          ///< mean ncon after each bare mj_step
@@ -56,6 +63,7 @@ struct BenchResult {
   std::vector<double> per_rep_update_median_ns;
   std::vector<double> per_rep_closed_loop_steps_per_s;
   std::vector<double> per_rep_raw_steps_per_s;
+  std::vector<double> per_rep_replay_steps_per_s;
 };
 
 /// Runs all measurements on `scenario` (its robot, controller, sim and seed; its duration is not

@@ -40,10 +40,10 @@ class ArgError : public std::runtime_error {
 double parse_number(const std::string& opt, const std::string& text, double lo, double hi) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) || v < lo ||
-      v > hi) {
-    throw ArgError(opt + " " + text + ": expected a number in [" + std::to_string(lo) + ", " +
-                   std::to_string(hi) + "]");
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) || v < lo || v > hi) {
+    char range[64];
+    std::snprintf(range, sizeof(range), "[%g, %g]", lo, hi);
+    throw ArgError(opt + " " + text + ": expected a number in " + range);
   }
   return v;
 }
@@ -166,10 +166,13 @@ std::vector<Line> result_lines(const BenchArgs& args, const BenchResult& r, doub
       {"timer_overhead_ns", num(r.timer_overhead_ns), "ns (steady_clock::now pair)", 0},
       {"sim_closed_loop_steps_per_s", num(r.closed_loop_steps_per_s), "steps/s", 0},
       {"mj_step_raw_steps_per_s", num(r.raw_steps_per_s), "steps/s", 0},
-      {"raw_over_closed_loop_ratio", num(r.raw_over_closed_loop), "x", 2},
+      {"raw_over_closed_loop_ratio", num(r.raw_over_closed_loop), "x (zero control)", 2},
+      {"mj_step_replay_steps_per_s", num(r.replay_steps_per_s), "steps/s (walk's own states)", 0},
+      {"replay_over_closed_loop_ratio", num(r.replay_over_closed_loop), "x", 2},
       {"real_time_factor", num(r.real_time_factor), "x (closed loop)", 1},
       {"closed_loop_contacts_mean", num(r.closed_loop_contacts_mean), "contacts", 2},
-      {"mj_step_raw_contacts_mean", num(r.raw_contacts_mean), "contacts", 2},
+      {"mj_step_raw_contacts_mean", num(r.raw_contacts_mean), "contacts (zero control)", 2},
+      {"mj_step_replay_contacts_mean", num(r.replay_contacts_mean), "contacts", 2},
       {"nproc", cpus_available(), "", 0},
       {"cpu_model", cpu_model(), "", 0},
       {"load_average_1min", num(load_average_1min()), "", 2},
@@ -204,7 +207,8 @@ void print_json(const std::vector<Line>& lines, const BenchResult& r) {
   // The individual repetitions, to judge how noisy the medians are.
   j["per_repetition"] = {{"controller_update_ns_median", r.per_rep_update_median_ns},
                          {"sim_closed_loop_steps_per_s", r.per_rep_closed_loop_steps_per_s},
-                         {"mj_step_raw_steps_per_s", r.per_rep_raw_steps_per_s}};
+                         {"mj_step_raw_steps_per_s", r.per_rep_raw_steps_per_s},
+                         {"mj_step_replay_steps_per_s", r.per_rep_replay_steps_per_s}};
   std::printf("%s\n", j.dump(2).c_str());
 }
 
@@ -219,8 +223,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     return 2;
   }
   try {
-    const runtime::Scenario scenario =
-        runtime::load_scenario(resolve_scenario(args.scenario), {});
+    const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(args.scenario), {});
     const auto t0 = std::chrono::steady_clock::now();
     const BenchResult r = run_bench(scenario, args.settings);
     const double wall_s =

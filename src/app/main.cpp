@@ -19,7 +19,8 @@ void usage(std::FILE* f) {
       "                           [--set key=value]...\n"
       "        run a scenario headless in MuJoCo; writes DIR/summary.json, DIR/config.yaml,\n"
       "        DIR/cycles.csv (default DIR: runs/<scenario name>)\n"
-      "  bench [--json]           time the controller tick, the closed loop and bare mj_step\n"
+      "  bench [--json] [--scenario NAME] [--seconds S] [--repetitions N]\n"
+      "                           time the controller tick, the closed loop and bare mj_step\n"
       "  help                     this text\n"
       "\n"
       "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files)\n",

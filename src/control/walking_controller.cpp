@@ -65,6 +65,7 @@ void WalkingController::reset(const Observation& first) {
   state_.walk_state = WalkState::kHold;
   state_.stance = params_.first_stance;
   stop_requested_ = false;
+  stop_step_ = false;
   have_ik_seed_ = false;
   ik_failures_ = 0;
   v_cmd_ = 0.0;
@@ -110,6 +111,7 @@ void WalkingController::begin_step(double t, Side stance) {
 void WalkingController::plan_step_targets() {
   const double T = hlip_.step_period_s;
   const double v_goal = stop_requested_ ? 0.0 : params_.velocity_desired_mps;
+  if (stop_requested_) v_correction_ = 0.0;  // stepping in place needs no speed correction
   const double dv = params_.velocity_ramp_mps2 * T;
   v_cmd_ += std::clamp(v_goal - v_cmd_, -dv, dv);
   const double v = v_cmd_ + v_correction_;
@@ -208,13 +210,25 @@ JointCommand WalkingController::update(const Observation& obs) {
 
   const double z0 = params_.hlip.z0_m;
   const double pitch = params_.pitch_desired_rad;
+  if (state_.walk_state != WalkState::kHold) {
+    if (std::abs(obs.pelvis_pitch_rad - pitch) > params_.pitch_limit_rad) return fall(kFaultPitch);
+    if (model::com_relative_to_foot(data_, state_.stance).position_m.y() <
+        params_.com_height_min_m) {
+      return fall(kFaultComLow);
+    }
+  }
   Output5 y_des, yd_des;
   switch (state_.walk_state) {
     case WalkState::kHold:
     case WalkState::kTouchdown:
     case WalkState::kStopped: {
-      // Standing posture: COM over the stance foot at the walking height, other foot beside it.
-      y_des << 0.0, z0, params_.hold_foot_spacing_m, 0.0, pitch;
+      // Standing posture: COM over the stance foot at the walking height, other foot beside it;
+      // after a stop, both feet stay where they are and the COM goes between them.
+      if (state_.walk_state == WalkState::kStopped) {
+        y_des << 0.5 * stopped_swing_x_, z0, stopped_swing_x_, 0.0, pitch;
+      } else {
+        y_des << 0.5 * params_.hold_foot_spacing_m, z0, params_.hold_foot_spacing_m, 0.0, pitch;
+      }
       yd_des.setZero();
       state_.phase_time_s = t_ - t_state_start_;
       const bool down = obs.contact_right || obs.contact_left;
@@ -262,10 +276,18 @@ JointCommand WalkingController::update(const Observation& obs) {
     estimator_.change_stance(u_real);
     begin_step(t_, swing);
     t_phase = 0.0;
-    if (stop_requested_ && std::abs(v_cmd_) < 1e-9 && std::abs(x[1]) < 0.1) {
+    if (stop_step_) {
+      // The last step has landed: stand with the feet where they are, the COM between them.
       state_.walk_state = WalkState::kStopped;
       t_state_start_ = t_;
+      stopped_swing_x_ = x_sw_plus_;
+      return track((Output5() << 0.5 * x_sw_plus_, z0, x_sw_plus_, 0.0, pitch).finished(),
+                   Output5::Zero(), true, true);
     }
+    // Stepping in place slowly enough: the next step goes to the standing spacing. A point-foot
+    // biped cannot stand on one spot; with the feet apart it stands statically.
+    stop_step_ = stop_requested_ && std::abs(v_cmd_) < 1e-9 &&
+                 std::abs(x[1]) < params_.stop_speed_mps;
   }
   state_.phase_time_s = t_phase;
   boom_speed_sum_ += obs.boom_forward_speed_mps;
@@ -274,7 +296,8 @@ JointCommand WalkingController::update(const Observation& obs) {
   const Eigen::Vector2d xs = params_.lip_estimator ? estimator_.state() : kinematic_hlip_state();
   const Eigen::Vector2d x_pred = predict_pre_impact(hlip_, xs, t_phase);
   const double u_max = params_.step_length_max_m;
-  const double u = std::clamp(step_length(gain_, x_pred, x_star_, u_star_), -u_max, u_max);
+  const double u = stop_step_ ? params_.hold_foot_spacing_m
+                             : std::clamp(step_length(gain_, x_pred, x_star_, u_star_), -u_max, u_max);
   state_.hlip_p_pred_m = x_pred[0];
   state_.hlip_v_pred_mps = x_pred[1];
   state_.step_length_m = u;
@@ -292,11 +315,6 @@ JointCommand WalkingController::update(const Observation& obs) {
   y_des << p_kin, g.com_z_m, g.swing_x_m, swing_z, g.pitch_rad;
   yd_des << xs[1], g.com_z_dot_mps, g.swing_x_dot_mps, swing_zd, g.pitch_dot_radps;
 
-  if (std::abs(obs.pelvis_pitch_rad - pitch) > params_.pitch_limit_rad) return fall(kFaultPitch);
-  if (model::com_relative_to_foot(data_, state_.stance).position_m.y() <
-      params_.com_height_min_m) {
-    return fall(kFaultComLow);
-  }
   return track(y_des, yd_des, state_.stance == Side::kRight, state_.stance == Side::kLeft);
 }
 

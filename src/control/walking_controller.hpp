@@ -55,6 +55,7 @@ struct WalkingParams {
   double damping_kd_Nms_per_rad = 1.0;  ///< kd of the safe (damping) state
   bool gravity_compensation = true;
   double settle_s = 0.3;                ///< standing time between touchdown and the first step
+  double stop_speed_mps = 0.1;          ///< after a stop request: |v| at touchdown to stand still
   Side first_stance = Side::kRight;
   double hold_foot_spacing_m = 0.0;     ///< in hold/standing: swing foot x rel. stance foot
   double pitch_limit_rad = 0.7;
@@ -133,6 +134,9 @@ class WalkingController final : public Controller {
   bool have_prev_impact_ = false;
   Eigen::Vector2d x_prev_impact_ = Eigen::Vector2d::Zero();
   double u_prev_impact_ = 0.0;
+  // Standing after a stop: the feet stay where they landed, the COM between them.
+  double stopped_swing_x_ = 0.0;
+  bool stop_step_ = false;  // the step in progress is the last one, to the standing spacing
 };
 
 }  // namespace stride::control

@@ -72,6 +72,7 @@ WalkingParams parse_walking_params(const config::Section& c) {
 
   const auto st = c.child("startup");
   p.settle_s = st.number("settle_s", 0.0, 10.0);
+  p.stop_speed_mps = st.number("stop_speed_mps", 0.0, 1.0);
   p.first_stance = st.choice("first_stance", {"right", "left"}) == "right" ? Side::kRight
                                                                           : Side::kLeft;
   p.hold_foot_spacing_m = st.number("foot_spacing_m", -0.2, 0.2);

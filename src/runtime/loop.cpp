@@ -9,7 +9,12 @@ LoopResult run_lockstep(Backend& backend, Controller& controller, const LoopOpti
   try {
     Observation obs = backend.read();
     controller.reset(obs);
+    bool stop_sent = false;
     while (obs.time_s < options.duration_s - 1e-9) {
+      if (!stop_sent && options.stop_at_s >= 0.0 && obs.time_s >= options.stop_at_s) {
+        controller.request_stop();
+        stop_sent = true;
+      }
       const JointCommand cmd = controller.update(obs);
       const ControllerState& st = controller.state();
       const Diagnostics* diag = backend.diagnostics();

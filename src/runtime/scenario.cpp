@@ -1,6 +1,7 @@
 #include "runtime/scenario.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,12 +13,14 @@
 namespace stride::runtime {
 
 Scenario scenario_from_config(config::Config config) {
-  Scenario s{std::move(config)};
+  Scenario s;
+  s.config = std::move(config);
   const auto run = s.config.section("scenario");
   s.name = run.string("name");
   s.description = run.has("description") ? run.string("description") : "";
   s.duration_s = run.number("duration_s", 0.01, 36000.0);
   s.seed = static_cast<std::uint64_t>(run.integer("seed", 0, 2147483647));
+  s.stop_at_s = run.number_or("stop_at_s", -1.0, -1.0, 36000.0);
   s.robot = model::parse_robot_description(s.config.section("robot"));
   s.controller = control::parse_walking_params(s.config.section("controller"));
   s.sim = sim::parse_sim_params(s.config.section("sim"), 1.0 / s.controller.rate_hz);
@@ -64,6 +67,35 @@ std::string summary_json(const Scenario& scenario, const Summary& s) {
   return j.dump(2) + "\n";
 }
 
+std::string summary_markdown(const Scenario& scenario, const Summary& s) {
+  char buf[4096];
+  std::snprintf(
+      buf, sizeof(buf),
+      "# %s\n\n%s\n\n"
+      "| metric | value |\n|---|---|\n"
+      "| result | %s (final state: %s) |\n"
+      "| simulated time | %.2f s |\n"
+      "| steps | %d |\n"
+      "| desired speed | %.3f m/s |\n"
+      "| mean speed, last half | %.4f m/s (error %.4f m/s) |\n"
+      "| mean step length, last half | %.4f m |\n"
+      "| output RMS com_z / swing_x / swing_z / pitch | %.4f m / %.4f m / %.4f m / %.4f rad |\n"
+      "| IK residual RMS | %.2e (failures: %d) |\n"
+      "| joint tracking RMS | %.4f rad |\n"
+      "| electrical energy | %.1f J over %.2f m (COT %.2f) |\n"
+      "| peak motor torque | %.2f N m (voltage at the 12 V limit in %.1f %% of cycles) |\n"
+      "| wall time | %.2f s (%.1fx real time) |\n\n"
+      "Files: `summary.json` (these numbers), `config.yaml` (the resolved configuration: "
+      "`stride sim config.yaml` reruns it), `cycles.csv` (one row per control cycle).\n",
+      scenario.name.c_str(), scenario.description.c_str(), s.fell ? "FELL" : "walked",
+      std::string(name(static_cast<WalkState>(s.final_state))).c_str(), s.duration_s, s.steps,
+      s.velocity_desired_mps, s.mean_velocity_mps, s.velocity_error_mps, s.step_length_mean_m,
+      s.output_rms[kComZ], s.output_rms[kSwingX], s.output_rms[kSwingZ], s.output_rms[kPitch],
+      s.ik_error_rms, s.ik_failures, s.joint_error_rms_rad, s.energy_J, s.distance_m, s.cot,
+      s.peak_torque_Nm, 100.0 * s.voltage_saturation_fraction, s.wall_time_s, s.real_time_factor);
+  return buf;
+}
+
 RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir) {
   sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
   control::WalkingController controller(scenario.robot, scenario.controller);
@@ -77,16 +109,19 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   }
   LoopOptions opt;
   opt.duration_s = scenario.duration_s;
+  opt.stop_at_s = scenario.stop_at_s;
   const auto t0 = std::chrono::steady_clock::now();
   const LoopResult r = run_lockstep(backend, controller, opt, metrics, log.get());
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   RunOutput out;
   out.cycles = r.cycles;
-  out.summary = metrics.finish(r.sim_time_s, wall);
+  // Cycles x period: the physics clock accumulates rounding in its last digits.
+  out.summary = metrics.finish(static_cast<double>(r.cycles) / scenario.controller.rate_hz, wall);
   if (!out_dir.empty()) {
     log.reset();
     std::ofstream(out_dir / "summary.json") << summary_json(scenario, out.summary);
+    std::ofstream(out_dir / "report.md") << summary_markdown(scenario, out.summary);
   }
   return out;
 }

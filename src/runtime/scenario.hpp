@@ -21,6 +21,7 @@ struct Scenario {
   std::string name;
   std::string description;
   double duration_s = 0.0;
+  double stop_at_s = -1.0;  ///< optional `scenario.stop_at_s`: stop walking then (< 0: never)
   std::uint64_t seed = 0;
   model::RobotDescription robot;
   control::WalkingParams controller;
@@ -39,9 +40,12 @@ struct RunOutput {
   long cycles = 0;
 };
 
-/// Runs the scenario in simulation. With a non-empty out_dir, writes summary.json, config.yaml
-/// and cycles.csv there (the folder is created).
+/// Runs the scenario in simulation. With a non-empty out_dir, writes summary.json, report.md,
+/// config.yaml and cycles.csv there (the folder is created).
 RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir);
+
+/// report.md content: the summary as a human-readable table.
+std::string summary_markdown(const Scenario& scenario, const Summary& summary);
 
 /// summary.json content.
 std::string summary_json(const Scenario& scenario, const Summary& summary);
