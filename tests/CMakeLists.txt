@@ -12,3 +12,13 @@ foreach(dir config model control servo sim runtime app)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Formatting is part of the suite (DESIGN: clang-format, Google base, checked in CI).
+find_program(STRIDE_CLANG_FORMAT clang-format)
+if(STRIDE_CLANG_FORMAT)
+  file(GLOB_RECURSE STRIDE_FORMATTED_SOURCES CONFIGURE_DEPENDS
+       ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/src/*.hpp ${CMAKE_SOURCE_DIR}/src/*.h
+       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/tests/*.hpp)
+  add_test(NAME clang_format_check
+           COMMAND ${STRIDE_CLANG_FORMAT} --dry-run --Werror ${STRIDE_FORMATTED_SOURCES})
+endif()

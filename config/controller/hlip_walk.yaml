@@ -48,6 +48,8 @@ ik:
 # encoder velocity estimate) lags during steps; fusing it walked the simulated robot backwards.
 estimator:
   lip_filter: true
+  # The ratio of these two sets the filter's bandwidth (tuned in simulation; the real kinematic
+  # p noise from encoder counts and IMU pitch is nearer 0.5-1 mm).
   accel_noise_mps2: 5.0          # process noise density: how far the robot is from a LIP
   position_noise_m: 0.002        # kinematic p noise (1 sigma)
   fuse_kinematic_velocity: false

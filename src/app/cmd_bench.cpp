@@ -223,7 +223,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
     return 2;
   }
   try {
-    const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(args.scenario), {});
+    const runtime::Scenario scenario =
+        runtime::load_scenario(resolve_scenario(args.scenario), std::vector<runtime::Override>{});
     const auto t0 = std::chrono::steady_clock::now();
     const BenchResult r = run_bench(scenario, args.settings);
     const double wall_s =

@@ -23,7 +23,8 @@ fs::path resolve_scenario(const std::string& arg) {
   for (const auto& d : dirs) {
     if (!fs::is_directory(d)) continue;
     for (const auto& e : fs::directory_iterator(d)) {
-      if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
+      if (e.path().extension() == ".yaml")
+        known += (known.empty() ? "" : ", ") + e.path().stem().string();
     }
     if (!known.empty()) break;
   }
@@ -33,7 +34,7 @@ fs::path resolve_scenario(const std::string& arg) {
 
 int cmd_sim(const std::vector<std::string>& args) {
   std::string scenario_arg, out_dir;
-  std::vector<std::pair<std::string, std::string>> sets;
+  std::vector<runtime::Override> sets;
   bool log = true;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -43,9 +44,9 @@ int cmd_sim(const std::vector<std::string>& args) {
         return args[++i];
       };
       if (a == "--duration") {
-        sets.emplace_back("scenario.duration_s", value("--duration"));
+        sets.push_back({"scenario.duration_s", value("--duration"), "--duration"});
       } else if (a == "--seed") {
-        sets.emplace_back("scenario.seed", value("--seed"));
+        sets.push_back({"scenario.seed", value("--seed"), "--seed"});
       } else if (a == "--out") {
         out_dir = value("--out");
       } else if (a == "--no-log") {
@@ -56,7 +57,7 @@ int cmd_sim(const std::vector<std::string>& args) {
         if (eq == std::string::npos || eq == 0) {
           throw config::ConfigError("--set " + kv + ": expected key=value");
         }
-        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+        sets.push_back({kv.substr(0, eq), kv.substr(eq + 1), "--set"});
       } else if (a.starts_with("--")) {
         throw config::ConfigError(a + ": unknown option (see: stride help)");
       } else if (scenario_arg.empty()) {
@@ -65,7 +66,9 @@ int cmd_sim(const std::vector<std::string>& args) {
         throw config::ConfigError(a + ": unexpected argument (one scenario per run)");
       }
     }
-    if (scenario_arg.empty()) throw config::ConfigError("stride sim: missing <scenario.yaml>");
+    if (scenario_arg.empty()) {
+      throw config::ConfigError("missing <scenario.yaml|name> (see: stride help)");
+    }
     const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(scenario_arg), sets);
     if (out_dir.empty()) out_dir = (fs::path("runs") / scenario.name).string();
     const runtime::RunOutput out = runtime::run_simulation(scenario, log ? fs::path(out_dir) : "");

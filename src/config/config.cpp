@@ -38,8 +38,7 @@ YAML::Node parse_yaml(std::string_view text, const std::string& source) {
   try {
     return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) +
-                      ": invalid YAML: " + e.msg);
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   }
 }
 
@@ -54,8 +53,8 @@ YAML::Node load_yaml_file(const fs::path& path) {
 void record_leaves(const YAML::Node& node, const std::string& path, const std::string& source,
                    std::map<std::string, std::string>& out) {
   if (node.IsMap()) {
-    for (const auto& kv : node) record_leaves(kv.second, join(path, kv.first.as<std::string>()),
-                                              source, out);
+    for (const auto& kv : node)
+      record_leaves(kv.second, join(path, kv.first.as<std::string>()), source, out);
   } else {
     out[path] = source;
   }
@@ -101,11 +100,14 @@ YAML::Node resolve(const YAML::Node& node, const std::string& path, const std::s
       throw ConfigError(source + ": " + join(path, "include") + ": must be a file path");
     }
     const fs::path file = base_dir / node["include"].as<std::string>();
+    if (!fs::exists(file)) {
+      throw ConfigError(source + ": " + join(path, "include") + ": " + file.string() +
+                        ": no such file");
+    }
     const YAML::Node loaded = load_yaml_file(file);
     if (!loaded.IsMap()) throw ConfigError(file.string() + ": top level must be a map");
-    YAML::Node result =
-        resolve(loaded, path, file.lexically_normal().string(), file.parent_path(), sources,
-                depth + 1);
+    YAML::Node result = resolve(loaded, path, file.lexically_normal().string(), file.parent_path(),
+                                sources, depth + 1);
     YAML::Node overrides(YAML::NodeType::Map);
     for (const auto& kv : node) {
       if (kv.first.as<std::string>() != "include") overrides[kv.first] = kv.second;
@@ -130,8 +132,8 @@ YAML::Node find(const YAML::Node& root, std::string_view dotted) {
   std::size_t start = 0;
   while (start < dotted.size()) {
     const std::size_t dot = dotted.find('.', start);
-    const std::string key(dotted.substr(start, dot == std::string_view::npos ? dotted.npos
-                                                                              : dot - start));
+    const std::string key(
+        dotted.substr(start, dot == std::string_view::npos ? dotted.npos : dot - start));
     if (!cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     const YAML::Node& const_cur = cur;
     YAML::Node next = const_cur[key];
@@ -164,8 +166,8 @@ Config Config::load_file(const fs::path& path) {
   const YAML::Node raw = load_yaml_file(path);
   if (!raw.IsMap()) throw ConfigError(path.string() + ": top level must be a map");
   Config c;
-  c.state_->root =
-      resolve(raw, "", path.lexically_normal().string(), path.parent_path(), c.state_->leaf_source, 0);
+  c.state_->root = resolve(raw, "", path.lexically_normal().string(), path.parent_path(),
+                           c.state_->leaf_source, 0);
   return c;
 }
 
@@ -197,7 +199,8 @@ void Config::set(std::string_view dotted_path, std::string_view value, std::stri
   if (parsed.IsMap()) throw ConfigError(source + ": " + path + ": value must be a scalar or list");
   // Assign through the parent so the tree (shared handles) sees the new node.
   const std::size_t dot = path.rfind('.');
-  YAML::Node parent = dot == std::string::npos ? state_->root : find(state_->root, path.substr(0, dot));
+  YAML::Node parent =
+      dot == std::string::npos ? state_->root : find(state_->root, path.substr(0, dot));
   parent[dot == std::string::npos ? path : path.substr(dot + 1)] = parsed;
   erase_below(state_->leaf_source, path);
   state_->leaf_source[path] = std::move(source);

@@ -20,7 +20,8 @@ GravityCompensation solve(const model::PlanarModel& model, const model::ModelDat
         kForceScale * d.foot_jacobian[feet[k]].transpose();
   }
   // g(q) = m g dz_com/dq: the gravity term of the dynamics (MuJoCo sign) without computing M.
-  const model::Vector7 g = model.total_mass_kg * model.gravity_mps2 * d.com_jacobian.row(1).transpose();
+  const model::Vector7 g =
+      model.total_mass_kg * model.gravity_mps2 * d.com_jacobian.row(1).transpose();
   // COD gives the least-squares solution (one foot, 7x6) and the minimum-norm one (two feet).
   const Eigen::CompleteOrthogonalDecomposition<A> qr(a);
   const Eigen::Matrix<double, Cols, 1> x = qr.solve(g);

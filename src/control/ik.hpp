@@ -16,17 +16,17 @@ namespace stride::control {
 using Output5 = Eigen::Matrix<double, kNumOutputs, 1>;
 
 struct IkParams {
-  int max_iterations = 10;      ///< Newton iterations per solve (bounded work per tick)
-  double tolerance = 1e-7;      ///< max |y(theta) - y_des| for success (m, rad)
-  double max_step_rad = 0.5;    ///< per-iteration joint step clamp (keeps Newton in its basin)
-  double damping = 1e-4;        ///< Levenberg-Marquardt damping mu (m): only matters near singularities
+  int max_iterations = 10;    ///< Newton iterations per solve (bounded work per tick)
+  double tolerance = 1e-7;    ///< max |y(theta) - y_des| for success (m, rad)
+  double max_step_rad = 0.5;  ///< per-iteration joint step clamp (keeps Newton in its basin)
+  double damping = 1e-4;  ///< Levenberg-Marquardt damping mu (m): only matters near singularities
 };
 
 struct IkResult {
-  bool ok = false;              ///< converged within tolerance, finite, Jacobian well conditioned
-  bool within_limits = true;    ///< solution inside the joint ranges
+  bool ok = false;            ///< converged within tolerance, finite, Jacobian well conditioned
+  bool within_limits = true;  ///< solution inside the joint ranges
   int iterations = 0;
-  double error = 0.0;           ///< max |y(theta) - y_des| at the returned solution
+  double error = 0.0;                          ///< max |y(theta) - y_des| at the returned solution
   model::Vector7 q = model::Vector7::Zero();   ///< solution (base x, z = 0)
   model::Vector7 qd = model::Vector7::Zero();  ///< J_y^-1 yd_des (base = 0)
 };

@@ -16,11 +16,11 @@
 namespace stride::control {
 
 struct LipEstimatorParams {
-  double lambda_per_s = 5.37;          ///< LIP natural frequency sqrt(g / z0)
-  double dt_s = 0.001;                 ///< update period
-  double accel_noise_mps2 = 3.0;       ///< process noise density (m/s^2 per sqrt(Hz)): non-LIP-ness
-  double position_noise_m = 0.002;     ///< 1-sigma noise of the kinematic p
-  double velocity_noise_mps = 0.15;    ///< 1-sigma noise of the kinematic v (if fused)
+  double lambda_per_s = 5.37;        ///< LIP natural frequency sqrt(g / z0)
+  double dt_s = 0.001;               ///< update period
+  double accel_noise_mps2 = 3.0;     ///< process noise density (m/s^2 per sqrt(Hz)): non-LIP-ness
+  double position_noise_m = 0.002;   ///< 1-sigma noise of the kinematic p
+  double velocity_noise_mps = 0.15;  ///< 1-sigma noise of the kinematic v (if fused)
   bool fuse_kinematic_velocity = false;  ///< also correct with the kinematic v
 };
 

@@ -130,8 +130,7 @@ void WalkingController::plan_step_targets() {
   if (params_.adaptive) {
     // Start from the nominal target; the estimate moves it to where stepping u* is periodic.
     const Eigen::Vector2d x_prev = adaptive_->accepted_updates() > 0 ? x_star_ : o.x_star;
-    const Eigen::RowVector2d k_prev =
-        adaptive_->accepted_updates() > 0 ? gain_ : gain_nominal_;
+    const Eigen::RowVector2d k_prev = adaptive_->accepted_updates() > 0 ? gain_ : gain_nominal_;
     const AdaptiveStepPlan plan = adaptive_step_plan(*adaptive_, u_star_, x_prev, k_prev);
     x_star_ = plan.x_star;
     gain_ = plan.K;
@@ -286,8 +285,8 @@ JointCommand WalkingController::update(const Observation& obs) {
     }
     // Stepping in place slowly enough: the next step goes to the standing spacing. A point-foot
     // biped cannot stand on one spot; with the feet apart it stands statically.
-    stop_step_ = stop_requested_ && std::abs(v_cmd_) < 1e-9 &&
-                 std::abs(x[1]) < params_.stop_speed_mps;
+    stop_step_ =
+        stop_requested_ && std::abs(v_cmd_) < 1e-9 && std::abs(x[1]) < params_.stop_speed_mps;
   }
   state_.phase_time_s = t_phase;
   boom_speed_sum_ += obs.boom_forward_speed_mps;
@@ -296,14 +295,15 @@ JointCommand WalkingController::update(const Observation& obs) {
   const Eigen::Vector2d xs = params_.lip_estimator ? estimator_.state() : kinematic_hlip_state();
   const Eigen::Vector2d x_pred = predict_pre_impact(hlip_, xs, t_phase);
   const double u_max = params_.step_length_max_m;
-  const double u = stop_step_ ? params_.hold_foot_spacing_m
-                             : std::clamp(step_length(gain_, x_pred, x_star_, u_star_), -u_max, u_max);
+  const double u = stop_step_
+                       ? params_.hold_foot_spacing_m
+                       : std::clamp(step_length(gain_, x_pred, x_star_, u_star_), -u_max, u_max);
   state_.hlip_p_pred_m = x_pred[0];
   state_.hlip_v_pred_mps = x_pred[1];
   state_.step_length_m = u;
 
-  const OutputTargets g = gait_outputs(params_.gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_,
-                                       u, pitch);
+  const OutputTargets g =
+      gait_outputs(params_.gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_, u, pitch);
   double swing_z = g.swing_z_m, swing_zd = g.swing_z_dot_mps;
   if (t_phase > t_ssp) {
     // Late touchdown: keep reaching for the ground instead of hovering at the end point.

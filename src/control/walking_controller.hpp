@@ -27,40 +27,40 @@ struct WalkingParams {
   double rate_hz = 1000.0;
   HlipParams hlip;
   Orbit orbit = Orbit::kP1;
-  double p2_left_stance_step_m = 0.0;   ///< P2: step taken at the end of a left-stance step
+  double p2_left_stance_step_m = 0.0;  ///< P2: step taken at the end of a left-stance step
   GainType gain = GainType::kDeadbeat;
   Eigen::Matrix2d lqr_q = Eigen::Matrix2d::Identity();
   double lqr_r = 1.0;
   double velocity_desired_mps = 0.2;
-  double velocity_ramp_mps2 = 0.5;      ///< desired speed ramps from 0 at the first step
-  double step_length_max_m = 0.25;      ///< |u| clamp
+  double velocity_ramp_mps2 = 0.5;  ///< desired speed ramps from 0 at the first step
+  double step_length_max_m = 0.25;  ///< |u| clamp
   /// Once-per-step integral of the speed error; the step's speed is the mean boom-IMU forward
   /// speed over it (contact-point step lengths miss the rolling of the curved feet).
   bool velocity_integrator = false;
-  double velocity_integrator_gain = 0.3;   ///< fraction of the step's speed error added per step
+  double velocity_integrator_gain = 0.3;  ///< fraction of the step's speed error added per step
   double velocity_integrator_limit_mps = 0.15;
-  bool adaptive = false;                ///< adaptive S2S (paper eq. 2-3)
-  double adaptive_gamma = 0.4;          ///< Gamma = gamma I
+  bool adaptive = false;        ///< adaptive S2S (paper eq. 2-3)
+  double adaptive_gamma = 0.4;  ///< Gamma = gamma I
   double adaptive_max_abs_param = 100.0;
   GaitParams gait;
   double pitch_desired_rad = 0.0;
-  double touchdown_min_phase = 0.5;     ///< swing contact accepted after this fraction of t_ssp
-  double step_timeout_phase = 1.5;      ///< stance switches anyway after this fraction
-  double late_descent_mps = 0.2;        ///< swing target keeps descending after t_ssp
+  double touchdown_min_phase = 0.5;  ///< swing contact accepted after this fraction of t_ssp
+  double step_timeout_phase = 1.5;   ///< stance switches anyway after this fraction
+  double late_descent_mps = 0.2;     ///< swing target keeps descending after t_ssp
   IkParams ik;
-  bool lip_estimator = true;            ///< Kalman-filter [p, v] with the LIP (else kinematic)
-  LipEstimatorParams estimator;         ///< (lambda and dt are filled from hlip and rate_hz)
-  JointArray kp{};                      ///< joint PD gains (JointIndex order)
+  bool lip_estimator = true;     ///< Kalman-filter [p, v] with the LIP (else kinematic)
+  LipEstimatorParams estimator;  ///< (lambda and dt are filled from hlip and rate_hz)
+  JointArray kp{};               ///< joint PD gains (JointIndex order)
   JointArray kd{};
   double damping_kd_Nms_per_rad = 1.0;  ///< kd of the safe (damping) state
   bool gravity_compensation = true;
-  double settle_s = 0.3;                ///< standing time between touchdown and the first step
-  double stop_speed_mps = 0.1;          ///< after a stop request: |v| at touchdown to stand still
+  double settle_s = 0.3;        ///< standing time between touchdown and the first step
+  double stop_speed_mps = 0.1;  ///< after a stop request: |v| at touchdown to stand still
   Side first_stance = Side::kRight;
-  double hold_foot_spacing_m = 0.0;     ///< in hold/standing: swing foot x rel. stance foot
+  double hold_foot_spacing_m = 0.0;  ///< in hold/standing: swing foot x rel. stance foot
   double pitch_limit_rad = 0.7;
   double com_height_min_m = 0.2;
-  int ik_failures_max = 50;             ///< consecutive failed IK solves before "fallen"
+  int ik_failures_max = 50;  ///< consecutive failed IK solves before "fallen"
 };
 
 /// Reads and validates `controller` (file, key and range in every error).
@@ -68,10 +68,10 @@ WalkingParams parse_walking_params(const config::Section& controller);
 
 /// Fault bits of ControllerState::fault_flags.
 enum WalkFault : std::uint32_t {
-  kFaultPitch = 1u << 0,         ///< |pitch| beyond pitch_limit_rad
-  kFaultComLow = 1u << 1,        ///< COM below com_height_min_m over the stance foot
-  kFaultIk = 1u << 2,            ///< ik_failures_max consecutive IK failures
-  kFaultObservation = 1u << 3,   ///< non-finite measurement or lost link
+  kFaultPitch = 1u << 0,        ///< |pitch| beyond pitch_limit_rad
+  kFaultComLow = 1u << 1,       ///< COM below com_height_min_m over the stance foot
+  kFaultIk = 1u << 2,           ///< ik_failures_max consecutive IK failures
+  kFaultObservation = 1u << 3,  ///< non-finite measurement or lost link
 };
 
 class WalkingController final : public Controller {
@@ -119,7 +119,7 @@ class WalkingController final : public Controller {
   ControllerState state_;
   bool stop_requested_ = false;
   double t_ = 0.0;
-  double t_state_start_ = 0.0;   // when the current walk state began
+  double t_state_start_ = 0.0;  // when the current walk state began
   double t_step_start_ = 0.0;
   double v_cmd_ = 0.0;           // ramped desired speed used by the current step
   double v_correction_ = 0.0;    // speed-integrator output

@@ -15,8 +15,8 @@ WalkingParams parse_walking_params(const config::Section& c) {
   p.hlip.gravity_mps2 = h.number("gravity_mps2", 0.1, 100.0);
   p.orbit = h.choice("orbit", {"p1", "p2"}) == "p1" ? Orbit::kP1 : Orbit::kP2;
   p.p2_left_stance_step_m = h.number("p2_left_stance_step_m", -0.3, 0.3);
-  p.gain = h.choice("gain", {"deadbeat", "lqr"}) == "deadbeat" ? GainType::kDeadbeat
-                                                              : GainType::kLqr;
+  p.gain =
+      h.choice("gain", {"deadbeat", "lqr"}) == "deadbeat" ? GainType::kDeadbeat : GainType::kLqr;
   const auto q = h.numbers("lqr_q_diag", 2, 0.0, 1e6);
   p.lqr_q = Eigen::Vector2d(q[0], q[1]).asDiagonal();
   p.lqr_r = h.number("lqr_r", 1e-9, 1e6);
@@ -73,8 +73,8 @@ WalkingParams parse_walking_params(const config::Section& c) {
   const auto st = c.child("startup");
   p.settle_s = st.number("settle_s", 0.0, 10.0);
   p.stop_speed_mps = st.number("stop_speed_mps", 0.0, 1.0);
-  p.first_stance = st.choice("first_stance", {"right", "left"}) == "right" ? Side::kRight
-                                                                          : Side::kLeft;
+  p.first_stance =
+      st.choice("first_stance", {"right", "left"}) == "right" ? Side::kRight : Side::kLeft;
   p.hold_foot_spacing_m = st.number("foot_spacing_m", -0.2, 0.2);
 
   const auto sf = c.child("safety");

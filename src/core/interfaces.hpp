@@ -13,17 +13,17 @@ namespace stride {
 /// What a back-end knows beyond the Observation: ground truth in simulation, motor electrical
 /// state where the hardware reports it. Used for metrics and logs, never by a controller.
 struct Diagnostics {
-  double base_x_m = 0.0;        ///< boom pitch-axis position along the track
+  double base_x_m = 0.0;  ///< boom pitch-axis position along the track
   double base_z_m = 0.0;
   double base_xd_mps = 0.0;
   double pitch_rad = 0.0;
-  double com_x_m = 0.0;         ///< whole-robot COM
+  double com_x_m = 0.0;  ///< whole-robot COM
   double com_z_m = 0.0;
   double com_xd_mps = 0.0;
-  JointArray q_rad{};           ///< true joint angles
+  JointArray q_rad{};  ///< true joint angles
   JointArray qd_radps{};
-  JointArray torque_Nm{};       ///< motor torque at the joint (from the motor law)
-  JointArray voltage_V{};       ///< applied terminal voltage
+  JointArray torque_Nm{};  ///< motor torque at the joint (from the motor law)
+  JointArray voltage_V{};  ///< applied terminal voltage
   JointArray current_A{};
   std::array<double, 2> foot_force_N{};  ///< normal contact force per foot (Side index)
   std::array<double, 2> foot_x_m{};      ///< foot contact point x per foot
@@ -70,15 +70,15 @@ inline constexpr std::array<std::string_view, kNumOutputs> kOutputNames = {
 struct ControllerState {
   WalkState walk_state = WalkState::kHold;
   Side stance = Side::kRight;
-  int steps = 0;                    ///< completed steps (stance switches while walking)
-  double phase_time_s = 0.0;        ///< time since the current step began
+  int steps = 0;              ///< completed steps (stance switches while walking)
+  double phase_time_s = 0.0;  ///< time since the current step began
   double velocity_desired_mps = 0.0;
   double velocity_command_mps = 0.0;  ///< speed the step planner uses: ramp + speed integrator
   std::array<double, kNumOutputs> output_desired{};  ///< stance-foot-relative, m / rad
   std::array<double, kNumOutputs> output_actual{};
-  double hlip_p_m = 0.0;            ///< COM x relative to the stance foot (measured)
-  double hlip_v_mps = 0.0;          ///< COM x velocity relative to the stance foot (measured)
-  double hlip_p_pred_m = 0.0;       ///< predicted pre-impact p of the step in progress
+  double hlip_p_m = 0.0;       ///< COM x relative to the stance foot (measured)
+  double hlip_v_mps = 0.0;     ///< COM x velocity relative to the stance foot (measured)
+  double hlip_p_pred_m = 0.0;  ///< predicted pre-impact p of the step in progress
   double hlip_v_pred_mps = 0.0;
   double step_length_m = 0.0;       ///< step length commanded for the step in progress
   double last_step_length_m = 0.0;  ///< step length realised at the last touchdown
@@ -88,7 +88,7 @@ struct ControllerState {
   JointArray q_des_rad{};
   JointArray qd_des_radps{};
   JointArray tau_ff_Nm{};
-  std::uint32_t fault_flags = 0;    ///< why kFallen was entered (controller-specific bits)
+  std::uint32_t fault_flags = 0;  ///< why kFallen was entered (controller-specific bits)
 };
 
 /// A controller: pure function of observations and its own state; owns no clock or thread.

@@ -11,8 +11,8 @@ namespace stride {
 inline constexpr int kNumJoints = 4;
 /// Joint order everywhere (arrays, logs, wire): right_hip, right_knee, left_hip, left_knee.
 enum JointIndex : int { kRightHip = 0, kRightKnee = 1, kLeftHip = 2, kLeftKnee = 3 };
-inline constexpr std::array<std::string_view, kNumJoints> kJointNames = {
-    "right_hip", "right_knee", "left_hip", "left_knee"};
+inline constexpr std::array<std::string_view, kNumJoints> kJointNames = {"right_hip", "right_knee",
+                                                                         "left_hip", "left_knee"};
 
 enum class Side : std::uint8_t { kRight = 0, kLeft = 1 };
 constexpr Side other(Side s) { return s == Side::kRight ? Side::kLeft : Side::kRight; }
@@ -26,13 +26,13 @@ using JointArray = std::array<double, kNumJoints>;
 /// Joint zero is straight legs; all joint axes are +y (pitch-positive rotates the foot backward).
 struct Observation {
   double time_s = 0.0;
-  JointArray joint_position_rad{};     ///< from encoder counts (quantized)
-  JointArray joint_velocity_radps{};   ///< as the motor controller estimates it
-  double pelvis_pitch_rad = 0.0;       ///< pelvis IMU orientation filter, +y rotation
-  double pelvis_pitch_rate_radps = 0.0;  ///< pelvis IMU gyro y (bias and noise included)
+  JointArray joint_position_rad{};            ///< from encoder counts (quantized)
+  JointArray joint_velocity_radps{};          ///< as the motor controller estimates it
+  double pelvis_pitch_rad = 0.0;              ///< pelvis IMU orientation filter, +y rotation
+  double pelvis_pitch_rate_radps = 0.0;       ///< pelvis IMU gyro y (bias and noise included)
   std::array<double, 3> pelvis_accel_mps2{};  ///< pelvis IMU accelerometer, pelvis frame
-  double boom_forward_speed_mps = 0.0;  ///< boom IMU yaw rate times boom radius
-  bool contact_right = false;           ///< foot contact switches, debounced
+  double boom_forward_speed_mps = 0.0;        ///< boom IMU yaw rate times boom radius
+  bool contact_right = false;                 ///< foot contact switches, debounced
   bool contact_left = false;
   double bus_voltage_V = 12.0;
   bool link_ok = true;  ///< false when the back-end lost its sensors or motor controller

@@ -52,9 +52,8 @@ MotorConstants derive_motor_constants(const MotorDatasheet& d, double duty_max) 
   const double stall_torque_Nm = d.stall_torque_kgcm * kKgCmToNm;
   m.torque_constant_Nm_per_A = stall_torque_Nm / d.stall_current_A / d.gear_ratio;
   const double no_load_speed_radps = d.no_load_speed_rpm * 2.0 * std::numbers::pi / 60.0;
-  m.back_emf_constant_Vs_per_rad =
-      (d.voltage_nominal_V - d.no_load_current_A * m.resistance_ohm) / no_load_speed_radps /
-      d.gear_ratio;
+  m.back_emf_constant_Vs_per_rad = (d.voltage_nominal_V - d.no_load_current_A * m.resistance_ohm) /
+                                   no_load_speed_radps / d.gear_ratio;
   return m;
 }
 

@@ -22,11 +22,11 @@ struct BodyInertia {
 
 /// One leg: hip joint on the pelvis, knee joint on the thigh, foot disc on the shin.
 struct LegDescription {
-  Eigen::Vector3d hip_position_m = Eigen::Vector3d::Zero();   ///< in the pelvis frame
+  Eigen::Vector3d hip_position_m = Eigen::Vector3d::Zero();  ///< in the pelvis frame
   BodyInertia thigh;
   Eigen::Vector3d knee_position_m = Eigen::Vector3d::Zero();  ///< in the thigh frame
   BodyInertia shin;
-  Eigen::Vector3d foot_center_m = Eigen::Vector3d::Zero();    ///< foot disc centre, shin frame
+  Eigen::Vector3d foot_center_m = Eigen::Vector3d::Zero();  ///< foot disc centre, shin frame
 };
 
 struct Range {
@@ -47,9 +47,9 @@ struct MotorDatasheet {
 /// Electrical constants derived from a MotorDatasheet (see derive_motor_constants).
 struct MotorConstants {
   double resistance_ohm = 0.0;
-  double torque_constant_Nm_per_A = 0.0;     ///< k_t, motor side
-  double back_emf_constant_Vs_per_rad = 0.0; ///< k_e, motor side
-  double gear_ratio = 0.0;                   ///< N
+  double torque_constant_Nm_per_A = 0.0;      ///< k_t, motor side
+  double back_emf_constant_Vs_per_rad = 0.0;  ///< k_e, motor side
+  double gear_ratio = 0.0;                    ///< N
   double voltage_limit_V = 0.0;
   double duty_max = 1.0;
   /// (k_t N)(k_e N)/R: joint torque per joint speed from back-EMF with the winding driven.
@@ -117,7 +117,9 @@ struct RobotDescription {
   /// Joint range of joint j (hip or knee).
   Range joint_range(int j) const { return j % 2 == 0 ? hip_range_rad : knee_range_rad; }
   /// Joint-side reflected rotor inertia, rotor inertia x N^2.
-  double joint_armature_kgm2() const { return rotor_inertia_kgm2 * motor.gear_ratio * motor.gear_ratio; }
+  double joint_armature_kgm2() const {
+    return rotor_inertia_kgm2 * motor.gear_ratio * motor.gear_ratio;
+  }
   /// Total joint damping seen by the physics: back-EMF (winding shorted or driven) + gearbox.
   double joint_damping_Nms_per_rad() const {
     return motor.back_emf_damping_Nms_per_rad() + joint_viscous_damping_Nms_per_rad;

@@ -10,9 +10,9 @@
 namespace stride::runtime {
 
 struct LoopOptions {
-  double duration_s = 10.0;        ///< simulated time to run
-  double after_fall_s = 0.5;       ///< keep logging this long after the controller fell
-  double stop_at_s = -1.0;         ///< ask the controller to stop walking at this time (< 0: never)
+  double duration_s = 10.0;   ///< simulated time to run
+  double after_fall_s = 0.5;  ///< keep logging this long after the controller fell
+  double stop_at_s = -1.0;    ///< ask the controller to stop walking at this time (< 0: never)
 };
 
 struct LoopResult {

@@ -16,22 +16,22 @@ struct Summary {
   double duration_s = 0.0;
   int steps = 0;
   double velocity_desired_mps = 0.0;
-  double mean_velocity_mps = 0.0;       ///< boom-axis x displacement / time, last half of the run
-  double velocity_error_mps = 0.0;      ///< |mean - v_des| over the same window
-  double step_length_mean_m = 0.0;      ///< realised step lengths, last half of the run
+  double mean_velocity_mps = 0.0;   ///< boom-axis x displacement / time, last half of the run
+  double velocity_error_mps = 0.0;  ///< |mean - v_des| over the same window
+  double step_length_mean_m = 0.0;  ///< realised step lengths, last half of the run
   std::array<double, kNumOutputs> output_rms{};  ///< desired - actual while walking
   double ik_error_rms = 0.0;
   int ik_failures = 0;
-  double joint_error_rms_rad = 0.0;     ///< q_des - q (measured) while walking
-  double energy_J = 0.0;                ///< electrical energy drawn by the motors, sum max(V I, 0)
-  double distance_m = 0.0;              ///< |x displacement| over the whole run
-  double cot = 0.0;                     ///< energy / (m g distance); NaN when distance is ~0
+  double joint_error_rms_rad = 0.0;  ///< q_des - q (measured) while walking
+  double energy_J = 0.0;             ///< electrical energy drawn by the motors, sum max(V I, 0)
+  double distance_m = 0.0;           ///< |x displacement| over the whole run
+  double cot = 0.0;                  ///< energy / (m g distance); NaN when distance is ~0
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;
   double peak_torque_Nm = 0.0;
   double voltage_saturation_fraction = 0.0;  ///< share of cycles with some |V| at the limit
   std::uint32_t fault_flags = 0;
-  int final_state = 0;                  ///< WalkState at the end
+  int final_state = 0;  ///< WalkState at the end
 };
 
 /// Accumulates per-cycle data. No allocation per cycle except amortised step-list growth.

@@ -1,8 +1,8 @@
 #include "runtime/scenario.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -28,11 +28,17 @@ Scenario scenario_from_config(config::Config config) {
   return s;
 }
 
+Scenario load_scenario(const std::filesystem::path& path, const std::vector<Override>& overrides) {
+  config::Config cfg = config::Config::load_file(path);
+  for (const auto& o : overrides) cfg.set(o.key, o.value, o.source);
+  return scenario_from_config(std::move(cfg));
+}
+
 Scenario load_scenario(const std::filesystem::path& path,
                        const std::vector<std::pair<std::string, std::string>>& sets) {
-  config::Config cfg = config::Config::load_file(path);
-  for (const auto& [key, value] : sets) cfg.set(key, value);
-  return scenario_from_config(std::move(cfg));
+  std::vector<Override> overrides;
+  for (const auto& [key, value] : sets) overrides.push_back({key, value});
+  return load_scenario(path, overrides);
 }
 
 std::string summary_json(const Scenario& scenario, const Summary& s) {
@@ -112,8 +118,7 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   opt.stop_at_s = scenario.stop_at_s;
   const auto t0 = std::chrono::steady_clock::now();
   const LoopResult r = run_lockstep(backend, controller, opt, metrics, log.get());
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   RunOutput out;
   out.cycles = r.cycles;
   // Cycles x period: the physics clock accumulates rounding in its last digits.

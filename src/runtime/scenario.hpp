@@ -28,8 +28,17 @@ struct Scenario {
   sim::SimParams sim;
 };
 
-/// Loads `path`, applies `sets` ("dotted.key", "value") in order, validates everything and
-/// rejects unknown keys. Throws config::ConfigError with file, key and allowed range.
+/// One command-line override of the resolved tree; `source` names it in error messages.
+struct Override {
+  std::string key;    ///< dotted path, e.g. "controller.hlip.z0_m"
+  std::string value;  ///< YAML scalar or list
+  std::string source = "--set";
+};
+
+/// Loads `path`, applies the overrides in order, validates everything and rejects unknown keys.
+/// Throws config::ConfigError with file (or option), key and allowed range.
+Scenario load_scenario(const std::filesystem::path& path, const std::vector<Override>& overrides);
+/// Same, with ("dotted.key", "value") pairs attributed to --set.
 Scenario load_scenario(const std::filesystem::path& path,
                        const std::vector<std::pair<std::string, std::string>>& sets);
 /// Validates an already-resolved tree (e.g. a run folder's config.yaml).

@@ -69,16 +69,16 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s) {
   for (int i = 0; i < 5; ++i) p.mjcf.contact_solimp[i] = si[i];
   const double ratio = control_period_s / p.mjcf.timestep_s;
   if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 1.0) {
-    ph.fail("timestep_s", "the control period (1/controller.rate_hz = " +
-                              std::to_string(control_period_s) +
-                              " s) must be a whole multiple of it");
+    ph.fail("timestep_s",
+            "the control period (1/controller.rate_hz = " + std::to_string(control_period_s) +
+                " s) must be a whole multiple of it");
   }
   const auto se = s.child("sensors");
   p.sensor_noise = se.boolean("noise");
   p.ideal_joint_sensing = se.boolean("ideal_joint_sensing");
   p.encoder_velocity_cutoff_hz = se.number("encoder_velocity_cutoff_hz", 0.0, 100000.0);
-  p.encoder_velocity_window_samples = se.integer("encoder_velocity_window_samples", 1,
-                                                 servo::kVelocityWindowMax - 1);
+  p.encoder_velocity_window_samples =
+      se.integer("encoder_velocity_window_samples", 1, servo::kVelocityWindowMax - 1);
   const auto mo = s.child("motors");
   p.bus_voltage_V = mo.number("bus_voltage_V", 1.0, 60.0);
   p.servo_limit_margin_rad = mo.number("servo_limit_margin_rad", 0.0, 1.0);
@@ -102,7 +102,8 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const SimPara
       encoders_(make_encoders(robot, params)),
       imu_(imu_noise(robot, params.sensor_noise), derive_seed(seed, 1)),
       boom_speed_(boom_noise(robot, params.sensor_noise), derive_seed(seed, 2)),
-      switches_{ContactSwitchModel(switch_params(robot)), ContactSwitchModel(switch_params(robot))} {
+      switches_{ContactSwitchModel(switch_params(robot)),
+                ContactSwitchModel(switch_params(robot))} {
   substeps_ = static_cast<int>(std::lround(params_.control_period_s / model_->opt.timestep));
   for (int s = 0; s < 2; ++s) {
     foot_geom_[s] = mj_name2id(model_.get(), mjOBJ_GEOM, model::kMjcfFootGeoms[s].data());
@@ -184,9 +185,9 @@ void MujocoBackend::physics_step() {
     const bool ideal = params_.ideal_joint_sensing;
     const double q_meas = ideal ? d->qpos[dof] : encoders_[j].position_rad();
     const double qd_meas = ideal ? d->qvel[dof] : encoders_[j].velocity_radps();
-    const servo::ServoOutput out = servo::servo_update(
-        servo_cmd_[j], static_cast<float>(q_meas), static_cast<float>(qd_meas), limits_[j], motor_,
-        static_cast<float>(params_.bus_voltage_V));
+    const servo::ServoOutput out =
+        servo::servo_update(servo_cmd_[j], static_cast<float>(q_meas), static_cast<float>(qd_meas),
+                            limits_[j], motor_, static_cast<float>(params_.bus_voltage_V));
     d->ctrl[j] = out.voltage_V;
     flags |= out.flags;
   }
@@ -225,7 +226,8 @@ void MujocoBackend::update_truth() {
     diag_.q_rad[j] = q[dof];
     diag_.qd_radps[j] = w;
     diag_.voltage_V[j] = v;
-    diag_.torque_Nm[j] = servo::voltage_to_torque(motor_, static_cast<float>(v), static_cast<float>(w));
+    diag_.torque_Nm[j] =
+        servo::voltage_to_torque(motor_, static_cast<float>(v), static_cast<float>(w));
     diag_.current_A[j] = servo::current_A(motor_, static_cast<float>(v), static_cast<float>(w));
   }
 }
@@ -236,7 +238,8 @@ Observation MujocoBackend::read() {
   o.time_s = d->time;
   for (int j = 0; j < kNumJoints; ++j) {
     const int dof = model::dof_of_joint(j);
-    o.joint_position_rad[j] = params_.ideal_joint_sensing ? d->qpos[dof] : encoders_[j].position_rad();
+    o.joint_position_rad[j] =
+        params_.ideal_joint_sensing ? d->qpos[dof] : encoders_[j].position_rad();
     o.joint_velocity_radps[j] =
         params_.ideal_joint_sensing ? d->qvel[dof] : encoders_[j].velocity_radps();
   }
@@ -258,12 +261,10 @@ Observation MujocoBackend::read() {
 
 void MujocoBackend::write(const JointCommand& command) {
   for (int j = 0; j < kNumJoints; ++j) {
-    servo_cmd_[j] = {static_cast<std::uint8_t>(command.mode),
-                     static_cast<float>(command.q_des_rad[j]),
-                     static_cast<float>(command.qd_des_radps[j]),
-                     static_cast<float>(command.kp_Nm_per_rad[j]),
-                     static_cast<float>(command.kd_Nms_per_rad[j]),
-                     static_cast<float>(command.tau_ff_Nm[j])};
+    servo_cmd_[j] = {
+        static_cast<std::uint8_t>(command.mode),       static_cast<float>(command.q_des_rad[j]),
+        static_cast<float>(command.qd_des_radps[j]),   static_cast<float>(command.kp_Nm_per_rad[j]),
+        static_cast<float>(command.kd_Nms_per_rad[j]), static_cast<float>(command.tau_ff_Nm[j])};
   }
   diag_.servo_flags = 0;
   for (int i = 0; i < substeps_; ++i) physics_step();

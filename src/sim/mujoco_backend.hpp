@@ -27,23 +27,23 @@ namespace stride::sim {
 /// How the simulated operator holds the robot at the start: held in the air (x, pitch fixed),
 /// lowered until a foot touches, then let go.
 struct StartParams {
-  double hold_s = 0.5;            ///< time held still in the air
-  double clearance_m = 0.02;      ///< foot clearance (straight legs) while held
-  double lower_speed_mps = 0.1;   ///< lowering speed after hold_s
-  double release_delay_s = 0.1;   ///< x and pitch are let go this long after the first contact
+  double hold_s = 0.5;           ///< time held still in the air
+  double clearance_m = 0.02;     ///< foot clearance (straight legs) while held
+  double lower_speed_mps = 0.1;  ///< lowering speed after hold_s
+  double release_delay_s = 0.1;  ///< x and pitch are let go this long after the first contact
 };
 
 struct SimParams {
   model::MjcfOptions mjcf;
   double control_period_s = 0.001;
-  bool sensor_noise = true;              ///< false: exact (but still quantized) sensors
-  bool ideal_joint_sensing = false;      ///< true: true joint angles and velocities (no encoder)
+  bool sensor_noise = true;          ///< false: exact (but still quantized) sensors
+  bool ideal_joint_sensing = false;  ///< true: true joint angles and velocities (no encoder)
   double encoder_velocity_cutoff_hz = 200.0;  ///< firmware velocity low-pass
   int encoder_velocity_window_samples = 20;   ///< firmware velocity difference window
   double bus_voltage_V = 12.0;
   double servo_limit_margin_rad = 0.2;
   double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
-  double fall_height_m = 0.15;           ///< pitch axis below this: the robot has collapsed
+  double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
   StartParams start;
 };
 

@@ -63,7 +63,9 @@ TEST(Config, MissingAndWrongType) {
   auto c = Config::from_string("a: {x: hello}", "t.yaml");
   EXPECT_THAT(error_of([&] { c.section("a").number("y", 0, 1); }), HasSubstr("a.y: missing"));
   EXPECT_THAT(error_of([&] { c.section("a").number("x", 0, 1); }), HasSubstr("got 'hello'"));
-  EXPECT_THAT(error_of([&] { c.section("a").choice("x", {"p1", "p2"}); }),
+  EXPECT_THAT(error_of([&] {
+                c.section("a").choice("x", {"p1", "p2"});
+              }),
               HasSubstr("one of: p1, p2"));
   EXPECT_THAT(error_of([&] { c.section("b"); }), HasSubstr("b: missing section"));
 }
@@ -114,7 +116,8 @@ TEST(Config, MissingFileAndBadYaml) {
   const auto bad = dir.write("bad.yaml", "a: [1, 2\n");
   EXPECT_THAT(error_of([&] { Config::load_file(bad); }), HasSubstr("invalid YAML"));
   const auto inc = dir.write("inc.yaml", "robot: {include: nothere.yaml}\n");
-  EXPECT_THAT(error_of([&] { Config::load_file(inc); }), HasSubstr("nothere.yaml: cannot open"));
+  EXPECT_THAT(error_of([&] { Config::load_file(inc); }), HasSubstr("robot.include"));
+  EXPECT_THAT(error_of([&] { Config::load_file(inc); }), HasSubstr("nothere.yaml: no such file"));
 }
 
 }  // namespace

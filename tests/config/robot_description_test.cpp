@@ -15,8 +15,9 @@ TEST(RobotDescription, LoadsTheShippedRobot) {
   EXPECT_NEAR(r.total_mass_kg(), 3.151, 5e-4);
   EXPECT_DOUBLE_EQ(r.foot_radius_m, 0.03);
   EXPECT_NEAR((r.leg(Side::kRight).knee_position_m).norm(), 0.1687, 1e-4);
-  EXPECT_NEAR(std::hypot(r.leg(Side::kLeft).foot_center_m.x(), r.leg(Side::kLeft).foot_center_m.z()),
-              0.2471, 1e-4);
+  EXPECT_NEAR(
+      std::hypot(r.leg(Side::kLeft).foot_center_m.x(), r.leg(Side::kLeft).foot_center_m.z()),
+      0.2471, 1e-4);
 }
 
 TEST(RobotDescription, MotorConstantsFromDatasheet) {

@@ -8,3 +8,10 @@ stride_add_test(control_s2s_test
 # ---- end control_s2s_test ---------------------------------------------------------------------
 
 stride_add_test(control_walking_test SOURCES ik_test.cpp LIBS stride_control)
+
+# ---- control_controller_test: gravity compensation, LIP estimator, walking controller ---------
+stride_add_test(control_controller_test
+  SOURCES gravity_compensation_test.cpp lip_estimator_test.cpp walking_controller_test.cpp
+  LIBS stride_control
+)
+# ---- end control_controller_test --------------------------------------------------------------

@@ -87,8 +87,9 @@ TEST(VelocityEstimator, NonFiniteAndOverflowingInputsHold) {
   EXPECT_EQ(velocity_estimator_update(est, {50.0f, 1}, kNaN, 0.001f), 0.0f);
   EXPECT_EQ(est.q_prev_rad, 0.0f);
   // A denormal dt overflows the quotient: held rather than returning inf.
-  EXPECT_EQ(velocity_estimator_update(est, {0.0f, 1}, 1.0f, std::numeric_limits<float>::denorm_min()),
-            0.0f);
+  EXPECT_EQ(
+      velocity_estimator_update(est, {0.0f, 1}, 1.0f, std::numeric_limits<float>::denorm_min()),
+      0.0f);
   // Not initialised by a NaN either.
   VelocityEstimator fresh{};
   velocity_estimator_update(fresh, {50.0f, 1}, kNaN, 0.001f);

@@ -5,8 +5,9 @@
 // Discretisation: raw velocity v_k = (q_k - q_{k-W}) / (t_k - t_{k-W}), a backward difference
 // over the last W accepted samples and their *measured* intervals (W = window_samples; W = 1 is
 // the plain one-sample difference). A window is what makes a coarse encoder usable: one count of
-// 1993.6 cpr over one 0.5 ms sample is a 6.3 rad/s step, over a 10 ms window 0.3 rad/s. Then the first-order low-pass tau dy/dt = v - y with tau = 1 / (2 pi f_c),
-// discretised by backward (implicit) Euler:
+// 1993.6 cpr over one 0.5 ms sample is a 6.3 rad/s step, over a 10 ms window 0.3 rad/s. Then the
+// first-order low-pass tau dy/dt = v - y with tau = 1 / (2 pi f_c), discretised by backward
+// (implicit) Euler:
 //   y_k = y_{k-1} + a (v_k - y_{k-1}),   a = dt / (tau + dt) = w dt / (1 + w dt),  w = 2 pi f_c.
 // Backward Euler needs no exp(), is stable for every dt > 0 (0 < a < 1) and tracks a varying loop
 // period; for w dt << 1 it matches the exact zero-order-hold pole 1 - exp(-w dt) to O((w dt)^2).
@@ -38,10 +39,10 @@ struct VelocityEstimatorParams {
 
 /// State of one joint's velocity estimator; zero-initialise ({}) or velocity_estimator_reset().
 struct VelocityEstimator {
-  float q_prev_rad;     ///< last accepted position (rad)
-  float qd_raw_radps;   ///< last raw windowed difference (rad/s), for diagnostics
-  float qd_radps;       ///< filtered velocity estimate (rad/s)
-  uint8_t initialized;  ///< 0 until the first valid position has been seen
+  float q_prev_rad;                   ///< last accepted position (rad)
+  float qd_raw_radps;                 ///< last raw windowed difference (rad/s), for diagnostics
+  float qd_radps;                     ///< filtered velocity estimate (rad/s)
+  uint8_t initialized;                ///< 0 until the first valid position has been seen
   float q_hist[kVelocityWindowMax];   ///< ring buffer of accepted positions (rad)
   float dt_hist[kVelocityWindowMax];  ///< interval that preceded each of them (s)
   uint8_t head;                       ///< index of the newest entry

@@ -1,0 +1,4 @@
+# Runtime tests: whole simulated runs through runtime::load_scenario / run_simulation, their run
+# folder (summary.json, config.yaml, cycles.csv) and determinism. About 10 s of CPU in all.
+stride_add_test(runtime_test SOURCES scenario_run_test.cpp
+  LIBS stride_runtime nlohmann_json::nlohmann_json)

@@ -1,0 +1,294 @@
+// Whole simulated runs as `stride sim` makes them: the rigid_walk scenario loaded from its YAML,
+// run in lockstep MuJoCo, and its run folder (summary.json, config.yaml, cycles.csv).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config/config.hpp"
+#include "runtime/csv_log.hpp"
+#include "runtime/scenario.hpp"
+
+namespace stride::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+using Sets = std::vector<std::pair<std::string, std::string>>;
+
+const fs::path kRigidWalk = fs::path(STRIDE_CONFIG_DIR) / "scenarios" / "rigid_walk.yaml";
+
+Scenario RigidWalk(double duration_s, Sets extra = {}) {
+  Sets sets = {{"scenario.duration_s", std::to_string(duration_s)}};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return load_scenario(kRigidWalk, sets);
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in.good()) << path;
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> Split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, sep)) out.push_back(field);
+  if (!line.empty() && line.back() == sep) out.emplace_back();
+  return out;
+}
+
+/// A fresh, empty directory unique to the running test (ctest runs tests in parallel processes).
+fs::path TestDir(const std::string& leaf) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(::testing::TempDir()) / "stride_runtime_test" /
+                       (std::string(info->test_suite_name()) + "." + info->name()) / leaf;
+  fs::remove_all(dir);
+  return dir;
+}
+
+nlohmann::json ReadJson(const fs::path& path) {
+  return nlohmann::json::parse(ReadFile(path), nullptr, /*allow_exceptions=*/false);
+}
+
+/// The summary without the two numbers that measure the host, not the run.
+nlohmann::json WithoutTiming(nlohmann::json j) {
+  j.erase("wall_time_s");
+  j.erase("real_time_factor");
+  return j;
+}
+
+void ExpectWalked(const Summary& s, double v_des) {
+  EXPECT_FALSE(s.fell) << "fault_flags " << s.fault_flags;
+  EXPECT_EQ(s.fault_flags, 0u);
+  EXPECT_DOUBLE_EQ(s.velocity_desired_mps, v_des);
+  EXPECT_LE(s.velocity_error_mps, 0.02) << "mean " << s.mean_velocity_mps;
+  EXPECT_NEAR(s.mean_velocity_mps, v_des, 0.02);
+  EXPECT_LE(s.ik_failures, 5);
+  EXPECT_LT(s.ik_error_rms, 1e-4);
+  EXPECT_LT(s.joint_error_rms_rad, 0.1);
+  EXPECT_TRUE(std::isfinite(s.energy_J) && s.energy_J > 0.0) << s.energy_J;
+  for (int i = 0; i < kNumOutputs; ++i) {
+    EXPECT_TRUE(std::isfinite(s.output_rms[i])) << kOutputNames[i];
+  }
+}
+
+// (a) The walk of paper §V-A: 20 s on rigid ground at 0.2 m/s, tracked to 2 cm/s.
+TEST(ScenarioRunTest, RigidWalkWalksAtDesiredSpeed) {
+  const Scenario scenario = RigidWalk(20.0);
+  EXPECT_EQ(scenario.name, "rigid_walk");
+  EXPECT_DOUBLE_EQ(scenario.duration_s, 20.0);
+  const RunOutput out = run_simulation(scenario, "");
+  const Summary& s = out.summary;
+  ExpectWalked(s, 0.2);
+  EXPECT_GT(s.steps, 50);
+  EXPECT_NEAR(s.duration_s, 20.0, 1e-6);
+  EXPECT_EQ(out.cycles, 20000);  // 20 s at 1 kHz, nothing cut short
+  // 0.2 m/s at T = 0.3 s: 0.06 m per step, less what the rolling feet add (docs/controller.md).
+  EXPECT_GT(s.step_length_mean_m, 0.02);
+  EXPECT_LT(s.step_length_mean_m, 0.08);
+  EXPECT_GT(s.distance_m, 2.0);
+  EXPECT_TRUE(std::isfinite(s.cot) && s.cot > 0.0) << s.cot;
+  EXPECT_EQ(static_cast<WalkState>(s.final_state), WalkState::kWalking);
+}
+
+// (b) The same controller stepping in place and walking faster.
+TEST(ScenarioRunTest, StepsInPlaceAtZeroSpeed) {
+  const RunOutput out =
+      run_simulation(RigidWalk(12.0, {{"controller.hlip.velocity_desired_mps", "0"}}), "");
+  ExpectWalked(out.summary, 0.0);
+  EXPECT_GT(out.summary.steps, 25);
+  EXPECT_LT(std::abs(out.summary.step_length_mean_m), 0.02);
+  EXPECT_EQ(static_cast<WalkState>(out.summary.final_state), WalkState::kWalking);
+}
+
+TEST(ScenarioRunTest, WalksAtPointThreeMetresPerSecond) {
+  const RunOutput out =
+      run_simulation(RigidWalk(12.0, {{"controller.hlip.velocity_desired_mps", "0.3"}}), "");
+  ExpectWalked(out.summary, 0.3);
+  EXPECT_GT(out.summary.steps, 25);
+  EXPECT_GT(out.summary.step_length_mean_m, 0.04);
+  EXPECT_TRUE(std::isfinite(out.summary.cot) && out.summary.cot > 0.0);
+}
+
+// A robot that cannot stand (no joint stiffness, no feed-forward) is reported as fallen, with the
+// reason, and the run ends shortly (LoopOptions::after_fall_s) after the fall.
+TEST(ScenarioRunTest, CollapseIsReportedAsFall) {
+  const RunOutput out =
+      run_simulation(RigidWalk(10.0, {{"controller.joint_pd.kp_hip_Nm_per_rad", "0"},
+                                      {"controller.joint_pd.kp_knee_Nm_per_rad", "0"},
+                                      {"controller.joint_pd.gravity_compensation", "false"}}),
+                     "");
+  EXPECT_TRUE(out.summary.fell);
+  EXPECT_EQ(static_cast<WalkState>(out.summary.final_state), WalkState::kFallen);
+  EXPECT_NE(out.summary.fault_flags, 0u);
+  EXPECT_LT(out.cycles, 9000) << "the run did not end after the fall";
+  EXPECT_NEAR(out.summary.duration_s, static_cast<double>(out.cycles) / 1000.0, 1e-9);
+}
+
+// (c) A run is a pure function of its configuration and seed.
+TEST(ScenarioRunTest, SameSeedGivesByteIdenticalRun) {
+  const Scenario scenario = RigidWalk(6.0);
+  const fs::path a = TestDir("a"), b = TestDir("b");
+  const RunOutput ra = run_simulation(scenario, a);
+  const RunOutput rb = run_simulation(scenario, b);
+  EXPECT_EQ(ra.cycles, rb.cycles);
+  const std::string csv_a = ReadFile(a / "cycles.csv");
+  ASSERT_GT(csv_a.size(), 100000u);
+  EXPECT_TRUE(csv_a == ReadFile(b / "cycles.csv")) << "cycles.csv differs between two runs";
+  const nlohmann::json ja = ReadJson(a / "summary.json"), jb = ReadJson(b / "summary.json");
+  ASSERT_TRUE(ja.is_object());
+  EXPECT_EQ(WithoutTiming(ja), WithoutTiming(jb));
+  EXPECT_EQ(ReadFile(a / "config.yaml"), ReadFile(b / "config.yaml"));
+}
+
+TEST(ScenarioRunTest, DifferentSeedGivesDifferentRun) {
+  const fs::path a = TestDir("seed1"), b = TestDir("seed2");
+  run_simulation(RigidWalk(3.0, {{"scenario.seed", "1"}}), a);
+  run_simulation(RigidWalk(3.0, {{"scenario.seed", "2"}}), b);
+  const std::string csv_a = ReadFile(a / "cycles.csv");
+  const std::string csv_b = ReadFile(b / "cycles.csv");
+  EXPECT_EQ(Split(csv_a, '\n').size(), Split(csv_b, '\n').size());
+  EXPECT_FALSE(csv_a == csv_b) << "the seed does not reach the sensor noise";
+  EXPECT_NE(ReadJson(a / "summary.json")["seed"], ReadJson(b / "summary.json")["seed"]);
+}
+
+// (d) The run folder's config.yaml is enough to rerun: reloaded, it reproduces the same log.
+TEST(ScenarioRunTest, RunFolderConfigReproducesTheRun) {
+  // Overrides (as --set would give) must be in config.yaml too, not only the files' values.
+  const Scenario scenario =
+      RigidWalk(6.0, {{"scenario.seed", "7"}, {"controller.hlip.velocity_desired_mps", "0.15"}});
+  const fs::path first = TestDir("first"), again = TestDir("again");
+  const RunOutput r1 = run_simulation(scenario, first);
+
+  const Scenario reloaded = scenario_from_config(config::Config::load_file(first / "config.yaml"));
+  EXPECT_EQ(reloaded.name, scenario.name);
+  EXPECT_EQ(reloaded.seed, 7u);
+  EXPECT_DOUBLE_EQ(reloaded.duration_s, 6.0);
+  EXPECT_DOUBLE_EQ(reloaded.controller.velocity_desired_mps, 0.15);
+  const RunOutput r2 = run_simulation(reloaded, again);
+  EXPECT_EQ(r1.cycles, r2.cycles);
+  EXPECT_TRUE(ReadFile(first / "cycles.csv") == ReadFile(again / "cycles.csv"))
+      << "rerun from config.yaml differs";
+  EXPECT_EQ(WithoutTiming(ReadJson(first / "summary.json")),
+            WithoutTiming(ReadJson(again / "summary.json")));
+  // And it resolves to itself: config.yaml of the rerun is the same file.
+  EXPECT_EQ(ReadFile(first / "config.yaml"), ReadFile(again / "config.yaml"));
+}
+
+class RunFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = TestDir("run");
+    out = run_simulation(RigidWalk(4.0), dir);
+  }
+  fs::path dir;
+  RunOutput out;
+};
+
+// (e) summary.json carries every metric the issue asks for, with the right types.
+TEST_F(RunFolderTest, SummaryJsonHasEveryRequiredKey) {
+  const nlohmann::json j = ReadJson(dir / "summary.json");
+  ASSERT_TRUE(j.is_object()) << "summary.json does not parse";
+  ASSERT_TRUE(j.contains("fell"));
+  EXPECT_TRUE(j["fell"].is_boolean());
+  EXPECT_FALSE(j["fell"].get<bool>());
+  ASSERT_TRUE(j.contains("steps"));
+  EXPECT_TRUE(j["steps"].is_number_integer());
+  EXPECT_EQ(j["steps"].get<int>(), out.summary.steps);
+  for (const char* key : {"duration_s", "mean_velocity_mps", "velocity_error_mps",
+                          "step_length_mean_m", "ik_error_rms", "joint_error_rms_rad", "energy_J",
+                          "cot", "wall_time_s", "real_time_factor"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    EXPECT_TRUE(j[key].is_number()) << key << " = " << j[key].dump();
+  }
+  ASSERT_TRUE(j.contains("output_rms"));
+  ASSERT_TRUE(j["output_rms"].is_object());
+  for (const char* key : {"com_z", "swing_x", "swing_z", "pitch"}) {
+    ASSERT_TRUE(j["output_rms"].contains(key)) << "output_rms." << key;
+    EXPECT_TRUE(j["output_rms"][key].is_number()) << "output_rms." << key;
+  }
+  EXPECT_NEAR(j["duration_s"].get<double>(), 4.0, 1e-6);
+  EXPECT_GT(j["real_time_factor"].get<double>(), 0.0);
+  EXPECT_EQ(j["scenario"], "rigid_walk");
+}
+
+// (f) cycles.csv: the documented header, one row per control cycle, every row complete.
+TEST_F(RunFolderTest, CsvHasDocumentedColumnsAndOneRowPerCycle) {
+  const std::vector<std::string> lines = Split(ReadFile(dir / "cycles.csv"), '\n');
+  ASSERT_GE(lines.size(), 2u);
+  EXPECT_EQ(lines.back(), "") << "file must end with a newline";
+  const std::vector<std::string> rows(lines.begin() + 1, lines.end() - 1);
+  EXPECT_EQ(static_cast<long>(rows.size()), out.cycles);
+  EXPECT_EQ(out.cycles, 4000);
+
+  EXPECT_EQ(lines[0], CsvLog::header());
+  const std::vector<std::string> cols = Split(lines[0], ',');
+  std::vector<std::string> expected = {"time_s",        "state",     "stance",     "steps",
+                                       "phase_s",       "v_des_mps", "hlip_p_m",   "hlip_v_mps",
+                                       "step_length_m", "ik_error",  "pitch_rad",  "contact_right",
+                                       "contact_left",  "base_x_m",  "fault_flags"};
+  for (auto o : kOutputNames) {
+    expected.push_back("y_des_" + std::string(o));
+    expected.push_back("y_act_" + std::string(o));
+  }
+  for (auto jn : kJointNames) {
+    const std::string j(jn);
+    for (const std::string& c :
+         {"q_des_" + j + "_rad", "q_" + j + "_rad", "qd_" + j + "_radps", "tau_ff_" + j + "_Nm",
+          "torque_" + j + "_Nm", "voltage_" + j + "_V", "current_" + j + "_A"}) {
+      expected.push_back(c);
+    }
+  }
+  for (const std::string& c : expected) EXPECT_THAT(cols, ::testing::Contains(c));
+  std::set<std::string> unique(cols.begin(), cols.end());
+  EXPECT_EQ(unique.size(), cols.size()) << "duplicate column names";
+
+  // Every row has every column; time advances by one control period; the state machine goes
+  // hold -> touchdown -> walking; the steps column ends at the summary's count.
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  double t_prev = -1.0;
+  int max_state = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::vector<std::string> f = Split(rows[i], ',');
+    ASSERT_EQ(f.size(), cols.size()) << "row " << i;
+    const double t = std::stod(f[col("time_s")]);
+    if (i > 0) {
+      ASSERT_NEAR(t - t_prev, 0.001, 1e-6) << "row " << i;
+    }
+    t_prev = t;
+    const int state = std::stoi(f[col("state")]);
+    ASSERT_GE(state, max_state) << "state went back at row " << i;
+    max_state = state;
+  }
+  EXPECT_EQ(max_state, static_cast<int>(WalkState::kWalking));
+  EXPECT_EQ(std::stoi(Split(rows.back(), ',')[col("steps")]), out.summary.steps);
+  EXPECT_TRUE(fs::exists(dir / "config.yaml"));
+}
+
+// A bad override fails loading, before any simulation, naming the key.
+TEST(ScenarioLoadTest, BadOverrideIsRejectedWithKey) {
+  try {
+    RigidWalk(1.0, {{"controller.hlip.z0_m", "5"}});
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("controller.hlip.z0_m"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("[0.15, 0.6]"));
+  }
+}
+
+}  // namespace
+}  // namespace stride::runtime
