@@ -26,3 +26,26 @@ start:                            # the operator's hands
   clearance_m: 0.02               # foot clearance (straight legs) while held
   lower_speed_mps: 0.1
   release_delay_s: 0.1            # x and pitch let go this long after the first foot contact
+
+# Modular rough terrain (docs/terrain.md). blocks: the fillings in track order; [] = rigid floor.
+terrain:
+  blocks: []
+  start_x_m: 0.4                  # the robot starts on the rigid floor at x = 0
+  block_length_m: 0.5             # one printed terrain block
+  depth_m: 0.05                   # depth of a block; the track's surface is level at z = 0
+  connector_length_m: 0.05        # rigid connector block between fillings
+  repeat: 12                      # the sequence repeats this often (12 x 0.55 m = 6.6 m of track)
+  width_m: 0.12
+  materials:
+    include: ../terrain/materials.yaml
+
+# Disturbance rig: two propellers on the boom (docs/disturbances.md).
+propellers:
+  thrust_curve:                   # DShot throttle -> thrust; upstream's linear map to 1271.51 gf
+    throttle: [48, 2047]
+    thrust_gf: [0.0, 1271.51]
+  horizontal: {direction: 1, time_constant_s: 0.05}
+  vertical: {direction: 1, time_constant_s: 0.05}
+# Scheduled pushes: {propeller: horizontal|vertical, type: step|ramp|pulse|random, start_s,
+# magnitude_N, + end_s (ramp, random), duration_s (pulse), period_s (random)}.
+disturbances: []

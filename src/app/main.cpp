@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/sweep_command.hpp"
 
 namespace {
 
@@ -21,6 +22,12 @@ void usage(std::FILE* f) {
       "        DIR/cycles.csv (default DIR: runs/<scenario name>)\n"
       "  bench [--json] [--scenario NAME] [--seconds S] [--repetitions N]\n"
       "                           time the controller tick, the closed loop and bare mj_step\n"
+      "  sweep <sweep.yaml> [--out DIR] [--jobs N] [--shard I/N] [--no-log] [--dry-run]\n"
+      "                           [--collect]\n"
+      "        run a grid of scenarios x parameters x seeds in parallel, resumably; writes\n"
+      "        DIR/cells/<cell>/, DIR/table.csv, DIR/table.json (default DIR: runs/sweeps/<name>)\n"
+      "  report <run-or-sweep-dir> [--out DIR]\n"
+      "                           figures (PNG, SVG) and index.html (default DIR: <dir>/report)\n"
       "  help                     this text\n"
       "\n"
       "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files)\n",
@@ -42,6 +49,8 @@ int main(int argc, char** argv) {
   }
   if (cmd == "sim") return stride::app::cmd_sim(args);
   if (cmd == "bench") return stride::app::cmd_bench(args);
+  if (cmd == "report") return stride::app::cmd_report(args);
+  if (cmd == "sweep") return stride::app::cmd_sweep(args);
   std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
   return 2;
 }

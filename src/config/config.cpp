@@ -55,9 +55,19 @@ void record_leaves(const YAML::Node& node, const std::string& path, const std::s
   if (node.IsMap()) {
     for (const auto& kv : node)
       record_leaves(kv.second, join(path, kv.first.as<std::string>()), source, out);
+  } else if (node.IsSequence() && node.size() > 0 && node[0].IsMap()) {
+    // A list of sections (e.g. disturbance schedules): its entries are addressed as path.0, ...
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      record_leaves(node[i], join(path, std::to_string(i)), source, out);
+    }
   } else {
     out[path] = source;
   }
+}
+
+bool is_index(std::string_view key) {
+  return !key.empty() && key.size() < 10 &&
+         std::all_of(key.begin(), key.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
 void erase_below(std::map<std::string, std::string>& m, const std::string& path) {
@@ -134,9 +144,10 @@ YAML::Node find(const YAML::Node& root, std::string_view dotted) {
     const std::size_t dot = dotted.find('.', start);
     const std::string key(
         dotted.substr(start, dot == std::string_view::npos ? dotted.npos : dot - start));
-    if (!cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     const YAML::Node& const_cur = cur;
-    YAML::Node next = const_cur[key];
+    const bool in_list = cur.IsSequence() && is_index(key) && std::stoul(key) < cur.size();
+    if (!in_list && !cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    YAML::Node next = in_list ? const_cur[std::stoul(key)] : const_cur[key];
     if (!next) return YAML::Node(YAML::NodeType::Undefined);
     cur.reset(next);
     if (dot == std::string_view::npos) break;
@@ -201,7 +212,12 @@ void Config::set(std::string_view dotted_path, std::string_view value, std::stri
   const std::size_t dot = path.rfind('.');
   YAML::Node parent =
       dot == std::string::npos ? state_->root : find(state_->root, path.substr(0, dot));
-  parent[dot == std::string::npos ? path : path.substr(dot + 1)] = parsed;
+  const std::string leaf = dot == std::string::npos ? path : path.substr(dot + 1);
+  if (parent.IsSequence()) {
+    parent[std::stoul(leaf)] = parsed;
+  } else {
+    parent[leaf] = parsed;
+  }
   erase_below(state_->leaf_source, path);
   state_->leaf_source[path] = std::move(source);
 }
@@ -370,6 +386,32 @@ std::vector<double> Section::numbers(std::string_view key, std::size_t count, do
       fail(key, "must be " + what + ", got element '" + (e.IsScalar() ? e.Scalar() : "?") + "'");
     }
     out.push_back(x);
+  }
+  return out;
+}
+
+std::vector<Section> Section::list(std::string_view key) const {
+  const YAML::Node& n = node_;
+  const YAML::Node v = n[std::string(key)];
+  if (!v) fail(key, "missing (expected a list of sections)");
+  if (!v.IsSequence()) fail(key, "must be a list of sections ([] for none)");
+  std::vector<Section> out;
+  if (v.size() == 0) mark_used(key);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].IsMap())
+      fail(std::string(key) + "." + std::to_string(i), "must be a section (a map)");
+    out.push_back(Section(state_, v[i], key_path(key) + "." + std::to_string(i)));
+  }
+  return out;
+}
+
+std::vector<std::string> Section::strings(std::string_view key) const {
+  const YAML::Node v = get(key, "a list of strings");
+  if (!v.IsSequence()) fail(key, "must be a list of strings ([] for none)");
+  std::vector<std::string> out;
+  for (const auto& e : v) {
+    if (!e.IsScalar()) fail(key, "must be a list of strings");
+    out.push_back(e.Scalar());
   }
   return out;
 }

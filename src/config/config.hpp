@@ -86,6 +86,11 @@ class Section {
   std::vector<double> numbers(std::string_view key, std::size_t count, double min,
                               double max) const;
   Section child(std::string_view key) const;
+  /// The sections of a list of maps (e.g. `disturbances: [{type: step, ...}, ...]`); their keys
+  /// are addressed as key.0.name, key.1.name, ... in --set and error messages.
+  std::vector<Section> list(std::string_view key) const;
+  /// A list of strings (may be empty).
+  std::vector<std::string> strings(std::string_view key) const;
   /// Throws ConfigError "file: section.key: what" (for checks that span several keys).
   [[noreturn]] void fail(std::string_view key, const std::string& what) const;
 

@@ -27,8 +27,14 @@ struct Diagnostics {
   JointArray current_A{};
   std::array<double, 2> foot_force_N{};  ///< normal contact force per foot (Side index)
   std::array<double, 2> foot_x_m{};      ///< foot contact point x per foot
-  std::uint32_t servo_flags = 0;         ///< OR of the joint servos' flags this cycle
-  bool collapsed = false;                ///< ground truth says the robot is down
+  std::array<double, 2>
+      foot_xd_mps{};  ///< velocity of the foot's material point at the contact (slip)
+  std::array<int, 2> terrain_under_foot{-1, -1};  ///< terrain material index (-1 rigid floor)
+  std::array<double, 2> push_request_N{};         ///< scheduled disturbance force (x, z)
+  std::array<double, 2> push_force_N{};           ///< propeller force applied to the robot (x, z)
+  std::array<int, 2> push_throttle{};             ///< DShot throttle sent to each propeller (x, z)
+  std::uint32_t servo_flags = 0;                  ///< OR of the joint servos' flags this cycle
+  bool collapsed = false;                         ///< ground truth says the robot is down
 };
 
 /// A robot the loop can drive. In simulation write() advances physics by one control period

@@ -160,12 +160,15 @@ std::string generate_mjcf(const RobotDescription& r, const MjcfOptions& o) {
   x << "  <asset>\n"
        "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" width=\"512\" height=\"512\" "
        "rgb1=\"0.3 0.35 0.4\" rgb2=\"0.4 0.45 0.5\"/>\n"
-       "    <material name=\"grid\" texture=\"grid\" texrepeat=\"4 4\" texuniform=\"true\"/>\n"
-       "  </asset>\n";
+       "    <material name=\"grid\" texture=\"grid\" texrepeat=\"4 4\" texuniform=\"true\"/>\n";
+  x << o.asset_extra_xml;
+  if (!o.asset_extra_xml.empty() && o.asset_extra_xml.back() != '\n') x << "\n";
+  x << "  </asset>\n";
   x << "  <worldbody>\n";
   x << "    <light name=\"sun\" pos=\"0 0 3\" dir=\"0 0 -1\" directional=\"true\"/>\n";
   // The plane collides everywhere whatever its size; size only bounds the rendering (0 = infinite).
-  x << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 0.05\" material=\"grid\" contype=\"0\" "
+  x << "    <geom name=\"floor\" type=\"plane\" pos=\"0 0 " << o.floor_height_m
+    << "\" size=\"0 0 0.05\" material=\"grid\" contype=\"0\" "
        "conaffinity=\"1\" friction=\""
     << o.floor_friction << " 0.005 0.0001\" priority=\"" << (o.floor_friction_overrides ? 1 : 0)
     << '"';

@@ -51,6 +51,9 @@ struct MjcfOptions {
   /// (equal priority), so the default 0 leaves the description's foot friction in charge; a value
   /// >= 0 with `floor_friction_overrides` set replaces it for foot-floor contacts (ice, carpet).
   double floor_friction = 0.0;
+  /// Height of the floor plane. 0 normally; a terrain track lowers it and lays its own level
+  /// surface (rigid boxes at z = 0, blocks filled to the brim) on top.
+  double floor_height_m = 0.0;
   bool floor_friction_overrides = false;  ///< gives the floor geom contact priority over feet
   /// Contact solref (timeconst s, dampratio) and solimp (dmin, dmax, width m, mid, power), set on
   /// the floor and the feet alike because MuJoCo mixes the two geoms' values. MuJoCo defaults.
@@ -59,6 +62,8 @@ struct MjcfOptions {
   /// Extra XML inserted verbatim into <worldbody> (terrain). Colliding terrain geoms should use
   /// contype="0" conaffinity="1" like the floor, so that they touch only the feet.
   std::string worldbody_extra_xml;
+  /// Extra XML inserted verbatim into <asset> (terrain height fields).
+  std::string asset_extra_xml;
   int offscreen_width_px = 1280;  ///< offscreen framebuffer for the recorder
   int offscreen_height_px = 720;
   double camera_distance_m = 1.2;  ///< side camera (name "side") tracking the robot's COM

@@ -35,6 +35,8 @@ std::string CsvLog::header() {
   for (auto j : kJointNames) h += ",qd_true_" + std::string(j) + "_radps";
   h += ",base_x_m,base_z_m,base_xd_mps,com_xd_mps,foot_force_right_N,foot_force_left_N,"
        "servo_flags,fault_flags";
+  h += ",stance_foot_xd_mps,terrain,push_request_x_N,push_request_z_N,push_force_x_N,"
+       "push_force_z_N,push_throttle_x,push_throttle_z";
   return h;
 }
 
@@ -98,6 +100,15 @@ void CsvLog::write(const Observation& obs, const JointCommand& cmd, const Contro
   r.add(d.foot_force_N[1]);
   r.add_int(d.servo_flags);
   r.add_int(st.fault_flags);
+  const int stance = static_cast<int>(st.stance);
+  r.add(d.foot_xd_mps[stance]);
+  r.add_int(d.terrain_under_foot[stance]);
+  r.add(d.push_request_N[0]);
+  r.add(d.push_request_N[1]);
+  r.add(d.push_force_N[0]);
+  r.add(d.push_force_N[1]);
+  r.add_int(d.push_throttle[0]);
+  r.add_int(d.push_throttle[1]);
   r.buf[r.n++] = '\n';
   std::fwrite(r.buf, 1, r.n, file_);
 }

@@ -32,6 +32,18 @@ struct Summary {
   double voltage_saturation_fraction = 0.0;  ///< share of cycles with some |V| at the limit
   std::uint32_t fault_flags = 0;
   int final_state = 0;  ///< WalkState at the end
+  // Windowed over the last half of the run, like mean_velocity_mps:
+  double com_velocity_mean_mps = 0.0;  ///< true COM forward velocity
+  double com_velocity_std_mps = 0.0;
+  double stance_slip_rms_mps = 0.0;  ///< stance-foot contact point forward velocity (walking)
+  double power_mean_W = 0.0;         ///< electrical, sum over motors of max(V I, 0)
+  double cot_mechanical = 0.0;       ///< positive joint work / (m g distance)
+  // A run with a scheduled push (push.start_s finite):
+  bool has_push = false;
+  double push_start_s = 0.0;
+  double push_velocity_error_before_mps = 0.0;  ///< steps in the 3 s before the push
+  double push_velocity_error_after_mps = 0.0;   ///< steps in the last 5 s of the run
+  double push_step_length_mean_after_m = 0.0;
 };
 
 /// Accumulates per-cycle data. No allocation per cycle except amortised step-list growth.
@@ -39,12 +51,16 @@ class MetricsAccumulator {
  public:
   MetricsAccumulator(double total_mass_kg, double voltage_limit_V, double control_period_s);
   void add(const Observation& obs, const ControllerState& st, const Diagnostics* diag);
-  /// The summary over everything added; `duration_s` is the simulated (or run) time.
-  Summary finish(double duration_s, double wall_time_s) const;
+  /// The summary over everything added; `duration_s` is the simulated (or run) time. With a
+  /// finite push_start_s the push metrics are computed too.
+  Summary finish(double duration_s, double wall_time_s, double push_start_s = -1.0) const;
 
  private:
   struct Sample {
-    double t, x;
+    double t, x;             // time, boom-axis x
+    double com_xd, foot_xd;  // true COM and stance-foot forward velocity
+    double e_el, e_mech;     // cumulative electrical / positive mechanical energy (J)
+    bool walking;
   };
   double mass_kg_, v_limit_V_, dt_s_;
   std::vector<Sample> base_x_;  // decimated trajectory of the boom axis, for windowed means
@@ -52,7 +68,7 @@ class MetricsAccumulator {
   int last_steps_ = 0;
   long walking_cycles_ = 0, ik_cycles_ = 0, cycles_ = 0, saturated_cycles_ = 0;
   std::array<double, kNumOutputs> out_sq_{};
-  double ik_sq_ = 0.0, joint_sq_ = 0.0, energy_J_ = 0.0, peak_tau_ = 0.0;
+  double ik_sq_ = 0.0, joint_sq_ = 0.0, energy_J_ = 0.0, mech_J_ = 0.0, peak_tau_ = 0.0;
   int ik_failures_ = 0;
   bool fell_ = false;
   std::uint32_t faults_ = 0;

@@ -66,6 +66,19 @@ std::string summary_json(const Scenario& scenario, const Summary& s) {
   j["energy_J"] = num(s.energy_J);
   j["distance_m"] = num(s.distance_m);
   j["cot"] = num(s.cot);
+  j["cot_mechanical"] = num(s.cot_mechanical);
+  j["power_mean_W"] = num(s.power_mean_W);
+  j["com_velocity_mean_mps"] = num(s.com_velocity_mean_mps);
+  j["com_velocity_std_mps"] = num(s.com_velocity_std_mps);
+  j["stance_slip_rms_mps"] = num(s.stance_slip_rms_mps);
+  if (s.has_push) {
+    nlohmann::json p;
+    p["start_s"] = s.push_start_s;
+    p["velocity_error_before_mps"] = num(s.push_velocity_error_before_mps);
+    p["velocity_error_after_mps"] = num(s.push_velocity_error_after_mps);
+    p["step_length_mean_after_m"] = num(s.push_step_length_mean_after_m);
+    j["push"] = p;
+  }
   j["peak_torque_Nm"] = num(s.peak_torque_Nm);
   j["voltage_saturation_fraction"] = num(s.voltage_saturation_fraction);
   j["wall_time_s"] = num(s.wall_time_s);
@@ -122,7 +135,9 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   RunOutput out;
   out.cycles = r.cycles;
   // Cycles x period: the physics clock accumulates rounding in its last digits.
-  out.summary = metrics.finish(static_cast<double>(r.cycles) / scenario.controller.rate_hz, wall);
+  out.summary = metrics.finish(
+      static_cast<double>(r.cycles) / scenario.controller.rate_hz, wall,
+      backend.disturbance_rig().active() ? backend.disturbance_rig().first_start_s() : -1.0);
   if (!out_dir.empty()) {
     log.reset();
     std::ofstream(out_dir / "summary.json") << summary_json(scenario, out.summary);

@@ -49,6 +49,16 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
+// The track's rigid pieces behave like the floor they replace.
+TerrainParams with_rigid_floor(TerrainParams t, const model::RobotDescription& r,
+                               const model::MjcfOptions& o) {
+  t.rigid.name = "rigid";
+  t.rigid.friction = o.floor_friction_overrides ? o.floor_friction : r.foot_friction;
+  t.rigid.solref = o.contact_solref;
+  t.rigid.solimp = o.contact_solimp;
+  return t;
+}
+
 }  // namespace
 
 SimParams parse_sim_params(const config::Section& s, double control_period_s) {
@@ -89,6 +99,8 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s) {
   p.start.clearance_m = st.number("clearance_m", 0.0, 0.3);
   p.start.lower_speed_mps = st.number("lower_speed_mps", 0.001, 2.0);
   p.start.release_delay_s = st.number("release_delay_s", 0.0, 5.0);
+  p.terrain = parse_terrain_params(s);
+  p.disturbances = parse_disturbance_params(s);
   return p;
 }
 
@@ -97,13 +109,22 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const SimPara
     : robot_(robot),
       params_(params),
       planar_(model::make_planar_model(robot, params.mjcf.gravity_mps2)),
-      model_(load_mjcf_string(model::generate_mjcf(robot, params.mjcf))),
+      track_(with_rigid_floor(params.terrain, robot, params.mjcf), derive_seed(seed, 4)),
+      model_(load_mjcf_string(model::generate_mjcf(robot,
+                                                   [&] {
+                                                     model::MjcfOptions o = params.mjcf;
+                                                     if (!track_.empty())
+                                                       o.floor_height_m = -params.terrain.depth_m;
+                                                     o.worldbody_extra_xml += track_.xml();
+                                                     return o;
+                                                   }()))),
       data_(make_data(model_.get())),
       encoders_(make_encoders(robot, params)),
       imu_(imu_noise(robot, params.sensor_noise), derive_seed(seed, 1)),
       boom_speed_(boom_noise(robot, params.sensor_noise), derive_seed(seed, 2)),
-      switches_{ContactSwitchModel(switch_params(robot)),
-                ContactSwitchModel(switch_params(robot))} {
+      switches_{ContactSwitchModel(switch_params(robot)), ContactSwitchModel(switch_params(robot))},
+      rig_(params.disturbances, derive_seed(seed, 3)) {
+  track_.bind(model_.get());
   substeps_ = static_cast<int>(std::lround(params_.control_period_s / model_->opt.timestep));
   for (int s = 0; s < 2; ++s) {
     foot_geom_[s] = mj_name2id(model_.get(), mjOBJ_GEOM, model::kMjcfFootGeoms[s].data());
@@ -133,6 +154,7 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const SimPara
       std::min(pd.foot_contact_m[0].y(), pd.foot_contact_m[1].y());  // (x, z) pairs
   hold_z_m_ = -lowest + params_.start.clearance_m;
   data_->qpos[kDofZ] = hold_z_m_;
+  track_.update(model_.get(), 0.0);
   mj_forward(model_.get(), data_.get());
   for (int j = 0; j < kNumJoints; ++j) encoders_[j].reset(0.0, 0.0);
   update_truth();
@@ -192,9 +214,11 @@ void MujocoBackend::physics_step() {
     flags |= out.flags;
   }
   diag_.servo_flags |= flags;
+  // Propellers on the boom: their thrust reaches the pelvis at the pitch axis (no pitch torque).
+  rig_.step(t, m->opt.timestep);
   for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = 0.0;
-  d->qfrc_applied[kDofX] = pelvis_force_[0];
-  d->qfrc_applied[kDofZ] = pelvis_force_[1];
+  d->qfrc_applied[kDofX] = pelvis_force_[0] + rig_.state(PropellerAxis::kHorizontal).force_N;
+  d->qfrc_applied[kDofZ] = pelvis_force_[1] + rig_.state(PropellerAxis::kVertical).force_N;
   mj_step(m, d);
   // Contact switches see every physics step.
   foot_forces(diag_.foot_force_N);
@@ -218,7 +242,22 @@ void MujocoBackend::update_truth() {
   diag_.com_x_m = planar_data_.com_m.x();
   diag_.com_z_m = planar_data_.com_m.y();
   diag_.com_xd_mps = (planar_data_.com_jacobian.row(0) * qd)(0);
-  for (int s = 0; s < 2; ++s) diag_.foot_x_m[s] = planar_data_.foot_contact_m[s].x();
+  for (int s = 0; s < 2; ++s) {
+    diag_.foot_x_m[s] = planar_data_.foot_contact_m[s].x();
+    // Slip is the velocity of the disc's material point at the contact, not of its centre: a
+    // rolling foot moves its centre by r * shin rate without slipping.
+    const int hip = model::dof_of_joint(hip_index(static_cast<Side>(s)));
+    const double shin_rate = qd[kDofPitch] + qd[hip] + qd[hip + 1];
+    diag_.foot_xd_mps[s] =
+        (planar_data_.foot_jacobian[s].row(0) * qd)(0) - planar_.foot_radius_m * shin_rate;
+    diag_.terrain_under_foot[s] = material_at(params_.terrain, diag_.foot_x_m[s]);
+  }
+  for (int a = 0; a < 2; ++a) {
+    const PropellerState& ps = rig_.state(static_cast<PropellerAxis>(a));
+    diag_.push_request_N[a] = ps.request_N;
+    diag_.push_force_N[a] = ps.force_N;
+    diag_.push_throttle[a] = ps.throttle;
+  }
   for (int j = 0; j < kNumJoints; ++j) {
     const int dof = model::dof_of_joint(j);
     const double v = d->ctrl[j];
@@ -267,6 +306,8 @@ void MujocoBackend::write(const JointCommand& command) {
         static_cast<float>(command.kd_Nms_per_rad[j]), static_cast<float>(command.tau_ff_Nm[j])};
   }
   diag_.servo_flags = 0;
+  // Terrain near the robot into the model (moves only pieces no foot can reach yet).
+  track_.update(model_.get(), data_->qpos[kDofX]);
   for (int i = 0; i < substeps_; ++i) physics_step();
   update_truth();
 }

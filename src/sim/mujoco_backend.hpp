@@ -20,7 +20,9 @@
 #include "model/planar_model.hpp"
 #include "model/robot_description.hpp"
 #include "sim/mujoco_loader.hpp"
+#include "sim/propellers.hpp"
 #include "sim/sensor_models.hpp"
+#include "sim/terrain.hpp"
 
 namespace stride::sim {
 
@@ -45,6 +47,8 @@ struct SimParams {
   double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
   double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
   StartParams start;
+  TerrainParams terrain;
+  DisturbanceParams disturbances;
 };
 
 /// Reads `sim` (physics, sensors, start) given the controller's period.
@@ -62,8 +66,11 @@ class MujocoBackend final : public Backend {
 
   const mjModel* model() const { return model_.get(); }
   const mjData* data() const { return data_.get(); }
-  /// Applies an external force (N) on the pelvis at the pitch axis for the next control period.
+  /// Adds an external force (N) on the pelvis at the pitch axis, on top of the propellers, for
+  /// the following control periods (e.g. a viewer's interactive push).
   void set_pelvis_force(double fx_N, double fz_N) { pelvis_force_ = {fx_N, fz_N}; }
+  const TerrainParams& terrain() const { return params_.terrain; }
+  const DisturbanceRig& disturbance_rig() const { return rig_; }
   /// True once the operator has let go of the robot.
   bool released() const { return released_; }
   /// Physics steps per control period.
@@ -78,6 +85,7 @@ class MujocoBackend final : public Backend {
   SimParams params_;
   model::PlanarModel planar_;
   model::ModelData planar_data_;
+  TerrainTrack track_;  // before model_: the model is built from its XML
   MjModelPtr model_;
   MjDataPtr data_;
   int substeps_ = 1;
@@ -89,6 +97,7 @@ class MujocoBackend final : public Backend {
   PelvisImuModel imu_;
   BoomSpeedModel boom_speed_;
   std::array<ContactSwitchModel, 2> switches_;
+  DisturbanceRig rig_;
   std::array<servo::ServoCommand, kNumJoints> servo_cmd_{};
   Diagnostics diag_;
   std::array<double, 2> pelvis_force_{};

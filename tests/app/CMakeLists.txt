@@ -9,3 +9,18 @@ stride_add_test(cli_test SOURCES cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
 add_dependencies(cli_test stride)
 # --- end cli_test ---
+# --- sweep_test: `stride sweep` end to end (table, resume, fail-fast validation, shards, Ctrl-C) ---
+stride_add_test(sweep_test SOURCES sweep_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(sweep_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
+add_dependencies(sweep_test stride)
+# --- end sweep_test ---
+# --- report_test: `stride report` end to end (run and sweep folders, PNG/SVG, index.html, exit codes) ---
+stride_add_test(report_test SOURCES report_test.cpp)
+target_compile_definitions(report_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
+add_dependencies(report_test stride)
+# The report in a real browser: headless chromium loads index.html and every figure (skipped
+# with exit code 77 without /usr/bin/chromium or python3-matplotlib).
+add_test(NAME report_browser_test
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.sh $<TARGET_FILE:stride>)
+set_tests_properties(report_browser_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# --- end report_test ---

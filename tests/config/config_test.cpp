@@ -122,3 +122,32 @@ TEST(Config, MissingFileAndBadYaml) {
 
 }  // namespace
 }  // namespace stride::config
+
+namespace stride::config {
+namespace {
+
+TEST(Config, ListsOfSectionsAreAddressableAndChecked) {
+  auto c = Config::from_string(
+      "d: {items: [{type: step, f: 3.0}, {type: pulse, f: 1.0}], none: []}", "t.yaml");
+  const auto items = c.section("d").list("items");
+  ASSERT_EQ(items.size(), 2u);
+  EXPECT_EQ(items[0].path(), "d.items.0");
+  EXPECT_EQ(items[1].choice("type", {"step", "pulse"}), "pulse");
+  c.set("d.items.0.f", "5");
+  EXPECT_DOUBLE_EQ(c.section("d").list("items")[0].number("f", 0, 10), 5.0);
+  EXPECT_TRUE(c.section("d").list("none").empty());
+  // items.0.type was not read: a typo'd or forgotten key in a list entry is still caught.
+  try {
+    c.section("d").list("items")[1].number("f", 0, 10);
+    c.check_all_used();
+    FAIL() << "expected an unknown-key error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("d.items.0.type: unknown key"));
+  }
+  EXPECT_THROW(c.set("d.items.5.f", "1"), ConfigError);
+  EXPECT_THAT(error_of([&] { c.section("d").list("items")[0].number("f", 0, 1); }),
+              HasSubstr("--set: d.items.0.f"));
+}
+
+}  // namespace
+}  // namespace stride::config

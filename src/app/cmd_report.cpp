@@ -1,0 +1,151 @@
+// `stride report <run-or-sweep-dir> [--out DIR]`: figures (PNG + SVG) and a self-contained
+// index.html, drawn by tools/report/stride_report.py with Debian's python3-matplotlib. This file
+// only checks the folder and the Python installation, finds the script and runs it.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "app/commands.hpp"
+
+namespace stride::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Debian's interpreter, on purpose: a python3 earlier on PATH (pyenv, venv) lacks matplotlib.
+constexpr const char* kPython = "/usr/bin/python3";
+constexpr const char* kScript = "report/stride_report.py";
+constexpr const char* kUsage =
+    "usage: stride report <run-or-sweep-dir> [--out DIR] [--window-start S] [--window S]";
+// The generator failed in a way that is not bad input (a bug): its traceback is on stderr.
+constexpr int kGeneratorFailed = 3;
+
+class ArgError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ReportArgs {
+  std::string dir;
+  std::vector<std::string> passthrough;  ///< options handed to the script as given
+};
+
+void check_number(const std::string& opt, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno != 0 || v < 0.0) {
+    throw ArgError(opt + " " + text + ": expected a number of seconds >= 0");
+  }
+}
+
+ReportArgs parse_args(const std::vector<std::string>& args) {
+  ReportArgs r;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const bool takes_value = a == "--out" || a == "--window-start" || a == "--window";
+    if (takes_value) {
+      if (i + 1 >= args.size()) throw ArgError(a + ": needs a value (" + kUsage + ")");
+      const std::string& v = args[++i];
+      if (a != "--out") check_number(a, v);
+      r.passthrough.insert(r.passthrough.end(), {a, v});
+    } else if (a.starts_with("--")) {
+      throw ArgError(a + ": unknown option (" + kUsage + ")");
+    } else if (r.dir.empty()) {
+      r.dir = a;
+    } else {
+      throw ArgError(a + ": unexpected argument (one folder per report)");
+    }
+  }
+  if (r.dir.empty()) throw ArgError(std::string("missing <run-or-sweep-dir> (") + kUsage + ")");
+  return r;
+}
+
+/// The report script: the source tree's (compile definition), else one next to the executable
+/// (build/<preset>/stride -> ../../tools, or an installed ../share/stride/tools).
+std::optional<fs::path> find_script() {
+  std::vector<fs::path> candidates = {fs::path(STRIDE_TOOLS_DIR) / kScript};
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path dir = exe.parent_path();
+    candidates.push_back(dir / ".." / ".." / "tools" / kScript);
+    candidates.push_back(dir / ".." / "share" / "stride" / "tools" / kScript);
+  }
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c, ec)) return fs::weakly_canonical(c, ec);
+  }
+  return std::nullopt;
+}
+
+/// Runs argv[0] with MPLBACKEND=Agg and returns its exit code (-1: could not start or was
+/// killed). With quiet, the child's stdout and stderr go to /dev/null.
+int run_process(const std::vector<std::string>& argv, bool quiet) {
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    if (quiet) {
+      std::FILE* null = std::fopen("/dev/null", "w");
+      if (null != nullptr) {
+        dup2(fileno(null), STDOUT_FILENO);
+        dup2(fileno(null), STDERR_FILENO);
+      }
+    }
+    setenv("MPLBACKEND", "Agg", 1);
+    std::vector<char*> cargv;
+    for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+    cargv.push_back(nullptr);
+    execv(cargv[0], cargv.data());
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+int cmd_report(const std::vector<std::string>& args) {
+  try {
+    const ReportArgs a = parse_args(args);
+    if (!fs::is_directory(a.dir)) throw ArgError(a.dir + ": no such directory");
+    if (!fs::is_regular_file(fs::path(a.dir) / "summary.json") &&
+        !fs::is_regular_file(fs::path(a.dir) / "table.csv")) {
+      throw ArgError(a.dir + ": no summary.json (run folder) or table.csv (sweep folder)");
+    }
+    if (run_process({kPython, "-c", "import matplotlib, numpy"}, true) != 0) {
+      throw ArgError(std::string(kPython) +
+                     " cannot import matplotlib/numpy; install the Debian packages: "
+                     "apt-get install python3-matplotlib python3-numpy");
+    }
+    const auto script = find_script();
+    if (!script) {
+      throw ArgError(std::string("cannot find tools/") + kScript + " (looked in " +
+                     STRIDE_TOOLS_DIR + " and next to the executable)");
+    }
+    std::vector<std::string> argv = {kPython, script->string(), a.dir};
+    argv.insert(argv.end(), a.passthrough.begin(), a.passthrough.end());
+    const int rc = run_process(argv, false);
+    if (rc == 0 || rc == 2) return rc;  // 2: the script printed its one-line reason
+    std::fprintf(stderr, "stride report: %s failed (exit %d)\n", script->c_str(), rc);
+    return kGeneratorFailed;
+  } catch (const ArgError& e) {
+    std::fprintf(stderr, "stride report: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace stride::app

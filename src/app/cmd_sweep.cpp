@@ -1,0 +1,237 @@
+// `stride sweep <sweep.yaml>`: a grid of simulation runs in parallel child processes, resumable,
+// shardable over machines, merged into one table. See docs/sweep.md.
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include "app/commands.hpp"
+#include "app/sweep_command.hpp"
+#include "app/sweep_runner.hpp"
+#include "app/sweep_spec.hpp"
+#include "app/sweep_table.hpp"
+#include "config/config.hpp"
+#include "runtime/scenario.hpp"
+
+namespace stride::app {
+namespace {
+
+namespace fs = std::filesystem;
+using config::ConfigError;
+
+struct SweepOptions {
+  std::string sweep_file;
+  std::string out_dir;
+  int jobs = 0;  // 0: one per hardware thread
+  int shard_index = 0;
+  int shard_count = 1;
+  bool log = true;
+  bool dry_run = false;
+  bool collect = false;
+};
+
+int parse_int(const std::string& opt, const std::string& text, int min, int max) {
+  int v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || v < min || v > max) {
+    throw ConfigError(opt + " " + text + ": must be an integer in [" + std::to_string(min) + ", " +
+                      std::to_string(max) + "]");
+  }
+  return v;
+}
+
+SweepOptions parse_options(const std::vector<std::string>& args) {
+  SweepOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* opt) -> std::string {
+      if (i + 1 >= args.size()) throw ConfigError(std::string(opt) + ": needs a value");
+      return args[++i];
+    };
+    if (a == "--out") {
+      o.out_dir = value("--out");
+    } else if (a == "--jobs") {
+      o.jobs = parse_int("--jobs", value("--jobs"), 1, 4096);
+    } else if (a == "--shard") {
+      const std::string s = value("--shard");
+      const auto slash = s.find('/');
+      if (slash == std::string::npos) throw ConfigError("--shard " + s + ": expected I/N");
+      o.shard_count = parse_int("--shard", s.substr(slash + 1), 1, 1000000);
+      o.shard_index = parse_int("--shard", s.substr(0, slash), 0, o.shard_count - 1);
+    } else if (a == "--no-log") {
+      o.log = false;
+    } else if (a == "--dry-run") {
+      o.dry_run = true;
+    } else if (a == "--collect") {
+      o.collect = true;
+    } else if (a.starts_with("--")) {
+      throw ConfigError(a + ": unknown option (see: stride help)");
+    } else if (o.sweep_file.empty()) {
+      o.sweep_file = a;
+    } else {
+      throw ConfigError(a + ": unexpected argument (one sweep file per run)");
+    }
+  }
+  if (o.sweep_file.empty()) throw ConfigError("missing <sweep.yaml> (see: stride help)");
+  if (o.jobs == 0) o.jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return o;
+}
+
+// The child of a --no-log sweep: `stride sim --no-log` writes no run folder at all, but a cell
+// needs config.yaml and summary.json, so this runs the simulation without the per-cycle CSV
+// and writes what `stride sim --out` writes except cycles.csv.
+//   stride sweep --run-cell <scenario.yaml> [--set key=value]... --out DIR
+int run_cell(const std::vector<std::string>& args) {
+  try {
+    std::string scenario_path, out_dir;
+    std::vector<runtime::Override> sets;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if ((a == "--set" || a == "--out") && i + 1 >= args.size()) {
+        throw ConfigError(a + ": needs a value");
+      }
+      if (a == "--set") {
+        const std::string kv = args[++i];
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) throw ConfigError("--set " + kv + ": key=value");
+        sets.push_back({kv.substr(0, eq), kv.substr(eq + 1), "--set"});
+      } else if (a == "--out") {
+        out_dir = args[++i];
+      } else if (scenario_path.empty() && !a.starts_with("--")) {
+        scenario_path = a;
+      } else {
+        throw ConfigError(a + ": unexpected argument");
+      }
+    }
+    if (scenario_path.empty() || out_dir.empty()) {
+      throw ConfigError("usage: stride sweep --run-cell <scenario.yaml> [--set k=v]... --out DIR");
+    }
+    const runtime::Scenario scenario = runtime::load_scenario(scenario_path, sets);
+    fs::create_directories(out_dir);
+    std::ofstream(fs::path(out_dir) / "config.yaml") << scenario.config.to_yaml();
+    const runtime::RunOutput out = runtime::run_simulation(scenario, "");
+    const auto& s = out.summary;
+    std::ofstream(fs::path(out_dir) / "report.md") << runtime::summary_markdown(scenario, s);
+    // Last, as in run_simulation: a summary.json means the run finished.
+    std::ofstream(fs::path(out_dir) / "summary.json") << runtime::summary_json(scenario, s);
+    std::printf("%s: %s after %.1f s, %d steps, v = %.3f m/s (desired %.3f) -> %s\n",
+                scenario.name.c_str(), s.fell ? "FELL" : "walked", s.duration_s, s.steps,
+                s.mean_velocity_mps, s.velocity_desired_mps, out_dir.c_str());
+    return s.fell ? 1 : 0;
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "stride sweep --run-cell: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride sweep --run-cell: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+std::vector<std::string> child_args(const sweep::Cell& cell, const fs::path& dir, bool log) {
+  std::vector<std::string> args;
+  if (log) {
+    args = {"sim", cell.scenario->path.string()};
+  } else {
+    args = {"sweep", "--run-cell", cell.scenario->path.string()};
+  }
+  for (auto& a : sweep::override_args(cell)) args.push_back(std::move(a));
+  args.push_back("--out");
+  args.push_back(dir.string());
+  return args;
+}
+
+int run_sweep(const SweepOptions& opt) {
+  const sweep::Spec spec = sweep::load_spec(opt.sweep_file);
+  // Every cell is loaded here, so a typo in any of them stops the sweep before the first run.
+  const std::vector<sweep::Cell> cells = sweep::expand_cells(spec);
+  const fs::path dir = fs::absolute(opt.out_dir.empty() ? fs::path("runs") / "sweeps" / spec.name
+                                                        : fs::path(opt.out_dir));
+  const bool sharded = opt.shard_count > 1;
+  const std::string label = spec.name + (sharded ? " shard " + std::to_string(opt.shard_index) +
+                                                       "/" + std::to_string(opt.shard_count)
+                                                 : "");
+
+  if (opt.collect && !opt.dry_run) {
+    const sweep::TableCounts counts = sweep::write_table(spec, cells, dir);
+    std::printf("%s: collected %zu of %zu cells (%zu without a result) -> %s\n", spec.name.c_str(),
+                counts.rows, cells.size(), counts.missing, (dir / "table.csv").c_str());
+    return 0;
+  }
+
+  std::vector<const sweep::Cell*> mine;
+  std::vector<sweep::Job> jobs;
+  std::size_t skipped = 0;
+  for (const auto& cell : cells) {
+    if (cell.index % static_cast<std::size_t>(opt.shard_count) !=
+        static_cast<std::size_t>(opt.shard_index)) {
+      continue;
+    }
+    mine.push_back(&cell);
+    const fs::path cdir = sweep::cell_dir(dir, cell);
+    const bool done = sweep::cell_status(cell, cdir).state == sweep::CellState::kDone;
+    if (opt.dry_run) {
+      std::printf("%zu\t%s\t%s\n", cell.index, cell.id.c_str(), done ? "up to date" : "to run");
+    }
+    if (done) {
+      ++skipped;
+    } else {
+      jobs.push_back({cell.id, cdir, child_args(cell, cdir, opt.log)});
+    }
+  }
+  if (opt.dry_run) {
+    std::fprintf(stderr, "%s: %zu of %zu cells, %zu to run, %zu up to date -> %s\n", label.c_str(),
+                 mine.size(), cells.size(), jobs.size(), skipped, dir.c_str());
+    return 0;
+  }
+
+  std::fprintf(stderr, "sweep %s: %zu cells, %zu to run, skipped %zu (up to date), %d jobs -> %s\n",
+               label.c_str(), mine.size(), jobs.size(), skipped, opt.jobs, dir.c_str());
+  std::map<std::string, const sweep::Cell*> by_id;
+  for (const auto* c : mine) by_id[c->id] = c;
+  sweep::RunOptions run_options;
+  run_options.jobs = opt.jobs;
+  run_options.total = mine.size();
+  run_options.skipped = skipped;
+  const sweep::RunReport report =
+      sweep::run_jobs(jobs, run_options, [&](const sweep::Job& job, const sweep::JobResult& r) {
+        sweep::write_cell_record(*by_id.at(job.id), job.dir, r.exit_code);
+      });
+
+  std::size_t fell = 0, failed = 0;
+  for (const auto& r : report.finished) {
+    fell += r.exit_code == 1;
+    failed += r.exit_code != 0 && r.exit_code != 1;
+  }
+  // Every shard merges whatever cells exist, so the last shard to finish leaves the full table.
+  const sweep::TableCounts counts = sweep::write_table(spec, cells, dir);
+  std::printf(
+      "%s: %zu cells, ran %zu, skipped %zu (up to date), %zu fell, %zu failed%s -> %s (%zu of "
+      "%zu cells)\n",
+      label.c_str(), mine.size(), report.finished.size(), skipped, fell, failed,
+      report.interrupted ? ", INTERRUPTED" : "", (dir / "table.csv").c_str(), counts.rows,
+      cells.size());
+  if (report.interrupted) return 130;
+  return failed > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+int cmd_sweep(const std::vector<std::string>& args) {
+  if (!args.empty() && args[0] == "--run-cell") {
+    return run_cell(std::vector<std::string>(args.begin() + 1, args.end()));
+  }
+  try {
+    return run_sweep(parse_options(args));
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "stride sweep: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride sweep: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace stride::app

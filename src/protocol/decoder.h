@@ -1,0 +1,214 @@
+// Streaming frame decoder: one byte at a time, for the AVR main loop (fed from the UART ISR's ring
+// buffer) and for the host's read loop. Constant work per byte (one COBS step and one CRC step),
+// plus one payload parse when a frame completes; no heap, one 120-byte buffer.
+//
+// Every 0x00 ends exactly one decode attempt, so the decoder resynchronises on the first
+// delimiter after any garbage: bytes before it are rejected as one frame (and counted once), the
+// next frame decodes normally. Garbage *without* a 0x00 merges with the frame that follows it, and
+// both are lost together; that is why senders may put a 0x00 in front of their first frame.
+//
+// Checks, in this order, each with its own counter: overflow (too_long), COBS structure (bad_cobs),
+// minimum size (too_short), CRC (bad_crc), protocol version (bad_version), known type (bad_type),
+// payload length vs header and vs type (bad_length), field values (bad_value). The CRC is checked
+// before any header field is trusted.
+//
+// Freestanding (as src/control/servo): C++11 subset, no std::, no heap, no exceptions.
+#pragma once
+
+#include <stdint.h>  // C header on purpose: avr-libc has no <cstdint>
+
+#include "protocol/crc16.h"
+#include "protocol/messages.h"
+
+namespace stride {
+namespace protocol {
+
+/// What one decoder_push() did.
+enum DecodeResult : uint8_t {
+  kDecodePending = 0,  ///< byte consumed inside a frame
+  kDecodeEmpty,        ///< a delimiter with nothing before it (idle line, leading 0x00): ignored
+  kDecodeAccepted,     ///< a valid frame completed; decoder.msg holds it
+  kRejectTooLong,      ///< more than kMaxRawBytes decoded bytes
+  kRejectCobs,         ///< a COBS code pointed past the delimiter (truncated frame)
+  kRejectTooShort,     ///< fewer bytes than header + CRC
+  kRejectCrc,          ///< CRC mismatch
+  kRejectVersion,      ///< CRC fine, protocol version differs from kProtocolVersion
+  kRejectType,         ///< unknown message type
+  kRejectLength,       ///< header length disagrees with the frame or with the type's size
+  kRejectValue,        ///< a field holds a value the wire refuses (mode, mask, NaN, watchdog 0)
+};
+
+/// Counters of a decoder, since reset. uint32_t: at 1 kHz they wrap after 49 days.
+struct DecoderStats {
+  uint32_t accepted;
+  uint32_t too_long;
+  uint32_t bad_cobs;
+  uint32_t too_short;
+  uint32_t bad_crc;
+  uint32_t bad_version;
+  uint32_t bad_type;
+  uint32_t bad_length;
+  uint32_t bad_value;
+  /// Frames missing between accepted ones, from sequence gaps (not a rejection).
+  uint32_t seq_lost;
+  /// Accepted frames whose seq did not move forward by 1..32767: a repeated frame or a restarted
+  /// sender (not a rejection; the seq bookkeeping restarts from the new value).
+  uint32_t seq_jumps;
+};
+
+/// Sum of all rejection counters.
+inline uint32_t rejected_total(const DecoderStats& s) {
+  return s.too_long + s.bad_cobs + s.too_short + s.bad_crc + s.bad_version + s.bad_type +
+         s.bad_length + s.bad_value;
+}
+
+/// Decoder state. Zero-initialise it (`Decoder d = {};`, or a static) or call decoder_reset().
+struct Decoder {
+  uint8_t buf[kMaxRawBytes];  ///< decoded bytes of the frame in progress
+  uint8_t len;                ///< bytes in buf
+  uint8_t block_left;         ///< data bytes left in the current COBS block; 0: next is a code
+  uint8_t block_code;         ///< code of the current block; 0 before the frame's first code
+  uint8_t overflow;           ///< 1 once the frame outgrew buf: drop bytes until the delimiter
+  uint16_t crc;               ///< CRC of buf[0 .. len - 2): lags the CRC field's two bytes
+  uint8_t have_seq;           ///< 1 once a frame was accepted (last_seq is meaningful)
+  uint16_t last_seq;          ///< seq of the last accepted frame
+  Message msg;                ///< the last accepted message (valid once stats.accepted > 0)
+  DecoderStats stats;
+};
+
+/// Back to the power-on state: no frame in progress, counters and last message cleared.
+inline void decoder_reset(Decoder& d) { __builtin_memset(&d, 0, sizeof d); }
+
+/// Sequence distance from prev to seq modulo 2^16 (1 = the next frame).
+inline uint16_t seq_delta(uint16_t prev, uint16_t seq) { return static_cast<uint16_t>(seq - prev); }
+
+namespace detail {
+
+inline void decoder_append(Decoder& d, uint8_t byte) {
+  if (d.len >= kMaxRawBytes) {
+    d.overflow = 1;
+    return;
+  }
+  d.buf[d.len] = byte;
+  ++d.len;
+  // The last two bytes of a frame are its CRC, so the register runs two bytes behind: once a
+  // third byte arrives, the first one is certainly not part of the CRC field.
+  if (d.len >= 3) d.crc = crc16_update(d.len == 3 ? kCrcInit : d.crc, d.buf[d.len - 3]);
+}
+
+/// Judges the completed frame in d.buf; on success parses it into d.msg.
+inline DecodeResult decoder_finish(Decoder& d) {
+  if (d.overflow) return kRejectTooLong;
+  if (d.block_left != 0) return kRejectCobs;
+  if (d.len < kHeaderBytes + kCrcBytes) return kRejectTooShort;
+  const uint16_t crc_rx = static_cast<uint16_t>(d.buf[d.len - 2] | (d.buf[d.len - 1] << 8));
+  if (crc_rx != d.crc) return kRejectCrc;
+  if (d.buf[0] != kProtocolVersion) return kRejectVersion;
+  const uint8_t type = d.buf[1];
+  const int16_t expected_len = payload_size(type);
+  if (expected_len < 0) return kRejectType;
+  const uint8_t payload_len = d.buf[4];
+  if (payload_len != d.len - kHeaderBytes - kCrcBytes || payload_len != expected_len) {
+    return kRejectLength;
+  }
+  const uint8_t* payload = d.buf + kHeaderBytes;
+  if (!payload_values_valid(type, payload)) return kRejectValue;
+
+  d.msg.type = type;
+  d.msg.seq = static_cast<uint16_t>(d.buf[2] | (d.buf[3] << 8));
+  Reader r = {payload};
+  switch (type) {
+    case kMsgJointCommand:
+      read_payload(r, d.msg.body.joint_command);
+      break;
+    case kMsgTelemetry:
+      read_payload(r, d.msg.body.telemetry);
+      break;
+    case kMsgSetZero:
+      read_payload(r, d.msg.body.set_zero);
+      break;
+    case kMsgConfig:
+      read_payload(r, d.msg.body.config);
+      break;
+    default:  // Arm, Disarm, Heartbeat: no payload
+      break;
+  }
+  if (d.have_seq) {
+    const uint16_t delta = seq_delta(d.last_seq, d.msg.seq);
+    if (delta >= 1 && delta < 0x8000u) {
+      d.stats.seq_lost += static_cast<uint16_t>(delta - 1);
+    } else {
+      ++d.stats.seq_jumps;
+    }
+  }
+  d.have_seq = 1;
+  d.last_seq = d.msg.seq;
+  return kDecodeAccepted;
+}
+
+inline void count(DecoderStats& s, DecodeResult r) {
+  switch (r) {
+    case kDecodeAccepted:
+      ++s.accepted;
+      break;
+    case kRejectTooLong:
+      ++s.too_long;
+      break;
+    case kRejectCobs:
+      ++s.bad_cobs;
+      break;
+    case kRejectTooShort:
+      ++s.too_short;
+      break;
+    case kRejectCrc:
+      ++s.bad_crc;
+      break;
+    case kRejectVersion:
+      ++s.bad_version;
+      break;
+    case kRejectType:
+      ++s.bad_type;
+      break;
+    case kRejectLength:
+      ++s.bad_length;
+      break;
+    case kRejectValue:
+      ++s.bad_value;
+      break;
+    default:  // pending, empty: not frames
+      break;
+  }
+}
+
+}  // namespace detail
+
+/// Feeds one received byte. Returns kDecodeAccepted when it completed a valid frame (then d.msg
+/// holds the message until the next accepted frame), a kReject* reason when it completed an
+/// invalid one (d.msg keeps the previous good message), else kDecodePending / kDecodeEmpty.
+inline DecodeResult decoder_push(Decoder& d, uint8_t byte) {
+  if (byte == 0x00) {
+    const bool empty = d.block_code == 0 && !d.overflow;
+    const DecodeResult r = empty ? kDecodeEmpty : detail::decoder_finish(d);
+    detail::count(d.stats, r);
+    d.len = 0;
+    d.block_left = 0;
+    d.block_code = 0;
+    d.overflow = 0;
+    return r;
+  }
+  if (d.overflow) return kDecodePending;
+  if (d.block_left == 0) {
+    // A code byte. The previous block (if any, and shorter than 254 bytes) ended in a 0x00 that
+    // COBS removed; the frame's last block does not, which is why the zero is added only now.
+    if (d.block_code != 0 && d.block_code != 0xFF) detail::decoder_append(d, 0x00);
+    d.block_code = byte;
+    d.block_left = static_cast<uint8_t>(byte - 1);
+  } else {
+    detail::decoder_append(d, byte);
+    --d.block_left;
+  }
+  return kDecodePending;
+}
+
+}  // namespace protocol
+}  // namespace stride
