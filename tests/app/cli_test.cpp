@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,44 +24,17 @@ using ::testing::StartsWith;
 const fs::path kConfigDir = STRIDE_CONFIG_DIR;
 const std::string kRigidWalk = (kConfigDir / "scenarios" / "rigid_walk.yaml").string();
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int CountLines(const std::string& text) {
-  int n = 0;
-  for (char c : text) n += c == '\n';
-  return n;
-}
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out;  ///< stdout
-  std::string err;  ///< stderr
-};
+using stride::testing_support::CliRun;
+using stride::testing_support::CountLines;
+using stride::testing_support::ReadFile;
 
 class CliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    work = fs::path(::testing::TempDir()) / "stride_cli_test" / info->name();
-    fs::remove_all(work);
-    fs::create_directories(work);
-  }
+  void SetUp() override { work = stride::testing_support::FreshTestDir("stride_cli_test"); }
 
   /// Runs `stride <args>` in the scratch directory (the shell does the quoting of `args`).
   CliRun Stride(const std::string& args) const {
-    const std::string cmd = "cd '" + work.string() + "' && '" + STRIDE_EXE + "' " + args +
-                            " > stdout.txt 2> stderr.txt";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadFile(work / "stdout.txt");
-    r.err = ReadFile(work / "stderr.txt");
-    return r;
+    return stride::testing_support::RunStride(work, args);
   }
 
   /// A one-line error on stderr, nothing on stdout, exit code 2.

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -29,18 +31,9 @@ const std::vector<std::string> kRunFigures = {"fig5_output_tracking", "fig5_join
 constexpr std::uintmax_t kMinPngBytes = 10000;  // a blank or broken figure is far smaller
 constexpr std::uint32_t kMinPngSide = 200;      // pixels
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int CountLines(const std::string& text) {
-  int n = 0;
-  for (char c : text) n += c == '\n';
-  return n;
-}
+using stride::testing_support::CliRun;
+using stride::testing_support::CountLines;
+using stride::testing_support::ReadFile;
 
 int CountOccurrences(const std::string& text, const std::string& what) {
   int n = 0;
@@ -96,31 +89,13 @@ void ExpectIndexShows(const fs::path& dir, const std::vector<std::string>& figur
   EXPECT_THAT(html, ::testing::Not(HasSubstr("https://")));
 }
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;  ///< stdout
-  std::string err;  ///< stderr
-};
-
 class ReportTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    work = fs::path(::testing::TempDir()) / "stride_report_test" / info->name();
-    fs::remove_all(work);
-    fs::create_directories(work);
-  }
+  void SetUp() override { work = stride::testing_support::FreshTestDir("stride_report_test"); }
 
   /// Runs `[env] stride <args>` in the scratch directory (the shell does the quoting).
   CliRun Stride(const std::string& args, const std::string& env = "") const {
-    const std::string cmd = "cd '" + work.string() + "' && " + env + " '" + STRIDE_EXE + "' " +
-                            args + " > stdout.txt 2> stderr.txt";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadFile(work / "stdout.txt");
-    r.err = ReadFile(work / "stderr.txt");
-    return r;
+    return stride::testing_support::RunStride(work, args, env);
   }
 
   static void ExpectBadInput(const CliRun& r) {

@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -26,43 +28,16 @@ using json = nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int CountLines(const std::string& text) {
-  int n = 0;
-  for (char c : text) n += c == '\n';
-  return n;
-}
-
-struct SweepRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using stride::testing_support::CliRun;
+using stride::testing_support::CountLines;
+using stride::testing_support::ReadFile;
 
 class SweepTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    work = fs::path(::testing::TempDir()) / "stride_sweep_test" / info->name();
-    fs::remove_all(work);
-    fs::create_directories(work);
-  }
+  void SetUp() override { work = stride::testing_support::FreshTestDir("stride_sweep_test"); }
 
-  SweepRun Stride(const std::string& args) const {
-    const std::string cmd = "cd '" + work.string() + "' && '" + STRIDE_EXE + "' " + args +
-                            " > stdout.txt 2> stderr.txt";
-    const int status = std::system(cmd.c_str());
-    SweepRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadFile(work / "stdout.txt");
-    r.err = ReadFile(work / "stderr.txt");
-    return r;
+  CliRun Stride(const std::string& args) const {
+    return stride::testing_support::RunStride(work, args);
   }
 
   /// Writes sweep.yaml (scenario rigid_walk by name) with the given parameters block.
@@ -96,7 +71,7 @@ json WithoutWallTime(json table) {
 
 TEST_F(SweepTest, RunsCellsWritesTableAndResumesWithoutRerunning) {
   WriteSweep(kTwoSpeeds);
-  SweepRun r = Stride("sweep sweep.yaml --no-log --out out");
+  CliRun r = Stride("sweep sweep.yaml --no-log --out out");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(CountLines(r.out), 1) << r.out;
   EXPECT_THAT(r.out, HasSubstr("ran 2, skipped 0"));
@@ -159,7 +134,7 @@ TEST_F(SweepTest, ChangedDurationRerunsCellsWithTheSameIds) {
   WriteSweep(kTwoSpeeds);
   ASSERT_EQ(Stride("sweep sweep.yaml --no-log --out out").exit_code, 0);
   WriteSweep(kTwoSpeeds, "seeds: [1]\n  duration_s: 2\n");
-  const SweepRun r = Stride("sweep sweep.yaml --no-log --out out");
+  const CliRun r = Stride("sweep sweep.yaml --no-log --out out");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("ran 2, skipped 0"));
   EXPECT_NEAR(Table("out")["rows"][0]["duration_s"].get<double>(), 2.0, 1e-9);
@@ -168,7 +143,7 @@ TEST_F(SweepTest, ChangedDurationRerunsCellsWithTheSameIds) {
 TEST_F(SweepTest, MisspelledParameterKeyFailsBeforeAnyCellRuns) {
   // The first value is valid in every respect; only the second parameter's key is wrong.
   WriteSweep(std::string(kTwoSpeeds) + "    controller.hlip.z0: [0.3]\n");
-  const SweepRun r = Stride("sweep sweep.yaml --no-log --out out");
+  const CliRun r = Stride("sweep sweep.yaml --no-log --out out");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
@@ -197,7 +172,7 @@ TEST_F(SweepTest, BadSweepFileAndArgumentsExitTwoWithOneLine) {
   };
   for (const auto& c : cases) {
     std::ofstream(work / "bad.yaml") << "sweep:\n" << c.sweep;
-    const SweepRun r = Stride("sweep bad.yaml --out out " + c.args);
+    const CliRun r = Stride("sweep bad.yaml --out out " + c.args);
     EXPECT_EQ(r.exit_code, 2) << c.sweep << c.args;
     EXPECT_EQ(CountLines(r.err), 1) << r.err;
     EXPECT_THAT(r.err, HasSubstr(c.expect));
@@ -207,7 +182,7 @@ TEST_F(SweepTest, BadSweepFileAndArgumentsExitTwoWithOneLine) {
 
 TEST_F(SweepTest, DryRunListsCellsAndRunsNothing) {
   WriteSweep(kTwoSpeeds, "seeds: [1, 2, 3]\n  duration_s: 3\n");
-  const SweepRun r = Stride("sweep sweep.yaml --dry-run --out out");
+  const CliRun r = Stride("sweep sweep.yaml --dry-run --out out");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(CountLines(r.out), 6) << r.out;
   EXPECT_THAT(r.out, HasSubstr("0\trigid_walk__velocity_desired_mps=0.1__seed1\tto run\n"));
@@ -221,7 +196,7 @@ TEST_F(SweepTest, ShardsPlusCollectEqualTheUnshardedTable) {
              "seeds: [4]\n  duration_s: 2\n");
   ASSERT_EQ(Stride("sweep sweep.yaml --no-log --out whole").exit_code, 0);
 
-  SweepRun r = Stride("sweep sweep.yaml --no-log --out sharded --shard 0/2 --jobs 1");
+  CliRun r = Stride("sweep sweep.yaml --no-log --out sharded --shard 0/2 --jobs 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("2 cells, ran 2"));
   EXPECT_EQ(Table("sharded")["rows"].size(), 2u) << "each shard merges what exists";
@@ -243,7 +218,7 @@ TEST_F(SweepTest, ShardsPlusCollectEqualTheUnshardedTable) {
 // Without --no-log the children are `stride sim` itself, so the cells also hold cycles.csv.
 TEST_F(SweepTest, FallingCellIsRecordedAndDoesNotStopTheSweep) {
   WriteSweep("    controller.joint_pd.kp_hip_Nm_per_rad: [0, 40]\n");
-  const SweepRun r = Stride("sweep sweep.yaml --out out --jobs 2");
+  const CliRun r = Stride("sweep sweep.yaml --out out --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("1 fell, 0 failed"));
   const json table = Table("out");
@@ -288,7 +263,7 @@ TEST_F(SweepTest, InterruptKeepsFinishedCellsAndResumes) {
   EXPECT_GE(finished, 1u);
   EXPECT_LT(finished, 4u);
 
-  const SweepRun r = Stride("sweep sweep.yaml --no-log --out out --jobs 2");
+  const CliRun r = Stride("sweep sweep.yaml --no-log --out out --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("ran " + std::to_string(4 - finished) + ", skipped " +
                                std::to_string(finished)));
