@@ -70,6 +70,8 @@ class MujocoBackend final : public Backend {
   /// the following control periods (e.g. a viewer's interactive push).
   void set_pelvis_force(double fx_N, double fz_N) { pelvis_force_ = {fx_N, fz_N}; }
   const TerrainParams& terrain() const { return params_.terrain; }
+  /// The generated track (seeded from the run seed) whose pieces the model holds near the robot.
+  const TerrainTrack& terrain_track() const { return track_; }
   const DisturbanceRig& disturbance_rig() const { return rig_; }
   /// True once the operator has let go of the robot.
   bool released() const { return released_; }

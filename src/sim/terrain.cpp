@@ -94,8 +94,11 @@ TerrainTrack::TerrainTrack(const TerrainParams& p, std::uint64_t seed) : params_
     std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + i + 1);
     const double spacing = 2.0 * m.grain_radius_m;
     for (double gx = b.x_start_m + m.grain_radius_m; gx < b.x_end_m; gx += spacing) {
-      const double x = gx + (uniform01(rng) - 0.5) * 0.5 * spacing;
+      const double jitter = (uniform01(rng) - 0.5) * 0.5 * spacing;
       const double r = m.grain_radius_m * (0.8 + 0.4 * uniform01(rng));
+      // Jittered, but inside its block: a grain on a connector would give the connector this
+      // material's contact while material_at() reports rigid floor.
+      const double x = std::clamp(gx + jitter, b.x_start_m + r, b.x_end_m - r);
       const double top = m.grain_height_m * (0.6 + 0.4 * uniform01(rng));
       grains_.push_back({x, top - r, r, 0.0, b.material});
     }

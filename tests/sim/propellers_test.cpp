@@ -1,0 +1,468 @@
+// The disturbance rig (sim/propellers): thrust curve, DShot throttle of a force request, the
+// motors' first-order spin-up lag, the schedule shapes and the parsing of sim.propellers /
+// sim.disturbances.
+#include "sim/propellers.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+
+namespace stride::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr double kGramForceN = 9.80665e-3;
+constexpr double kDt = 0.0005;  // config/sim/default.yaml physics.timestep_s
+
+const std::filesystem::path kSimDefault =
+    std::filesystem::path(STRIDE_CONFIG_DIR) / "sim" / "default.yaml";
+
+/// config/sim/default.yaml (the sim tree at the root) with `disturbances` replaced.
+DisturbanceParams DefaultWith(const std::string& disturbances) {
+  config::Config c = config::Config::load_file(kSimDefault);
+  c.set("disturbances", disturbances);
+  return parse_disturbance_params(c.section(""));
+}
+
+/// A small `sim:` tree: the default rig and one schedule given as a YAML flow map body.
+std::string SimYaml(const std::string& schedule, const std::string& horizontal_direction = "1") {
+  return "sim:\n"
+         "  propellers:\n"
+         "    thrust_curve: {throttle: [48, 2047], thrust_gf: [0.0, 1271.51]}\n"
+         "    horizontal: {direction: " +
+         horizontal_direction +
+         ", time_constant_s: 0.05}\n"
+         "    vertical: {direction: 1, time_constant_s: 0.05}\n"
+         "  disturbances:\n" +
+         (schedule.empty() ? std::string("    []\n") : "    - {" + schedule + "}\n");
+}
+
+/// Parses SimYaml(...) and then rejects unread keys, as load_scenario does; returns the message
+/// of the ConfigError (empty if none was thrown).
+std::string ParseError(const std::string& yaml) {
+  try {
+    config::Config c = config::Config::from_string(yaml, "test.yaml");
+    (void)parse_disturbance_params(c.section("sim"));
+    c.check_all_used();
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// Steps the rig from t = 0 for `steps` physics steps; returns the horizontal state per step.
+std::vector<PropellerState> StepRig(DisturbanceRig& rig, int steps, PropellerAxis axis) {
+  std::vector<PropellerState> out;
+  for (int k = 0; k < steps; ++k) {
+    rig.step(k * kDt, kDt);
+    out.push_back(rig.state(axis));
+  }
+  return out;
+}
+
+// --- ThrustCurve -------------------------------------------------------------------------------
+
+ThrustCurve ThreePointCurve() { return {{48.0, 1000.0, 2047.0}, {0.0, 4.0, 12.0}}; }
+
+TEST(ThrustCurve, InterpolatesPiecewiseLinear) {
+  const ThrustCurve c = ThreePointCurve();
+  EXPECT_DOUBLE_EQ(c.thrust(48.0), 0.0);
+  EXPECT_DOUBLE_EQ(c.thrust(1000.0), 4.0);
+  EXPECT_DOUBLE_EQ(c.thrust(524.0), 2.0);
+  EXPECT_DOUBLE_EQ(c.thrust(1523.5), 8.0);
+  EXPECT_DOUBLE_EQ(c.thrust(2047.0), 12.0);
+  EXPECT_DOUBLE_EQ(c.max_thrust_N(), 12.0);
+}
+
+TEST(ThrustCurve, ThrottleForInvertsThrust) {
+  const ThrustCurve c = ThreePointCurve();
+  for (double f = 0.0; f <= 12.0; f += 0.25) {
+    EXPECT_NEAR(c.thrust(c.throttle_for(f)), f, 1e-9) << "thrust " << f;
+  }
+  for (double u = 48.0; u <= 2047.0; u += 37.0) {
+    EXPECT_NEAR(c.throttle_for(c.thrust(u)), u, 1e-9) << "throttle " << u;
+  }
+}
+
+TEST(ThrustCurve, ClampsOutsideItsRange) {
+  const ThrustCurve c = ThreePointCurve();
+  EXPECT_DOUBLE_EQ(c.throttle_for(-1.0), 48.0);
+  EXPECT_DOUBLE_EQ(c.throttle_for(0.0), 48.0);
+  EXPECT_DOUBLE_EQ(c.throttle_for(12.0), 2047.0);
+  EXPECT_DOUBLE_EQ(c.throttle_for(100.0), 2047.0);
+  EXPECT_DOUBLE_EQ(c.thrust(5000.0), 12.0);
+  // 0..47 are DShot commands, not throttle: no thrust.
+  EXPECT_DOUBLE_EQ(c.thrust(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(c.thrust(47.0), 0.0);
+  const ThrustCurve offset{{48.0, 2047.0}, {0.5, 10.0}};
+  EXPECT_DOUBLE_EQ(offset.throttle_for(0.2), 48.0);
+  EXPECT_DOUBLE_EQ(offset.thrust(47.0), 0.0);
+}
+
+TEST(ThrustCurve, FlatSegmentGivesTheSmallestThrottle) {
+  const ThrustCurve c{{48.0, 500.0, 1000.0, 2047.0}, {0.0, 2.0, 2.0, 5.0}};
+  EXPECT_DOUBLE_EQ(c.throttle_for(2.0), 500.0);
+  EXPECT_NEAR(c.throttle_for(2.5), 1000.0 + 1047.0 / 6.0, 1e-9);
+  EXPECT_NEAR(c.thrust(c.throttle_for(3.5)), 3.5, 1e-9);
+}
+
+// --- The rig -----------------------------------------------------------------------------------
+
+TEST(DisturbanceRig, DefaultConfigIsTheLinearUpstreamCurve) {
+  const DisturbanceParams p = DefaultWith("[]");
+  ASSERT_EQ(p.curve.throttle.size(), 2u);
+  EXPECT_DOUBLE_EQ(p.curve.throttle[0], 48.0);
+  EXPECT_DOUBLE_EQ(p.curve.throttle[1], 2047.0);
+  EXPECT_DOUBLE_EQ(p.curve.thrust_N[0], 0.0);
+  EXPECT_NEAR(p.curve.thrust_N[1], 1271.51 * kGramForceN, 1e-12);
+  EXPECT_DOUBLE_EQ(p.propellers[0].time_constant_s, 0.05);
+  EXPECT_DOUBLE_EQ(p.propellers[1].time_constant_s, 0.05);
+  EXPECT_TRUE(p.schedules.empty());
+  const DisturbanceRig rig(p, 1);
+  EXPECT_FALSE(rig.active());
+  EXPECT_TRUE(std::isnan(rig.first_start_s()));
+}
+
+TEST(DisturbanceRig, StepOf3NSendsTheLinearDshotThrottle) {
+  const DisturbanceParams p =
+      DefaultWith("[{propeller: horizontal, type: step, start_s: 0.1, magnitude_N: 3.0}]");
+  DisturbanceRig rig(p, 7);
+  EXPECT_TRUE(rig.active());
+  EXPECT_DOUBLE_EQ(rig.first_start_s(), 0.1);
+  const int expected = static_cast<int>(std::lround(48.0 + 3.0 / (1271.51 * kGramForceN) * 1999.0));
+  EXPECT_EQ(expected, 529);
+  const auto h = StepRig(rig, 400, PropellerAxis::kHorizontal);
+  for (int k = 0; k < 400; ++k) {
+    const double t = k * kDt;
+    if (t < 0.1 - 1e-9) {
+      EXPECT_EQ(h[k].throttle, 0) << "t " << t;
+      EXPECT_DOUBLE_EQ(h[k].request_N, 0.0);
+      EXPECT_DOUBLE_EQ(h[k].force_N, 0.0);
+    } else if (t > 0.1 + 1e-9) {
+      EXPECT_EQ(h[k].throttle, expected) << "t " << t;
+      EXPECT_DOUBLE_EQ(h[k].request_N, 3.0);
+    }
+  }
+  // The vertical propeller is not scheduled.
+  EXPECT_EQ(rig.state(PropellerAxis::kVertical).throttle, 0);
+  EXPECT_DOUBLE_EQ(rig.state(PropellerAxis::kVertical).force_N, 0.0);
+}
+
+TEST(DisturbanceRig, ThrustFollowsAFirstOrderLag) {
+  const DisturbanceParams p =
+      DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 3.0}]");
+  DisturbanceRig rig(p, 7);
+  const double tau = p.propellers[0].time_constant_s;
+  const int per_tau = static_cast<int>(std::lround(tau / kDt));
+  const auto h = StepRig(rig, 6 * per_tau, PropellerAxis::kHorizontal);
+  const double target = p.curve.thrust(h.front().throttle);
+  EXPECT_NEAR(target, 3.0, 0.01);  // the DShot rounding: one count is 6 mN
+  // Monotone rise towards the target, never past it.
+  for (std::size_t k = 1; k < h.size(); ++k) {
+    EXPECT_GE(h[k].thrust_N, h[k - 1].thrust_N);
+    EXPECT_LE(h[k].thrust_N, target + 1e-12);
+    EXPECT_DOUBLE_EQ(h[k].force_N, h[k].thrust_N);  // direction +1
+  }
+  auto after = [&](double n_tau) { return h[static_cast<std::size_t>(n_tau * per_tau) - 1]; };
+  EXPECT_NEAR(after(1).thrust_N, (1.0 - std::exp(-1.0)) * target, 0.01 * target);
+  EXPECT_NEAR(after(2).thrust_N, (1.0 - std::exp(-2.0)) * target, 0.01 * target);
+  EXPECT_NEAR(after(5).thrust_N, target, 0.01 * target);
+  EXPECT_LT(after(0.5).thrust_N, 0.5 * target);  // really lagging, not instantaneous
+}
+
+TEST(DisturbanceRig, ZeroTimeConstantIsInstantaneous) {
+  DisturbanceParams p =
+      DefaultWith("[{propeller: vertical, type: step, start_s: 0.0, magnitude_N: 2.0}]");
+  p.propellers[1].time_constant_s = 0.0;
+  DisturbanceRig rig(p, 1);
+  rig.step(0.0, kDt);
+  const auto& v = rig.state(PropellerAxis::kVertical);
+  EXPECT_NEAR(v.force_N, 2.0, 0.01);
+  EXPECT_DOUBLE_EQ(v.thrust_N, p.curve.thrust(v.throttle));
+}
+
+TEST(DisturbanceRig, RequestAgainstTheMountingGivesNothing) {
+  {
+    const DisturbanceParams p =
+        DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: -3.0}]");
+    DisturbanceRig rig(p, 1);
+    for (const auto& s : StepRig(rig, 200, PropellerAxis::kHorizontal)) {
+      EXPECT_DOUBLE_EQ(s.request_N, -3.0);
+      EXPECT_EQ(s.throttle, 0);
+      EXPECT_DOUBLE_EQ(s.thrust_N, 0.0);
+      EXPECT_DOUBLE_EQ(s.force_N, 0.0);
+    }
+  }
+  // Mounted backwards (direction -1): a push along -x works, one along +x does not.
+  DisturbanceParams p =
+      DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 3.0}]");
+  p.propellers[0].direction = -1.0;
+  DisturbanceRig forward(p, 1);
+  for (const auto& s : StepRig(forward, 200, PropellerAxis::kHorizontal)) {
+    EXPECT_EQ(s.throttle, 0);
+    EXPECT_DOUBLE_EQ(s.force_N, 0.0);
+  }
+  p.schedules[0].magnitude_N = -3.0;
+  DisturbanceRig backward(p, 1);
+  const auto h = StepRig(backward, 1000, PropellerAxis::kHorizontal);
+  EXPECT_EQ(h.back().throttle, 529);
+  EXPECT_GT(h.back().thrust_N, 2.9);
+  EXPECT_DOUBLE_EQ(h.back().force_N, -h.back().thrust_N);
+}
+
+TEST(DisturbanceRig, RequestsAboveTheCurveSaturate) {
+  const DisturbanceParams p =
+      DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 40.0}]");
+  DisturbanceRig rig(p, 1);
+  rig.step(0.0, kDt);
+  EXPECT_EQ(rig.state(PropellerAxis::kHorizontal).throttle, kDshotMax);
+}
+
+TEST(DisturbanceRig, SchedulesOnOneAxisAdd) {
+  const DisturbanceParams p = DefaultWith(
+      "[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 1.0},"
+      " {propeller: horizontal, type: step, start_s: 0.05, magnitude_N: 2.0},"
+      " {propeller: vertical, type: step, start_s: 0.2, magnitude_N: 1.5}]");
+  DisturbanceRig rig(p, 1);
+  EXPECT_DOUBLE_EQ(rig.first_start_s(), 0.0);
+  rig.step(0.01, kDt);
+  EXPECT_DOUBLE_EQ(rig.state(PropellerAxis::kHorizontal).request_N, 1.0);
+  EXPECT_DOUBLE_EQ(rig.state(PropellerAxis::kVertical).request_N, 0.0);
+  rig.step(0.3, kDt);
+  EXPECT_DOUBLE_EQ(rig.state(PropellerAxis::kHorizontal).request_N, 3.0);
+  EXPECT_DOUBLE_EQ(rig.state(PropellerAxis::kVertical).request_N, 1.5);
+}
+
+// --- Schedule shapes ---------------------------------------------------------------------------
+
+TEST(DisturbanceSchedule, PulseEnds) {
+  DisturbanceSchedule s;
+  s.type = DisturbanceSchedule::Type::kPulse;
+  s.start_s = 1.0;
+  s.duration_s = 0.5;
+  s.magnitude_N = 2.0;
+  EXPECT_DOUBLE_EQ(s.request_N(0.99, {}), 0.0);
+  EXPECT_DOUBLE_EQ(s.request_N(1.0, {}), 2.0);
+  EXPECT_DOUBLE_EQ(s.request_N(1.49, {}), 2.0);
+  EXPECT_DOUBLE_EQ(s.request_N(1.5, {}), 0.0);
+  EXPECT_DOUBLE_EQ(s.request_N(10.0, {}), 0.0);
+
+  // Through the rig: the thrust decays to ~0 after the pulse.
+  const DisturbanceParams p = DefaultWith(
+      "[{propeller: horizontal, type: pulse, start_s: 0.05, duration_s: 0.1, magnitude_N: 2.0}]");
+  DisturbanceRig rig(p, 1);
+  const auto h = StepRig(rig, 1000, PropellerAxis::kHorizontal);  // 0.5 s
+  EXPECT_GT(h[299].thrust_N, 1.5);                                // end of the pulse (t = 0.1495)
+  EXPECT_EQ(h[301].throttle, 0);
+  EXPECT_LT(h.back().thrust_N, 0.01 * 2.0);
+}
+
+TEST(DisturbanceSchedule, RampReachesMagnitudeAtEnd) {
+  DisturbanceSchedule s;
+  s.type = DisturbanceSchedule::Type::kRamp;
+  s.start_s = 2.0;
+  s.end_s = 4.0;
+  s.magnitude_N = 3.0;
+  EXPECT_DOUBLE_EQ(s.request_N(1.9, {}), 0.0);
+  EXPECT_DOUBLE_EQ(s.request_N(2.0, {}), 0.0);
+  EXPECT_DOUBLE_EQ(s.request_N(3.0, {}), 1.5);
+  EXPECT_DOUBLE_EQ(s.request_N(3.5, {}), 2.25);
+  EXPECT_DOUBLE_EQ(s.request_N(4.0, {}), 3.0);
+  EXPECT_DOUBLE_EQ(s.request_N(100.0, {}), 3.0);  // held after the ramp
+  for (double t = 2.0; t < 4.0; t += 0.01) {
+    EXPECT_LE(s.request_N(t, {}), s.request_N(t + 0.01, {}) + 1e-12);
+  }
+  // A ramp with end_s = start_s is a step.
+  s.end_s = 2.0;
+  EXPECT_DOUBLE_EQ(s.request_N(2.0, {}), 3.0);
+}
+
+TEST(DisturbanceSchedule, StepHolds) {
+  DisturbanceSchedule s;
+  s.start_s = 15.0;
+  s.magnitude_N = 3.0;
+  EXPECT_DOUBLE_EQ(s.request_N(14.9995, {}), 0.0);
+  EXPECT_DOUBLE_EQ(s.request_N(15.0, {}), 3.0);
+  EXPECT_DOUBLE_EQ(s.request_N(1000.0, {}), 3.0);
+}
+
+std::vector<double> RandomRequests(std::uint64_t seed, double magnitude = 2.0) {
+  const DisturbanceParams p = DefaultWith(
+      "[{propeller: horizontal, type: random, start_s: 0.1, end_s: 1.1, period_s: 0.05, "
+      "magnitude_N: " +
+      std::to_string(magnitude) + "}]");
+  DisturbanceRig rig(p, seed);
+  std::vector<double> out;
+  for (const auto& s : StepRig(rig, 2400, PropellerAxis::kHorizontal)) out.push_back(s.request_N);
+  return out;  // 0 .. 1.2 s
+}
+
+TEST(DisturbanceSchedule, RandomLevelsStayWithinMagnitude) {
+  const auto r = RandomRequests(11);
+  std::set<double> levels;
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    const double t = k * kDt;
+    EXPECT_GE(r[k], 0.0) << "t " << t;
+    EXPECT_LE(r[k], 2.0) << "t " << t;
+    if (t < 0.1 - 1e-9 || t >= 1.1 + 1e-9) {
+      EXPECT_DOUBLE_EQ(r[k], 0.0) << "t " << t;
+    }
+    if (t >= 0.1 + 1e-9 && t < 1.1 - 1e-9) levels.insert(r[k]);
+  }
+  // A new level every period: 20 periods, (almost surely) 20 different levels.
+  EXPECT_GE(levels.size(), 18u);
+  EXPECT_LE(levels.size(), 21u);
+  // Within one period the level is held.
+  const std::size_t k0 = static_cast<std::size_t>(std::lround(0.2 / kDt)) + 1;
+  for (std::size_t k = k0; k < k0 + 90; ++k) EXPECT_DOUBLE_EQ(r[k], r[k0]);
+  // Spread over the range, not stuck at one end.
+  EXPECT_LT(*levels.begin(), 0.7);
+  EXPECT_GT(*levels.rbegin(), 1.3);
+}
+
+TEST(DisturbanceSchedule, RandomIsDeterministicPerSeed) {
+  EXPECT_EQ(RandomRequests(11), RandomRequests(11));
+  EXPECT_EQ(RandomRequests(0), RandomRequests(0));
+  EXPECT_NE(RandomRequests(11), RandomRequests(12));
+  EXPECT_NE(RandomRequests(0), RandomRequests(1));
+}
+
+TEST(DisturbanceSchedule, RandomLevelsComeFromTheListPerPeriod) {
+  DisturbanceSchedule s;
+  s.type = DisturbanceSchedule::Type::kRandom;
+  s.start_s = 1.0;
+  s.end_s = 1.3;
+  s.period_s = 0.1;
+  s.magnitude_N = 1.0;
+  const std::vector<double> levels = {0.1, 0.2, 0.3};
+  EXPECT_DOUBLE_EQ(s.request_N(0.99, levels), 0.0);
+  EXPECT_DOUBLE_EQ(s.request_N(1.05, levels), 0.1);
+  EXPECT_DOUBLE_EQ(s.request_N(1.15, levels), 0.2);
+  EXPECT_DOUBLE_EQ(s.request_N(1.25, levels), 0.3);
+  EXPECT_DOUBLE_EQ(s.request_N(1.3, levels), 0.0);
+  EXPECT_DOUBLE_EQ(s.request_N(1.05, {}), 0.0);
+}
+
+// --- Parsing -----------------------------------------------------------------------------------
+
+TEST(ParseDisturbances, ReadsEveryType) {
+  const std::string yaml =
+      "sim:\n"
+      "  propellers:\n"
+      "    thrust_curve: {throttle: [48, 2047], thrust_gf: [0.0, 1271.51]}\n"
+      "    horizontal: {direction: -1, time_constant_s: 0.03}\n"
+      "    vertical: {direction: 1, time_constant_s: 0.07}\n"
+      "  disturbances:\n"
+      "    - {propeller: horizontal, type: step, start_s: 1, magnitude_N: -3}\n"
+      "    - {propeller: vertical, type: ramp, start_s: 2, end_s: 4, magnitude_N: 1}\n"
+      "    - {propeller: horizontal, type: pulse, start_s: 3, duration_s: 0.2, magnitude_N: 2}\n"
+      "    - {propeller: vertical, type: random, start_s: 5, end_s: 6, period_s: 0.1,"
+      " magnitude_N: 1.5}\n";
+  config::Config c = config::Config::from_string(yaml, "test.yaml");
+  const DisturbanceParams p = parse_disturbance_params(c.section("sim"));
+  EXPECT_NO_THROW(c.check_all_used());
+  EXPECT_DOUBLE_EQ(p.propellers[0].direction, -1.0);
+  EXPECT_DOUBLE_EQ(p.propellers[0].time_constant_s, 0.03);
+  EXPECT_DOUBLE_EQ(p.propellers[1].time_constant_s, 0.07);
+  ASSERT_EQ(p.schedules.size(), 4u);
+  using T = DisturbanceSchedule::Type;
+  EXPECT_EQ(p.schedules[0].type, T::kStep);
+  EXPECT_EQ(p.schedules[0].axis, PropellerAxis::kHorizontal);
+  EXPECT_DOUBLE_EQ(p.schedules[0].magnitude_N, -3.0);
+  EXPECT_EQ(p.schedules[1].type, T::kRamp);
+  EXPECT_EQ(p.schedules[1].axis, PropellerAxis::kVertical);
+  EXPECT_DOUBLE_EQ(p.schedules[1].end_s, 4.0);
+  EXPECT_EQ(p.schedules[2].type, T::kPulse);
+  EXPECT_DOUBLE_EQ(p.schedules[2].duration_s, 0.2);
+  EXPECT_EQ(p.schedules[3].type, T::kRandom);
+  EXPECT_DOUBLE_EQ(p.schedules[3].period_s, 0.1);
+  EXPECT_DOUBLE_EQ(p.schedules[3].end_s, 6.0);
+  EXPECT_DOUBLE_EQ(p.schedules[3].start_s, 5.0);
+}
+
+TEST(ParseDisturbances, ValidScheduleParses) {
+  EXPECT_EQ(ParseError(SimYaml("propeller: horizontal, type: step, start_s: 15, magnitude_N: 3")),
+            "");
+  EXPECT_EQ(ParseError(SimYaml("")), "");
+}
+
+TEST(ParseDisturbances, UnknownTypeNamesTheKey) {
+  const std::string e =
+      ParseError(SimYaml("propeller: horizontal, type: sine, start_s: 1, magnitude_N: 3"));
+  EXPECT_THAT(e, HasSubstr("sim.disturbances.0.type"));
+  EXPECT_THAT(e, HasSubstr("sine"));
+  EXPECT_THAT(e, HasSubstr("step, ramp, pulse, random"));
+}
+
+TEST(ParseDisturbances, UnknownPropellerNamesTheKey) {
+  EXPECT_THAT(ParseError(SimYaml("propeller: lateral, type: step, start_s: 1, magnitude_N: 3")),
+              HasSubstr("sim.disturbances.0.propeller"));
+}
+
+TEST(ParseDisturbances, MissingKeyOfTheTypeNamesIt) {
+  EXPECT_THAT(ParseError(SimYaml("propeller: horizontal, type: ramp, start_s: 1, magnitude_N: 3")),
+              HasSubstr("sim.disturbances.0.end_s"));
+  EXPECT_THAT(ParseError(SimYaml("propeller: horizontal, type: pulse, start_s: 1, magnitude_N: 3")),
+              HasSubstr("sim.disturbances.0.duration_s"));
+  EXPECT_THAT(ParseError(SimYaml(
+                  "propeller: horizontal, type: random, start_s: 1, end_s: 2, magnitude_N: 3")),
+              HasSubstr("sim.disturbances.0.period_s"));
+  EXPECT_THAT(ParseError(SimYaml("propeller: horizontal, type: step, start_s: 1")),
+              HasSubstr("sim.disturbances.0.magnitude_N"));
+  EXPECT_THAT(ParseError(SimYaml("propeller: horizontal, type: step, magnitude_N: 1")),
+              HasSubstr("sim.disturbances.0.start_s"));
+}
+
+TEST(ParseDisturbances, KeyOfAnotherTypeNamesIt) {
+  EXPECT_THAT(ParseError(SimYaml(
+                  "propeller: horizontal, type: step, start_s: 1, end_s: 3, magnitude_N: 3")),
+              HasSubstr("sim.disturbances.0.end_s"));
+  EXPECT_THAT(ParseError(SimYaml("propeller: horizontal, type: ramp, start_s: 1, end_s: 3, "
+                                 "duration_s: 1, magnitude_N: 3")),
+              HasSubstr("sim.disturbances.0.duration_s"));
+  EXPECT_THAT(ParseError(SimYaml("propeller: horizontal, type: pulse, start_s: 1, "
+                                 "duration_s: 1, period_s: 0.1, magnitude_N: 3")),
+              HasSubstr("sim.disturbances.0.period_s"));
+}
+
+TEST(ParseDisturbances, RampEndBeforeStartIsRejected) {
+  EXPECT_THAT(ParseError(SimYaml(
+                  "propeller: horizontal, type: ramp, start_s: 5, end_s: 3, magnitude_N: 3")),
+              HasSubstr("sim.disturbances.0.end_s"));
+}
+
+TEST(ParseDisturbances, DirectionMustBeOneOrMinusOne) {
+  const std::string e =
+      ParseError(SimYaml("propeller: horizontal, type: step, start_s: 1, magnitude_N: 3", "0.5"));
+  EXPECT_THAT(e, HasSubstr("sim.propellers.horizontal.direction"));
+  EXPECT_THAT(e, HasSubstr("1 or -1"));
+  EXPECT_THAT(ParseError(SimYaml("", "2")), HasSubstr("sim.propellers.horizontal.direction"));
+  EXPECT_EQ(ParseError(SimYaml("", "-1")), "");
+}
+
+TEST(ParseDisturbances, ThrustCurveMustIncrease) {
+  config::Config c = config::Config::load_file(kSimDefault);
+  c.set("propellers.thrust_curve.throttle", "[2047, 48]");
+  try {
+    (void)parse_disturbance_params(c.section(""));
+    FAIL() << "no ConfigError";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("propellers.thrust_curve.throttle"));
+  }
+  config::Config d = config::Config::load_file(kSimDefault);
+  d.set("propellers.thrust_curve.thrust_gf", "[100, 50]");
+  EXPECT_THROW((void)parse_disturbance_params(d.section("")), config::ConfigError);
+}
+
+}  // namespace
+}  // namespace stride::sim
