@@ -1,0 +1,312 @@
+// The motor controller's logic without hardware access, freestanding (compiled into the firmware
+// and into the host unit tests): applies accepted protocol messages, runs one control cycle
+// (velocity estimator -> joint servo -> bridge commands) and fills the telemetry message.
+// main.cpp only moves bytes, counts and register values in and out of it.
+//
+// Uses src/protocol and src/control/servo unchanged: the servo and the estimator are the very
+// source the simulation runs.
+#pragma once
+
+#include <stdint.h>  // C header on purpose: avr-libc has no <cstdint>
+
+#include "control/servo/joint_servo.h"
+#include "control/servo/velocity_estimator.h"
+#include "protocol/protocol.h"
+#include "pwm_duty.h"
+#include "safety.h"
+
+namespace stride {
+namespace firmware {
+
+const uint8_t kJoints = protocol::kNumJoints;
+/// Control rate (build option STRIDE_FW_CONTROL_HZ, a divisor of 1000). 200 Hz, not 1 kHz: one
+/// cycle measured in simavr (avr-g++ 5.4 -O2) costs ~52k CPU cycles for the four float servo +
+/// estimator updates, ~10k to decode and apply one JointCommand and ~7k to encode one Telemetry,
+/// ~70k = 4.4 ms at 16 MHz (docs/firmware.md, "CPU budget"). The time base stays 1 ms.
+#ifndef STRIDE_FW_CONTROL_HZ
+#define STRIDE_FW_CONTROL_HZ 200
+#endif
+const uint16_t kControlHz = STRIDE_FW_CONTROL_HZ;
+static_assert(1000 % STRIDE_FW_CONTROL_HZ == 0, "control rate must divide 1 kHz");
+/// Millisecond ticks per control cycle.
+const uint8_t kTicksPerCycle = static_cast<uint8_t>(1000 / STRIDE_FW_CONTROL_HZ);
+const float kControlPeriodS = 1.0f / static_cast<float>(kControlHz);
+/// Bus voltage the servo assumes when it is not measured (config/robot/stride.yaml: 12 V).
+const float kNominalBusVoltageV = 12.0f;
+/// Below this the VNH5019 (5.5 V minimum) and the servo's voltage model are not trustworthy.
+const float kBusUndervoltageV = 6.0f;
+/// goBILDA 5203 71.2:1, 4x decoding.
+const float kDefaultCountsPerRev = 1993.6f;
+
+/// The applied configuration, SI units (a validated protocol::ConfigMsg).
+struct ControllerConfig {
+  uint16_t watchdog_timeout_ms;
+  uint8_t encoder_invert_mask;
+  uint8_t motor_invert_mask;
+  servo::VelocityEstimatorParams velocity;
+  servo::EncoderConfig encoder;
+  servo::MotorParams motor;
+  servo::JointLimits limits[kJoints];
+};
+
+/// Power-on configuration: valid for the servo's validators but with zero torque and duty limits,
+/// so nothing can move before the host has sent its Config (Arm is refused until then anyway).
+inline ControllerConfig default_config() {
+  ControllerConfig c;
+  c.watchdog_timeout_ms = kDefaultWatchdogTimeoutMs;
+  c.encoder_invert_mask = 0;
+  c.motor_invert_mask = 0;
+  c.velocity.cutoff_hz = 100.0f;
+  c.velocity.window_samples = 2;  // 10 ms at 200 Hz: one count is 0.32 rad/s
+  c.encoder.counts_per_rev = kDefaultCountsPerRev;
+  // goBILDA 5203 71.2:1 at 12 V (config/robot/stride.yaml).
+  c.motor.resistance_ohm = 1.3043f;
+  c.motor.torque_constant_Nm_per_A = 0.99772f / 71.2f;
+  c.motor.back_emf_constant_Vs_per_rad = 1.3271f / 71.2f;
+  c.motor.gear_ratio = 71.2f;
+  c.motor.voltage_limit_V = 12.0f;
+  for (uint8_t j = 0; j < kJoints; ++j) {
+    c.limits[j].q_min_rad = -1.7f;
+    c.limits[j].q_max_rad = 1.7f;
+    c.limits[j].tau_max_Nm = 0.0f;
+    c.limits[j].duty_max = 0.0f;
+    c.limits[j].limit_margin_rad = 0.2f;
+  }
+  return c;
+}
+
+/// Converts and range-checks a Config with the servo's own validators; false if rejected.
+inline bool config_from_msg(const protocol::ConfigMsg& m, ControllerConfig& out) {
+  ControllerConfig c;
+  c.watchdog_timeout_ms = m.watchdog_timeout_ms;
+  c.encoder_invert_mask = m.encoder_invert_mask;
+  c.motor_invert_mask = m.motor_invert_mask;
+  c.velocity.cutoff_hz = m.velocity_cutoff_hz;
+  c.velocity.window_samples = m.velocity_window_samples;
+  c.encoder.counts_per_rev = m.encoder_counts_per_rev;
+  c.motor.resistance_ohm = m.motor.resistance_ohm;
+  c.motor.torque_constant_Nm_per_A = m.motor.torque_constant_Nm_per_A;
+  c.motor.back_emf_constant_Vs_per_rad = m.motor.back_emf_constant_Vs_per_rad;
+  c.motor.gear_ratio = m.motor.gear_ratio;
+  c.motor.voltage_limit_V = m.motor.voltage_limit_V;
+  if (!protocol::config_valid(m)) return false;
+  if (c.velocity.window_samples == 0 || c.velocity.window_samples >= servo::kVelocityWindowMax) {
+    return false;
+  }
+  if (!(c.encoder.counts_per_rev > 0.0f) || !(c.velocity.cutoff_hz >= 0.0f)) return false;
+  // A disabled command with zero measurements: servo_inputs_valid then judges exactly the limits,
+  // the motor and the bus, as servo_update will every cycle.
+  const servo::ServoCommand probe = {servo::kModeDisabled, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+  for (uint8_t j = 0; j < kJoints; ++j) {
+    const protocol::JointLimitsMsg& l = m.joint[j];
+    c.limits[j].q_min_rad = l.q_min_rad;
+    c.limits[j].q_max_rad = l.q_max_rad;
+    c.limits[j].tau_max_Nm = l.tau_max_Nm;
+    c.limits[j].duty_max = l.duty_max;
+    c.limits[j].limit_margin_rad = l.limit_margin_rad;
+    if (!servo::detail::servo_inputs_valid(probe, 0.0f, 0.0f, c.limits[j], c.motor,
+                                           kNominalBusVoltageV)) {
+      return false;
+    }
+  }
+  out = c;
+  return true;
+}
+
+struct Controller {
+  ControllerConfig config;
+  Safety safety;
+  uint8_t configured;   ///< a valid Config was applied since reset
+  uint8_t zeroed_mask;  ///< joints zeroed since reset
+  uint8_t config_rejected;
+  int32_t offset_counts[kJoints];  ///< SetZero offsets (signed-count domain), RAM only
+  servo::ServoCommand command[kJoints];
+  servo::VelocityEstimator estimator[kJoints];
+  uint8_t estimator_reset[kJoints];  ///< restart the estimator at the next sample
+  uint16_t last_seq_received;
+  // Outputs of the last cycle, for telemetry.
+  int32_t raw_counts[kJoints];
+  float velocity_radps[kJoints];
+  BridgeCommand bridge[kJoints];
+  uint16_t joint_flags;
+  uint16_t cycle_status;  ///< non-latched status bits of the last cycle
+  float bus_voltage_V;    ///< NaN = not measured
+};
+
+inline void command_disabled(Controller& c) {
+  for (uint8_t j = 0; j < kJoints; ++j) {
+    const servo::ServoCommand off = {servo::kModeDisabled, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    c.command[j] = off;
+  }
+}
+
+inline void controller_init(Controller& c) {
+  __builtin_memset(&c, 0, sizeof c);
+  c.config = default_config();
+  safety_init(c.safety);
+  command_disabled(c);
+  const BridgeCommand brake = {kPwmPeriodClocks, 0};
+  for (uint8_t j = 0; j < kJoints; ++j) {
+    c.estimator_reset[j] = 1;
+    c.bridge[j] = brake;
+  }
+  c.bus_voltage_V = protocol::nan_f();
+}
+
+/// Encoder counts of joint j in the joint's direction (encoder inversion applied, no offset).
+inline int32_t signed_counts(const Controller& c, uint8_t j, int32_t raw) {
+  return (c.config.encoder_invert_mask >> j) & 1u ? -raw : raw;
+}
+
+/// An accepted frame at control tick now_ms; the raw counts are the latest encoder readings (for
+/// SetZero).
+inline void controller_handle(Controller& c, const protocol::Message& msg, uint32_t now_ms,
+                              const int32_t raw_counts[kJoints]) {
+  c.last_seq_received = msg.seq;
+  switch (msg.type) {
+    case protocol::kMsgJointCommand: {
+      protocol::JointCommandSi si;
+      protocol::joint_command_to_si(msg.body.joint_command, si);
+      for (uint8_t j = 0; j < kJoints; ++j) {
+        servo::ServoCommand& s = c.command[j];
+        s.mode = si.mode;
+        s.q_des = si.joint[j].q_des_rad;
+        s.qd_des = si.joint[j].qd_des_radps;
+        s.kp = si.joint[j].kp_Nm_per_rad;
+        s.kd = si.joint[j].kd_Nms_per_rad;
+        s.tau_ff = si.joint[j].tau_ff_Nm;
+      }
+      safety_command(c.safety, now_ms);
+      break;
+    }
+    case protocol::kMsgSetZero: {
+      // Refused while armed: a position jump under a running PD loop is a step command.
+      if (c.safety.armed) break;
+      const protocol::SetZeroMsg& z = msg.body.set_zero;
+      const float counts_per_rad = c.config.encoder.counts_per_rev / (2.0f * servo::kPi);
+      for (uint8_t j = 0; j < kJoints; ++j) {
+        if (!((z.joint_mask >> j) & 1u)) continue;
+        const float angle = protocol::from_i16(z.angle_100urad[j], protocol::kAngleLsb);
+        const float f = angle * counts_per_rad;
+        const int32_t angle_counts = static_cast<int32_t>(f < 0.0f ? f - 0.5f : f + 0.5f);
+        c.offset_counts[j] = signed_counts(c, j, raw_counts[j]) - angle_counts;
+        c.zeroed_mask = static_cast<uint8_t>(c.zeroed_mask | (1u << j));
+        c.estimator_reset[j] = 1;
+      }
+      break;
+    }
+    case protocol::kMsgConfig: {
+      ControllerConfig cfg;
+      // Refused while armed: limits and gains must not change under a moving robot.
+      if (c.safety.armed || !config_from_msg(msg.body.config, cfg)) {
+        c.config_rejected = 1;
+        break;
+      }
+      c.config = cfg;
+      c.configured = 1;
+      c.config_rejected = 0;
+      c.safety.timeout_ms = cfg.watchdog_timeout_ms;
+      for (uint8_t j = 0; j < kJoints; ++j) c.estimator_reset[j] = 1;
+      break;
+    }
+    case protocol::kMsgArm: {
+      const bool permitted = c.configured && c.zeroed_mask == 0x0Fu;
+      if (safety_arm(c.safety, now_ms, permitted)) command_disabled(c);
+      break;
+    }
+    case protocol::kMsgDisarm:
+      safety_disarm(c.safety);
+      command_disabled(c);
+      break;
+    default:  // Heartbeat, and Telemetry (not meant for the firmware): only last_seq
+      break;
+  }
+}
+
+/// One control cycle at tick now_ms: raw encoder counts sampled dt_s after the previous cycle's,
+/// bus voltage (NaN if not measured). Leaves the bridge commands in c.bridge.
+inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], uint32_t now_ms,
+                             float dt_s, float bus_voltage_V) {
+  c.bus_voltage_V = bus_voltage_V;
+  uint16_t status = 0;
+  float bus = kNominalBusVoltageV;
+  if (protocol::finite_f(bus_voltage_V)) {
+    bus = bus_voltage_V;
+    if (bus_voltage_V < kBusUndervoltageV) {
+      status |= protocol::kStatusBusUndervoltage;
+      safety_fault(c.safety, kFaultUndervoltage);
+    }
+  }
+  safety_tick(c.safety, now_ms);
+
+  float duty[kJoints];
+  uint16_t joint_flags = 0;
+  bool invalid = false;
+  for (uint8_t j = 0; j < kJoints; ++j) {
+    c.raw_counts[j] = raw_counts[j];
+    const int32_t counts = signed_counts(c, j, raw_counts[j]) - c.offset_counts[j];
+    const float q = servo::counts_to_rad(counts, c.config.encoder);
+    float qd;
+    if (c.estimator_reset[j]) {
+      servo::velocity_estimator_reset(c.estimator[j], q);
+      c.estimator_reset[j] = 0;
+      qd = 0.0f;
+    } else {
+      qd = servo::velocity_estimator_update(c.estimator[j], c.config.velocity, q, dt_s);
+    }
+    c.velocity_radps[j] = qd;
+    // Disarmed, the servo still runs in disabled mode: its position-limit flag is reported.
+    const bool enabled = safety_enabled(c.safety);
+    static const servo::ServoCommand kOff = {servo::kModeDisabled, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    const servo::ServoOutput out = servo::servo_update(enabled ? c.command[j] : kOff, q, qd,
+                                                       c.config.limits[j], c.config.motor, bus);
+    joint_flags = static_cast<uint16_t>(joint_flags | ((out.flags & 0x0Fu) << (4u * j)));
+    if (out.flags & servo::kFlagPositionLimit) status |= protocol::kStatusPositionLimit;
+    if (out.flags & servo::kFlagInvalidInput) invalid = true;
+    const bool invert = (c.config.motor_invert_mask >> j) & 1u;
+    duty[j] = invert ? -out.duty : out.duty;
+  }
+  if (invalid) safety_fault(c.safety, kFaultInvalidCommand);
+  // Decided after all four joints: a fault in any joint stops all of them in this same cycle.
+  const bool enabled = safety_enabled(c.safety);
+  for (uint8_t j = 0; j < kJoints; ++j) c.bridge[j] = bridge_from_duty(enabled ? duty[j] : 0.0f);
+  c.joint_flags = joint_flags;
+  c.cycle_status = status;
+}
+
+/// Telemetry of the last cycle; extra_status: bits only main.cpp knows (loop overrun, RX
+/// overflow). Filled in fixed point directly (not through protocol::TelemetrySi): the duty is an
+/// exact integer high time and float work costs the AVR ~100-500 cycles per operation.
+inline void controller_telemetry(const Controller& c, uint16_t loop_time_us, uint16_t rx_rejected,
+                                 uint16_t extra_status, protocol::TelemetryMsg& out) {
+  for (uint8_t j = 0; j < kJoints; ++j) {
+    out.encoder_counts[j] = c.raw_counts[j];
+    uint8_t flags = 0;
+    out.velocity_mradps[j] =
+        protocol::finite_f(c.velocity_radps[j])
+            ? protocol::to_i16(c.velocity_radps[j], protocol::kVelocityScale, flags)
+            : protocol::kInvalidI16;
+    out.duty_e4[j] = duty_e4(c.bridge[j]);
+  }
+  if (protocol::finite_f(c.bus_voltage_V)) {
+    uint8_t flags = 0;
+    out.bus_voltage_mV = protocol::to_u16(c.bus_voltage_V, protocol::kVoltageScale,
+                                          protocol::kInvalidU16 - 1u, flags);
+  } else {
+    out.bus_voltage_mV = protocol::kInvalidU16;
+  }
+  uint16_t status = static_cast<uint16_t>(c.cycle_status | extra_status | c.safety.fault);
+  if (safety_enabled(c.safety)) status |= protocol::kStatusArmed;
+  if (c.configured) status |= protocol::kStatusConfigured;
+  if (c.zeroed_mask == 0x0Fu) status |= protocol::kStatusZeroed;
+  if (c.safety.fault) status |= protocol::kStatusFaultLatched;
+  if (c.config_rejected) status |= protocol::kStatusConfigRejected;
+  out.status = status;
+  out.joint_flags = c.joint_flags;
+  out.last_seq_received = c.last_seq_received;
+  out.loop_time_us = loop_time_us;
+  out.rx_rejected = rx_rejected;
+}
+
+}  // namespace firmware
+}  // namespace stride
