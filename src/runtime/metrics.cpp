@@ -7,8 +7,11 @@
 namespace stride::runtime {
 
 MetricsAccumulator::MetricsAccumulator(double total_mass_kg, double voltage_limit_V,
-                                       double control_period_s)
-    : mass_kg_(total_mass_kg), v_limit_V_(voltage_limit_V), dt_s_(control_period_s) {
+                                       double control_period_s, double gravity_mps2)
+    : mass_kg_(total_mass_kg),
+      v_limit_V_(voltage_limit_V),
+      dt_s_(control_period_s),
+      gravity_mps2_(gravity_mps2) {
   base_x_.reserve(1 << 16);
   steps_.reserve(1 << 12);
 }
@@ -132,10 +135,11 @@ Summary MetricsAccumulator::finish(double duration_s, double wall_time_s,
     const double distance = std::abs(b.x - a.x);
     s.power_mean_W = window_s > 0.0 ? (b.e_el - a.e_el) / window_s : 0.0;
     // COT of steady walking (last half); NaN when the robot steps in place.
-    s.cot = distance > 0.02 ? (b.e_el - a.e_el) / (mass_kg_ * 9.81 * distance)
+    s.cot = distance > 0.02 ? (b.e_el - a.e_el) / (mass_kg_ * gravity_mps2_ * distance)
                             : std::numeric_limits<double>::quiet_NaN();
-    s.cot_mechanical = distance > 0.02 ? (b.e_mech - a.e_mech) / (mass_kg_ * 9.81 * distance)
-                                       : std::numeric_limits<double>::quiet_NaN();
+    s.cot_mechanical = distance > 0.02
+                           ? (b.e_mech - a.e_mech) / (mass_kg_ * gravity_mps2_ * distance)
+                           : std::numeric_limits<double>::quiet_NaN();
   }
 
   if (push_start_s >= 0.0 && std::isfinite(push_start_s)) {

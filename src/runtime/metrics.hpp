@@ -49,7 +49,9 @@ struct Summary {
 /// Accumulates per-cycle data. No allocation per cycle except amortised step-list growth.
 class MetricsAccumulator {
  public:
-  MetricsAccumulator(double total_mass_kg, double voltage_limit_V, double control_period_s);
+  /// gravity_mps2: the simulation's (or the site's) gravity, for the costs of transport.
+  MetricsAccumulator(double total_mass_kg, double voltage_limit_V, double control_period_s,
+                     double gravity_mps2);
   void add(const Observation& obs, const ControllerState& st, const Diagnostics* diag);
   /// The summary over everything added; `duration_s` is the simulated (or run) time. With a
   /// finite push_start_s the push metrics are computed too.
@@ -62,7 +64,7 @@ class MetricsAccumulator {
     double e_el, e_mech;     // cumulative electrical / positive mechanical energy (J)
     bool walking;
   };
-  double mass_kg_, v_limit_V_, dt_s_;
+  double mass_kg_, v_limit_V_, dt_s_, gravity_mps2_;
   std::vector<Sample> base_x_;  // decimated trajectory of the boom axis, for windowed means
   std::vector<std::pair<double, double>> steps_;  // (time, realised step length)
   int last_steps_ = 0;

@@ -119,7 +119,7 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
   control::WalkingController controller(scenario.robot, scenario.controller);
   MetricsAccumulator metrics(scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
-                             1.0 / scenario.controller.rate_hz);
+                             1.0 / scenario.controller.rate_hz, scenario.sim.mjcf.gravity_mps2);
   std::unique_ptr<CsvLog> log;
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
