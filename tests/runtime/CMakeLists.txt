@@ -6,3 +6,6 @@ stride_add_test(runtime_test SOURCES scenario_run_test.cpp
 stride_add_test(experiments_test SOURCES experiments_test.cpp
   LIBS stride_runtime nlohmann_json::nlohmann_json)
 # --- end experiments_test ---
+
+# Its own executable: it replaces the global operator new to count allocations.
+stride_add_test(runtime_no_alloc_test SOURCES no_alloc_test.cpp LIBS stride_runtime)
