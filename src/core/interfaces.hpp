@@ -110,4 +110,14 @@ class Controller {
   virtual const ControllerState& state() const = 0;
 };
 
+/// A per-cycle record sink (CSV, MCAP, a live bus publisher). The loop calls write() once per
+/// control cycle with what that cycle saw and did; it must not allocate or throw in steady state.
+class CycleLog {
+ public:
+  virtual ~CycleLog() = default;
+  /// `diag` is null on back-ends without ground truth.
+  virtual void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
+                     const Diagnostics* diag) = 0;
+};
+
 }  // namespace stride

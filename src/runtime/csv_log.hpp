@@ -11,7 +11,7 @@
 namespace stride::runtime {
 
 /// Writes `cycles.csv`. Rows are formatted into a fixed buffer (no allocation per row).
-class CsvLog {
+class CsvLog final : public CycleLog {
  public:
   /// Opens `path` for writing; throws std::runtime_error naming the path on failure.
   explicit CsvLog(const std::string& path);
@@ -20,7 +20,7 @@ class CsvLog {
   CsvLog& operator=(const CsvLog&) = delete;
 
   void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
-             const Diagnostics* diag);
+             const Diagnostics* diag) override;
   /// The header line (column names), also used by tests and readers.
   static std::string header();
 

@@ -3,7 +3,7 @@
 namespace stride::runtime {
 
 LoopResult run_lockstep(Backend& backend, Controller& controller, const LoopOptions& options,
-                        MetricsAccumulator& metrics, CsvLog* log) {
+                        MetricsAccumulator& metrics, std::span<CycleLog* const> logs) {
   LoopResult result;
   double fell_at_s = -1.0;
   try {
@@ -19,7 +19,7 @@ LoopResult run_lockstep(Backend& backend, Controller& controller, const LoopOpti
       const ControllerState& st = controller.state();
       const Diagnostics* diag = backend.diagnostics();
       metrics.add(obs, st, diag);
-      if (log != nullptr) log->write(obs, cmd, st, diag);
+      for (CycleLog* log : logs) log->write(obs, cmd, st, diag);
       backend.write(cmd);
       ++result.cycles;
       if (st.walk_state == WalkState::kFallen && fell_at_s < 0.0) fell_at_s = obs.time_s;

@@ -3,8 +3,9 @@
 // is a pure function of its configuration and seed.
 #pragma once
 
+#include <span>
+
 #include "core/interfaces.hpp"
-#include "runtime/csv_log.hpp"
 #include "runtime/metrics.hpp"
 
 namespace stride::runtime {
@@ -21,9 +22,9 @@ struct LoopResult {
   bool fell = false;
 };
 
-/// Runs the loop until duration_s (or after_fall_s past a fall). `log` may be null.
+/// Runs the loop until duration_s (or after_fall_s past a fall); every cycle goes to each log.
 /// Any exception puts the back-end into its safe state before it propagates.
 LoopResult run_lockstep(Backend& backend, Controller& controller, const LoopOptions& options,
-                        MetricsAccumulator& metrics, CsvLog* log);
+                        MetricsAccumulator& metrics, std::span<CycleLog* const> logs = {});
 
 }  // namespace stride::runtime

@@ -130,7 +130,9 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   opt.duration_s = scenario.duration_s;
   opt.stop_at_s = scenario.stop_at_s;
   const auto t0 = std::chrono::steady_clock::now();
-  const LoopResult r = run_lockstep(backend, controller, opt, metrics, log.get());
+  std::vector<CycleLog*> logs;
+  if (log) logs.push_back(log.get());
+  const LoopResult r = run_lockstep(backend, controller, opt, metrics, logs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   RunOutput out;
   out.cycles = r.cycles;

@@ -1,0 +1,3 @@
+# Time as seconds and nanoseconds (ROS 2 builtin_interfaces/msg/Time).
+int32 sec
+uint32 nanosec

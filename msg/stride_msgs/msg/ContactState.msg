@@ -1,0 +1,4 @@
+# Foot contact switches, debounced.
+std_msgs/Header header
+bool right
+bool left
