@@ -7,6 +7,7 @@ stride_msg_schemas(${CMAKE_SOURCE_DIR}/msg ${STRIDE_LOG_GENERATED}/log/msg_schem
   stride_msgs/ContactState stride_msgs/WalkingState stride_msgs/SimTruth
   geometry_msgs/WrenchStamped)
 
-add_library(stride_log STATIC ros_messages.cpp)
+add_library(stride_log STATIC ros_messages.cpp crc32.cpp mcap_writer.cpp mcap_reader.cpp
+            mcap_log.cpp)
 target_link_libraries(stride_log PUBLIC stride_core)
 target_include_directories(stride_log PRIVATE ${STRIDE_LOG_GENERATED})

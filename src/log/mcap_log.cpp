@@ -1,0 +1,52 @@
+#include "log/mcap_log.hpp"
+
+#include <cmath>
+
+namespace stride::log {
+
+std::string sensor_data_qos_yaml() {
+  // rmw enum values: history 1 = keep last, reliability 2 = best effort, durability 2 =
+  // volatile, liveliness 1 = automatic; the 2147483647/4294967295 pair is "infinite".
+  const std::string inf = "    sec: 2147483647\n    nsec: 4294967295\n";
+  return "- history: 1\n  depth: 5\n  reliability: 2\n  durability: 2\n  deadline:\n" + inf +
+         "  lifespan:\n" + inf + "  liveliness: 1\n  liveliness_lease_duration:\n" + inf +
+         "  avoid_ros_namespace_conventions: false\n";
+}
+
+McapLog::McapLog(const std::string& path, const McapWriterOptions& options)
+    : writer_(path, options) {
+  for (const TopicInfo& t : kTopics) {
+    if (!t.needs_diagnostics) channel(t.id);
+  }
+  writer_.flush();  // header, schemas and channels on disk before the first cycle
+}
+
+std::uint16_t McapLog::channel(TopicId topic) {
+  const TopicInfo& t = kTopics[static_cast<int>(topic)];
+  std::uint16_t& id = channel_ids_[static_cast<int>(topic)];
+  if (id != 0) return id;
+  std::uint16_t& schema = schema_ids_[static_cast<int>(t.type)];
+  if (schema == 0) {
+    const MessageTypeInfo& info = message_type(t.type);
+    schema = writer_.add_schema(info.ros_name, "ros2msg", info.schema);
+  }
+  id = writer_.add_channel(schema, t.name, "cdr",
+                           {{"offered_qos_profiles", sensor_data_qos_yaml()}});
+  return id;
+}
+
+void McapLog::write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
+                    const Diagnostics* diag) {
+  const double t = std::max(0.0, obs.time_s);
+  const auto time_ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
+  for (const TopicInfo& topic : kTopics) {
+    if (topic.needs_diagnostics && diag == nullptr) continue;
+    const std::size_t n = encode_topic(topic.id, obs, cmd, st, diag, buffer_);
+    if (n == 0) continue;
+    const int i = static_cast<int>(topic.id);
+    writer_.write(channel(topic.id), sequence_[i]++, time_ns, time_ns,
+                  std::span<const std::uint8_t>(buffer_.data(), n));
+  }
+}
+
+}  // namespace stride::log

@@ -1,0 +1,41 @@
+// McapLog: the per-cycle sink that writes every stride topic (see kTopics) into an MCAP file with
+// ROS 2 conventions (profile "ros2", ros2msg schemas, CDR messages), for any back-end.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "core/interfaces.hpp"
+#include "log/mcap_writer.hpp"
+#include "log/ros_messages.hpp"
+
+namespace stride::log {
+
+/// ROS 2's "sensor data" QoS (best effort, keep last 5, volatile) in rosbag2's
+/// offered_qos_profiles YAML, which `ros2 bag play` uses to create its publishers.
+std::string sensor_data_qos_yaml();
+
+class McapLog final : public CycleLog {
+ public:
+  /// Creates `path`; throws std::runtime_error naming it on failure.
+  McapLog(const std::string& path, const McapWriterOptions& options);
+  /// Writes one message per topic, log time = publish time = header.stamp = obs.time_s. Topics
+  /// that need Diagnostics get their channel on the first cycle that has them.
+  void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
+             const Diagnostics* diag) override;
+  /// Finishes the file (summary, footer); throws on a write error. Also done by the destructor.
+  void close() { writer_.close(); }
+  const McapWriter& writer() const { return writer_; }
+
+ private:
+  std::uint16_t channel(TopicId topic);
+
+  McapWriter writer_;
+  std::array<std::uint16_t, kNumMessageTypes> schema_ids_{};
+  std::array<std::uint16_t, kNumTopics> channel_ids_{};
+  std::array<std::uint32_t, kNumTopics> sequence_{};
+  std::array<std::uint8_t, kMaxMessageBytes> buffer_{};
+};
+
+}  // namespace stride::log
