@@ -18,3 +18,5 @@ controller:
     enabled: true
 sim:
   include: ../sim/default.yaml
+log:
+  include: ../log/default.yaml

@@ -1,5 +1,6 @@
 add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp bench_measure.cpp
-               cmd_sweep.cpp sweep_spec.cpp sweep_runner.cpp sweep_table.cpp cmd_report.cpp)
+               cmd_sweep.cpp sweep_spec.cpp sweep_runner.cpp sweep_table.cpp cmd_report.cpp
+               cmd_log.cpp)
 target_link_libraries(stride PRIVATE stride_runtime)
 target_compile_definitions(stride PRIVATE STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}"
                                           STRIDE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")

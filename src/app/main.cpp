@@ -19,7 +19,7 @@ void usage(std::FILE* f) {
       "  sim <scenario.yaml|name> [--duration S] [--seed N] [--out DIR] [--no-log]\n"
       "                           [--set key=value]...\n"
       "        run a scenario headless in MuJoCo; writes DIR/summary.json, DIR/config.yaml,\n"
-      "        DIR/cycles.csv (default DIR: runs/<scenario name>)\n"
+      "        DIR/cycles.csv, DIR/log.mcap (default DIR: runs/<scenario name>)\n"
       "  bench [--json] [--scenario NAME] [--seconds S] [--repetitions N]\n"
       "                           time the controller tick, the closed loop and bare mj_step\n"
       "  sweep <sweep.yaml> [--out DIR] [--jobs N] [--shard I/N] [--no-log] [--dry-run]\n"
@@ -28,6 +28,10 @@ void usage(std::FILE* f) {
       "        DIR/cells/<cell>/, DIR/table.csv, DIR/table.json (default DIR: runs/sweeps/<name>)\n"
       "  report <run-or-sweep-dir> [--out DIR]\n"
       "                           figures (PNG, SVG) and index.html (default DIR: <dir>/report)\n"
+      "  log info <log.mcap>      topics, types, message counts, time range, chunks of a log\n"
+      "  log export-csv <log.mcap> [--topic T]... [--out DIR]\n"
+      "                           one CSV per topic, fields flattened, units in the column\n"
+      "                           names (default DIR: csv/ next to the log)\n"
       "  help                     this text\n"
       "\n"
       "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files)\n",
@@ -51,6 +55,7 @@ int main(int argc, char** argv) {
   if (cmd == "bench") return stride::app::cmd_bench(args);
   if (cmd == "report") return stride::app::cmd_report(args);
   if (cmd == "sweep") return stride::app::cmd_sweep(args);
+  if (cmd == "log") return stride::app::cmd_log(args);
   std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
   return 2;
 }

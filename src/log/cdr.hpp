@@ -109,6 +109,11 @@ class CdrReader {
   std::int32_t i32() { return primitive<std::int32_t>(); }
   std::uint32_t u32() { return primitive<std::uint32_t>(); }
   double f64() { return primitive<double>(); }
+  /// Any fixed-size primitive (int8 .. float64), aligned to its size.
+  template <typename T>
+  T value() {
+    return primitive<T>();
+  }
   /// The string's bytes without the NUL, pointing into the input buffer.
   std::string_view string() {
     const std::uint32_t n = u32();

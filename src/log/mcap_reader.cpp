@@ -77,8 +77,9 @@ struct Cursor {
 
 class Scanner {
  public:
-  Scanner(McapScan& scan, const McapMessageCallback& on_message)
-      : scan_(scan), on_message_(on_message) {}
+  Scanner(McapScan& scan, const McapMessageCallback& on_message,
+          const McapChannelCallback& on_channel)
+      : scan_(scan), on_message_(on_message), on_channel_(on_channel) {}
 
   // Handles one record, in the data section or inside a chunk.
   void record(std::uint8_t op, std::span<const std::uint8_t> body, bool in_chunk) {
@@ -112,7 +113,13 @@ class Scanner {
         ch.topic = c.string();
         ch.message_encoding = c.string();
         ch.metadata = c.string_map();
-        if (c.ok) scan_.channels[ch.id] = std::move(ch);
+        if (!c.ok) break;
+        const bool is_new = scan_.channels.count(ch.id) == 0;
+        const McapChannelInfo& stored = scan_.channels[ch.id] = std::move(ch);
+        if (is_new && on_channel_) {
+          auto sc = scan_.schemas.find(stored.schema_id);
+          on_channel_(stored, sc != scan_.schemas.end() ? &sc->second : nullptr);
+        }
         break;
       }
       case kOpMessage: {
@@ -205,11 +212,13 @@ class Scanner {
 
   McapScan& scan_;
   const McapMessageCallback& on_message_;
+  const McapChannelCallback& on_channel_;
 };
 
 }  // namespace
 
-McapScan scan_mcap(const std::string& path, const McapMessageCallback& on_message) {
+McapScan scan_mcap(const std::string& path, const McapMessageCallback& on_message,
+                   const McapChannelCallback& on_channel) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
   McapScan scan;
@@ -221,7 +230,7 @@ McapScan scan_mcap(const std::string& path, const McapMessageCallback& on_messag
   if (std::fread(magic, 1, 8, f.get()) != 8 || std::memcmp(magic, kMagic.data(), 8) != 0) {
     throw std::runtime_error(path + ": not an MCAP file (no MCAP magic at the start)");
   }
-  Scanner scanner(scan, on_message);
+  Scanner scanner(scan, on_message, on_channel);
   std::uint64_t offset = 8;
   scan.valid_bytes = offset;
   std::uint32_t data_crc = crc32_update(0, magic, 8);

@@ -62,9 +62,14 @@ struct McapScan {
 using McapMessageCallback =
     std::function<void(const McapChannelInfo& channel, const McapMessageView& message)>;
 
+/// Called once per channel, when its Channel record is first read (schema null if unknown).
+using McapChannelCallback =
+    std::function<void(const McapChannelInfo& channel, const McapSchemaInfo* schema)>;
+
 /// Reads `path`; calls `on_message` (if set) for each message, in file order, the messages of a
 /// chunk only once the whole chunk is read and its CRC checks. Throws std::runtime_error if the
 /// file cannot be opened or does not start with the MCAP magic.
-McapScan scan_mcap(const std::string& path, const McapMessageCallback& on_message = {});
+McapScan scan_mcap(const std::string& path, const McapMessageCallback& on_message = {},
+                   const McapChannelCallback& on_channel = {});
 
 }  // namespace stride::log

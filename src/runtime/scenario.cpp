@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "log/mcap_log.hpp"
 #include "runtime/csv_log.hpp"
 #include "runtime/loop.hpp"
 
@@ -24,6 +25,11 @@ Scenario scenario_from_config(config::Config config) {
   s.robot = model::parse_robot_description(s.config.section("robot"));
   s.controller = control::parse_walking_params(s.config.section("controller"));
   s.sim = sim::parse_sim_params(s.config.section("sim"), 1.0 / s.controller.rate_hz);
+  if (s.config.has("log.mcap")) {
+    const auto mcap = s.config.section("log.mcap");
+    s.mcap.chunk_bytes = static_cast<std::size_t>(mcap.integer("chunk_bytes", 4096, 1 << 28));
+    s.mcap.chunk_max_s = mcap.number("chunk_max_s", 0.001, 3600.0);
+  }
   s.config.check_all_used();
   return s;
 }
@@ -105,7 +111,8 @@ std::string summary_markdown(const Scenario& scenario, const Summary& s) {
       "| peak motor torque | %.2f N m (voltage at the 12 V limit in %.1f %% of cycles) |\n"
       "| wall time | %.2f s (%.1fx real time) |\n\n"
       "Files: `summary.json` (these numbers), `config.yaml` (the resolved configuration: "
-      "`stride sim config.yaml` reruns it), `cycles.csv` (one row per control cycle).\n",
+      "`stride sim config.yaml` reruns it), `cycles.csv` (one row per control cycle), `log.mcap` "
+      "(every topic, ROS 2 CDR: `stride log info log.mcap`).\n",
       scenario.name.c_str(), scenario.description.c_str(), s.fell ? "FELL" : "walked",
       std::string(name(static_cast<WalkState>(s.final_state))).c_str(), s.duration_s, s.steps,
       s.velocity_desired_mps, s.mean_velocity_mps, s.velocity_error_mps, s.step_length_mean_m,
@@ -121,10 +128,12 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   MetricsAccumulator metrics(scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
                              1.0 / scenario.controller.rate_hz, scenario.sim.mjcf.gravity_mps2);
   std::unique_ptr<CsvLog> log;
+  std::unique_ptr<stride::log::McapLog> mcap;
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     std::ofstream(out_dir / "config.yaml") << scenario.config.to_yaml();
     log = std::make_unique<CsvLog>((out_dir / "cycles.csv").string());
+    mcap = std::make_unique<stride::log::McapLog>((out_dir / "log.mcap").string(), scenario.mcap);
   }
   LoopOptions opt;
   opt.duration_s = scenario.duration_s;
@@ -132,6 +141,7 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<CycleLog*> logs;
   if (log) logs.push_back(log.get());
+  if (mcap) logs.push_back(mcap.get());
   const LoopResult r = run_lockstep(backend, controller, opt, metrics, logs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   RunOutput out;
@@ -142,6 +152,7 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
       backend.disturbance_rig().active() ? backend.disturbance_rig().first_start_s() : -1.0);
   if (!out_dir.empty()) {
     log.reset();
+    mcap->close();  // summary + footer; throws on a write error
     std::ofstream(out_dir / "summary.json") << summary_json(scenario, out.summary);
     std::ofstream(out_dir / "report.md") << summary_markdown(scenario, out.summary);
   }

@@ -10,6 +10,7 @@
 
 #include "config/config.hpp"
 #include "control/walking_controller.hpp"
+#include "log/mcap_writer.hpp"
 #include "model/robot_description.hpp"
 #include "runtime/metrics.hpp"
 #include "sim/mujoco_backend.hpp"
@@ -26,6 +27,7 @@ struct Scenario {
   model::RobotDescription robot;
   control::WalkingParams controller;
   sim::SimParams sim;
+  log::McapWriterOptions mcap;  ///< optional `log.mcap` section (chunking of log.mcap)
 };
 
 /// One command-line override of the resolved tree; `source` names it in error messages.
@@ -50,7 +52,7 @@ struct RunOutput {
 };
 
 /// Runs the scenario in simulation. With a non-empty out_dir, writes summary.json, report.md,
-/// config.yaml and cycles.csv there (the folder is created).
+/// config.yaml, cycles.csv and log.mcap there (the folder is created).
 RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir);
 
 /// report.md content: the summary as a human-readable table.

@@ -1,2 +1,10 @@
 # Log layer: CDR layouts of stride's ROS 2 messages, schema text, MCAP writer/reader, McapLog.
 stride_add_test(log_test SOURCES ros_messages_test.cpp mcap_test.cpp LIBS stride_log)
+# Independent check of log.mcap with npm @mcap/core + @foxglove/rosmsg2-serialization (Node), on a
+# finished run and on a run killed with kill -9 (skipped with 77 only when node is missing).
+foreach(mode full kill)
+  add_test(NAME log_mcap_node_${mode}_test
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mcap_node_check.sh ${mode} $<TARGET_FILE:stride>
+                   ${STRIDE_CONFIG_DIR}/scenarios/rigid_walk.yaml)
+  set_tests_properties(log_mcap_node_${mode}_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()

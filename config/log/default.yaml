@@ -1,0 +1,5 @@
+# Run logs (docs/logs.md). log.mcap is written in chunks; each closed chunk is flushed to disk, so a
+# killed run loses at most the chunk in progress.
+mcap:
+  chunk_bytes: 262144   # close a chunk at this size (~0.1 s of a 1 kHz run)
+  chunk_max_s: 0.5      # ... or when it spans this much log time (slow runs still flush)

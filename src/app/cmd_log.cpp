@@ -1,0 +1,213 @@
+// `stride log info|export-csv`: a run's log.mcap for users without Foxglove or ROS 2.
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "log/mcap_reader.hpp"
+#include "log/msg_flatten.hpp"
+
+namespace stride::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+int log_info(const std::vector<std::string>& args) {
+  if (args.size() != 1) throw UsageError("log info: expected one <log.mcap>");
+  const std::string& path = args[0];
+  const log::McapScan s = log::scan_mcap(path);
+  std::printf("file:     %s (%.1f MB), profile '%s', written by '%s'\n", path.c_str(),
+              static_cast<double>(s.file_size) / 1e6, s.profile.c_str(), s.library.c_str());
+  if (s.complete) {
+    std::printf("status:   complete (summary: %u chunk indexes, statistics %s)\n",
+                s.summary_chunk_indexes, s.has_statistics ? "yes" : "no");
+  } else {
+    std::printf("status:   INCOMPLETE (%s); readable: %llu of %llu bytes\n", s.stopped.c_str(),
+                static_cast<unsigned long long>(s.valid_bytes),
+                static_cast<unsigned long long>(s.file_size));
+  }
+  const double t0 = static_cast<double>(s.start_time_ns) * 1e-9;
+  const double t1 = static_cast<double>(s.end_time_ns) * 1e-9;
+  std::printf("time:     %.6f .. %.6f s (%.3f s)\n", t0, t1, t1 - t0);
+  std::printf("messages: %llu in %u chunks (%.1f MB of records)\n",
+              static_cast<unsigned long long>(s.message_count), s.chunk_count,
+              static_cast<double>(s.chunk_bytes) / 1e6);
+  std::printf("\n%-24s %-34s %10s %10s\n", "topic", "type", "messages", "rate_hz");
+  for (const auto& [id, ch] : s.channels) {
+    const auto sc = s.schemas.find(ch.schema_id);
+    const auto n = s.message_counts.count(id) != 0 ? s.message_counts.at(id) : 0;
+    const double rate = t1 > t0 && n > 1 ? static_cast<double>(n - 1) / (t1 - t0) : 0.0;
+    std::printf("%-24s %-34s %10llu %10.1f\n", ch.topic.c_str(),
+                sc != s.schemas.end() ? sc->second.name.c_str() : "(no schema)",
+                static_cast<unsigned long long>(n), rate);
+  }
+  if (s.has_statistics && s.statistics_message_count != s.message_count) {
+    std::printf("\nwarning: the statistics record says %llu messages\n",
+                static_cast<unsigned long long>(s.statistics_message_count));
+  }
+  if (!s.problems.empty()) {
+    std::fprintf(stderr, "\n%s: %zu problem(s):\n", path.c_str(), s.problems.size());
+    for (const auto& p : s.problems) std::fprintf(stderr, "  %s\n", p.c_str());
+    return 2;
+  }
+  return 0;
+}
+
+// "/stride/joint_command" -> "stride_joint_command.csv"
+std::string csv_name(std::string topic) {
+  while (!topic.empty() && topic.front() == '/') topic.erase(0, 1);
+  for (char& c : topic) {
+    if (c == '/') c = '_';
+  }
+  return (topic.empty() ? "topic" : topic) + ".csv";
+}
+
+int log_export_csv(const std::vector<std::string>& args) {
+  std::string path, out_dir;
+  std::set<std::string> topics;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw UsageError(a + ": needs a value");
+      return args[++i];
+    };
+    if (a == "--topic") {
+      topics.insert(value());
+    } else if (a == "--out") {
+      out_dir = value();
+    } else if (a.starts_with("--")) {
+      throw UsageError(a + ": unknown option (see: stride help)");
+    } else if (path.empty()) {
+      path = a;
+    } else {
+      throw UsageError(a + ": unexpected argument (one log file)");
+    }
+  }
+  if (path.empty()) throw UsageError("log export-csv: missing <log.mcap>");
+  if (out_dir.empty()) out_dir = (fs::path(path).parent_path() / "csv").string();
+
+  // A first pass over the summary-less metadata would need a second read; the scan below opens
+  // each topic's file at its first message instead. Unknown --topic names are checked at the end.
+  struct Out {
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file{nullptr, &std::fclose};
+    std::unique_ptr<log::MessageFlattener> flattener;
+    std::vector<std::string> header;
+    std::uint64_t rows = 0, bad = 0;
+    std::string error;
+  };
+  std::map<std::uint16_t, Out> outs;
+  std::vector<std::string> names, values;
+  fs::create_directories(out_dir);
+  std::map<std::uint16_t, std::string> schema_names;
+  const log::McapScan scan = log::scan_mcap(
+      path,
+      [&](const log::McapChannelInfo& ch, const log::McapMessageView& m) {
+        if (!topics.empty() && topics.count(ch.topic) == 0) return;
+        Out& o = outs[ch.id];
+        if (!o.error.empty()) return;
+        if (!o.flattener) {
+          // Schemas precede their channels in the file, so the scan has seen this one.
+          o.error = "no schema";
+          return;
+        }
+        if (!o.flattener->flatten(m.data, names, values)) {
+          ++o.bad;
+          return;
+        }
+        if (!o.file) {
+          const fs::path file = fs::path(out_dir) / csv_name(ch.topic);
+          o.file.reset(std::fopen(file.string().c_str(), "w"));
+          if (!o.file) throw std::runtime_error(file.string() + ": cannot open for writing");
+          o.header = names;
+          std::fputs("log_time_s", o.file.get());
+          for (const auto& n : names) std::fprintf(o.file.get(), ",%s", n.c_str());
+          std::fputc('\n', o.file.get());
+        }
+        std::fprintf(o.file.get(), "%.9f", static_cast<double>(m.log_time_ns) * 1e-9);
+        if (names == o.header) {
+          for (const auto& v : values) std::fprintf(o.file.get(), ",%s", v.c_str());
+        } else {  // a message with other sequence lengths: fill by column name
+          std::map<std::string, std::string> byname;
+          for (std::size_t k = 0; k < names.size(); ++k) byname[names[k]] = values[k];
+          for (const auto& h : o.header) std::fprintf(o.file.get(), ",%s", byname[h].c_str());
+        }
+        std::fputc('\n', o.file.get());
+        ++o.rows;
+      },
+      [&](const log::McapChannelInfo& ch, const log::McapSchemaInfo* schema) {
+        if (!topics.empty() && topics.count(ch.topic) == 0) return;
+        Out& o = outs[ch.id];
+        if (o.flattener || !o.error.empty()) return;
+        if (schema == nullptr || schema->encoding != "ros2msg" || ch.message_encoding != "cdr") {
+          o.error = "not a ros2msg/cdr channel";
+          return;
+        }
+        try {
+          o.flattener = std::make_unique<log::MessageFlattener>(schema->name, schema->data);
+        } catch (const std::exception& e) {
+          o.error = e.what();
+        }
+      });
+  int rc = 0;
+  std::set<std::string> seen;
+  for (const auto& [id, ch] : scan.channels) {
+    seen.insert(ch.topic);
+    auto it = outs.find(id);
+    if (it == outs.end()) continue;
+    const Out& o = it->second;
+    if (!o.error.empty()) {
+      std::fprintf(stderr, "%s: %s: %s (not exported)\n", path.c_str(), ch.topic.c_str(),
+                   o.error.c_str());
+      rc = 2;
+      continue;
+    }
+    std::printf("%-24s %8llu rows -> %s\n", ch.topic.c_str(),
+                static_cast<unsigned long long>(o.rows),
+                (fs::path(out_dir) / csv_name(ch.topic)).string().c_str());
+    if (o.bad > 0) {
+      std::fprintf(stderr, "%s: %s: %llu malformed messages skipped\n", path.c_str(),
+                   ch.topic.c_str(), static_cast<unsigned long long>(o.bad));
+      rc = 2;
+    }
+  }
+  for (const auto& t : topics) {
+    if (seen.count(t) == 0) {
+      std::string known;
+      for (const auto& s : seen) known += (known.empty() ? "" : ", ") + s;
+      std::fprintf(stderr, "%s: no topic %s (topics: %s)\n", path.c_str(), t.c_str(),
+                   known.c_str());
+      rc = 2;
+    }
+  }
+  if (!scan.complete) {
+    std::fprintf(stderr, "%s: incomplete file (%s): exported what was readable\n", path.c_str(),
+                 scan.stopped.c_str());
+  }
+  return rc;
+}
+
+}  // namespace
+
+int cmd_log(const std::vector<std::string>& args) {
+  try {
+    if (args.empty()) throw UsageError("log: expected info or export-csv (see: stride help)");
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (args[0] == "info") return log_info(rest);
+    if (args[0] == "export-csv") return log_export_csv(rest);
+    throw UsageError("log " + args[0] + ": unknown (expected info or export-csv)");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace stride::app
