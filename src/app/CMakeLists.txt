@@ -1,4 +1,4 @@
-add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp bench_measure.cpp
+add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp bench_measure.cpp bench_log.cpp
                cmd_sweep.cpp sweep_spec.cpp sweep_runner.cpp sweep_table.cpp cmd_report.cpp
                cmd_log.cpp)
 target_link_libraries(stride PRIVATE stride_runtime)

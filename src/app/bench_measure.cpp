@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "app/bench_log.hpp"
 #include "control/walking_controller.hpp"
 #include "sim/mujoco_backend.hpp"
 #include "sim/mujoco_loader.hpp"
@@ -375,6 +376,12 @@ BenchResult run_bench(const runtime::Scenario& s, const BenchSettings& settings)
   r.replay_steps_per_s = median(r.per_rep_replay_steps_per_s);
   r.replay_over_closed_loop = median(replay_ratio);
   r.replay_contacts_mean = median(replay_contacts);
+
+  const LogCost log = measure_log_cost(s, settings.seconds, settings.repetitions);
+  r.log_csv_ns_per_cycle = log.csv_ns_per_cycle;
+  r.log_mcap_ns_per_cycle = log.mcap_ns_per_cycle;
+  r.log_csv_bytes_per_cycle = log.csv_bytes_per_cycle;
+  r.log_mcap_bytes_per_cycle = log.mcap_bytes_per_cycle;
   return r;
 }
 

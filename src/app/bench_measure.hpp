@@ -60,6 +60,12 @@ struct BenchResult {
   double closed_loop_contacts_mean = 0.0;  ///< mean mjData::ncon after each control cycle
   double raw_contacts_mean = 0.0;          ///< mean ncon after each bare mj_step
 
+  // Logging cost per cycle (app/bench_log.hpp): the walk's cycles written through each sink.
+  double log_csv_ns_per_cycle = 0.0;
+  double log_mcap_ns_per_cycle = 0.0;
+  double log_csv_bytes_per_cycle = 0.0;
+  double log_mcap_bytes_per_cycle = 0.0;
+
   std::vector<double> per_rep_update_median_ns;
   std::vector<double> per_rep_closed_loop_steps_per_s;
   std::vector<double> per_rep_raw_steps_per_s;

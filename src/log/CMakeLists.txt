@@ -9,5 +9,6 @@ stride_msg_schemas(${CMAKE_SOURCE_DIR}/msg ${STRIDE_LOG_GENERATED}/log/msg_schem
 
 add_library(stride_log STATIC ros_messages.cpp crc32.cpp mcap_writer.cpp mcap_reader.cpp
             mcap_log.cpp msg_flatten.cpp)
-target_link_libraries(stride_log PUBLIC stride_core)
+find_package(ZLIB REQUIRED)
+target_link_libraries(stride_log PUBLIC stride_core PRIVATE ZLIB::ZLIB)
 target_include_directories(stride_log PRIVATE ${STRIDE_LOG_GENERATED})

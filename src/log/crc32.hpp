@@ -1,5 +1,5 @@
-// CRC-32 as MCAP uses it (ISO-HDLC / zlib: reflected polynomial 0xEDB88320, init and final XOR
-// 0xFFFFFFFF), slicing-by-8 so checksumming a chunk costs well under a nanosecond per byte.
+// CRC-32 as MCAP uses it (ISO-HDLC, as zlib: reflected polynomial 0xEDB88320, init and final XOR
+// 0xFFFFFFFF), computed by zlib.
 #pragma once
 
 #include <cstddef>

@@ -197,8 +197,10 @@ void McapWriter::close() {
   closed_ = true;
   close_chunk();
 
+  // 0 = "not available" (spec): every chunk already carries the CRC of its records, and a second
+  // pass over all data would double the checksum cost per cycle. The summary keeps its CRC.
   std::vector<std::uint8_t> data_end;
-  put_u32(data_end, data_crc_);
+  put_u32(data_end, 0);
   write_record_to_file(kOpDataEnd, data_end);
 
   const std::uint64_t summary_start = file_offset_;
@@ -286,11 +288,7 @@ void McapWriter::close() {
 
 void McapWriter::write_file(const void* data, std::size_t size) {
   std::fwrite(data, 1, size, file_);
-  if (summary_crc_on_) {
-    summary_crc_ = crc32_update(summary_crc_, data, size);
-  } else {
-    data_crc_ = crc32_update(data_crc_, data, size);
-  }
+  if (summary_crc_on_) summary_crc_ = crc32_update(summary_crc_, data, size);
   file_offset_ += size;
 }
 

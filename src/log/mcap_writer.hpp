@@ -1,8 +1,8 @@
 // A writer of MCAP files (https://mcap.dev/spec, format version 0), written from the public
 // specification: magic, Header, Chunks of Schema/Channel/Message records (uncompressed) each
 // followed by its Message Index records, Data End, then a summary section (Schema, Channel,
-// Chunk Index, Statistics groups), Summary Offset records and the Footer, with CRC-32s of every
-// chunk, of the data section and of the summary.
+// Chunk Index, Statistics groups), Summary Offset records and the Footer, with the CRC-32 of every
+// chunk and of the summary (the optional data-section CRC is left 0, "not available").
 //
 // Durability: each closed chunk (and its message indexes) is written and fflush'ed, so a process
 // killed at any time leaves a file whose complete chunks a streaming reader can read. Chunks close
@@ -90,7 +90,6 @@ class McapWriter {
   std::FILE* file_ = nullptr;
   std::unique_ptr<char[]> file_buffer_;
   std::uint64_t file_offset_ = 0;
-  std::uint32_t data_crc_ = 0;  // running CRC of everything written before Data End
   bool summary_crc_on_ = false;
   std::uint32_t summary_crc_ = 0;
 

@@ -37,5 +37,11 @@ done
 kill -9 $pid
 wait $pid 2>/dev/null
 node "$here/mcap_check.mjs" truncated "$dir/run" || exit 1
+# The kill usually lands between two chunks; cut 3000 bytes more to end inside one as well.
+mkdir -p "$dir/cut"
+cp "$dir/run/cycles.csv" "$dir/cut/"
+size=$(stat -c %s "$dir/run/log.mcap")
+head -c $((size - 3000)) "$dir/run/log.mcap" >"$dir/cut/log.mcap"
+node "$here/mcap_check.mjs" truncated "$dir/cut" || exit 1
 # stride's own reader reads the same file up to its last complete chunk.
 "$stride" log info "$dir/run/log.mcap" || exit 1

@@ -145,7 +145,7 @@ TEST(Mcap, FooterAndSummaryOffsetsPointAtTheirRecords) {
   EXPECT_EQ(b[summary_start], mcap::kOpSchema);
   // The record before the summary is Data End.
   EXPECT_EQ(b[summary_start - 13], mcap::kOpDataEnd);
-  EXPECT_EQ(le<std::uint32_t>(b, summary_start - 4), crc32_update(0, b.data(), summary_start - 13));
+  EXPECT_EQ(le<std::uint32_t>(b, summary_start - 4), 0u);  // data CRC "not available"
   EXPECT_EQ(le<std::uint32_t>(b, footer + 25),
             crc32_update(0, b.data() + summary_start, footer + 25 - summary_start));
   // Each Summary Offset names a group whose first record has that opcode.
