@@ -1,5 +1,10 @@
 # Log layer: CDR layouts of stride's ROS 2 messages, schema text, MCAP writer/reader, McapLog.
-stride_add_test(log_test SOURCES ros_messages_test.cpp mcap_test.cpp LIBS stride_log)
+stride_add_test(log_test SOURCES ros_messages_test.cpp mcap_test.cpp msg_flatten_test.cpp
+  LIBS stride_log)
+# `stride log info|export-csv` and the run folder's log.mcap, through the built tool.
+stride_add_test(log_cli_test SOURCES log_cli_test.cpp)
+target_compile_definitions(log_cli_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
+add_dependencies(log_cli_test stride)
 # Independent check of log.mcap with npm @mcap/core + @foxglove/rosmsg2-serialization (Node), on a
 # finished run and on a run killed with kill -9 (skipped with 77 only when node is missing).
 foreach(mode full kill)
