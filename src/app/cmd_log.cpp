@@ -95,8 +95,8 @@ int log_export_csv(const std::vector<std::string>& args) {
   if (path.empty()) throw UsageError("log export-csv: missing <log.mcap>");
   if (out_dir.empty()) out_dir = (fs::path(path).parent_path() / "csv").string();
 
-  // A first pass over the summary-less metadata would need a second read; the scan below opens
-  // each topic's file at its first message instead. Unknown --topic names are checked at the end.
+  // One pass: a topic's decoder is made when its Channel record is read, its file opened at its
+  // first message. Unknown --topic names are reported at the end.
   struct Out {
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> file{nullptr, &std::fclose};
     std::unique_ptr<log::MessageFlattener> flattener;
@@ -107,7 +107,6 @@ int log_export_csv(const std::vector<std::string>& args) {
   std::map<std::uint16_t, Out> outs;
   std::vector<std::string> names, values;
   fs::create_directories(out_dir);
-  std::map<std::uint16_t, std::string> schema_names;
   const log::McapScan scan = log::scan_mcap(
       path,
       [&](const log::McapChannelInfo& ch, const log::McapMessageView& m) {
@@ -191,6 +190,10 @@ int log_export_csv(const std::vector<std::string>& args) {
   if (!scan.complete) {
     std::fprintf(stderr, "%s: incomplete file (%s): exported what was readable\n", path.c_str(),
                  scan.stopped.c_str());
+  }
+  for (const auto& p : scan.problems) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), p.c_str());
+    rc = 2;
   }
   return rc;
 }
