@@ -13,3 +13,5 @@ foreach(mode full kill)
                    ${STRIDE_CONFIG_DIR}/scenarios/rigid_walk.yaml)
   set_tests_properties(log_mcap_node_${mode}_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endforeach()
+# Its own executable: it replaces the global operator new to count allocations.
+stride_add_test(log_no_alloc_test SOURCES no_alloc_test.cpp LIBS stride_log)
