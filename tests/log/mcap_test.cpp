@@ -25,11 +25,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A scratch folder per test process, removed when the process exits.
+struct ScratchDir {
+  fs::path dir = fs::temp_directory_path() / ("stride_log_test_" + std::to_string(::getpid()));
+  ScratchDir() { fs::create_directories(dir); }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
 fs::path temp_path(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("stride_log_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  static ScratchDir scratch;
+  return scratch.dir / name;
 }
 
 std::vector<std::uint8_t> read_bytes(const fs::path& p) {
