@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/video_command.hpp"
 #include "config/config.hpp"
 #include "runtime/scenario.hpp"
 
@@ -36,6 +37,7 @@ int cmd_sim(const std::vector<std::string>& args) {
   std::string scenario_arg, out_dir;
   std::vector<runtime::Override> sets;
   bool log = true;
+  PictureOptions pictures;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
@@ -57,7 +59,12 @@ int cmd_sim(const std::vector<std::string>& args) {
         if (eq == std::string::npos || eq == 0) {
           throw config::ConfigError("--set " + kv + ": expected key=value");
         }
-        sets.push_back({kv.substr(0, eq), kv.substr(eq + 1), "--set"});
+        if (render::is_picture_key(kv.substr(0, eq))) {
+          pictures.sets.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
+        } else {
+          sets.push_back({kv.substr(0, eq), kv.substr(eq + 1), "--set"});
+        }
+      } else if (parse_picture_option(args, i, pictures)) {
       } else if (a.starts_with("--")) {
         throw config::ConfigError(a + ": unknown option (see: stride help)");
       } else if (scenario_arg.empty()) {
@@ -69,9 +76,20 @@ int cmd_sim(const std::vector<std::string>& args) {
     if (scenario_arg.empty()) {
       throw config::ConfigError("missing <scenario.yaml|name> (see: stride help)");
     }
+    if (pictures.video.empty() && (!pictures.size.empty() || !pictures.fps.empty() ||
+                                   !pictures.sets.empty() || !pictures.render_config.empty())) {
+      throw config::ConfigError(
+          "--video-size, --fps, --render-config and --set render.* need "
+          "--video FILE");
+    }
+    render::PictureSettings pics;
+    if (!pictures.video.empty()) pics = load_pictures(pictures);  // bad keys fail before the run
     const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(scenario_arg), sets);
     if (out_dir.empty()) out_dir = (fs::path("runs") / scenario.name).string();
-    const runtime::RunOutput out = runtime::run_simulation(scenario, log ? fs::path(out_dir) : "");
+    const fs::path run_dir = log ? fs::path(out_dir) : fs::path();
+    const runtime::RunOutput out =
+        pictures.video.empty() ? runtime::run_simulation(scenario, run_dir)
+                               : run_with_video(scenario, run_dir, pics.render, pictures.video);
     const auto& s = out.summary;
     std::printf(
         "%s: %s after %.1f s, %d steps, v = %.3f m/s (desired %.3f, error %.3f), step %.3f m, "

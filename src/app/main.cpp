@@ -20,6 +20,12 @@ void usage(std::FILE* f) {
       "                           [--set key=value]...\n"
       "        run a scenario headless in MuJoCo; writes DIR/summary.json, DIR/config.yaml,\n"
       "        DIR/cycles.csv (default DIR: runs/<scenario name>)\n"
+      "        --video FILE.mp4 [--video-size WxH] [--fps N]: also film it offscreen (ffmpeg)\n"
+      "  view <scenario.yaml|name> [--duration S] [--seed N] [--set key=value]... [--exit-after "
+      "S]\n"
+      "        the scenario live in a window, in real time; keys in docs/viewer.md\n"
+      "  render <run-dir> [--out FILE.mp4] [--video-size WxH] [--fps N]\n"
+      "        re-simulate a run from its config.yaml and film it (default: <run-dir>/video.mp4)\n"
       "  bench [--json] [--scenario NAME] [--seconds S] [--repetitions N]\n"
       "                           time the controller tick, the closed loop and bare mj_step\n"
       "  sweep <sweep.yaml> [--out DIR] [--jobs N] [--shard I/N] [--no-log] [--dry-run]\n"
@@ -51,6 +57,8 @@ int main(int argc, char** argv) {
   if (cmd == "bench") return stride::app::cmd_bench(args);
   if (cmd == "report") return stride::app::cmd_report(args);
   if (cmd == "sweep") return stride::app::cmd_sweep(args);
+  if (cmd == "view") return stride::app::cmd_view(args);
+  if (cmd == "render") return stride::app::cmd_render(args);
   std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
   return 2;
 }

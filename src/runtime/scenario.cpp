@@ -115,7 +115,8 @@ std::string summary_markdown(const Scenario& scenario, const Summary& s) {
   return buf;
 }
 
-RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir) {
+RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir,
+                         const ExtraLogFactory& extra_log) {
   sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
   control::WalkingController controller(scenario.robot, scenario.controller);
   MetricsAccumulator metrics(scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
@@ -132,6 +133,9 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<CycleLog*> logs;
   if (log) logs.push_back(log.get());
+  if (extra_log) {
+    if (CycleLog* extra = extra_log(backend)) logs.push_back(extra);
+  }
   const LoopResult r = run_lockstep(backend, controller, opt, metrics, logs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   RunOutput out;

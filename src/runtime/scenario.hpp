@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,9 +50,14 @@ struct RunOutput {
   long cycles = 0;
 };
 
+/// Makes an extra per-cycle sink once the run's back-end exists (e.g. a video recorder that reads
+/// the MuJoCo state); the caller owns it (it may outlive the run). Null result: none.
+using ExtraLogFactory = std::function<CycleLog*(sim::MujocoBackend& backend)>;
+
 /// Runs the scenario in simulation. With a non-empty out_dir, writes summary.json, report.md,
 /// config.yaml and cycles.csv there (the folder is created).
-RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir);
+RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir,
+                         const ExtraLogFactory& extra_log = {});
 
 /// report.md content: the summary as a human-readable table.
 std::string summary_markdown(const Scenario& scenario, const Summary& summary);

@@ -1,0 +1,96 @@
+// The live viewer (stride view): a GLFW window that is a CycleLog sink of the ordinary lockstep
+// loop. Each cycle it applies the user's input (desired speed, pushes), paces the loop to real
+// time (or slow motion, or holds it while paused) and redraws the scene at frame_hz. Reset and
+// quit leave the loop by exceptions, which the loop answers with the back-end's stop().
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "control/walking_controller.hpp"
+#include "core/interfaces.hpp"
+#include "render/render_params.hpp"
+#include "render/scene_renderer.hpp"
+#include "sim/mujoco_backend.hpp"
+
+struct GLFWwindow;
+
+namespace stride::render {
+
+/// There is no display to open a window on (the message says why, in one line).
+class NoDisplayError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+/// Thrown out of the loop: the user asked to start the scenario over.
+struct ViewerReset {};
+/// Thrown out of the loop: window closed, Esc, SIGTERM/SIGINT or --exit-after.
+struct ViewerQuit {};
+
+struct ViewerOptions {
+  std::string title = "stride";
+  double exit_after_s = -1.0;  ///< quit after this much wall-clock time (< 0: never)
+};
+
+class ViewerWindow final : public CycleLog {
+ public:
+  /// Opens the window. Throws NoDisplayError without a display (no DISPLAY, glfwInit or window
+  /// creation failed).
+  ViewerWindow(const PictureSettings& settings, const ViewerOptions& options);
+  ~ViewerWindow() override;
+  ViewerWindow(const ViewerWindow&) = delete;
+  ViewerWindow& operator=(const ViewerWindow&) = delete;
+
+  /// Shows this back-end and controller (both must outlive the attachment, until detach()).
+  void attach(sim::MujocoBackend& backend, control::WalkingController& controller,
+              double control_period_s);
+  void detach();
+
+  /// One loop cycle: input, pacing, drawing. Throws ViewerReset / ViewerQuit.
+  void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
+             const Diagnostics* diag) override;
+  /// After the loop has ended (duration reached, or fallen): keeps drawing and answering keys
+  /// until the user resets or quits. Always ends by throwing ViewerReset or ViewerQuit.
+  [[noreturn]] void idle();
+
+  // Input (called by the GLFW callbacks).
+  void on_key(int key, int action, int mods);
+  void on_mouse_move(double x, double y);
+  void on_scroll(double dy);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void draw(const char* mode);
+  void poll();  // events, quit/reset requests (throws)
+  void apply_inputs();
+  void reanchor(double sim_time_s);
+
+  PictureSettings settings_;
+  ViewerOptions options_;
+  GLFWwindow* window_ = nullptr;
+  Clock::time_point opened_;
+  std::unique_ptr<SceneRenderer> renderer_;
+  sim::MujocoBackend* backend_ = nullptr;
+  control::WalkingController* controller_ = nullptr;
+  double period_s_ = 0.001;
+  SpeedFilter speed_;
+  OverlayInfo info_;
+  // user state
+  bool paused_ = false;
+  bool slow_ = false;
+  long step_cycles_left_ = 0;
+  bool reset_requested_ = false;
+  bool quit_requested_ = false;
+  double velocity_desired_mps_ = 0.0;
+  std::array<double, 2> manual_push_N_{};
+  double last_x_ = 0.0, last_y_ = 0.0;
+  // pacing
+  Clock::time_point anchor_wall_;
+  double anchor_sim_s_ = 0.0;
+  Clock::time_point next_draw_;
+  double sim_time_s_ = 0.0;
+};
+
+}  // namespace stride::render
