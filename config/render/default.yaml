@@ -26,7 +26,8 @@ render:
 viewer:
   width_px: 960                 # window size
   height_px: 720
-  frame_hz: 60                  # how often the window is redrawn (wall clock)
+  frame_hz: 60                  # how often the window is redrawn (wall clock) at most
+  max_lag_s: 0.25               # a slower machine: behind the wall clock by this much, stop catching up
   push_force_N: 3.0             # J/L (horizontal) and I/K (vertical) push while held
   speed_step_mps: 0.05          # Up/Down change of the desired speed
   slow_motion_factor: 0.25      # S toggles this fraction of real time

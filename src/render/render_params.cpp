@@ -48,6 +48,7 @@ PictureSettings parse_picture_settings(const config::Config& cfg) {
   q.width_px = w.integer("width_px", 64, kMaxSize_px);
   q.height_px = w.integer("height_px", 64, kMaxSize_px);
   q.frame_hz = w.number("frame_hz", 1.0, 240.0);
+  q.max_lag_s = w.number("max_lag_s", 0.01, 10.0);
   q.push_force_N = w.number("push_force_N", 0.0, 50.0);
   q.speed_step_mps = w.number("speed_step_mps", 0.001, 1.0);
   q.slow_motion_factor = w.number("slow_motion_factor", 0.01, 1.0);

@@ -48,6 +48,7 @@ struct ViewerParams {
   int width_px = 960;
   int height_px = 720;
   double frame_hz = 60.0;
+  double max_lag_s = 0.25;
   double push_force_N = 3.0;
   double speed_step_mps = 0.05;
   double slow_motion_factor = 0.25;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <thread>
 
@@ -99,6 +100,9 @@ void ViewerWindow::attach(sim::MujocoBackend& backend, control::WalkingControlle
   info_.velocity_desired_mps = velocity_desired_mps_;
   reanchor(0.0);
   next_draw_ = Clock::now();
+  rate_wall_ = next_draw_;
+  rate_sim_s_ = 0.0;
+  achieved_rate_ = 1.0;
 }
 
 void ViewerWindow::detach() {
@@ -121,6 +125,8 @@ void ViewerWindow::on_key(int key, int action, int) {
         paused_ = !paused_;
         step_cycles_left_ = 0;
         reanchor(sim_time_s_);
+        rate_wall_ = Clock::now();
+        rate_sim_s_ = sim_time_s_;
       }
       break;
     case GLFW_KEY_RIGHT:  // repeats while held
@@ -244,25 +250,50 @@ void ViewerWindow::write(const Observation& obs, const JointCommand&, const Cont
     std::this_thread::sleep_for(std::chrono::duration<double>(frame_s));
     next_draw_ = Clock::now();
   }
-  const auto now = Clock::now();
-  if (now >= next_draw_) {
-    draw(paused_ ? "stepping" : slow_ ? "slow motion" : "real time");
-    poll();
-    next_draw_ =
-        now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(frame_s));
+  if (paused_) {
+    draw_now("stepping");
+    return;
   }
-  if (paused_) return;
   const double rate = slow_ ? settings_.viewer.slow_motion_factor : 1.0;
   const auto target =
       anchor_wall_ + std::chrono::duration_cast<Clock::duration>(
                          std::chrono::duration<double>((obs.time_s - anchor_sim_s_) / rate));
-  const auto after = Clock::now();
-  if (target > after) {
-    std::this_thread::sleep_until(target);
-  } else if (after - target > std::chrono::milliseconds(100)) {
-    // Slower than real time (a slow machine): carry on from here instead of racing to catch up.
-    reanchor(obs.time_s);
+  const auto now = Clock::now();
+  const double lag_s = std::chrono::duration<double>(now - target).count();
+  if (now >= next_draw_) {
+    // Behind the clock by more than a frame: run cycles undrawn to catch up, unless this
+    // machine cannot keep up at all (then show it slower than real time).
+    if (lag_s > settings_.viewer.max_lag_s) {
+      draw_now(mode_text(rate));
+      reanchor(obs.time_s);
+      return;
+    }
+    if (lag_s <= frame_s) draw_now(mode_text(rate));
   }
+  if (target > Clock::now()) std::this_thread::sleep_until(target);
+}
+
+void ViewerWindow::draw_now(const char* mode) {
+  const auto now = Clock::now();
+  if (now < next_draw_) return;
+  draw(mode);
+  poll();
+  next_draw_ = now + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(1.0 / settings_.viewer.frame_hz));
+}
+
+const char* ViewerWindow::mode_text(double rate) {
+  // The achieved speed over about a second of wall time.
+  const auto now = Clock::now();
+  const double wall_s = std::chrono::duration<double>(now - rate_wall_).count();
+  if (wall_s >= 1.0) {
+    achieved_rate_ = (sim_time_s_ - rate_sim_s_) / wall_s;
+    rate_wall_ = now;
+    rate_sim_s_ = sim_time_s_;
+  }
+  std::snprintf(mode_, sizeof mode_, "%s (%.2fx)", rate < 1.0 ? "slow motion" : "real time",
+                achieved_rate_);
+  return mode_;
 }
 
 void ViewerWindow::idle() {

@@ -63,6 +63,8 @@ class ViewerWindow final : public CycleLog {
  private:
   using Clock = std::chrono::steady_clock;
   void draw(const char* mode);
+  void draw_now(const char* mode);  // draw + poll, at most frame_hz
+  const char* mode_text(double rate);
   void poll();  // events, quit/reset requests (throws)
   void apply_inputs();
   void reanchor(double sim_time_s);
@@ -91,6 +93,10 @@ class ViewerWindow final : public CycleLog {
   double anchor_sim_s_ = 0.0;
   Clock::time_point next_draw_;
   double sim_time_s_ = 0.0;
+  Clock::time_point rate_wall_;
+  double rate_sim_s_ = 0.0;
+  double achieved_rate_ = 1.0;
+  char mode_[64] = {};
 };
 
 }  // namespace stride::render
