@@ -26,6 +26,7 @@ render:
 viewer:
   width_px: 960                 # window size
   height_px: 720
+  font_scale_percent: 150       # overlay text size: 50, 100, 150, 200, 250 or 300
   frame_hz: 60                  # how often the window is redrawn (wall clock) at most
   max_lag_s: 0.25               # a slower machine: behind the wall clock by this much, stop catching up
   push_force_N: 3.0             # J/L (horizontal) and I/K (vertical) push while held

@@ -47,6 +47,11 @@ PictureSettings parse_picture_settings(const config::Config& cfg) {
   ViewerParams& q = out.viewer;
   q.width_px = w.integer("width_px", 64, kMaxSize_px);
   q.height_px = w.integer("height_px", 64, kMaxSize_px);
+  q.font_scale_percent = w.integer("font_scale_percent", 50, 300);
+  // MuJoCo has its fonts in these sizes only (mjtFontScale).
+  if (q.font_scale_percent % 50 != 0) {
+    w.fail("font_scale_percent", "must be one of 50, 100, 150, 200, 250, 300");
+  }
   q.frame_hz = w.number("frame_hz", 1.0, 240.0);
   q.max_lag_s = w.number("max_lag_s", 0.01, 10.0);
   q.push_force_N = w.number("push_force_N", 0.0, 50.0);

@@ -47,6 +47,7 @@ struct RenderParams {
 struct ViewerParams {
   int width_px = 960;
   int height_px = 720;
+  int font_scale_percent = 150;
   double frame_hz = 60.0;
   double max_lag_s = 0.25;
   double push_force_N = 3.0;

@@ -89,7 +89,7 @@ void ViewerWindow::attach(sim::MujocoBackend& backend, control::WalkingControlle
   renderer_.reset();
   renderer_ = std::make_unique<SceneRenderer>(
       backend.model(), settings_.render, RenderTarget::kWindow, settings_.viewer.width_px,
-      settings_.viewer.height_px, &backend.terrain_track(), mjFONTSCALE_150);
+      settings_.viewer.height_px, &backend.terrain_track(), settings_.viewer.font_scale_percent);
   if (had_renderer) renderer_->camera() = camera;
   velocity_desired_mps_ = controller.params().velocity_desired_mps;
   manual_push_N_ = {0.0, 0.0};
