@@ -68,6 +68,7 @@ int cmd_view(const std::vector<std::string>& args) {
     options.title = "stride view: " + scenario.name;
     render::ViewerWindow window(pics, options);
     const double period_s = 1.0 / scenario.controller.rate_hz;
+    int resets = 0;
     for (;;) {
       sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
       control::WalkingController controller(scenario.robot, scenario.controller);
@@ -84,12 +85,15 @@ int cmd_view(const std::vector<std::string>& args) {
         window.idle();
       } catch (const render::ViewerReset&) {
         window.detach();
+        ++resets;
         continue;
       } catch (const render::ViewerQuit&) {
         window.detach();
         break;
       }
     }
+    std::printf("stride view: quit at t = %.3f s simulated (%d resets), v desired %.3f m/s\n",
+                window.sim_time_s(), resets, window.velocity_desired_mps());
     return 0;
   } catch (const render::NoDisplayError& e) {
     std::fprintf(stderr, "stride view: %s\n", e.what());

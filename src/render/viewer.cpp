@@ -97,6 +97,7 @@ void ViewerWindow::attach(sim::MujocoBackend& backend, control::WalkingControlle
   step_cycles_left_ = 0;
   reset_requested_ = false;
   info_ = OverlayInfo{};
+  sim_time_s_ = 0.0;
   info_.velocity_desired_mps = velocity_desired_mps_;
   reanchor(0.0);
   next_draw_ = Clock::now();

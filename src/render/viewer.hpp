@@ -55,6 +55,11 @@ class ViewerWindow final : public CycleLog {
   /// until the user resets or quits. Always ends by throwing ViewerReset or ViewerQuit.
   [[noreturn]] void idle();
 
+  /// Simulated time of the last cycle shown.
+  double sim_time_s() const { return sim_time_s_; }
+  /// The desired speed as the keys have set it.
+  double velocity_desired_mps() const { return velocity_desired_mps_; }
+
   // Input (called by the GLFW callbacks).
   void on_key(int key, int action, int mods);
   void on_mouse_move(double x, double y);

@@ -1,15 +1,16 @@
 #!/bin/sh
 # `stride view` on a virtual X display: start it under xvfb-run, take a screenshot of the whole
-# screen from outside the program (xwd -root), check that it shows the robot, then end it with
-# SIGTERM (must exit 0 promptly); a second start must end by itself with --exit-after.
+# screen from outside the program (xwd -root), check that it shows the robot; press keys with
+# xdotool (Space pauses: the screen stops changing; Right steps: it changes once; R resets);
+# end it with SIGTERM (must exit 0 promptly); a second start must end by itself (--exit-after).
 # usage: view_xvfb_test.sh STRIDE_EXE [SCREENSHOT.ppm]
-# Exit 77 (ctest: skipped) without xvfb-run, xauth, xwd or xwdtopnm.
+# Exit 77 (ctest: skipped) without xvfb-run, xauth, xwd, xwdtopnm or xdotool.
 set -eu
 stride=$1
 keep=${2:-}
-for tool in xvfb-run xauth xwd xwdtopnm timeout; do
+for tool in xvfb-run xauth xwd xwdtopnm xdotool timeout; do
   if ! command -v "$tool" >/dev/null 2>&1; then
-    echo "SKIP: $tool not found (Debian packages xvfb xauth x11-apps netpbm)"
+    echo "SKIP: $tool not found (Debian packages xvfb xauth x11-apps netpbm xdotool)"
     exit 77
   fi
 done
@@ -28,11 +29,37 @@ set -u
 stride=$1
 work=$2
 "$stride" view rigid_walk --exit-after 60 --set viewer.width_px=640 --set viewer.height_px=480 \
-  --set viewer.font_scale_percent=100 \
+  --set viewer.font_scale_percent=100 --set viewer.speed_step_mps=0.05 \
   >"$work/view.out" 2>"$work/view.err" &
 pid=$!
 sleep 4
-xwd -root -silent > "$work/screen.xwd"
+shot() { xwd -root -silent > "$work/$1.xwd"; }
+shot screen
+sleep 0.5
+shot running
+window=$(xdotool search --name "stride view" | head -n 1)
+xdotool windowfocus --sync "$window" 2>/dev/null || true
+xdotool key space
+sleep 0.5
+shot paused1
+sleep 1
+shot paused2
+xdotool key Right
+sleep 0.5
+shot stepped
+xdotool keydown l
+sleep 0.5
+shot pushed
+xdotool keyup l
+xdotool key r
+sleep 0.5
+xdotool key Up Up Up Down
+sleep 0.5
+for s in running paused1 paused2 stepped; do
+  cmp -s "$work/screen.xwd" "$work/$s.xwd"; echo "$s $?" >> "$work/cmp"
+done
+cmp -s "$work/paused1.xwd" "$work/paused2.xwd"; echo "paused_vs_paused $?" >> "$work/cmp"
+cmp -s "$work/paused2.xwd" "$work/stepped.xwd"; echo "paused_vs_stepped $?" >> "$work/cmp"
 start=$(date +%s)
 kill -TERM $pid
 wait $pid
@@ -50,43 +77,70 @@ xvfb-run -a -s "-screen 0 800x600x24" sh "$work/session.sh" "$stride" "$work" ||
 [ "$(cat "$work/term.seconds")" -le 5 ] || fail "stride view took $(cat "$work/term.seconds") s to stop"
 [ "$(cat "$work/exit_after.rc")" = 0 ] || fail "stride view --exit-after exited $(cat "$work/exit_after.rc")"
 [ ! -s "$work/view.err" ] || fail "stride view wrote to stderr"
+# 0: identical screens, 1: different.
+grep -qx "running 1" "$work/cmp" || fail "the screen did not change while running"
+grep -qx "paused_vs_paused 0" "$work/cmp" || fail "the screen changed while paused (Space)"
+grep -qx "paused_vs_stepped 1" "$work/cmp" || fail "Right (step) did not advance the paused view"
+# R while paused: back to t = 0, still paused, until SIGTERM; then Up Up Up Down: +0.1 m/s on
+# rigid_walk's 0.2 m/s (viewer.speed_step_mps = 0.05).
+grep -q "quit at t = 0.000 s simulated (1 resets), v desired 0.300 m/s" "$work/view.out" ||
+  fail "R or Up/Down did not work: $(head -n 1 "$work/view.out")"
 
 xwdtopnm "$work/screen.xwd" > "$work/screen.ppm" 2>/dev/null || fail "xwdtopnm"
+xwdtopnm "$work/pushed.xwd" > "$work/pushed.ppm" 2>/dev/null || fail "xwdtopnm"
 [ -z "$keep" ] || cp "$work/screen.ppm" "$keep"
-# The screenshot: not uniform, not black, and the robot's colours (orange feet, blue links) in
-# the window's area.
-/usr/bin/python3 - "$work/screen.ppm" <<'PY' || fail "the screenshot does not show the robot"
+# The screenshot: not uniform, not black, and the robot's colours (orange feet, blue links); with
+# L held (push +x), the force arrow's magenta, which the first screenshot has none of.
+/usr/bin/python3 - "$work/screen.ppm" "$work/pushed.ppm" <<'PY' || fail "the screenshots do not show the robot / the push"
 import sys
-data = open(sys.argv[1], "rb").read()
+
+
+def load(path):
+  data = open(path, "rb").read()
 # binary PPM: P6 <w> <h> <maxval> then RGB samples
-fields, pos = [], 0
-while len(fields) < 4:
+  fields, pos = [], 0
+  while len(fields) < 4:
     while data[pos:pos + 1].isspace():
-        pos += 1
+      pos += 1
     if data[pos:pos + 1] == b"#":
-        pos = data.index(b"\n", pos) + 1
-        continue
+      pos = data.index(b"\n", pos) + 1
+      continue
     end = pos
     while not data[end:end + 1].isspace():
-        end += 1
+      end += 1
     fields.append(data[pos:end])
     pos = end
-pos += 1
-assert fields[0] == b"P6", fields
-w, h, maxval = int(fields[1]), int(fields[2]), int(fields[3])
-size = 1 if maxval < 256 else 2  # xwdtopnm writes 16-bit samples (big-endian)
-raw = data[pos:pos + 3 * w * h * size]
-px = raw if size == 1 else raw[0::2]  # the high bytes
-assert len(px) == 3 * w * h, (len(px), w, h)
-colours, lit, orange, blue = set(), 0, 0, 0
-for i in range(0, len(px), 3):
+  pos += 1
+  assert fields[0] == b"P6", fields
+  w, h, maxval = int(fields[1]), int(fields[2]), int(fields[3])
+  size = 1 if maxval < 256 else 2  # xwdtopnm writes 16-bit samples (big-endian)
+  raw = data[pos:pos + 3 * w * h * size]
+  px = raw if size == 1 else raw[0::2]  # the high bytes
+  assert len(px) == 3 * w * h, (len(px), w, h)
+  return w, h, px
+
+
+def counts(px):
+  colours, lit, orange, blue, magenta = set(), 0, 0, 0, 0
+  for i in range(0, len(px), 3):
     r, g, b = px[i], px[i + 1], px[i + 2]
     colours.add((r >> 3, g >> 3, b >> 3))
     lit += r + g + b > 60
     orange += r > 150 and 50 < g < 170 and b < 90 and r > g + 50
     blue += b > 120 and b > r + 70
-print(f"screenshot {w}x{h}: {len(colours)} colours, {lit} lit, {orange} orange, {blue} blue pixels")
-ok = len(colours) > 50 and lit > 0.2 * w * h and orange > 30 and blue > 60
+    magenta += r > 180 and g < 110 and b > 90 and r > b + 40
+  return len(colours), lit, orange, blue, magenta
+
+
+w, h, px = load(sys.argv[1])
+colours, lit, orange, blue, magenta = counts(px)
+print(f"screenshot {w}x{h}: {colours} colours, {lit} lit, {orange} orange, {blue} blue, "
+      f"{magenta} magenta pixels")
+_, _, pushed = load(sys.argv[2])
+pushed_magenta = counts(pushed)[4]
+print(f"with L held: {pushed_magenta} magenta (arrow) pixels")
+ok = (colours > 50 and lit > 0.2 * w * h and orange > 30 and blue > 60 and magenta == 0 and
+      pushed_magenta > 30)
 sys.exit(0 if ok else 1)
 PY
 echo "PASS"
