@@ -121,6 +121,8 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   control::WalkingController controller(scenario.robot, scenario.controller);
   MetricsAccumulator metrics(scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
                              1.0 / scenario.controller.rate_hz, scenario.sim.mjcf.gravity_mps2);
+  // Before the run folder is touched: a sink that cannot start (no ffmpeg) leaves it as it was.
+  CycleLog* extra = extra_log ? extra_log(backend) : nullptr;
   std::unique_ptr<CsvLog> log;
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
@@ -133,9 +135,7 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<CycleLog*> logs;
   if (log) logs.push_back(log.get());
-  if (extra_log) {
-    if (CycleLog* extra = extra_log(backend)) logs.push_back(extra);
-  }
+  if (extra != nullptr) logs.push_back(extra);
   const LoopResult r = run_lockstep(backend, controller, opt, metrics, logs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   RunOutput out;

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 
@@ -76,15 +77,19 @@ TEST(SimVideoTest, Mpeg4FromTheRenderSettings) {
   EXPECT_EQ(p.at("nb_read_frames"), "5");
 }
 
-TEST(SimVideoTest, WithoutFfmpegItSaysSoInOneLine) {
+TEST(SimVideoTest, WithoutFfmpegItSaysSoInOneLineAndLeavesTheRunFolderAlone) {
   const fs::path work = FreshTestDir("render_cli");
   fs::create_directories(work / "empty-path");
-  const auto r = RunStride(work, "sim rigid_walk --duration 0.1 --no-log --video v.mp4",
+  fs::create_directories(work / "run");
+  std::ofstream(work / "run" / "cycles.csv") << "an earlier run\n";
+  const auto r = RunStride(work, "sim rigid_walk --duration 0.1 --out run --video v.mp4",
                            "PATH='" + (work / "empty-path").string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr("ffmpeg not found"));
   EXPECT_FALSE(fs::exists(work / "v.mp4"));
+  EXPECT_EQ(ReadFile(work / "run" / "cycles.csv"), "an earlier run\n");
+  EXPECT_FALSE(fs::exists(work / "run" / "config.yaml"));
 }
 
 TEST(SimVideoTest, BadVideoOptionsAreRejectedBeforeTheRun) {
