@@ -28,59 +28,81 @@ cat > "$work/session.sh" <<'SESSION'
 set -u
 stride=$1
 work=$2
-"$stride" view rigid_walk --exit-after 60 --set viewer.width_px=640 --set viewer.height_px=480 \
+shot() { xwd -root -silent > "$work/$1.xwd"; }
+same() { cmp -s "$work/$1.xwd" "$work/$2.xwd"; }
+# Shoot NAME until it differs from REF (every 0.25 s, up to TRIES); 1 if it never did.
+wait_change() {
+  n=0
+  shot "$2"
+  while same "$1" "$2"; do
+    n=$((n + 1))
+    [ $n -le "$3" ] || return 1
+    sleep 0.25
+    shot "$2"
+  done
+}
+# Shoot NAME until two shots 0.5 s apart are equal (up to 20 tries); 1 if it never settled.
+wait_still() {
+  n=0
+  shot "$1"
+  sleep 0.5
+  shot "$1.next"
+  while ! same "$1" "$1.next"; do
+    n=$((n + 1))
+    [ $n -le 20 ] || return 1
+    mv "$work/$1.next.xwd" "$work/$1.xwd"
+    sleep 0.5
+    shot "$1.next"
+  done
+}
+check() { if "$@"; then r=ok; else r=FAILED; fi; echo "$* $r at $(date +%s.%N | cut -c7-14)" >> "$work/checks"; }
+
+shot blank
+"$stride" view rigid_walk --exit-after 90 --set viewer.width_px=640 --set viewer.height_px=480 \
   --set viewer.font_scale_percent=100 --set viewer.speed_step_mps=0.05 \
   >"$work/view.out" 2>"$work/view.err" &
 pid=$!
-sleep 4
-shot() { xwd -root -silent > "$work/$1.xwd"; }
+# The window, then its frames changing (loading and the first draw can take long on a loaded
+# machine), then 2 s of the run: the robot is standing or walking.
+check wait_change blank first 240
+check wait_change first drawing 240
+sleep 2
 shot screen
-sleep 0.5
-shot running
+check wait_change screen running 20         # running: the picture changes
 window=$(xdotool search --name "stride view" | head -n 1)
 xdotool windowfocus --sync "$window" 2>/dev/null || true
 xdotool key space
-sleep 0.5
-shot paused1
-sleep 1
-shot paused2
+check wait_still paused                     # Space: it stops changing
 xdotool key Right
-sleep 0.5
-shot stepped
+check wait_change paused stepped 20         # Right: it moves once ...
+check wait_still stepped                    # ... and stays paused
 xdotool keydown l
-sleep 0.5
-shot pushed
+check wait_change stepped pushed 20         # L held: the push arrow appears (checked below)
 xdotool keyup l
+check wait_still released
 xdotool key r
-sleep 0.5
+check wait_change released reset 40         # R: back to the start (still paused)
 xdotool key Up Up Up Down
-sleep 0.5
-for s in running paused1 paused2 stepped; do
-  cmp -s "$work/screen.xwd" "$work/$s.xwd"; echo "$s $?" >> "$work/cmp"
-done
-cmp -s "$work/paused1.xwd" "$work/paused2.xwd"; echo "paused_vs_paused $?" >> "$work/cmp"
-cmp -s "$work/paused2.xwd" "$work/stepped.xwd"; echo "paused_vs_stepped $?" >> "$work/cmp"
+sleep 1
 start=$(date +%s)
 kill -TERM $pid
 wait $pid
 echo $? > "$work/term.rc"
 echo $(( $(date +%s) - start )) > "$work/term.seconds"
 # Second start: ends on its own.
-timeout 60 "$stride" view rigid_walk --exit-after 2 --set viewer.width_px=320 \
+timeout 90 "$stride" view rigid_walk --exit-after 2 --set viewer.width_px=320 \
   --set viewer.height_px=240 >>"$work/view.out" 2>>"$work/view.err"
 echo $? > "$work/exit_after.rc"
 SESSION
-xvfb-run -a -s "-screen 0 800x600x24" sh "$work/session.sh" "$stride" "$work" ||
+xvfb-run -a -s "-screen 0 640x480x24" sh "$work/session.sh" "$stride" "$work" ||
   fail "xvfb-run failed"
 
 [ "$(cat "$work/term.rc")" = 0 ] || fail "stride view exited $(cat "$work/term.rc") on SIGTERM"
 [ "$(cat "$work/term.seconds")" -le 5 ] || fail "stride view took $(cat "$work/term.seconds") s to stop"
 [ "$(cat "$work/exit_after.rc")" = 0 ] || fail "stride view --exit-after exited $(cat "$work/exit_after.rc")"
 [ ! -s "$work/view.err" ] || fail "stride view wrote to stderr"
-# 0: identical screens, 1: different.
-grep -qx "running 1" "$work/cmp" || fail "the screen did not change while running"
-grep -qx "paused_vs_paused 0" "$work/cmp" || fail "the screen changed while paused (Space)"
-grep -qx "paused_vs_stepped 1" "$work/cmp" || fail "Right (step) did not advance the paused view"
+cat "$work/checks"
+if grep -q " FAILED " "$work/checks"; then fail "the viewer did not react as expected (above)"; fi
 # R while paused: back to t = 0, still paused, until SIGTERM; then Up Up Up Down: +0.1 m/s on
 # rigid_walk's 0.2 m/s (viewer.speed_step_mps = 0.05).
 grep -q "quit at t = 0.000 s simulated (1 resets), v desired 0.300 m/s" "$work/view.out" ||
