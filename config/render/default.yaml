@@ -13,6 +13,7 @@ render:
     lookat_ahead_m: 0.0         # look-at point ahead of the pitch axis along x
   shadows: false                # off: llvmpipe renders ~3x faster (docs/viewer.md)
   reflections: false            # only reflective materials show it (the generated floor is not)
+  multisamples: 4               # anti-aliasing samples per pixel (0: off, faster on llvmpipe)
   overlay: true                 # time, state, stance, speeds, step length, push in the corner
   speed_filter_s: 0.3           # time constant of the shown actual speed (the boom speed ripples each step)
   force_arrow:                  # propeller (and viewer push) force on the pelvis

@@ -32,6 +32,7 @@ PictureSettings parse_picture_settings(const config::Config& cfg) {
   p.camera.lookat_ahead_m = c.number("lookat_ahead_m", -10.0, 10.0);
   p.shadows = r.boolean("shadows");
   p.reflections = r.boolean("reflections");
+  p.multisamples = r.integer("multisamples", 0, 16);
   p.overlay = r.boolean("overlay");
   p.speed_filter_s = r.number("speed_filter_s", 0.0, 100.0);
   const auto a = r.child("force_arrow");

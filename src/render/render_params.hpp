@@ -38,6 +38,7 @@ struct RenderParams {
   CameraParams camera;
   bool shadows = false;
   bool reflections = false;
+  int multisamples = 4;
   bool overlay = true;
   double speed_filter_s = 0.3;
   ForceArrowParams force_arrow;

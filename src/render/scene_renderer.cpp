@@ -86,6 +86,7 @@ SceneRenderer::SceneRenderer(const mjModel* m, const RenderParams& params, Rende
   if (sized == nullptr) throw std::runtime_error("renderer: mj_copyModel failed");
   sized->vis.global.offwidth = offscreen_w;
   sized->vis.global.offheight = offscreen_h;
+  sized->vis.quality.offsamples = params_.multisamples;
   mjr_defaultContext(&context_);
   mjr_makeContext(sized, &context_, font_scale);
   mj_deleteModel(sized);

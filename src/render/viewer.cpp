@@ -44,7 +44,7 @@ ViewerWindow::ViewerWindow(const PictureSettings& settings, const ViewerOptions&
     throw NoDisplayError("no display: cannot open DISPLAY=" + std::string(display) + " (" +
                          glfw_error() + ")");
   }
-  glfwWindowHint(GLFW_SAMPLES, 4);
+  glfwWindowHint(GLFW_SAMPLES, settings.render.multisamples);
   window_ = glfwCreateWindow(settings.viewer.width_px, settings.viewer.height_px,
                              options.title.c_str(), nullptr, nullptr);
   if (window_ == nullptr) {
