@@ -62,6 +62,8 @@ ViewerWindow::ViewerWindow(const PictureSettings& settings, const ViewerOptions&
   glfwSetCursorPosCallback(window_,
                            [](GLFWwindow* w, double x, double y) { self(w)->on_mouse_move(x, y); });
   glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double dy) { self(w)->on_scroll(dy); });
+  glfwSetWindowRefreshCallback(window_, [](GLFWwindow* w) { self(w)->mark_dirty(); });
+  glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int, int) { self(w)->mark_dirty(); });
   g_stop_signal = 0;
   std::signal(SIGTERM, on_viewer_stop_signal);
   std::signal(SIGINT, on_viewer_stop_signal);
@@ -118,6 +120,7 @@ void ViewerWindow::reanchor(double sim_time_s) {
 }
 
 void ViewerWindow::on_key(int key, int action, int) {
+  dirty_ = true;
   if (action == GLFW_RELEASE) return;
   const bool press = action == GLFW_PRESS;
   switch (key) {
@@ -172,6 +175,7 @@ void ViewerWindow::on_mouse_move(double x, double y) {
     action = mjMOUSE_ZOOM;
   }
   if (action < 0) return;
+  dirty_ = true;
   int width = 0, height = 0;
   glfwGetWindowSize(window_, &width, &height);
   if (height <= 0) return;
@@ -181,6 +185,7 @@ void ViewerWindow::on_mouse_move(double x, double y) {
 }
 
 void ViewerWindow::on_scroll(double dy) {
+  dirty_ = true;
   if (renderer_ == nullptr || backend_ == nullptr) return;
   mjv_moveCamera(backend_->model(), mjMOUSE_ZOOM, 0.0, -settings_.viewer.scroll_zoom * dy,
                  &renderer_->scene(), &renderer_->camera());
@@ -189,8 +194,10 @@ void ViewerWindow::on_scroll(double dy) {
 void ViewerWindow::apply_inputs() {
   const auto held = [&](int key) { return glfwGetKey(window_, key) == GLFW_PRESS ? 1.0 : 0.0; };
   const double f = settings_.viewer.push_force_N;
-  manual_push_N_ = {f * (held(GLFW_KEY_L) - held(GLFW_KEY_J)),
-                    f * (held(GLFW_KEY_I) - held(GLFW_KEY_K))};
+  const std::array<double, 2> push = {f * (held(GLFW_KEY_L) - held(GLFW_KEY_J)),
+                                      f * (held(GLFW_KEY_I) - held(GLFW_KEY_K))};
+  if (push != manual_push_N_) dirty_ = true;
+  manual_push_N_ = push;
   // The rig has no manual override: pushes go on the pelvis at the pitch axis, where the boom
   // applies the propellers' thrust too.
   backend_->set_pelvis_force(manual_push_N_[0], manual_push_N_[1]);
@@ -245,10 +252,15 @@ void ViewerWindow::write(const Observation& obs, const JointCommand&, const Cont
   const double frame_s = 1.0 / settings_.viewer.frame_hz;
   if (step_cycles_left_ > 0) --step_cycles_left_;
   // Paused: hold this cycle (drawing, answering keys) until unpaused or a step is asked for.
+  // Nothing moves then, so it redraws only after input (orbit, keys, window exposed).
+  dirty_ = true;
   while (paused_ && step_cycles_left_ == 0) {
-    draw("paused");
+    if (dirty_) {
+      dirty_ = false;
+      draw("paused");
+    }
+    glfwWaitEventsTimeout(frame_s);
     poll();
-    std::this_thread::sleep_for(std::chrono::duration<double>(frame_s));
     next_draw_ = Clock::now();
   }
   if (paused_) {
@@ -299,10 +311,14 @@ const char* ViewerWindow::mode_text(double rate) {
 
 void ViewerWindow::idle() {
   const double frame_s = 1.0 / settings_.viewer.frame_hz;
+  dirty_ = true;
   for (;;) {
-    draw(info_.state == WalkState::kFallen ? "fell: R to start over" : "ended: R to start over");
+    if (dirty_) {
+      dirty_ = false;
+      draw(info_.state == WalkState::kFallen ? "fell: R to start over" : "ended: R to start over");
+    }
+    glfwWaitEventsTimeout(frame_s);
     poll();
-    std::this_thread::sleep_for(std::chrono::duration<double>(frame_s));
   }
 }
 

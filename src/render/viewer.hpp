@@ -64,6 +64,7 @@ class ViewerWindow final : public CycleLog {
   void on_key(int key, int action, int mods);
   void on_mouse_move(double x, double y);
   void on_scroll(double dy);
+  void mark_dirty() { dirty_ = true; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -102,6 +103,7 @@ class ViewerWindow final : public CycleLog {
   double rate_sim_s_ = 0.0;
   double achieved_rate_ = 1.0;
   char mode_[64] = {};
+  bool dirty_ = true;  // paused / ended: redraw on the next chance
 };
 
 }  // namespace stride::render

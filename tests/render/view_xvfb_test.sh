@@ -78,6 +78,7 @@ check wait_change paused stepped 20         # Right: it moves once ...
 check wait_still stepped                    # ... and stays paused
 xdotool keydown l
 check wait_change stepped pushed 20         # L held: the push arrow appears (checked below)
+check wait_still pushed
 xdotool keyup l
 check wait_still released
 xdotool key r
@@ -110,7 +111,7 @@ grep -q "quit at t = 0.000 s simulated (1 resets), v desired 0.300 m/s" "$work/v
 
 xwdtopnm "$work/screen.xwd" > "$work/screen.ppm" 2>/dev/null || fail "xwdtopnm"
 xwdtopnm "$work/pushed.xwd" > "$work/pushed.ppm" 2>/dev/null || fail "xwdtopnm"
-[ -z "$keep" ] || cp "$work/screen.ppm" "$keep"
+[ -z "$keep" ] || { cp "$work/screen.ppm" "$keep"; cp "$work/pushed.ppm" "$keep.pushed.ppm"; }
 # The screenshot: not uniform, not black, and the robot's colours (orange feet, blue links); with
 # L held (push +x), the force arrow's magenta, which the first screenshot has none of.
 /usr/bin/python3 - "$work/screen.ppm" "$work/pushed.ppm" <<'PY' || fail "the screenshots do not show the robot / the push"
