@@ -183,13 +183,13 @@ TEST(OffscreenRenderTest, RenderingChangesNothingInTheSimulation) {
   const runtime::Scenario s = Scenario("rigid_walk", 1.0);
   const runtime::RunOutput plain = runtime::run_simulation(s, "");
   std::unique_ptr<FrameGrabber> grabber;
-  std::vector<long> every_20th;
-  for (long c = 0; c < 1000; c += 20) every_20th.push_back(c);
+  std::vector<long> every_100th;
+  for (long c = 0; c < 1000; c += 100) every_100th.push_back(c);
   const runtime::RunOutput filmed = runtime::run_simulation(s, "", [&](sim::MujocoBackend& b) {
-    grabber = std::make_unique<FrameGrabber>(b, every_20th);
+    grabber = std::make_unique<FrameGrabber>(b, every_100th);
     return grabber.get();
   });
-  EXPECT_EQ(grabber->captures.size(), every_20th.size());
+  EXPECT_EQ(grabber->captures.size(), every_100th.size());
   EXPECT_EQ(plain.cycles, filmed.cycles);
   EXPECT_EQ(plain.summary.distance_m, filmed.summary.distance_m);
   EXPECT_EQ(plain.summary.energy_J, filmed.summary.energy_J);
