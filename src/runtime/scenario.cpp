@@ -122,11 +122,14 @@ std::string summary_markdown(const Scenario& scenario, const Summary& s) {
   return buf;
 }
 
-RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir) {
+RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir,
+                         const ExtraLogFactory& extra_log) {
   sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
   control::WalkingController controller(scenario.robot, scenario.controller);
   MetricsAccumulator metrics(scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
                              1.0 / scenario.controller.rate_hz, scenario.sim.mjcf.gravity_mps2);
+  // Before the run folder is touched: a sink that cannot start (no ffmpeg) leaves it as it was.
+  CycleLog* extra = extra_log ? extra_log(backend) : nullptr;
   std::unique_ptr<CsvLog> log;
   std::unique_ptr<stride::log::McapLog> mcap;
   if (!out_dir.empty()) {
@@ -142,6 +145,7 @@ RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& 
   std::vector<CycleLog*> logs;
   if (log) logs.push_back(log.get());
   if (mcap) logs.push_back(mcap.get());
+  if (extra != nullptr) logs.push_back(extra);
   const LoopResult r = run_lockstep(backend, controller, opt, metrics, logs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   RunOutput out;
