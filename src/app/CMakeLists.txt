@@ -5,3 +5,11 @@ target_compile_definitions(stride PRIVATE STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR
                                           STRIDE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 # The tool lands at the top of the build tree: build/release/stride
 set_target_properties(stride PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# --- run page and serve: `stride page`, `stride serve` (bundle: tools/web/runpage/) ---
+include(${CMAKE_SOURCE_DIR}/tools/web/runpage/runpage.cmake)
+target_sources(stride PRIVATE cmd_page.cpp run_page.cpp http_server.cpp)
+target_compile_definitions(stride PRIVATE STRIDE_RUNPAGE_TEMPLATE="${STRIDE_RUNPAGE_TEMPLATE}")
+if(STRIDE_HAVE_RUNPAGE)
+  add_dependencies(stride stride_runpage)
+endif()
+# --- end run page ---

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/run_page.hpp"
 
 namespace stride::app {
 namespace {
@@ -135,6 +136,18 @@ int cmd_report(const std::vector<std::string>& args) {
     if (!script) {
       throw ArgError(std::string("cannot find tools/") + kScript + " (looked in " +
                      STRIDE_TOOLS_DIR + " and next to the executable)");
+    }
+    // A run folder's report also holds the animated run page (index.html links it).
+    if (fs::is_regular_file(fs::path(a.dir) / "cycles.csv")) {
+      fs::path out = fs::path(a.dir) / "report";
+      for (std::size_t i = 0; i + 1 < a.passthrough.size(); ++i) {
+        if (a.passthrough[i] == "--out") out = a.passthrough[i + 1];
+      }
+      try {
+        write_run_page(a.dir, out / "run.html", RunPageOptions{});
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "stride report: no run page: %s\n", e.what());
+      }
     }
     std::vector<std::string> argv = {kPython, script->string(), a.dir};
     argv.insert(argv.end(), a.passthrough.begin(), a.passthrough.end());

@@ -10,6 +10,8 @@ namespace stride::app {
 int cmd_sim(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_report(const std::vector<std::string>& args);
+int cmd_page(const std::vector<std::string>& args);   ///< the animated run page
+int cmd_serve(const std::vector<std::string>& args);  ///< static file server (127.0.0.1)
 
 /// A scenario argument: an existing file, or a name under config/scenarios/ (the working
 /// directory's, then the source tree's). Throws config::ConfigError listing the known names.

@@ -28,6 +28,11 @@ void usage(std::FILE* f) {
       "        DIR/cells/<cell>/, DIR/table.csv, DIR/table.json (default DIR: runs/sweeps/<name>)\n"
       "  report <run-or-sweep-dir> [--out DIR]\n"
       "                           figures (PNG, SVG) and index.html (default DIR: <dir>/report)\n"
+      "  page <run-dir> [--out FILE] [--rate HZ]\n"
+      "                           animated run page: side view replayed from the log with the\n"
+      "                           main signals, one HTML file (default: <dir>/report/run.html)\n"
+      "  serve <dir> [--port N] [--host ADDR]\n"
+      "                           static HTTP file server (default 127.0.0.1:8000)\n"
       "  help                     this text\n"
       "\n"
       "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files)\n",
@@ -51,6 +56,8 @@ int main(int argc, char** argv) {
   if (cmd == "bench") return stride::app::cmd_bench(args);
   if (cmd == "report") return stride::app::cmd_report(args);
   if (cmd == "sweep") return stride::app::cmd_sweep(args);
+  if (cmd == "page") return stride::app::cmd_page(args);
+  if (cmd == "serve") return stride::app::cmd_serve(args);
   std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
   return 2;
 }

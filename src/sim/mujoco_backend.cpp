@@ -61,6 +61,8 @@ TerrainParams with_rigid_floor(TerrainParams t, const model::RobotDescription& r
 
 }  // namespace
 
+std::uint64_t terrain_seed(std::uint64_t run_seed) { return derive_seed(run_seed, 4); }
+
 SimParams parse_sim_params(const config::Section& s, double control_period_s) {
   SimParams p;
   p.control_period_s = control_period_s;
@@ -109,7 +111,7 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const SimPara
     : robot_(robot),
       params_(params),
       planar_(model::make_planar_model(robot, params.mjcf.gravity_mps2)),
-      track_(with_rigid_floor(params.terrain, robot, params.mjcf), derive_seed(seed, 4)),
+      track_(with_rigid_floor(params.terrain, robot, params.mjcf), terrain_seed(seed)),
       model_(load_mjcf_string(model::generate_mjcf(robot,
                                                    [&] {
                                                      model::MjcfOptions o = params.mjcf;

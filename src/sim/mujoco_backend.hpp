@@ -54,6 +54,10 @@ struct SimParams {
 /// Reads `sim` (physics, sensors, start) given the controller's period.
 SimParams parse_sim_params(const config::Section& sim, double control_period_s);
 
+/// The seed of the terrain track's grain layout for a run seed (what the back-end uses), so a
+/// viewer can rebuild the exact track of a run.
+std::uint64_t terrain_seed(std::uint64_t run_seed);
+
 class MujocoBackend final : public Backend {
  public:
   /// Builds the model from the description; throws std::runtime_error on a bad model.

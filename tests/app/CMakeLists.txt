@@ -24,3 +24,18 @@ add_test(NAME report_browser_test
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.sh $<TARGET_FILE:stride>)
 set_tests_properties(report_browser_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # --- end report_test ---
+# --- page and serve: `stride page`, `stride serve`, the run page in headless chromium ---
+stride_add_test(page_test SOURCES page_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(page_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
+add_dependencies(page_test stride)
+stride_add_test(serve_test SOURCES serve_test.cpp ${CMAKE_SOURCE_DIR}/src/app/http_server.cpp)
+target_include_directories(serve_test PRIVATE ${CMAKE_SOURCE_DIR}/src)
+find_program(STRIDE_NODE_FOR_TESTS node)
+if(STRIDE_NODE_FOR_TESTS)
+  # Skipped (exit 77) without /usr/bin/chromium.
+  add_test(NAME runpage_browser_test
+           COMMAND ${STRIDE_NODE_FOR_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/runpage_browser_test.mjs
+                   $<TARGET_FILE:stride> ${CMAKE_SOURCE_DIR}/tools/web/node_modules)
+  set_tests_properties(runpage_browser_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
+# --- end page and serve ---

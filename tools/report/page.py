@@ -131,6 +131,9 @@ def write_index(out_dir, title, source, table_title, table_html, figures, notes)
         f"<p>Source: <code>{html.escape(source)}</code>. {len(figures)} figures "
         "(each as SVG and PNG in this folder).</p>"
         + (f"<ul>{notes_html}</ul>" if notes else "")
+        + ('<p id="run-page"><a href="run.html">Animated run page</a>: the side view of the '
+           "robot replayed from the log, with the main signals (<code>stride page</code>).</p>"
+           if os.path.isfile(os.path.join(out_dir, "run.html")) else "")
         + f"<h2>{html.escape(table_title)}</h2>{table_html}{figs}"
         f'<pre id="status" data-figures="{len(figures)}">figures loaded: (script did not run)</pre>'
         f"<script>{SCRIPT}</script></body></html>\n")
