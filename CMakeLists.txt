@@ -28,6 +28,7 @@ set(STRIDE_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(STRIDE_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/config)
 
 add_subdirectory(src)
+add_subdirectory(examples)  # the tutorial's example controller (docs/tutorials/)
 
 if(STRIDE_BUILD_TESTS)
   enable_testing()

@@ -1,3 +1,3 @@
 add_library(stride_runtime STATIC loop.cpp metrics.cpp csv_log.cpp scenario.cpp)
-target_link_libraries(stride_runtime PUBLIC stride_control stride_sim stride_config
+target_link_libraries(stride_runtime PUBLIC stride_control stride_example_controllers stride_sim stride_config
                       nlohmann_json::nlohmann_json)

@@ -22,7 +22,14 @@ Scenario scenario_from_config(config::Config config) {
   s.seed = static_cast<std::uint64_t>(run.integer("seed", 0, 2147483647));
   s.stop_at_s = run.number_or("stop_at_s", -1.0, -1.0, 36000.0);
   s.robot = model::parse_robot_description(s.config.section("robot"));
-  s.controller = control::parse_walking_params(s.config.section("controller"));
+  const auto controller = s.config.section("controller");
+  if (controller.has("type")) s.controller_type = controller.choice("type", {"hlip", "raibert"});
+  if (s.controller_type == "raibert") {
+    s.raibert = examples::parse_raibert_params(controller);
+    s.controller.rate_hz = s.raibert.rate_hz;
+  } else {
+    s.controller = control::parse_walking_params(controller);
+  }
   s.sim = sim::parse_sim_params(s.config.section("sim"), 1.0 / s.controller.rate_hz);
   s.config.check_all_used();
   return s;
@@ -115,9 +122,17 @@ std::string summary_markdown(const Scenario& scenario, const Summary& s) {
   return buf;
 }
 
+std::unique_ptr<Controller> make_controller(const Scenario& scenario) {
+  if (scenario.controller_type == "raibert") {
+    return std::make_unique<examples::RaibertWalker>(scenario.robot, scenario.raibert);
+  }
+  return std::make_unique<control::WalkingController>(scenario.robot, scenario.controller);
+}
+
 RunOutput run_simulation(const Scenario& scenario, const std::filesystem::path& out_dir) {
   sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
-  control::WalkingController controller(scenario.robot, scenario.controller);
+  const std::unique_ptr<Controller> controller_ptr = make_controller(scenario);
+  Controller& controller = *controller_ptr;
   MetricsAccumulator metrics(scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
                              1.0 / scenario.controller.rate_hz, scenario.sim.mjcf.gravity_mps2);
   std::unique_ptr<CsvLog> log;

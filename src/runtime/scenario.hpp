@@ -4,12 +4,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "config/config.hpp"
 #include "control/walking_controller.hpp"
+#include "controllers/raibert_walker.hpp"
 #include "model/robot_description.hpp"
 #include "runtime/metrics.hpp"
 #include "sim/mujoco_backend.hpp"
@@ -24,7 +26,11 @@ struct Scenario {
   double stop_at_s = -1.0;  ///< optional `scenario.stop_at_s`: stop walking then (< 0: never)
   std::uint64_t seed = 0;
   model::RobotDescription robot;
-  control::WalkingParams controller;
+  /// `controller.type`: "hlip" (the default when absent, WalkingController) or "raibert"
+  /// (examples/controllers/, the tutorial's example). make_controller() builds it.
+  std::string controller_type = "hlip";
+  control::WalkingParams controller;  ///< hlip: all of it; raibert: only rate_hz is set
+  examples::RaibertParams raibert;    ///< raibert only
   sim::SimParams sim;
 };
 
@@ -43,6 +49,9 @@ Scenario load_scenario(const std::filesystem::path& path,
                        const std::vector<std::pair<std::string, std::string>>& sets);
 /// Validates an already-resolved tree (e.g. a run folder's config.yaml).
 Scenario scenario_from_config(config::Config config);
+
+/// The scenario's controller (`controller.type`).
+std::unique_ptr<Controller> make_controller(const Scenario& scenario);
 
 struct RunOutput {
   Summary summary;
