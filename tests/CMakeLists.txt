@@ -18,7 +18,8 @@ find_program(STRIDE_CLANG_FORMAT clang-format)
 if(STRIDE_CLANG_FORMAT)
   file(GLOB_RECURSE STRIDE_FORMATTED_SOURCES CONFIGURE_DEPENDS
        ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/src/*.hpp ${CMAKE_SOURCE_DIR}/src/*.h
-       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/tests/*.hpp)
+       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/tests/*.hpp
+       ${CMAKE_SOURCE_DIR}/examples/*.cpp ${CMAKE_SOURCE_DIR}/examples/*.hpp)
   add_test(NAME clang_format_check
            COMMAND ${STRIDE_CLANG_FORMAT} --dry-run --Werror ${STRIDE_FORMATTED_SOURCES})
 endif()

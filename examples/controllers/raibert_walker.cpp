@@ -131,7 +131,6 @@ JointCommand RaibertWalker::track(const control::Output5& y_des, const control::
 JointCommand RaibertWalker::update(const Observation& obs) {
   if (state_.walk_state == WalkState::kFallen) return fall();
   if (!obs.link_ok || !std::isfinite(obs.pelvis_pitch_rad)) return fall();
-  const double dt = obs.time_s - t_;
   t_ = obs.time_s;
   // What the hardware measures -> the planar model (base x, z drop out of everything relative).
   q_.setZero();

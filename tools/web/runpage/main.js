@@ -66,6 +66,11 @@ function drawTerrain(toX, toY, xmin, xmax) {
     if (x + hx < xmin || x - hx > xmax) continue;
     ctx.fillStyle = materialColor(m);
     ctx.fillRect(toX(x - hx), toY(z + hz), 2 * hx * pxPerM, 2 * hz * pxPerM);
+    if (m >= 0 && terrain.materials[m]) {
+      ctx.fillStyle = '#333';
+      ctx.font = '12px sans-serif';
+      ctx.fillText(terrain.materials[m].replace(/_/g, ' '), toX(x - hx) + 4, toY(z - hz) - 4);
+    }
   }
   for (const [x, z, r, m] of terrain.grains) {
     if (x + r < xmin || x - r > xmax) continue;
