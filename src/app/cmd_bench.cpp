@@ -225,6 +225,10 @@ int cmd_bench(const std::vector<std::string>& argv) {
   try {
     const runtime::Scenario scenario =
         runtime::load_scenario(resolve_scenario(args.scenario), std::vector<runtime::Override>{});
+    if (scenario.controller_type != "hlip") {
+      throw config::ConfigError(args.scenario + ": controller.type " + scenario.controller_type +
+                                ": stride bench times the H-LIP walking controller only");
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const BenchResult r = run_bench(scenario, args.settings);
     const double wall_s =
