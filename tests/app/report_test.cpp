@@ -126,6 +126,9 @@ TEST_F(ReportTest, RunFolderGivesFiguresAndPage) {
   EXPECT_THAT(html, HasSubstr("Run summary (summary.json)"));
   EXPECT_THAT(html, HasSubstr("mean_velocity_mps"));
   EXPECT_THAT(html, HasSubstr("m/s"));
+  // The animated run page (stride page) sits next to the figures and the index links it.
+  EXPECT_TRUE(fs::is_regular_file(work / "run" / "report" / "run.html"));
+  EXPECT_THAT(html, HasSubstr("<a href=\"run.html\">"));
 
   const CliRun moved = Stride("report run --out elsewhere --window-start 2.5 --window 1");
   ASSERT_EQ(moved.exit_code, 0) << moved.err;
