@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 namespace stride::app {
@@ -24,6 +25,7 @@ namespace fs = std::filesystem;
 
 constexpr std::size_t kMaxHeadBytes = 16 * 1024;
 constexpr int kClientTimeoutMs = 5000;
+constexpr int kMaxConnections = 32;
 
 int hex_value(char c) {
   if (c >= '0' && c <= '9') return c - '0';
@@ -253,15 +255,28 @@ StaticServer::~StaticServer() {
 }
 
 void StaticServer::serve(const std::atomic<bool>& stop) {
+  // One short-lived thread per connection: a browser's speculative pre-connection that never
+  // sends a request must not hold up the page's real requests for the client timeout.
+  std::atomic<int> active{0};
   while (!stop.load()) {
     pollfd p{fd_, POLLIN, 0};
     const int n = poll(&p, 1, 200);
     if (n <= 0) continue;  // timeout or EINTR (Ctrl-C): check the flag
     const int client = accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC);
     if (client < 0) continue;
-    handle(client);
-    close(client);
+    if (active.load() >= kMaxConnections) {
+      close(client);
+      continue;
+    }
+    ++active;
+    std::thread([this, client, &active] {
+      handle(client);
+      close(client);
+      --active;
+    }).detach();
   }
+  // Every handler ends within the client timeout; they use this object, so wait for them.
+  while (active.load() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 }
 
 void StaticServer::handle(int client) {

@@ -1,6 +1,6 @@
 // A small static HTTP/1.1 file server for `stride serve`: GET and HEAD of files below one root
-// folder, one connection at a time, "Connection: close" after every response. Meant for looking
-// at run pages and reports on 127.0.0.1, not for the internet.
+// folder, one request per connection ("Connection: close"), connections served concurrently. Meant
+// for looking at run pages and reports on 127.0.0.1, not for the internet.
 #pragma once
 
 #include <atomic>
@@ -32,7 +32,8 @@ class StaticServer {
   StaticServer& operator=(const StaticServer&) = delete;
 
   int port() const { return port_; }
-  /// Serves until `stop` becomes true (checked at least every 200 ms).
+  /// Serves until `stop` becomes true (checked at least every 200 ms), then waits for the
+  /// connections in progress (each ends within a 5 s client timeout).
   void serve(const std::atomic<bool>& stop);
 
  private:

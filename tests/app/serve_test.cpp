@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -134,6 +135,28 @@ TEST_F(ServeTest, EndToEndGetOnLoopback) {
   EXPECT_TRUE(r2.starts_with("HTTP/1.1 404")) << r2;
   EXPECT_TRUE(r3.starts_with("HTTP/1.1 404")) << r3;
   EXPECT_EQ(r3.find("outside"), std::string::npos);
+}
+
+TEST_F(ServeTest, ASilentConnectionDoesNotHoldUpOthers) {
+  StaticServer server(root_, "127.0.0.1", 0);
+  std::atomic<bool> stop{false};
+  std::thread t([&] { server.serve(stop); });
+  // Like a browser's speculative pre-connection: connected, never sends a request.
+  const int idle = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(server.port()));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(idle, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string r = get(server.port(), "GET /a%20b.txt HTTP/1.1\r\n\r\n");
+  const double waited_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(r.ends_with("spaced")) << r;
+  EXPECT_LT(waited_s, 2.5);  // served one at a time it would wait out the 5 s client timeout
+  close(idle);
+  stop = true;
+  t.join();
 }
 
 TEST(StaticServer, RejectsBadHostAndFolder) {
