@@ -228,6 +228,7 @@ function addChart(title, series, opts = {}) {
     if (left != null && left >= 0) seek(u.posToVal(left, 'x'));
   });
   charts.push({ u, cursor });
+  return u;
 }
 
 addChart('forward speed (m/s)', [
@@ -304,6 +305,12 @@ document.addEventListener('keydown', (e) => {
     e.preventDefault();
     setPlaying(!view.playing);
   }
+});
+
+window.addEventListener('resize', () => {
+  const width = Math.min(chartBox.clientWidth || 960, 980);
+  for (const { u } of charts) u.setSize({ width, height: u.height });
+  render();
 });
 
 render();
