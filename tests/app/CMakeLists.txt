@@ -30,12 +30,11 @@ target_compile_definitions(page_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
 add_dependencies(page_test stride)
 stride_add_test(serve_test SOURCES serve_test.cpp ${CMAKE_SOURCE_DIR}/src/app/http_server.cpp)
 target_include_directories(serve_test PRIVATE ${CMAKE_SOURCE_DIR}/src)
+# Skipped (exit 77) only without /usr/bin/chromium; without node or tools/web/node_modules it
+# fails (both are installed by scripts/install-deps.sh).
 find_program(STRIDE_NODE_FOR_TESTS node)
-if(STRIDE_NODE_FOR_TESTS)
-  # Skipped (exit 77) without /usr/bin/chromium.
-  add_test(NAME runpage_browser_test
-           COMMAND ${STRIDE_NODE_FOR_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/runpage_browser_test.mjs
-                   $<TARGET_FILE:stride> ${CMAKE_SOURCE_DIR}/tools/web/node_modules)
-  set_tests_properties(runpage_browser_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
-endif()
+add_test(NAME runpage_browser_test
+         COMMAND ${STRIDE_NODE_FOR_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/runpage_browser_test.mjs
+                 $<TARGET_FILE:stride> ${CMAKE_SOURCE_DIR}/tools/web/node_modules)
+set_tests_properties(runpage_browser_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 # --- end page and serve ---
