@@ -57,8 +57,11 @@ CycleTable read_cycles(const fs::path& file) {
       char* end = nullptr;
       const double v = std::strtod(p, &end);
       if (end == p || (*end != ',' && *end != '\0') || (c + 1 < t.names.size() && *end != ',')) {
-        // A run cut short (killed mid-write) ends in a partial row: keep what is complete.
-        if (in.peek() == EOF) return t;
+        // A run cut short (killed mid-write) ends in a partial row: keep the complete ones.
+        if (in.peek() == EOF) {
+          for (std::size_t k = 0; k < c; ++k) t.columns[k].pop_back();
+          return t;
+        }
         throw std::runtime_error(file.string() + ":" + std::to_string(row) + ": column '" +
                                  t.names[c] + "' is not a number");
       }

@@ -106,6 +106,25 @@ TEST(PageCommand, TerrainAndPropellerForce) {
   EXPECT_EQ(d["push_x"][0], 0.0);
 }
 
+TEST(PageCommand, CutShortLogKeepsCompleteRowsCorruptLogExits2) {
+  const fs::path work = FreshTestDir("page_test");
+  ASSERT_EQ(RunStride(work, "sim rigid_walk --duration 1 --out run").exit_code, 0);
+  const std::string csv = ReadFile(work / "run" / "cycles.csv");
+  // Killed mid-write: the last row stops in the middle.
+  std::ofstream(work / "run" / "cycles.csv", std::ios::trunc) << csv.substr(0, csv.size() - 200);
+  CliRun r = RunStride(work, "page run --rate 1000 --out cut.html");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(PageData(work / "cut.html")["t"].size(), 999u);  // 1000 cycles, the last one cut
+  // A damaged value inside the log is bad input, named by line and column.
+  std::string bad = csv;
+  bad.replace(bad.find('\n', bad.find('\n') + 1) + 1, 8, "garbage,");
+  std::ofstream(work / "run" / "cycles.csv", std::ios::trunc) << bad;
+  r = RunStride(work, "page run --out bad.html");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cycles.csv:3: column 'time_s' is not a number"), std::string::npos)
+      << r.err;
+}
+
 TEST(PageCommand, BadInputExits2) {
   const fs::path work = FreshTestDir("page_test");
   CliRun r = RunStride(work, "page nowhere");
