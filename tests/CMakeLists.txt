@@ -7,7 +7,7 @@ function(stride_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir config protocol model control servo sim render log bus hw runtime app firmware)
+foreach(dir config protocol model control servo sim render log bus hw runtime app firmware examples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -18,7 +18,8 @@ find_program(STRIDE_CLANG_FORMAT clang-format)
 if(STRIDE_CLANG_FORMAT)
   file(GLOB_RECURSE STRIDE_FORMATTED_SOURCES CONFIGURE_DEPENDS
        ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/src/*.hpp ${CMAKE_SOURCE_DIR}/src/*.h
-       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/tests/*.hpp)
+       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/tests/*.hpp
+       ${CMAKE_SOURCE_DIR}/examples/*.cpp ${CMAKE_SOURCE_DIR}/examples/*.hpp)
   add_test(NAME clang_format_check
            COMMAND ${STRIDE_CLANG_FORMAT} --dry-run --Werror ${STRIDE_FORMATTED_SOURCES})
 endif()

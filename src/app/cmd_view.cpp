@@ -65,6 +65,11 @@ int cmd_view(const std::vector<std::string>& args) {
     }
     const render::PictureSettings pics = load_pictures(pictures);
     const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(scenario_arg), sets);
+    if (scenario.controller_type != "hlip") {
+      // The viewer's speed keys drive WalkingController::set_velocity_desired().
+      throw config::ConfigError(scenario_arg + ": controller.type " + scenario.controller_type +
+                                ": stride view runs the H-LIP controller only (use stride sim)");
+    }
     options.title = "stride view: " + scenario.name;
     render::ViewerWindow window(pics, options);
     const double period_s = 1.0 / scenario.controller.rate_hz;

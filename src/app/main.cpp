@@ -38,6 +38,11 @@ void usage(std::FILE* f) {
       "  log export-csv <log.mcap> [--topic T]... [--out DIR]\n"
       "                           one CSV per topic, fields flattened, units in the column\n"
       "                           names (default DIR: csv/ next to the log)\n"
+      "  page <run-dir> [--out FILE] [--rate HZ]\n"
+      "                           animated run page: side view replayed from the log with the\n"
+      "                           main signals, one HTML file (default: <dir>/report/run.html)\n"
+      "  serve <dir> [--port N] [--host ADDR]\n"
+      "                           static HTTP file server (default 127.0.0.1:8000)\n"
       "  help                     this text\n"
       "\n"
       "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files)\n",
@@ -64,6 +69,8 @@ int main(int argc, char** argv) {
   if (cmd == "log") return stride::app::cmd_log(args);
   if (cmd == "view") return stride::app::cmd_view(args);
   if (cmd == "render") return stride::app::cmd_render(args);
+  if (cmd == "page") return stride::app::cmd_page(args);
+  if (cmd == "serve") return stride::app::cmd_serve(args);
   std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
   return 2;
 }
