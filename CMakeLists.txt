@@ -28,6 +28,7 @@ set(STRIDE_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(STRIDE_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/config)
 
 add_subdirectory(src)
+add_subdirectory(tools/simavr_host)
 
 if(STRIDE_BUILD_TESTS)
   enable_testing()

@@ -11,6 +11,7 @@
 
 #include "control/servo/joint_servo.h"
 #include "control/servo/velocity_estimator.h"
+#include "markers.h"
 #include "protocol/protocol.h"
 #include "pwm_duty.h"
 #include "safety.h"
@@ -252,14 +253,18 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
       c.estimator_reset[j] = 0;
       qd = 0.0f;
     } else {
+      STRIDE_FW_MARK_BEGIN(kMarkEstimator);
       qd = servo::velocity_estimator_update(c.estimator[j], c.config.velocity, q, dt_s);
+      STRIDE_FW_MARK_END(kMarkEstimator);
     }
     c.velocity_radps[j] = qd;
     // Disarmed, the servo still runs in disabled mode: its position-limit flag is reported.
     const bool enabled = safety_enabled(c.safety);
     static const servo::ServoCommand kOff = {servo::kModeDisabled, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    STRIDE_FW_MARK_BEGIN(kMarkServo);
     const servo::ServoOutput out = servo::servo_update(enabled ? c.command[j] : kOff, q, qd,
                                                        c.config.limits[j], c.config.motor, bus);
+    STRIDE_FW_MARK_END(kMarkServo);
     joint_flags = static_cast<uint16_t>(joint_flags | ((out.flags & 0x0Fu) << (4u * j)));
     if (out.flags & servo::kFlagPositionLimit) status |= protocol::kStatusPositionLimit;
     if (out.flags & servo::kFlagInvalidInput) invalid = true;

@@ -264,28 +264,37 @@ int main() {
     if (tick - last_tick < fw::kTicksPerCycle) {
       // Between ticks: decode what has arrived, one byte at a time so a tick is noticed promptly.
       uint8_t byte;
-      if (fw::ring_pop(g_rx, byte) &&
-          proto::decoder_push(g_decoder, byte) == proto::kDecodeAccepted) {
+      if (!fw::ring_pop(g_rx, byte)) continue;
+      STRIDE_FW_MARK_BEGIN(fw::kMarkDecodeByte);
+      const uint8_t result = proto::decoder_push(g_decoder, byte);
+      STRIDE_FW_MARK_END(fw::kMarkDecodeByte);
+      if (result == proto::kDecodeAccepted) {
+        STRIDE_FW_MARK_BEGIN(fw::kMarkHandle);
         // Fresh counts (at most 1 ms old) for SetZero, rather than the last cycle's.
         ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
           for (uint8_t j = 0; j < fw::kJoints; ++j) counts[j] = g_sample[j];
         }
         fw::controller_handle(g_ctl, g_decoder.msg, tick, counts);
+        STRIDE_FW_MARK_END(fw::kMarkHandle);
       }
       continue;
     }
 
     // ---- One control cycle ----
+    STRIDE_FW_MARK_BEGIN(fw::kMarkCycle);
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
       for (uint8_t j = 0; j < fw::kJoints; ++j) counts[j] = g_sample[j];
     }
     const uint32_t elapsed = tick - last_tick;  // > kTicksPerCycle: the previous cycle overran
     if (elapsed > fw::kTicksPerCycle) overrun = 1;
     last_tick = tick;
+    STRIDE_FW_MARK_BEGIN(fw::kMarkServoAll);
     fw::controller_cycle(g_ctl, counts, tick, static_cast<float>(elapsed) * 1e-3f, bus_voltage());
+    STRIDE_FW_MARK_END(fw::kMarkServoAll);
     for (uint8_t j = 0; j < fw::kJoints; ++j) apply_bridge(j, g_ctl.bridge[j]);
 
     if (g_tx_len == 0) {  // the previous frame is out (0.53 ms of the 5 ms cycle)
+      STRIDE_FW_MARK_BEGIN(fw::kMarkTelemetry);
       uint16_t extra = 0;
       if (overrun) extra |= proto::kStatusLoopOverrun;
       if (g_rx_overflow) extra |= proto::kStatusRxOverflow;
@@ -298,6 +307,7 @@ int main() {
       const uint16_t n = proto::encode_telemetry(t, seq, g_tx, sizeof g_tx);
       ++seq;
       uart_start_tx(static_cast<uint8_t>(n));
+      STRIDE_FW_MARK_END(fw::kMarkTelemetry);
     }
 
     // Cycle time: ticks since this cycle's tick plus the tick timer's count (0.5 us units).
@@ -314,6 +324,7 @@ int main() {
     const uint32_t us = (now_tick - tick) * 1000u + tcnt / 2u;
     loop_time_us = us > 0xFFFFu ? 0xFFFFu : static_cast<uint16_t>(us);
     if (us >= 1000u * fw::kTicksPerCycle) overrun = 1;
+    STRIDE_FW_MARK_END(fw::kMarkCycle);
     wdt_reset();  // only a completed cycle feeds the hardware watchdog
   }
 }
