@@ -132,7 +132,19 @@ struct Controller {
   uint16_t joint_flags;
   uint16_t cycle_status;  ///< non-latched status bits of the last cycle
   float bus_voltage_V;    ///< NaN = not measured
+  // Derived once per Config / bus change, not per joint and cycle (each holds soft-float
+  // divisions of ~500 CPU cycles): docs/firmware.md "CPU budget".
+  float rad_per_count;
+  servo::MotorDrive drive;
+  uint32_t drive_bus_bits;  ///< bus voltage bits the drive was derived for
+  uint8_t drive_stale;      ///< 1: derive the drive at the next cycle
 };
+
+/// Re-derives what depends on the configuration.
+inline void controller_derive(Controller& c) {
+  c.rad_per_count = servo::rad_per_count(c.config.encoder);
+  c.drive_stale = 1;
+}
 
 inline void command_disabled(Controller& c) {
   for (uint8_t j = 0; j < kJoints; ++j) {
@@ -152,6 +164,7 @@ inline void controller_init(Controller& c) {
     c.bridge[j] = brake;
   }
   c.bus_voltage_V = protocol::nan_f();
+  controller_derive(c);
 }
 
 /// Encoder counts of joint j in the joint's direction (encoder inversion applied, no offset).
@@ -204,6 +217,7 @@ inline void controller_handle(Controller& c, const protocol::Message& msg, uint3
         break;
       }
       c.config = cfg;
+      controller_derive(c);
       c.configured = 1;
       c.config_rejected = 0;
       c.safety.timeout_ms = cfg.watchdog_timeout_ms;
@@ -239,6 +253,12 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
     }
   }
   safety_tick(c.safety, now_ms);
+  const uint32_t bus_bits = servo::float_bits_u32(bus);
+  if (c.drive_stale || bus_bits != c.drive_bus_bits) {
+    c.drive = servo::motor_drive(c.config.motor, bus);
+    c.drive_bus_bits = bus_bits;
+    c.drive_stale = 0;
+  }
 
   float duty[kJoints];
   uint16_t joint_flags = 0;
@@ -246,7 +266,7 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
   for (uint8_t j = 0; j < kJoints; ++j) {
     c.raw_counts[j] = raw_counts[j];
     const int32_t counts = signed_counts(c, j, raw_counts[j]) - c.offset_counts[j];
-    const float q = servo::counts_to_rad(counts, c.config.encoder);
+    const float q = servo::counts_to_rad_scaled(counts, c.rad_per_count);
     float qd;
     if (c.estimator_reset[j]) {
       servo::velocity_estimator_reset(c.estimator[j], q);
@@ -263,7 +283,7 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
     static const servo::ServoCommand kOff = {servo::kModeDisabled, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
     STRIDE_FW_MARK_BEGIN(kMarkServo);
     const servo::ServoOutput out = servo::servo_update(enabled ? c.command[j] : kOff, q, qd,
-                                                       c.config.limits[j], c.config.motor, bus);
+                                                       c.config.limits[j], c.drive);
     STRIDE_FW_MARK_END(kMarkServo);
     joint_flags = static_cast<uint16_t>(joint_flags | ((out.flags & 0x0Fu) << (4u * j)));
     if (out.flags & servo::kFlagPositionLimit) status |= protocol::kStatusPositionLimit;

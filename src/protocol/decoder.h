@@ -130,6 +130,15 @@ inline DecodeResult decoder_finish(Decoder& d) {
     case kMsgConfig:
       read_payload(r, d.msg.body.config);
       break;
+    case kMsgPropellerCommand:
+      read_payload(r, d.msg.body.propeller_command);
+      break;
+    case kMsgPropellerConfig:
+      read_payload(r, d.msg.body.propeller_config);
+      break;
+    case kMsgPropellerTelemetry:
+      read_payload(r, d.msg.body.propeller_telemetry);
+      break;
     default:  // Arm, Disarm, Heartbeat: no payload
       break;
   }

@@ -118,6 +118,21 @@ inline uint16_t encode_heartbeat(uint16_t seq, uint8_t* out, uint16_t out_size) 
   return detail::encode_empty(kMsgHeartbeat, seq, out, out_size);
 }
 
+/// Propeller frames (13, 64 and 27 bytes); 0 if out is too small (or a Config float is not finite).
+inline uint16_t encode_propeller_command(const PropellerCommandMsg& msg, uint16_t seq, uint8_t* out,
+                                         uint16_t out_size) {
+  return detail::encode_payload(msg, kMsgPropellerCommand, seq, out, out_size);
+}
+inline uint16_t encode_propeller_config(const PropellerConfigMsg& msg, uint16_t seq, uint8_t* out,
+                                        uint16_t out_size) {
+  if (!propeller_config_valid(msg)) return 0;
+  return detail::encode_payload(msg, kMsgPropellerConfig, seq, out, out_size);
+}
+inline uint16_t encode_propeller_telemetry(const PropellerTelemetryMsg& msg, uint16_t seq,
+                                           uint8_t* out, uint16_t out_size) {
+  return detail::encode_payload(msg, kMsgPropellerTelemetry, seq, out, out_size);
+}
+
 /// Any decoded Message, with its own type and seq (re-encodes what the decoder accepted); 0 for an
 /// unknown type, a refused value, or a too small out.
 inline uint16_t encode_message(const Message& msg, uint8_t* out, uint16_t out_size) {
@@ -130,6 +145,12 @@ inline uint16_t encode_message(const Message& msg, uint8_t* out, uint16_t out_si
       return encode_set_zero(msg.body.set_zero, msg.seq, out, out_size);
     case kMsgConfig:
       return encode_config(msg.body.config, msg.seq, out, out_size);
+    case kMsgPropellerCommand:
+      return encode_propeller_command(msg.body.propeller_command, msg.seq, out, out_size);
+    case kMsgPropellerConfig:
+      return encode_propeller_config(msg.body.propeller_config, msg.seq, out, out_size);
+    case kMsgPropellerTelemetry:
+      return encode_propeller_telemetry(msg.body.propeller_telemetry, msg.seq, out, out_size);
     case kMsgArm:
     case kMsgDisarm:
     case kMsgHeartbeat:

@@ -33,6 +33,10 @@ enum MsgType : uint8_t {
   kMsgDisarm = 0x05,        ///< host -> firmware: motors off
   kMsgHeartbeat = 0x06,     ///< either direction: keeps the link alive, no actuation
   kMsgTelemetry = 0x81,     ///< firmware -> host, every firmware cycle
+  // Disturbance rig (firmware/disturbance, Arduino Uno): two DShot propellers on the boom.
+  kMsgPropellerCommand = 0x07,    ///< host -> propeller firmware: thrust per propeller
+  kMsgPropellerConfig = 0x08,     ///< host -> propeller firmware: thrust curve, ramp, failsafe
+  kMsgPropellerTelemetry = 0x82,  ///< propeller firmware -> host
 };
 
 /// Values of JointCommandMsg::mode. Equal to stride::servo::ServoMode and stride::JointMode (not
@@ -150,15 +154,57 @@ struct ConfigMsg {
   JointLimitsMsg joint[kNumJoints];
 };
 
+/// Propellers of the disturbance rig (0 = horizontal, 1 = vertical, as config/sim propellers).
+const uint8_t kNumPropellers = 2;
+/// Points of the propeller thrust curve (DShot throttle -> thrust, piecewise linear).
+const uint8_t kThrustCurveMaxPoints = 8;
+
+/// kMsgPropellerCommand: wanted thrust per propeller.
+struct PropellerCommandMsg {
+  int16_t thrust_mN[kNumPropellers];  ///< 1e-3 N, >= 0 used (negative = 0: the ESCs do not reverse)
+};
+
+/// kMsgPropellerConfig: the thrust curve (config/sim propellers.thrust_curve, in N) and limits.
+struct PropellerConfigMsg {
+  uint8_t points;                            ///< used curve points, 2 .. kThrustCurveMaxPoints
+  uint16_t throttle[kThrustCurveMaxPoints];  ///< DShot throttle, 48 .. 2047, increasing
+  float thrust_N[kThrustCurveMaxPoints];     ///< thrust at each (N), non-decreasing, finite
+  float ramp_N_per_s;                        ///< |d thrust / dt| limit of the command (N/s), > 0
+  uint16_t failsafe_ms;  ///< no valid PropellerCommand for this long -> thrust 0; 1 .. 100
+};
+
+/// kMsgPropellerTelemetry: what the propeller firmware sends.
+struct PropellerTelemetryMsg {
+  uint16_t throttle[kNumPropellers];  ///< DShot throttle value last sent (0 = motor stop)
+  int16_t thrust_mN[kNumPropellers];  ///< thrust after the ramp limit, 1e-3 N
+  uint16_t status;                    ///< PropellerStatus bits
+  uint16_t last_seq_received;         ///< seq of the last frame accepted
+  uint16_t rx_rejected;               ///< frames rejected since reset (mod 2^16)
+  uint16_t dshot_frames;              ///< DShot frames sent since reset (mod 2^16)
+  uint16_t loop_time_us;              ///< duration of the last cycle, DShot frame included
+};
+
+/// Bits of PropellerTelemetryMsg::status.
+enum PropellerStatus : uint16_t {
+  kPropArmed = 1u << 0,           ///< thrust commands are applied
+  kPropConfigured = 1u << 1,      ///< a valid PropellerConfig was applied since reset
+  kPropFailsafe = 1u << 2,        ///< no command for failsafe_ms: thrust 0, latched until Arm
+  kPropConfigRejected = 1u << 3,  ///< the last PropellerConfig failed the range checks
+  kPropRxOverflow = 1u << 4,      ///< UART data overrun or ring full since the last telemetry
+};
+
 // ---- Sizes -------------------------------------------------------------------------------------
 
 /// Header: version u8, type u8, seq u16, payload length u8.
 const uint8_t kHeaderBytes = 5;
 const uint8_t kCrcBytes = 2;
-const uint8_t kJointCommandPayloadBytes = 1 + kNumJoints * 10;                   // 41
-const uint8_t kTelemetryPayloadBytes = kNumJoints * (4 + 2 + 2) + 6 * 2;         // 44
-const uint8_t kSetZeroPayloadBytes = 1 + kNumJoints * 2;                         // 9
-const uint8_t kConfigPayloadBytes = 2 + 3 + 2 * 4 + 5 * 4 + kNumJoints * 5 * 4;  // 113
+const uint8_t kJointCommandPayloadBytes = 1 + kNumJoints * 10;                             // 41
+const uint8_t kTelemetryPayloadBytes = kNumJoints * (4 + 2 + 2) + 6 * 2;                   // 44
+const uint8_t kSetZeroPayloadBytes = 1 + kNumJoints * 2;                                   // 9
+const uint8_t kConfigPayloadBytes = 2 + 3 + 2 * 4 + 5 * 4 + kNumJoints * 5 * 4;            // 113
+const uint8_t kPropellerCommandPayloadBytes = kNumPropellers * 2;                          // 4
+const uint8_t kPropellerConfigPayloadBytes = 1 + kThrustCurveMaxPoints * (2 + 4) + 4 + 2;  // 55
+const uint8_t kPropellerTelemetryPayloadBytes = kNumPropellers * 4 + 5 * 2;                // 18
 const uint8_t kMaxPayloadBytes = kConfigPayloadBytes;
 /// Largest decoded frame (header + payload + CRC): the decoder's buffer.
 const uint8_t kMaxRawBytes = kHeaderBytes + kMaxPayloadBytes + kCrcBytes;  // 120
@@ -179,6 +225,12 @@ inline int16_t payload_size(uint8_t type) {
       return kSetZeroPayloadBytes;
     case kMsgConfig:
       return kConfigPayloadBytes;
+    case kMsgPropellerCommand:
+      return kPropellerCommandPayloadBytes;
+    case kMsgPropellerConfig:
+      return kPropellerConfigPayloadBytes;
+    case kMsgPropellerTelemetry:
+      return kPropellerTelemetryPayloadBytes;
     case kMsgArm:
     case kMsgDisarm:
     case kMsgHeartbeat:
@@ -205,6 +257,9 @@ struct Message {
     TelemetryMsg telemetry;
     SetZeroMsg set_zero;
     ConfigMsg config;
+    PropellerCommandMsg propeller_command;
+    PropellerConfigMsg propeller_config;
+    PropellerTelemetryMsg propeller_telemetry;
   } body;
 };
 
@@ -220,6 +275,15 @@ inline const SetZeroMsg* as_set_zero(const Message& msg) {
 }
 inline const ConfigMsg* as_config(const Message& msg) {
   return msg.type == kMsgConfig ? &msg.body.config : nullptr;
+}
+inline const PropellerCommandMsg* as_propeller_command(const Message& msg) {
+  return msg.type == kMsgPropellerCommand ? &msg.body.propeller_command : nullptr;
+}
+inline const PropellerConfigMsg* as_propeller_config(const Message& msg) {
+  return msg.type == kMsgPropellerConfig ? &msg.body.propeller_config : nullptr;
+}
+inline const PropellerTelemetryMsg* as_propeller_telemetry(const Message& msg) {
+  return msg.type == kMsgPropellerTelemetry ? &msg.body.propeller_telemetry : nullptr;
 }
 
 // ---- Serialisation -----------------------------------------------------------------------------
@@ -363,6 +427,47 @@ inline void read_payload(Reader& r, ConfigMsg& m) {
 }
 
 /// Offsets of the binary32 fields in the Config payload (for validation without parsing).
+inline void write_payload(const PropellerCommandMsg& m, Writer& w) {
+  for (uint8_t i = 0; i < kNumPropellers; ++i) put_i16(w, m.thrust_mN[i]);
+}
+inline void read_payload(Reader& r, PropellerCommandMsg& m) {
+  for (uint8_t i = 0; i < kNumPropellers; ++i) m.thrust_mN[i] = get_i16(r);
+}
+
+inline void write_payload(const PropellerConfigMsg& m, Writer& w) {
+  put_u8(w, m.points);
+  for (uint8_t i = 0; i < kThrustCurveMaxPoints; ++i) put_u16(w, m.throttle[i]);
+  for (uint8_t i = 0; i < kThrustCurveMaxPoints; ++i) put_f32(w, m.thrust_N[i]);
+  put_f32(w, m.ramp_N_per_s);
+  put_u16(w, m.failsafe_ms);
+}
+inline void read_payload(Reader& r, PropellerConfigMsg& m) {
+  m.points = get_u8(r);
+  for (uint8_t i = 0; i < kThrustCurveMaxPoints; ++i) m.throttle[i] = get_u16(r);
+  for (uint8_t i = 0; i < kThrustCurveMaxPoints; ++i) m.thrust_N[i] = get_f32(r);
+  m.ramp_N_per_s = get_f32(r);
+  m.failsafe_ms = get_u16(r);
+}
+
+inline void write_payload(const PropellerTelemetryMsg& m, Writer& w) {
+  for (uint8_t i = 0; i < kNumPropellers; ++i) put_u16(w, m.throttle[i]);
+  for (uint8_t i = 0; i < kNumPropellers; ++i) put_i16(w, m.thrust_mN[i]);
+  put_u16(w, m.status);
+  put_u16(w, m.last_seq_received);
+  put_u16(w, m.rx_rejected);
+  put_u16(w, m.dshot_frames);
+  put_u16(w, m.loop_time_us);
+}
+inline void read_payload(Reader& r, PropellerTelemetryMsg& m) {
+  for (uint8_t i = 0; i < kNumPropellers; ++i) m.throttle[i] = get_u16(r);
+  for (uint8_t i = 0; i < kNumPropellers; ++i) m.thrust_mN[i] = get_i16(r);
+  m.status = get_u16(r);
+  m.last_seq_received = get_u16(r);
+  m.rx_rejected = get_u16(r);
+  m.dshot_frames = get_u16(r);
+  m.loop_time_us = get_u16(r);
+}
+
 const uint8_t kConfigFirstFloatOffset = 5;
 const uint8_t kConfigFloatCount = 2 + 5 + kNumJoints * 5;  // 27
 
@@ -385,6 +490,14 @@ inline bool payload_values_valid(uint8_t type, const uint8_t* payload) {
       }
       return true;
     }
+    case kMsgPropellerConfig: {
+      // Finite floats (thrust points, ramp); the firmware range-checks the rest.
+      Reader r = {payload + 1 + kThrustCurveMaxPoints * 2};
+      for (uint8_t i = 0; i < kThrustCurveMaxPoints + 1; ++i) {
+        if (!finite_f(get_f32(r))) return false;
+      }
+      return true;
+    }
     default:
       return true;
   }
@@ -396,6 +509,12 @@ inline bool payload_values_valid(uint8_t type, const uint8_t* payload) {
 /// produces a frame that the decoder rejects).
 inline bool joint_command_valid(const JointCommandMsg& m) { return m.mode <= kCommandActive; }
 inline bool set_zero_valid(const SetZeroMsg& m) { return (m.joint_mask & 0xF0u) == 0; }
+inline bool propeller_config_valid(const PropellerConfigMsg& m) {
+  for (uint8_t i = 0; i < kThrustCurveMaxPoints; ++i) {
+    if (!finite_f(m.thrust_N[i])) return false;
+  }
+  return finite_f(m.ramp_N_per_s);
+}
 inline bool config_valid(const ConfigMsg& m) {
   if (m.watchdog_timeout_ms == 0) return false;
   if (((m.encoder_invert_mask | m.motor_invert_mask) & 0xF0u) != 0) return false;

@@ -38,6 +38,17 @@ TEST(Crc16, ShiftXorFormEqualsBitwiseForEveryRegisterAndByte) {
   }
 }
 
+// The AVR's table form (crc16_table.h, in flash there) for every register and byte.
+TEST(Crc16, TableFormEqualsBitwiseForEveryRegisterAndByte) {
+  for (std::uint32_t crc = 0; crc <= 0xFFFF; ++crc) {
+    for (std::uint32_t b = 0; b <= 0xFF; ++b) {
+      const auto c = static_cast<std::uint16_t>(crc);
+      const auto v = static_cast<std::uint8_t>(b);
+      ASSERT_EQ(crc16_update_table(c, v), crc16_bitwise(c, v)) << crc << " " << b;
+    }
+  }
+}
+
 // Wikipedia's COBS examples (data -> encoded, delimiter appended).
 Bytes cobs(const Bytes& data) {
   Bytes buf(data.size() + 2);

@@ -28,7 +28,7 @@ foreach(fw motor_controller disturbance)
 endforeach()
 
 stride_add_test(firmware_sim_test
-  SOURCES motor_controller_sim_test.cpp
+  SOURCES motor_controller_sim_test.cpp disturbance_sim_test.cpp
   LIBS stride_protocol stride_simavr)
 target_compile_definitions(firmware_sim_test PRIVATE
   STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"

@@ -97,6 +97,9 @@ struct Host {
   std::vector<proto::Message> received;  // accepted frames read from the pty, in order
 
   explicit Host(simavr::SimBoard& b) : board(b), port(b.pty_path()) {
+    // Bytes that arrive before the firmware has enabled its UART are lost (as on hardware after
+    // a reset): let it boot first.
+    if (!board.run_ms(2)) throw std::runtime_error("AVR crashed while booting");
     const uint8_t zero = 0;  // ends any garbage before our first frame (protocol.md)
     port.write_all(&zero, 1);
   }

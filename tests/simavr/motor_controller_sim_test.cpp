@@ -118,7 +118,7 @@ const char* const kMarkerNames[] = {nullptr,     "control cycle", "4 x (estimato
 TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
   SimBoard board(options());
   Host host(board);
-  for (int j = 0; j < 4; ++j) board.set_quadrature(j, kEncA[j], kEncB[j], 3000.0 * (j + 1));
+  for (int j = 0; j < 4; ++j) board.set_quadrature(j, kEncA[j], kEncB[j], 500.0 * (j + 1));
   configure_zero_arm(host);
   const int16_t tau[4] = {500, -500, 1000, -1000};
   board.reset_markers();

@@ -373,6 +373,8 @@ void SimBoard::clear_byte_logs() {
   impl_->rx_isr.clear();
 }
 
+size_t SimBoard::rx_pending() const { return impl_->rx_pending.size(); }
+
 void SimBoard::inject_rx(const uint8_t* data, size_t n) {
   impl_->rx_pending.insert(impl_->rx_pending.end(), data, data + n);
 }

@@ -113,6 +113,8 @@ class SimBoard {
 
   /// Host → firmware bytes injected without the pty (same pacing and logging).
   void inject_rx(const uint8_t* data, size_t n);
+  /// Host → firmware bytes waiting in the bridge (read from the pty, not yet on the line).
+  size_t rx_pending() const;
 
   struct Impl;
 

@@ -61,19 +61,55 @@ struct EncoderConfig {
   float counts_per_rev;  ///< counts per output revolution as counted (4x quadrature: 1993.6)
 };
 
+/// Radians per count; 0 if counts_per_rev is not positive and finite. The firmware computes it
+/// once per Config (a soft-float division is ~500 CPU cycles).
+inline float rad_per_count(const EncoderConfig& cfg) {
+  if (!is_positive_finite(cfg.counts_per_rev)) return 0.0f;
+  return 2.0f * kPi / cfg.counts_per_rev;
+}
+
+/// Joint angle (rad) of an encoder count, given rad_per_count(cfg).
+inline float counts_to_rad_scaled(int32_t counts, float rad_per_count_v) {
+  // float holds integers exactly up to 2^24 counts, i.e. ~8400 output turns: far beyond the legs.
+  return static_cast<float>(counts) * rad_per_count_v;
+}
+
 /// Joint angle (rad) of an encoder count; 0 if counts_per_rev is not positive and finite.
 inline float counts_to_rad(int32_t counts, const EncoderConfig& cfg) {
-  if (!(cfg.counts_per_rev > 0.0f) || !is_finite(cfg.counts_per_rev)) return 0.0f;
-  // float holds integers exactly up to 2^24 counts, i.e. ~8400 output turns: far beyond the legs.
-  return static_cast<float>(counts) * (2.0f * kPi / cfg.counts_per_rev);
+  return counts_to_rad_scaled(counts, rad_per_count(cfg));
+}
+
+/// The motor and bus constants of one servo tick, derived once: the firmware computes them when a
+/// Config arrives or the bus voltage changes (not per joint and cycle), the simulation per call.
+/// Holds the three divisions of the servo (each ~500 CPU cycles of soft float on the AVR), so
+/// servo_update itself only multiplies and adds.
+struct MotorDrive {
+  float back_emf_V_per_radps;  ///< k_e N: back-EMF per output rad/s (V s/rad)
+  float V_per_Nm;              ///< R / (k_t N): resistive voltage per output N m (V/(N m))
+  float bus_V;                 ///< bus voltage (V)
+  float inv_bus_per_V;         ///< 1 / bus (1/V): duty = V / bus as a product
+  float duty_voltage_limit;    ///< voltage_limit_V / bus
+  uint8_t valid;               ///< motor_params_valid and bus > 0, finite
+};
+
+/// MotorDrive of motor at bus_voltage_V; valid = 0 (and every field 0) if either is unusable.
+inline MotorDrive motor_drive(const MotorParams& motor, float bus_voltage_V) {
+  MotorDrive d = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0u};
+  // A zero bus voltage would divide by zero; a negative one is a wiring or sensing fault.
+  if (!motor_params_valid(motor) || !is_positive_finite(bus_voltage_V)) return d;
+  d.back_emf_V_per_radps = motor.back_emf_constant_Vs_per_rad * motor.gear_ratio;
+  d.V_per_Nm = motor.resistance_ohm / (motor.torque_constant_Nm_per_A * motor.gear_ratio);
+  d.bus_V = bus_voltage_V;
+  d.inv_bus_per_V = 1.0f / bus_voltage_V;
+  d.duty_voltage_limit = motor.voltage_limit_V / bus_voltage_V;
+  d.valid = 1u;
+  return d;
 }
 
 namespace detail {
 
-/// True if the command, measurement, limits, motor and bus are all usable this tick.
-inline bool servo_inputs_valid(const ServoCommand& cmd, float q_meas, float qd_meas,
-                               const JointLimits& lim, const MotorParams& motor,
-                               float bus_voltage_V) {
+/// True if the command's mode and numbers and the measurement are usable.
+inline bool servo_command_valid(const ServoCommand& cmd, float q_meas, float qd_meas) {
   if (cmd.mode != kModeDisabled && cmd.mode != kModeDamping && cmd.mode != kModeActive) {
     return false;
   }
@@ -82,18 +118,25 @@ inline bool servo_inputs_valid(const ServoCommand& cmd, float q_meas, float qd_m
     return false;
   }
   // Negative gains destabilise the joint: a corrupted or mis-signed command, never intended.
-  if (cmd.kp < 0.0f || cmd.kd < 0.0f) return false;
+  return !is_negative(cmd.kp) && !is_negative(cmd.kd);
+}
+
+/// True if the joint limits are finite and consistent.
+inline bool joint_limits_valid(const JointLimits& lim) {
   if (!is_finite(lim.q_min_rad) || !is_finite(lim.q_max_rad) || !is_finite(lim.tau_max_Nm) ||
       !is_finite(lim.limit_margin_rad) || !is_finite(lim.duty_max)) {
     return false;
   }
-  if (lim.q_min_rad > lim.q_max_rad || lim.tau_max_Nm < 0.0f || lim.limit_margin_rad < 0.0f ||
-      lim.duty_max < 0.0f || lim.duty_max > 1.0f) {
-    return false;
-  }
-  // A zero bus voltage would divide by zero below; a negative one is a wiring or sensing fault.
-  if (!(bus_voltage_V > 0.0f) || !is_finite(bus_voltage_V)) return false;
-  return motor_params_valid(motor);
+  return !(lim.q_min_rad > lim.q_max_rad) && !is_negative(lim.tau_max_Nm) &&
+         !is_negative(lim.limit_margin_rad) && !is_negative(lim.duty_max) && !(lim.duty_max > 1.0f);
+}
+
+/// True if the command, measurement, limits, motor and bus are all usable this tick.
+inline bool servo_inputs_valid(const ServoCommand& cmd, float q_meas, float qd_meas,
+                               const JointLimits& lim, const MotorParams& motor,
+                               float bus_voltage_V) {
+  return servo_command_valid(cmd, q_meas, qd_meas) && joint_limits_valid(lim) &&
+         motor_drive(motor, bus_voltage_V).valid;
 }
 
 }  // namespace detail
@@ -111,10 +154,10 @@ inline bool servo_inputs_valid(const ServoCommand& cmd, float q_meas, float qd_m
 /// than limit_margin_rad: runs as damping and sets kFlagPositionLimit (the flag is reported in
 /// every mode).
 inline ServoOutput servo_update(const ServoCommand& cmd, float q_meas, float qd_meas,
-                                const JointLimits& lim, const MotorParams& motor,
-                                float bus_voltage_V) {
+                                const JointLimits& lim, const MotorDrive& drive) {
   ServoOutput out = {0.0f, 0.0f, 0.0f, 0u};
-  if (!detail::servo_inputs_valid(cmd, q_meas, qd_meas, lim, motor, bus_voltage_V)) {
+  if (!drive.valid || !detail::servo_command_valid(cmd, q_meas, qd_meas) ||
+      !detail::joint_limits_valid(lim)) {
     out.flags = kFlagInvalidInput;
     return out;
   }
@@ -145,9 +188,10 @@ inline ServoOutput servo_update(const ServoCommand& cmd, float q_meas, float qd_
     out.flags |= kFlagTorqueClamped;
   }
 
-  const float voltage_V = torque_to_voltage(motor, tau_Nm, qd_meas);
-  const float duty_limit = min_f(lim.duty_max, motor.voltage_limit_V / bus_voltage_V);
-  float duty = voltage_V / bus_voltage_V;
+  // torque_to_voltage (eq. 12) with its constants from the MotorDrive: k_e N qd + R/(k_t N) tau.
+  const float voltage_V = drive.back_emf_V_per_radps * qd_meas + drive.V_per_Nm * tau_Nm;
+  const float duty_limit = min_f(lim.duty_max, drive.duty_voltage_limit);
+  float duty = voltage_V * drive.inv_bus_per_V;
   if (!is_finite(duty)) {  // only if qd_meas is absurdly large; fail safe rather than saturate
     out.flags |= kFlagInvalidInput;
     return out;
@@ -157,9 +201,17 @@ inline ServoOutput servo_update(const ServoCommand& cmd, float q_meas, float qd_
     out.flags |= kFlagDutySaturated;
   }
   out.duty = duty;
-  out.voltage_V = duty * bus_voltage_V;
+  out.voltage_V = duty * drive.bus_V;
   out.tau_cmd_Nm = tau_Nm;
   return out;
+}
+
+/// servo_update with the MotorDrive derived from motor and bus_voltage_V in the same call (the
+/// simulation's form; identical results).
+inline ServoOutput servo_update(const ServoCommand& cmd, float q_meas, float qd_meas,
+                                const JointLimits& lim, const MotorParams& motor,
+                                float bus_voltage_V) {
+  return servo_update(cmd, q_meas, qd_meas, lim, motor_drive(motor, bus_voltage_V));
 }
 
 }  // namespace servo

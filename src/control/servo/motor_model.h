@@ -39,6 +39,28 @@ inline bool is_finite(float x) {
   return (bits & 0x7F800000u) != 0x7F800000u;
 }
 
+/// The IEEE-754 bits of x.
+inline uint32_t float_bits_u32(float x) {
+  uint32_t bits;
+  __builtin_memcpy(&bits, &x, sizeof bits);
+  return bits;
+}
+
+// Sign tests on the bits. On the AVR a soft-float comparison costs ~40-60 CPU cycles, these a few;
+// the results are those of the float comparisons they replace (named in each comment).
+
+/// x > 0 && is_finite(x): excludes +-0, NaN, +-inf and negatives.
+inline bool is_positive_finite(float x) {
+  const uint32_t bits = float_bits_u32(x);
+  return (bits & 0x80000000u) == 0 && bits != 0 && (bits & 0x7F800000u) != 0x7F800000u;
+}
+
+/// x < 0 for a non-NaN x (-0 is not negative).
+inline bool is_negative(float x) {
+  const uint32_t bits = float_bits_u32(x);
+  return (bits & 0x80000000u) != 0 && (bits & 0x7FFFFFFFu) != 0;
+}
+
 /// |x|.
 inline float abs_f(float x) { return x < 0.0f ? -x : x; }
 
@@ -59,12 +81,9 @@ struct MotorParams {
 
 /// True if every MotorParams field is finite and strictly positive (the divisions below need it).
 inline bool motor_params_valid(const MotorParams& p) {
-  // "x > 0" is false for NaN; is_finite rejects +inf.
-  return p.resistance_ohm > 0.0f && is_finite(p.resistance_ohm) &&
-         p.torque_constant_Nm_per_A > 0.0f && is_finite(p.torque_constant_Nm_per_A) &&
-         p.back_emf_constant_Vs_per_rad > 0.0f && is_finite(p.back_emf_constant_Vs_per_rad) &&
-         p.gear_ratio > 0.0f && is_finite(p.gear_ratio) && p.voltage_limit_V > 0.0f &&
-         is_finite(p.voltage_limit_V);
+  return is_positive_finite(p.resistance_ohm) && is_positive_finite(p.torque_constant_Nm_per_A) &&
+         is_positive_finite(p.back_emf_constant_Vs_per_rad) && is_positive_finite(p.gear_ratio) &&
+         is_positive_finite(p.voltage_limit_V);
 }
 
 /// Terminal voltage (V) that produces output torque tau_out_Nm at output speed omega_out_radps

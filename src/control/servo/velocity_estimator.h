@@ -47,6 +47,16 @@ struct VelocityEstimator {
   float dt_hist[kVelocityWindowMax];  ///< interval that preceded each of them (s)
   uint8_t head;                       ///< index of the newest entry
   uint8_t count;                      ///< valid entries (<= kVelocityWindowMax)
+  // Memos of values that only change with dt or the parameters (a loop at a fixed rate computes
+  // them once): the same float operations on the same inputs, so the results are bit-identical
+  // to computing them every call. Keyed on IEEE bits; key 0 (dt = +0, never accepted) = empty.
+  uint8_t uniform_dt;      ///< newest consecutive dt_hist entries with the bits of dt_hist[head]
+  uint32_t alpha_dt_bits;  ///< dt of the memoised alpha
+  uint32_t alpha_fc_bits;  ///< cutoff of the memoised alpha
+  float alpha;
+  uint32_t elapsed_dt_bits;  ///< dt of the memoised window time (every interval in it = dt)
+  uint8_t elapsed_span;      ///< span of the memoised window time
+  float elapsed_s;
 };
 
 /// Starts the estimator at position q_rad (rad) with zero velocity.
@@ -59,6 +69,13 @@ inline void velocity_estimator_reset(VelocityEstimator& est, float q_rad) {
   est.count = 1;
   est.q_hist[0] = q_rad;
   est.dt_hist[0] = 0.0f;
+  est.uniform_dt = 1;
+  est.alpha_dt_bits = 0;
+  est.alpha_fc_bits = 0;
+  est.alpha = 0.0f;
+  est.elapsed_dt_bits = 0;
+  est.elapsed_span = 0;
+  est.elapsed_s = 0.0f;
 }
 
 /// Low-pass coefficient a in (0, 1] for a sample interval dt_s > 0 (s) and cutoff_hz (Hz).
@@ -83,21 +100,49 @@ inline float velocity_estimator_update(VelocityEstimator& est,
   if (window > kVelocityWindowMax - 1) window = kVelocityWindowMax - 1;
   // The sample W back and the time since it: sum of the W newest intervals (this one included).
   const uint8_t span = window < est.count ? window : est.count;
-  float elapsed_s = dt_s;
-  uint8_t idx = est.head;
-  for (uint8_t i = 1; i < span; ++i) {
-    elapsed_s += est.dt_hist[idx];
-    idx = static_cast<uint8_t>(idx == 0 ? kVelocityWindowMax - 1 : idx - 1);
+  const uint32_t dt_bits = float_bits_u32(dt_s);
+  // The span - 1 newest intervals all equal dt: the window time is dt summed span times.
+  const bool uniform =
+      span <= 1 || (est.uniform_dt >= span - 1 && float_bits_u32(est.dt_hist[est.head]) == dt_bits);
+  float elapsed_s;
+  uint8_t idx;
+  if (uniform && est.elapsed_span == span && est.elapsed_dt_bits == dt_bits) {
+    elapsed_s = est.elapsed_s;
+    const int16_t back = static_cast<int16_t>(est.head - (span - 1));
+    idx = static_cast<uint8_t>(back < 0 ? back + kVelocityWindowMax : back);
+  } else {
+    elapsed_s = dt_s;
+    idx = est.head;
+    for (uint8_t i = 1; i < span; ++i) {
+      elapsed_s += est.dt_hist[idx];
+      idx = static_cast<uint8_t>(idx == 0 ? kVelocityWindowMax - 1 : idx - 1);
+    }
+    if (uniform) {
+      est.elapsed_span = span;
+      est.elapsed_dt_bits = dt_bits;
+      est.elapsed_s = elapsed_s;
+    }
   }
   const float q_old = est.q_hist[idx];
   const float qd_raw = (q_rad - q_old) / elapsed_s;
   if (!is_finite(qd_raw)) return est.qd_radps;  // dt so tiny the quotient overflowed
+  const bool same_dt = float_bits_u32(est.dt_hist[est.head]) == dt_bits;
+  est.uniform_dt =
+      same_dt ? static_cast<uint8_t>(est.uniform_dt < kVelocityWindowMax ? est.uniform_dt + 1
+                                                                         : kVelocityWindowMax)
+              : 1u;
   est.head = static_cast<uint8_t>(est.head + 1 == kVelocityWindowMax ? 0 : est.head + 1);
   est.q_hist[est.head] = q_rad;
   est.dt_hist[est.head] = dt_s;
   if (est.count < kVelocityWindowMax) ++est.count;
   est.qd_raw_radps = qd_raw;
-  est.qd_radps += velocity_filter_alpha(params, dt_s) * (qd_raw - est.qd_radps);
+  const uint32_t fc_bits = float_bits_u32(params.cutoff_hz);
+  if (dt_bits != est.alpha_dt_bits || fc_bits != est.alpha_fc_bits) {
+    est.alpha = velocity_filter_alpha(params, dt_s);
+    est.alpha_dt_bits = dt_bits;
+    est.alpha_fc_bits = fc_bits;
+  }
+  est.qd_radps += est.alpha * (qd_raw - est.qd_radps);
   est.q_prev_rad = q_rad;
   return est.qd_radps;
 }
