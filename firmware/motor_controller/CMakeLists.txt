@@ -14,7 +14,7 @@ set(STRIDE_FW_MCU atmega2560 CACHE STRING "AVR part")
 set(STRIDE_FW_F_CPU 16000000UL CACHE STRING "CPU clock (Hz)")
 option(STRIDE_FW_BUS_SENSE "Measure the bus voltage on ADC0 (divider, docs/wiring.md)" OFF)
 set(STRIDE_FW_BUS_DIVIDER 4.0f CACHE STRING "bus voltage / ADC0 pin voltage")
-set(STRIDE_FW_CONTROL_HZ 200 CACHE STRING "control/telemetry rate (Hz), a divisor of 1000")
+set(STRIDE_FW_CONTROL_HZ 250 CACHE STRING "control/telemetry rate (Hz), a divisor of 1000")
 set(AVRDUDE_PORT /dev/ttyACM0 CACHE STRING "serial port of the Mega's bootloader")
 
 # The shared freestanding sources: src/protocol and src/control/servo, unchanged.

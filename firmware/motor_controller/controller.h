@@ -20,12 +20,12 @@ namespace stride {
 namespace firmware {
 
 const uint8_t kJoints = protocol::kNumJoints;
-/// Control rate (build option STRIDE_FW_CONTROL_HZ, a divisor of 1000). 200 Hz, not 1 kHz: one
-/// cycle measured in simavr (avr-g++ 5.4 -O2) costs ~52k CPU cycles for the four float servo +
-/// estimator updates, ~10k to decode and apply one JointCommand and ~7k to encode one Telemetry,
-/// ~70k = 4.4 ms at 16 MHz (docs/firmware.md, "CPU budget"). The time base stays 1 ms.
+/// Control rate (build option STRIDE_FW_CONTROL_HZ, a divisor of 1000). 250 Hz, not 1 kHz:
+/// measured in simavr (tests/simavr CycleBudget), one cycle + one decoded command take ~45k CPU
+/// cycles with the ISRs (4 x estimator + servo ~26k, telemetry ~6k, decode ~6k, apply ~6k), i.e.
+/// 70 % of a 4 ms period; 1 kHz would need ~45k of 16k (docs/firmware.md, "CPU budget").
 #ifndef STRIDE_FW_CONTROL_HZ
-#define STRIDE_FW_CONTROL_HZ 200
+#define STRIDE_FW_CONTROL_HZ 250
 #endif
 const uint16_t kControlHz = STRIDE_FW_CONTROL_HZ;
 static_assert(1000 % STRIDE_FW_CONTROL_HZ == 0, "control rate must divide 1 kHz");
@@ -282,8 +282,8 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
     const bool enabled = safety_enabled(c.safety);
     static const servo::ServoCommand kOff = {servo::kModeDisabled, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
     STRIDE_FW_MARK_BEGIN(kMarkServo);
-    const servo::ServoOutput out = servo::servo_update(enabled ? c.command[j] : kOff, q, qd,
-                                                       c.config.limits[j], c.drive);
+    const servo::ServoOutput out =
+        servo::servo_update(enabled ? c.command[j] : kOff, q, qd, c.config.limits[j], c.drive);
     STRIDE_FW_MARK_END(kMarkServo);
     joint_flags = static_cast<uint16_t>(joint_flags | ((out.flags & 0x0Fu) << (4u * j)));
     if (out.flags & servo::kFlagPositionLimit) status |= protocol::kStatusPositionLimit;

@@ -18,4 +18,12 @@ if(STRIDE_AVR_GXX AND STRIDE_AVR_SIZE)
             ${CMAKE_COMMAND} ${_fw_src} ${_fw_bin}
             ${CMAKE_SOURCE_DIR}/firmware/cmake/avr-toolchain.cmake ${STRIDE_AVR_SIZE})
   set_tests_properties(firmware_avr_build PROPERTIES TIMEOUT 60)
+  # The propeller firmware (Arduino Uno, ATmega328P), the same way.
+  set(_dist_bin ${CMAKE_CURRENT_BINARY_DIR}/disturbance)
+  add_test(NAME firmware_avr_build_disturbance
+    COMMAND sh -c "\"$0\" -S \"$1\" -B \"$2\" -DCMAKE_TOOLCHAIN_FILE=\"$3\" -DCMAKE_BUILD_TYPE= \
+>/dev/null && \"$0\" --build \"$2\" && \"$4\" -C --mcu=atmega328p \"$2/disturbance.elf\""
+            ${CMAKE_COMMAND} ${CMAKE_SOURCE_DIR}/firmware/disturbance ${_dist_bin}
+            ${CMAKE_SOURCE_DIR}/firmware/cmake/avr-toolchain.cmake ${STRIDE_AVR_SIZE})
+  set_tests_properties(firmware_avr_build_disturbance PROPERTIES TIMEOUT 60)
 endif()

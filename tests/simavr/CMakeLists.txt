@@ -10,7 +10,7 @@ endif()
 # The shipped builds of both firmwares, with their default options (a nested CMake project each,
 # as firmware/*/CMakeLists.txt documents); rebuilt whenever the main build runs (a no-op when
 # nothing changed).
-set(STRIDE_FW_CONTROL_HZ 1000 CACHE STRING "motor-controller control rate of the FIL build")
+set(STRIDE_FW_CONTROL_HZ 250 CACHE STRING "motor-controller control rate of the FIL build")
 set(_fw_elves)
 foreach(fw motor_controller disturbance)
   if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/${fw}/CMakeLists.txt)
