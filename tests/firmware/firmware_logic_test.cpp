@@ -408,13 +408,13 @@ TEST_F(ControllerTest, VelocityFromCountsAndTelemetryRoundTrip) {
   handle(config_message(valid_config(), 1));
   handle(zero_message(2));
   cycle();
-  // 2 counts per 5 ms cycle: 400 counts/s = 1.261 rad/s.
+  // 2 counts per control cycle (4 ms at 250 Hz: 500 counts/s = 1.576 rad/s).
   for (int k = 0; k < 50; ++k) {
     for (auto& n : counts_) n += 2;
     advance(fw::kTicksPerCycle);
     cycle();
   }
-  const float expected = 2.0f / 0.005f * 2.0f * stride::servo::kPi / 1993.6f;
+  const float expected = 2.0f / fw::kControlPeriodS * 2.0f * stride::servo::kPi / 1993.6f;
   EXPECT_NEAR(c_.velocity_radps[0], expected, 1e-3f);
   const auto t = telemetry();
   uint8_t buf[proto::kMaxFrameBytes];
