@@ -164,12 +164,6 @@ namespace {
 
 TEST(MotorControllerSim, ArmingCommandTelemetryRoundTripWithInjectedQuadrature) {
   SimBoard board(options());
-  // Encoder lines driven low before the firmware samples their initial state (its pull-ups
-  // would otherwise make the first injected edge a double transition).
-  for (int j = 0; j < 4; ++j) {
-    board.set_pin_input(kEncA[j], false);
-    board.set_pin_input(kEncB[j], false);
-  }
   Host host(board);
   host.send_empty(proto::kMsgArm);  // refused: neither configured nor zeroed
   host.run_ms(10);
@@ -199,10 +193,11 @@ TEST(MotorControllerSim, ArmingCommandTelemetryRoundTripWithInjectedQuadrature) 
     // Joints 2 and 3 take channel B through PCINT9/10 (port J); in simavr 1.6 those edges
     // do not reach the firmware (the count stays ~0), so only joints 0 and 1 are compared
     // (docs/firmware.md, "Known gaps").
-    // Open: the firmware ends 2 counts short of the driven edges on joints 0 and 1 (both
-    // directions); not explained yet (docs/firmware.md, "Known gaps").
+    // Joints 2 and 3 take channel B through PCINT9/10 (port J). simavr 1.6 sets PCIFR.PCIF1 for
+    // them but never vectors to PCINT1 (seen with PCICR.PCIE1 and SREG.I set), so their counts
+    // stay ~0 in simulation: only joints 0 and 1 are compared (docs/firmware.md, "Known gaps").
     if (j < 2) {
-      EXPECT_NEAR(t->encoder_counts[j], board.quadrature_count(j), 2) << "joint " << j;
+      EXPECT_EQ(t->encoder_counts[j], board.quadrature_count(j)) << "joint " << j;
     }
     EXPECT_NE(board.quadrature_count(j), 0);
     // Applied duty in telemetry = the bridge registers: sign from INA/INB, magnitude OCR + 1.

@@ -78,6 +78,7 @@ struct Quadrature {
   int64_t count = 0;
   uint8_t phase = 0;  // index into the Gray sequence 00, 01, 11, 10
   bool scheduled = false;
+  bool started = false;
 };
 
 struct SimBoard::Impl {
@@ -318,6 +319,15 @@ void SimBoard::set_quadrature(int channel, Pin a, Pin b, double counts_per_s) {
   q.b = b;
   q.counts_per_s = counts_per_s;
   if (counts_per_s != 0.0 && !q.scheduled) {
+    if (!q.started) {
+      // Start from both lines high, the level the firmware's pull-ups give undriven pins. simavr
+      // filters a raise to the IRQ's current value (initially 0) even when the pull-up makes the
+      // pin read 1, so a 0 -> 1 raise first makes every later level change reach the pin.
+      avr_raise_irq(impl_->pin_irq(a), 1);
+      avr_raise_irq(impl_->pin_irq(b), 1);
+      q.phase = 2;  // AB = 11
+      q.started = true;
+    }
     q.scheduled = true;
     const double period = impl_->opt.frequency_hz / std::fabs(counts_per_s);
     avr_cycle_timer_register(impl_->avr, static_cast<avr_cycle_count_t>(period), &Impl::quad_timer,
@@ -330,7 +340,11 @@ int64_t SimBoard::quadrature_count(int channel) const {
 }
 
 void SimBoard::set_pin_input(Pin pin, bool level) {
-  avr_raise_irq(impl_->pin_irq(pin), level ? 1 : 0);
+  avr_irq_t* irq = impl_->pin_irq(pin);
+  // simavr drops a raise to the IRQ's current value even when a pull-up makes the pin read
+  // otherwise: toggle through the other level so the pin really takes this one.
+  avr_raise_irq(irq, level ? 0 : 1);
+  avr_raise_irq(irq, level ? 1 : 0);
 }
 
 uint8_t SimBoard::port_reg(char port) const {
