@@ -122,7 +122,30 @@ TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
   configure_zero_arm(host);
   const int16_t tau[4] = {500, -500, 1000, -1000};
   board.reset_markers();
+  board.enable_profile(true);
   stream_commands(host, 200, tau);
+  uint64_t total = 0;
+  const auto prof = board.profile();
+  for (const auto& e : prof) total += e.cycles;
+  std::printf("where the CPU time goes (flat profile, 200 ms armed at %d Hz):\n",
+              STRIDE_FW_CONTROL_HZ);
+  for (size_t i = 0; i < prof.size() && i < 12; ++i) {
+    std::printf("  %5.1f %%  %s\n", 100.0 * prof[i].cycles / total, prof[i].function.c_str());
+  }
+  uint64_t soft_float = 0, isr = 0;
+  for (const auto& e : prof) {
+    const std::string& f = e.function;
+    if (f.rfind("__vector_", 0) == 0) {
+      isr += e.cycles;
+    } else if (f.rfind("__fp_", 0) == 0 || f.find("sf") != std::string::npos) {
+      soft_float += e.cycles;
+    }
+  }
+  const double periods = 0.2 * STRIDE_FW_CONTROL_HZ;
+  std::printf(
+      "  per period: soft-float library %.0f cycles, ISRs %.0f cycles (main's share "
+      "includes the idle wait)\n",
+      soft_float / periods, isr / periods);
   const auto* t = host.last_telemetry();
   ASSERT_NE(t, nullptr);
   EXPECT_NE(t->status & proto::kStatusArmed, 0) << "status 0x" << std::hex << t->status;

@@ -5,6 +5,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -100,6 +101,8 @@ struct SimBoard::Impl {
   uint64_t byte_cycles = 160;
   uint64_t next_pump = 0;
   double wall_start = -1.0;
+  bool profiling = false;
+  std::vector<uint64_t> pc_cycles;  // per flash word
   uint64_t cycle_start = 0;
 
   static int pin_key(Pin p) { return (p.port << 8) | p.bit; }
@@ -298,6 +301,19 @@ bool SimBoard::run_cycles(uint64_t n) {
   // Poll the pty every 1/8 ms of simulated time: 12 bytes at 1 Mbaud, well inside its buffers.
   const uint64_t pump_every = s.opt.frequency_hz / 8000;
   while (s.avr->cycle < end) {
+    if (s.profiling) {
+      const uint32_t pc = s.avr->pc / 2;
+      const uint64_t c0 = s.avr->cycle;
+      const int state = avr_run(s.avr);
+      if (pc < s.pc_cycles.size()) s.pc_cycles[pc] += s.avr->cycle - c0;
+      if (state == cpu_Done || state == cpu_Crashed) return false;
+      if (s.avr->cycle >= s.next_pump) {
+        s.pump();
+        s.throttle();
+        s.next_pump = s.avr->cycle + pump_every;
+      }
+      continue;
+    }
     const int state = avr_run(s.avr);
     if (state == cpu_Done || state == cpu_Crashed) return false;
     if (s.avr->cycle >= s.next_pump) {
@@ -385,6 +401,46 @@ void SimBoard::clear_byte_logs() {
   impl_->tx_log.clear();
   impl_->rx_log.clear();
   impl_->rx_isr.clear();
+}
+
+void SimBoard::enable_profile(bool on) {
+  impl_->profiling = on;
+  impl_->pc_cycles.assign((impl_->avr->flashend + 1) / 2, 0);
+}
+
+std::vector<SimBoard::ProfileEntry> SimBoard::profile() const {
+  std::vector<ProfileEntry> out;
+  const std::string cmd = "avr-nm -S -C --defined-only '" + impl_->opt.elf_path + "' 2>/dev/null";
+  FILE* f = popen(cmd.c_str(), "r");
+  if (!f) return out;
+  char line[512];
+  std::vector<bool> covered(impl_->pc_cycles.size(), false);
+  uint64_t total = 0;
+  for (uint64_t c : impl_->pc_cycles) total += c;
+  while (std::fgets(line, sizeof line, f)) {
+    unsigned long addr = 0, size = 0;
+    char type = 0;
+    int used = 0;
+    if (std::sscanf(line, "%lx %lx %c %n", &addr, &size, &type, &used) < 3) continue;
+    if (type != 'T' && type != 't' && type != 'W' && type != 'w') continue;
+    if (addr >= 0x800000) continue;  // data space
+    std::string name = line + used;
+    while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
+    uint64_t sum = 0;
+    for (unsigned long w = addr / 2; w < (addr + size) / 2 && w < covered.size(); ++w) {
+      if (covered[w]) continue;
+      covered[w] = true;
+      sum += impl_->pc_cycles[w];
+    }
+    if (sum) out.push_back({name, sum});
+  }
+  pclose(f);
+  uint64_t rest = total;
+  for (const auto& e : out) rest -= e.cycles;
+  if (rest) out.push_back({"(no symbol: vectors, libc glue)", rest});
+  std::sort(out.begin(), out.end(),
+            [](const ProfileEntry& a, const ProfileEntry& b) { return a.cycles > b.cycles; });
+  return out;
 }
 
 size_t SimBoard::rx_pending() const { return impl_->rx_pending.size(); }

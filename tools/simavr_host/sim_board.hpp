@@ -113,6 +113,16 @@ class SimBoard {
 
   /// Host → firmware bytes injected without the pty (same pacing and logging).
   void inject_rx(const uint8_t* data, size_t n);
+  /// Cycle profile: every instruction's cycles are added to its function (flat, self time; an
+  /// interrupt's entry counts to the interrupted instruction). Functions from avr-nm's symbol
+  /// table of the ELF; empty if avr-nm is not installed.
+  void enable_profile(bool on);
+  struct ProfileEntry {
+    std::string function;
+    uint64_t cycles;
+  };
+  /// Functions by descending cycles since enable_profile(true).
+  std::vector<ProfileEntry> profile() const;
   /// Host → firmware bytes waiting in the bridge (read from the pty, not yet on the line).
   size_t rx_pending() const;
 
