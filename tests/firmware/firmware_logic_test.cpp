@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "disturbance/dshot.h"
+#include "disturbance/propeller.h"
 #include "motor_controller/controller.h"
 #include "motor_controller/pwm_duty.h"
 #include "motor_controller/quadrature.h"
@@ -428,6 +430,130 @@ TEST_F(ControllerTest, VelocityFromCountsAndTelemetryRoundTrip) {
   ASSERT_NE(back, nullptr);
   EXPECT_EQ(back->encoder_counts[0], 100);
   EXPECT_EQ(back->velocity_mradps[0], std::lround(expected * 1000.0f));
+}
+
+}  // namespace
+
+// ---- Propeller firmware (firmware/disturbance)
+// ---------------------------------------------------
+
+namespace {
+
+namespace dist = stride::firmware;
+
+proto::PropellerConfigMsg prop_config() {
+  proto::PropellerConfigMsg m = {};
+  m.points = 3;
+  m.throttle[0] = 48;
+  m.throttle[1] = 1048;
+  m.throttle[2] = 2047;
+  m.thrust_N[0] = 0.0f;
+  m.thrust_N[1] = 2.0f;
+  m.thrust_N[2] = 10.0f;
+  m.ramp_N_per_s = 10.0f;
+  m.failsafe_ms = 100;
+  return m;
+}
+
+proto::Message prop_message(uint8_t type, uint16_t seq) {
+  proto::Message m = {};
+  m.type = type;
+  m.seq = seq;
+  return m;
+}
+
+TEST(Dshot, FrameChecksumAndBitValues) {
+  // The checksum from the DShot definition, computed here independently of dshot.h.
+  for (uint16_t v : {0, 48, 1046, 2047}) {
+    const uint16_t f = dist::dshot_frame(v, false);
+    const uint16_t payload = static_cast<uint16_t>(v << 1);
+    const uint16_t crc = (payload ^ (payload >> 4) ^ (payload >> 8)) & 0xF;
+    EXPECT_EQ(f, static_cast<uint16_t>((payload << 4) | crc)) << v;
+    uint16_t back = 0;
+    bool tel = true;
+    EXPECT_TRUE(dist::dshot_parse(f, back, tel));
+    EXPECT_EQ(back, v);
+    EXPECT_FALSE(tel);
+    EXPECT_FALSE(dist::dshot_parse(static_cast<uint16_t>(f ^ 0x0100), back, tel));
+  }
+  EXPECT_EQ(dist::dshot_frame(5000, false), dist::dshot_frame(2047, false));
+  uint8_t mid[16];
+  dist::dshot_mid_values(0x8001, 0x01, 0x0003, 0x02, 0x40, mid);
+  EXPECT_EQ(mid[0], 0x41);   // frame0 bit 15
+  EXPECT_EQ(mid[14], 0x42);  // frame1 bit 1
+  EXPECT_EQ(mid[15], 0x43);  // both bit 0
+  EXPECT_EQ(mid[7], 0x40);
+}
+
+TEST(Propeller, ThrustToThrottleThroughTheCurve) {
+  const auto c = prop_config();
+  EXPECT_EQ(dist::thrust_to_throttle(c, 0.0f), 0);  // motor stop
+  EXPECT_EQ(dist::thrust_to_throttle(c, -1.0f), 0);
+  EXPECT_EQ(dist::thrust_to_throttle(c, 2.0f), 1048);
+  EXPECT_EQ(dist::thrust_to_throttle(c, 1.0f), 548);
+  EXPECT_EQ(dist::thrust_to_throttle(c, 6.0f), 1548);  // 1048 + 999 * 4 / 8 = 1547.5 -> up
+  EXPECT_EQ(dist::thrust_to_throttle(c, 10.0f), 2047);
+  EXPECT_EQ(dist::thrust_to_throttle(c, 50.0f), 2047);
+  EXPECT_EQ(dist::thrust_to_throttle(c, 1e-6f), 49);
+}
+
+TEST(Propeller, ConfigRangeChecks) {
+  EXPECT_TRUE(dist::propeller_config_ok(prop_config()));
+  auto m = prop_config();
+  m.points = 1;
+  EXPECT_FALSE(dist::propeller_config_ok(m));
+  m = prop_config();
+  m.throttle[1] = 48;  // not increasing
+  EXPECT_FALSE(dist::propeller_config_ok(m));
+  m = prop_config();
+  m.thrust_N[2] = 1.0f;  // decreasing
+  EXPECT_FALSE(dist::propeller_config_ok(m));
+  m = prop_config();
+  m.failsafe_ms = 101;  // the 100 ms bound cannot be widened
+  EXPECT_FALSE(dist::propeller_config_ok(m));
+  m = prop_config();
+  m.ramp_N_per_s = 0.0f;
+  EXPECT_FALSE(dist::propeller_config_ok(m));
+  m = prop_config();
+  m.throttle[0] = 47;
+  EXPECT_FALSE(dist::propeller_config_ok(m));
+}
+
+TEST(Propeller, ArmRampFailsafe) {
+  dist::PropellerController c;
+  dist::propeller_init(c);
+  proto::Message arm = prop_message(proto::kMsgArm, 1);
+  dist::propeller_handle(c, arm, 0);
+  EXPECT_FALSE(c.armed) << "Arm needs a Config";
+  proto::Message cfg = prop_message(proto::kMsgPropellerConfig, 2);
+  cfg.body.propeller_config = prop_config();
+  dist::propeller_handle(c, cfg, 0);
+  proto::Message cmd = prop_message(proto::kMsgPropellerCommand, 3);
+  cmd.body.propeller_command.thrust_mN[0] = 2000;
+  cmd.body.propeller_command.thrust_mN[1] = 30000;  // above the curve: clamped to 10 N
+  dist::propeller_handle(c, cmd, 0);
+  dist::propeller_tick(c, 1, 1e-3f);
+  EXPECT_EQ(c.throttle[0], 0) << "a command while disarmed is dropped";
+  dist::propeller_handle(c, arm, 10);
+  ASSERT_TRUE(c.armed);
+  dist::propeller_handle(c, cmd, 10);
+  EXPECT_FLOAT_EQ(c.target_N[1], 10.0f);
+  // 10 N/s: 0.01 N per 1 ms tick.
+  for (uint32_t t = 11; t <= 60; ++t) dist::propeller_tick(c, t, 1e-3f);
+  EXPECT_NEAR(c.thrust_N[0], 0.5f, 1e-4f);
+  EXPECT_NEAR(c.thrust_N[1], 0.5f, 1e-4f);
+  for (uint32_t t = 61; t <= 109; ++t) dist::propeller_tick(c, t, 1e-3f);
+  EXPECT_TRUE(c.armed) << "99 ms without a command: still running";
+  dist::propeller_tick(c, 110, 1e-3f);
+  EXPECT_FALSE(c.armed);
+  EXPECT_TRUE(c.failsafe);
+  EXPECT_EQ(c.throttle[0], 0);
+  EXPECT_EQ(c.throttle[1], 0);
+  proto::PropellerConfigMsg refused = prop_config();
+  cfg.body.propeller_config = refused;
+  dist::propeller_handle(c, arm, 200);
+  dist::propeller_handle(c, cfg, 200);
+  EXPECT_TRUE(c.config_rejected) << "Config refused while armed";
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <random>
 
 #include "protocol_test_support.hpp"
@@ -347,6 +348,66 @@ TEST(Decoder, OnePushPerByteReportsTheOutcomeAtTheDelimiter) {
   bad[3] ^= 0x40;
   for (std::size_t i = 0; i + 1 < bad.size(); ++i) decoder_push(d, bad[i]);
   EXPECT_EQ(decoder_push(d, 0x00), kRejectCrc);
+}
+
+// The disturbance rig's messages (firmware/disturbance): round trips at extreme values, sizes,
+// and a NaN in the PropellerConfig refused by the encoder and rejected by the decoder.
+TEST(Decoder, PropellerMessagesRoundTrip) {
+  Message cmd{};
+  cmd.type = kMsgPropellerCommand;
+  cmd.seq = 65535;
+  cmd.body.propeller_command.thrust_mN[0] = -32768;
+  cmd.body.propeller_command.thrust_mN[1] = 32767;
+  Message cfg{};
+  cfg.type = kMsgPropellerConfig;
+  cfg.seq = 7;
+  auto& c = cfg.body.propeller_config;
+  c.points = 8;
+  for (int i = 0; i < 8; ++i) {
+    c.throttle[i] = static_cast<std::uint16_t>(48 + 250 * i);
+    c.thrust_N[i] = 1.5f * static_cast<float>(i);
+  }
+  c.ramp_N_per_s = 20.0f;
+  c.failsafe_ms = 100;
+  Message tel{};
+  tel.type = kMsgPropellerTelemetry;
+  tel.seq = 0;
+  auto& t = tel.body.propeller_telemetry;
+  t.throttle[0] = 2047;
+  t.throttle[1] = 0;
+  t.thrust_mN[0] = 12469;
+  t.thrust_mN[1] = -1;
+  t.status = 0xFFFF;
+  t.last_seq_received = 0x00FF;
+  t.rx_rejected = 0xFF00;
+  t.dshot_frames = 0x1234;
+  t.loop_time_us = 999;
+  EXPECT_EQ(frame_size(kMsgPropellerCommand), 13);
+  EXPECT_EQ(frame_size(kMsgPropellerConfig), 64);
+  EXPECT_EQ(frame_size(kMsgPropellerTelemetry), 27);
+  for (const Message& m : {cmd, cfg, tel}) {
+    Bytes buf(kMaxFrameBytes);
+    const std::uint16_t n = encode_message(m, buf.data(), static_cast<std::uint16_t>(buf.size()));
+    ASSERT_EQ(n, frame_size(m.type));
+    buf.resize(n);
+    Decoder d{};
+    const auto got = feed(d, buf);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_TRUE(same_message(got[0], m)) << int(m.type);
+  }
+  Message bad = cfg;
+  bad.body.propeller_config.thrust_N[3] = std::numeric_limits<float>::quiet_NaN();
+  Bytes buf(kMaxFrameBytes);
+  EXPECT_EQ(encode_message(bad, buf.data(), static_cast<std::uint16_t>(buf.size())), 0);
+  // Forged on the wire with a valid CRC: rejected as bad_value.
+  detail::Writer w{detail::payload_ptr(buf.data())};
+  detail::write_payload(bad.body.propeller_config, w);
+  const std::uint16_t n = detail::finish_frame(buf.data(), kProtocolVersion, kMsgPropellerConfig, 8,
+                                               kPropellerConfigPayloadBytes);
+  buf.resize(n);
+  Decoder d{};
+  EXPECT_TRUE(feed(d, buf).empty());
+  EXPECT_EQ(d.stats.bad_value, 1u);
 }
 
 }  // namespace

@@ -84,8 +84,16 @@ struct Source {
 
 // A valid message of a fuzzer-chosen type and content.
 Message make_message(Source& src) {
-  static const std::uint8_t kTypes[] = {kMsgJointCommand, kMsgTelemetry, kMsgSetZero,  kMsgConfig,
-                                        kMsgArm,          kMsgDisarm,    kMsgHeartbeat};
+  static const std::uint8_t kTypes[] = {kMsgJointCommand,
+                                        kMsgTelemetry,
+                                        kMsgSetZero,
+                                        kMsgConfig,
+                                        kMsgArm,
+                                        kMsgDisarm,
+                                        kMsgHeartbeat,
+                                        kMsgPropellerCommand,
+                                        kMsgPropellerConfig,
+                                        kMsgPropellerTelemetry};
   Message m{};
   m.type = kTypes[src.u8() % sizeof kTypes];
   const std::uint16_t seq_lo = src.u8();
@@ -105,8 +113,23 @@ Message make_message(Source& src) {
       if ((*hi & 0x7F) == 0x7F && (hi[-1] & 0x80)) *hi &= 0xFE;  // exponent all ones: clear one
     }
   }
+  if (m.type == kMsgPropellerConfig) {
+    for (int f = 0; f < kThrustCurveMaxPoints + 1; ++f) {
+      std::uint8_t* hi = payload + 1 + 2 * kThrustCurveMaxPoints + 4 * f + 3;
+      if ((*hi & 0x7F) == 0x7F && (hi[-1] & 0x80)) *hi &= 0xFE;
+    }
+  }
   detail::Reader r{payload};
   switch (m.type) {
+    case kMsgPropellerCommand:
+      detail::read_payload(r, m.body.propeller_command);
+      break;
+    case kMsgPropellerConfig:
+      detail::read_payload(r, m.body.propeller_config);
+      break;
+    case kMsgPropellerTelemetry:
+      detail::read_payload(r, m.body.propeller_telemetry);
+      break;
     case kMsgJointCommand:
       detail::read_payload(r, m.body.joint_command);
       break;

@@ -37,6 +37,15 @@ inline Bytes payload_of(const Message& msg) {
     case kMsgConfig:
       detail::write_payload(msg.body.config, w);
       break;
+    case kMsgPropellerCommand:
+      detail::write_payload(msg.body.propeller_command, w);
+      break;
+    case kMsgPropellerConfig:
+      detail::write_payload(msg.body.propeller_config, w);
+      break;
+    case kMsgPropellerTelemetry:
+      detail::write_payload(msg.body.propeller_telemetry, w);
+      break;
     default:
       break;
   }
