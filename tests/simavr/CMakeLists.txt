@@ -28,10 +28,11 @@ foreach(fw motor_controller disturbance)
 endforeach()
 
 stride_add_test(firmware_sim_test
-  SOURCES motor_controller_sim_test.cpp disturbance_sim_test.cpp
+  SOURCES motor_controller_sim_test.cpp disturbance_sim_test.cpp simavr_host_cli_test.cpp
   LIBS stride_protocol stride_simavr)
 target_compile_definitions(firmware_sim_test PRIVATE
   STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
   STRIDE_DIST_ELF="${CMAKE_BINARY_DIR}/firmware/disturbance/disturbance.elf"
-  STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ})
-add_dependencies(firmware_sim_test ${_fw_elves})
+  STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ}
+  STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>")
+add_dependencies(firmware_sim_test ${_fw_elves} stride_simavr_host)

@@ -234,7 +234,9 @@ TEST(MotorControllerSim, ArmingCommandTelemetryRoundTripWithInjectedQuadrature) 
   bool first = true;
   for (const auto& m : host.received) {
     if (!proto::as_telemetry(m)) continue;
-    if (!first) EXPECT_EQ(static_cast<uint16_t>(prev + 1), m.seq);
+    if (!first) {
+      EXPECT_EQ(static_cast<uint16_t>(prev + 1), m.seq);
+    }
     prev = m.seq;
     first = false;
   }
