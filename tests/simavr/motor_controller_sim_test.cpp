@@ -317,6 +317,8 @@ TEST(MotorControllerSim, CorruptFramesAreRejectedCountedAndNotApplied) {
       proto::detail::finish_frame(buf, proto::kProtocolVersion, proto::kMsgJointCommand, m.seq,
                                   proto::kJointCommandPayloadBytes);
   host.send_raw(buf, nb);
+  host.run_ms(2);
+  while (board.rx_pending() > 0) host.run_ms(1);  // simavr's UART takes bytes below line rate
   host.run_ms(10);
   const auto* t = host.last_telemetry();
   ASSERT_NE(t, nullptr);

@@ -81,13 +81,15 @@ inline float counts_to_rad(int32_t counts, const EncoderConfig& cfg) {
 
 /// The motor and bus constants of one servo tick, derived once: the firmware computes them when a
 /// Config arrives or the bus voltage changes (not per joint and cycle), the simulation per call.
-/// Holds the three divisions of the servo (each ~500 CPU cycles of soft float on the AVR), so
-/// servo_update itself only multiplies and adds.
+/// Every field is the very value the original per-call expressions computed (same operations in
+/// the same order), so servo_update's results are bit-identical to computing them inline; what
+/// moves out of the per-joint path is the validation, two products and the voltage-limit division
+/// (a soft-float division is ~500 CPU cycles on the AVR).
 struct MotorDrive {
   float back_emf_V_per_radps;  ///< k_e N: back-EMF per output rad/s (V s/rad)
-  float V_per_Nm;              ///< R / (k_t N): resistive voltage per output N m (V/(N m))
+  float kt_n_Nm_per_A;         ///< k_t N: output torque per ampere (N m/A)
+  float resistance_ohm;        ///< R
   float bus_V;                 ///< bus voltage (V)
-  float inv_bus_per_V;         ///< 1 / bus (1/V): duty = V / bus as a product
   float duty_voltage_limit;    ///< voltage_limit_V / bus
   uint8_t valid;               ///< motor_params_valid and bus > 0, finite
 };
@@ -98,9 +100,9 @@ inline MotorDrive motor_drive(const MotorParams& motor, float bus_voltage_V) {
   // A zero bus voltage would divide by zero; a negative one is a wiring or sensing fault.
   if (!motor_params_valid(motor) || !is_positive_finite(bus_voltage_V)) return d;
   d.back_emf_V_per_radps = motor.back_emf_constant_Vs_per_rad * motor.gear_ratio;
-  d.V_per_Nm = motor.resistance_ohm / (motor.torque_constant_Nm_per_A * motor.gear_ratio);
+  d.kt_n_Nm_per_A = motor.torque_constant_Nm_per_A * motor.gear_ratio;
+  d.resistance_ohm = motor.resistance_ohm;
   d.bus_V = bus_voltage_V;
-  d.inv_bus_per_V = 1.0f / bus_voltage_V;
   d.duty_voltage_limit = motor.voltage_limit_V / bus_voltage_V;
   d.valid = 1u;
   return d;
@@ -188,10 +190,11 @@ inline ServoOutput servo_update(const ServoCommand& cmd, float q_meas, float qd_
     out.flags |= kFlagTorqueClamped;
   }
 
-  // torque_to_voltage (eq. 12) with its constants from the MotorDrive: k_e N qd + R/(k_t N) tau.
-  const float voltage_V = drive.back_emf_V_per_radps * qd_meas + drive.V_per_Nm * tau_Nm;
+  // torque_to_voltage (eq. 12), the same expression with its products from the MotorDrive.
+  const float voltage_V =
+      drive.back_emf_V_per_radps * qd_meas + drive.resistance_ohm * tau_Nm / drive.kt_n_Nm_per_A;
   const float duty_limit = min_f(lim.duty_max, drive.duty_voltage_limit);
-  float duty = voltage_V * drive.inv_bus_per_V;
+  float duty = voltage_V / drive.bus_V;
   if (!is_finite(duty)) {  // only if qd_meas is absurdly large; fail safe rather than saturate
     out.flags |= kFlagInvalidInput;
     return out;
