@@ -219,5 +219,74 @@ TEST(Encoder, CountsToRad) {
   EXPECT_EQ(counts_to_rad(100, EncoderConfig{kNaN}), 0.0f);
 }
 
+// The servo's math before MotorDrive existed (torque_to_voltage inline, V / bus, limits from the
+// raw MotorParams), as the reference the firmware-speed version must reproduce bit for bit.
+ServoOutput reference_servo(const ServoCommand& cmd, float q, float qd, const JointLimits& lim,
+                            const MotorParams& motor, float bus) {
+  ServoOutput out = {0.0f, 0.0f, 0.0f, 0u};
+  if (!detail::servo_inputs_valid(cmd, q, qd, lim, motor, bus)) {
+    out.flags = kFlagInvalidInput;
+    return out;
+  }
+  uint8_t mode = cmd.mode;
+  if (q < lim.q_min_rad - lim.limit_margin_rad || q > lim.q_max_rad + lim.limit_margin_rad) {
+    out.flags |= kFlagPositionLimit;
+    if (mode == kModeActive) mode = kModeDamping;
+  }
+  if (mode == kModeDisabled) return out;
+  float tau = mode == kModeActive
+                  ? cmd.kp * (clamp_f(cmd.q_des, lim.q_min_rad, lim.q_max_rad) - q) +
+                        cmd.kd * (cmd.qd_des - qd) + cmd.tau_ff
+                  : -cmd.kd * qd;
+  if (!is_finite(tau)) {
+    out.flags |= kFlagInvalidInput;
+    return out;
+  }
+  if (abs_f(tau) > lim.tau_max_Nm) {
+    tau = tau > 0.0f ? lim.tau_max_Nm : -lim.tau_max_Nm;
+    out.flags |= kFlagTorqueClamped;
+  }
+  const float v = torque_to_voltage(motor, tau, qd);
+  const float limit = min_f(lim.duty_max, motor.voltage_limit_V / bus);
+  float duty = v / bus;
+  if (!is_finite(duty)) {
+    out.flags |= kFlagInvalidInput;
+    return out;
+  }
+  if (abs_f(duty) > limit) {
+    duty = duty > 0.0f ? limit : -limit;
+    out.flags |= kFlagDutySaturated;
+  }
+  out.duty = duty;
+  out.voltage_V = duty * bus;
+  out.tau_cmd_Nm = tau;
+  return out;
+}
+
+TEST(JointServo, MotorDriveFormIsBitIdenticalToTheInlineMath) {
+  std::uint32_t state = 12345u;
+  auto uniform = [&](float lo, float hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * static_cast<float>(state >> 8) / 16777216.0f;
+  };
+  const MotorParams motor = {1.3043f, 0.99772f / 71.2f, 1.3271f / 71.2f, 71.2f, 12.0f};
+  for (int i = 0; i < 200000; ++i) {
+    const ServoCommand cmd = {static_cast<std::uint8_t>(i % 3),
+                              uniform(-2.0f, 2.0f),
+                              uniform(-10.0f, 10.0f),
+                              uniform(0.0f, 60.0f),
+                              uniform(0.0f, 2.0f),
+                              uniform(-5.0f, 5.0f)};
+    const JointLimits lim = {-1.7f, 2.2f, uniform(0.0f, 10.0f), uniform(0.0f, 1.0f), 0.2f};
+    const float q = uniform(-2.5f, 2.5f), qd = uniform(-12.0f, 12.0f), bus = uniform(6.0f, 16.0f);
+    const ServoOutput a = servo_update(cmd, q, qd, lim, motor, bus);
+    const ServoOutput b = reference_servo(cmd, q, qd, lim, motor, bus);
+    ASSERT_EQ(float_bits_u32(a.duty), float_bits_u32(b.duty)) << i;
+    ASSERT_EQ(float_bits_u32(a.voltage_V), float_bits_u32(b.voltage_V)) << i;
+    ASSERT_EQ(float_bits_u32(a.tau_cmd_Nm), float_bits_u32(b.tau_cmd_Nm)) << i;
+    ASSERT_EQ(a.flags, b.flags) << i;
+  }
+}
+
 }  // namespace
 }  // namespace stride::servo

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -133,6 +134,68 @@ TEST(VelocityEstimatorWindow, RampExactAndCountStepSpread) {
   EXPECT_NEAR(last, count / (8 * dt), 1e-3f);  // still inside the window
   last = velocity_estimator_update(step, params, count, dt);
   EXPECT_NEAR(last, 0.0f, 1e-6f);  // the step has left the window
+}
+
+// The estimator before its memos (window time summed and alpha computed on every call), as the
+// reference the memoising version must reproduce bit for bit.
+struct ReferenceEstimator {
+  VelocityEstimator est{};
+  float update(const VelocityEstimatorParams& params, float q, float dt) {
+    if (!is_finite(q)) return est.qd_radps;
+    if (!est.initialized) {
+      velocity_estimator_reset(est, q);
+      return est.qd_radps;
+    }
+    if (!(dt > 0.0f) || !is_finite(dt)) return est.qd_radps;
+    uint8_t window = params.window_samples == 0 ? 1 : params.window_samples;
+    if (window > kVelocityWindowMax - 1) window = kVelocityWindowMax - 1;
+    const uint8_t span = window < est.count ? window : est.count;
+    float elapsed = dt;
+    uint8_t idx = est.head;
+    for (uint8_t i = 1; i < span; ++i) {
+      elapsed += est.dt_hist[idx];
+      idx = static_cast<uint8_t>(idx == 0 ? kVelocityWindowMax - 1 : idx - 1);
+    }
+    const float raw = (q - est.q_hist[idx]) / elapsed;
+    if (!is_finite(raw)) return est.qd_radps;
+    est.head = static_cast<uint8_t>(est.head + 1 == kVelocityWindowMax ? 0 : est.head + 1);
+    est.q_hist[est.head] = q;
+    est.dt_hist[est.head] = dt;
+    if (est.count < kVelocityWindowMax) ++est.count;
+    est.qd_raw_radps = raw;
+    est.qd_radps += velocity_filter_alpha(params, dt) * (raw - est.qd_radps);
+    est.q_prev_rad = q;
+    return est.qd_radps;
+  }
+};
+
+TEST(VelocityEstimator, MemoisedFormIsBitIdenticalToTheReference) {
+  std::uint32_t state = 777u;
+  auto next = [&]() {
+    state = state * 1664525u + 1013904223u;
+    return state >> 8;
+  };
+  VelocityEstimator est{};
+  ReferenceEstimator ref;
+  VelocityEstimatorParams params = {100.0f, 10};
+  float q = 0.0f;
+  for (int i = 0; i < 100000; ++i) {
+    // Mostly a fixed period (the firmware and the simulation), sometimes jitter, a repeated or a
+    // zero interval, and now and then new parameters.
+    const std::uint32_t r = next() % 100;
+    const float dt =
+        r < 85 ? 0.004f
+               : (r < 95 ? 0.0005f * static_cast<float>(1 + next() % 8) : (r < 98 ? 0.0f : 0.004f));
+    if (next() % 5000 == 0) {
+      params.window_samples = static_cast<std::uint8_t>(next() % 35);
+      params.cutoff_hz = static_cast<float>(next() % 300);
+    }
+    q += 3.15e-3f * static_cast<float>(static_cast<int>(next() % 5) - 2);
+    const float a = velocity_estimator_update(est, params, q, dt);
+    const float b = ref.update(params, q, dt);
+    ASSERT_EQ(float_bits_u32(a), float_bits_u32(b)) << i;
+    ASSERT_EQ(float_bits_u32(est.qd_raw_radps), float_bits_u32(ref.est.qd_raw_radps)) << i;
+  }
 }
 
 }  // namespace
