@@ -58,7 +58,7 @@ inline ControllerConfig default_config() {
   c.encoder_invert_mask = 0;
   c.motor_invert_mask = 0;
   c.velocity.cutoff_hz = 100.0f;
-  c.velocity.window_samples = 2;  // 10 ms at 200 Hz: one count is 0.32 rad/s
+  c.velocity.window_samples = 2;  // 8 ms at 250 Hz: one count is 0.39 rad/s
   c.encoder.counts_per_rev = kDefaultCountsPerRev;
   // goBILDA 5203 71.2:1 at 12 V (config/robot/stride.yaml).
   c.motor.resistance_ohm = 1.3043f;
