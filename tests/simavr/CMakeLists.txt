@@ -2,7 +2,7 @@
 # (tools/simavr_host's SimBoard) and driven over a pty with the protocol. Needs gcc-avr/avr-libc and
 # libsimavr-dev/libelf-dev; skipped with a notice when either is missing.
 find_program(STRIDE_AVR_GXX avr-g++)
-if(NOT STRIDE_HAVE_SIMAVR OR NOT STRIDE_AVR_GXX)
+if(NOT TARGET stride_simavr OR NOT STRIDE_AVR_GXX)
   message(STATUS "firmware-in-the-loop tests skipped (need avr-g++ and libsimavr-dev)")
   return()
 endif()
