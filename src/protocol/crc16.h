@@ -4,10 +4,9 @@
 // routine without changing the wire.
 //
 // Two equivalent forms: the table-free byte-wise shift/xor form (host; no table, no per-bit loop)
-// and, on the AVR, a 256-entry table in flash (crc16_table.h). The shift/xor form measured 71 CPU
-// cycles per byte on the ATmega2560 (avr-gcc 5.4 has no barrel shifter to lean on: x << 12 and
-// x << 5 are loops of single shifts), the table ~4x less (docs/firmware.md "CPU budget"); at
-// 1 kHz the firmware runs the CRC over ~100 bytes per cycle.
+// and, on the AVR, a 256-entry table in flash (crc16_table.h). Measured on the ATmega2560 in
+// simavr (tests/simavr CycleBench, per byte including the loop): shift/xor 41 cycles (the AVR
+// shifts one bit per instruction), avr-libc's _crc_xmodem_update asm 31, the table 22.5.
 //
 // Freestanding (as src/control/servo): C++11 subset, no std::, no heap, no exceptions.
 #pragma once

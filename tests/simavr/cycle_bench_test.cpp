@@ -1,0 +1,39 @@
+// Exact CPU cycles of the firmware's hot functions on the ATmega2560 (avr-g++ 5.4 -O2, avr-libc
+// soft float), from the micro-benchmark ELF in simavr (tests/simavr/avr_bench). Printed for
+// docs/firmware.md's budget; the checks pin what the optimisation relies on.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "sim_board.hpp"
+
+namespace {
+
+TEST(CycleBench, HotFunctionsOnTheMega) {
+  stride::simavr::SimBoardOptions o;
+  o.elf_path = STRIDE_CYCLE_BENCH_ELF;
+  stride::simavr::SimBoard board(o);
+  for (int i = 0; i < 200 && board.marker(10).count == 0; ++i) ASSERT_TRUE(board.run_ms(1));
+  const char* names[] = {nullptr,
+                         "CRC-16, 51 bytes, table in flash",
+                         "CRC-16, 51 bytes, shift/xor",
+                         "servo_update(MotorDrive), active",
+                         "servo_update(MotorParams, bus)",
+                         "motor_drive",
+                         "velocity estimator, W=10, steady",
+                         "one float division",
+                         "one float multiplication",
+                         "int32 -> float",
+                         "CRC-16, 51 bytes, _crc_xmodem_update"};
+  for (uint8_t id = 1; id <= 10; ++id) {
+    const auto& m = board.marker(id);
+    ASSERT_EQ(m.count, 1u) << names[id];
+    std::printf("  %-36s %6llu cycles\n", names[id], static_cast<unsigned long long>(m.min_cycles));
+  }
+  std::printf("  CRC per byte: table %.1f, shift/xor %.1f cycles\n",
+              board.marker(1).min_cycles / 51.0, board.marker(2).min_cycles / 51.0);
+  EXPECT_LT(board.marker(1).min_cycles * 3, board.marker(2).min_cycles * 2);  // table >= 1.5x
+  EXPECT_LT(board.marker(3).min_cycles, board.marker(4).min_cycles);          // derived once pays
+}
+
+}  // namespace
