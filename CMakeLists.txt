@@ -29,6 +29,7 @@ set(STRIDE_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/config)
 
 add_subdirectory(src)
 add_subdirectory(examples)  # the tutorial's example controller (docs/tutorials/)
+add_subdirectory(tools/simavr_host)
 
 if(STRIDE_BUILD_TESTS)
   enable_testing()

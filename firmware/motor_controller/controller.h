@@ -11,6 +11,7 @@
 
 #include "control/servo/joint_servo.h"
 #include "control/servo/velocity_estimator.h"
+#include "markers.h"
 #include "protocol/protocol.h"
 #include "pwm_duty.h"
 #include "safety.h"
@@ -19,12 +20,12 @@ namespace stride {
 namespace firmware {
 
 const uint8_t kJoints = protocol::kNumJoints;
-/// Control rate (build option STRIDE_FW_CONTROL_HZ, a divisor of 1000). 200 Hz, not 1 kHz: one
-/// cycle measured in simavr (avr-g++ 5.4 -O2) costs ~52k CPU cycles for the four float servo +
-/// estimator updates, ~10k to decode and apply one JointCommand and ~7k to encode one Telemetry,
-/// ~70k = 4.4 ms at 16 MHz (docs/firmware.md, "CPU budget"). The time base stays 1 ms.
+/// Control rate (build option STRIDE_FW_CONTROL_HZ, a divisor of 1000). 250 Hz, not 1 kHz:
+/// measured in simavr (tests/simavr CycleBudget), one cycle + one decoded command take ~45k CPU
+/// cycles with the ISRs (4 x estimator + servo ~26k, telemetry ~6k, decode ~6k, apply ~6k), i.e.
+/// 70 % of a 4 ms period; 1 kHz would need ~45k of 16k (docs/firmware.md, "CPU budget").
 #ifndef STRIDE_FW_CONTROL_HZ
-#define STRIDE_FW_CONTROL_HZ 200
+#define STRIDE_FW_CONTROL_HZ 250
 #endif
 const uint16_t kControlHz = STRIDE_FW_CONTROL_HZ;
 static_assert(1000 % STRIDE_FW_CONTROL_HZ == 0, "control rate must divide 1 kHz");
@@ -57,7 +58,7 @@ inline ControllerConfig default_config() {
   c.encoder_invert_mask = 0;
   c.motor_invert_mask = 0;
   c.velocity.cutoff_hz = 100.0f;
-  c.velocity.window_samples = 2;  // 10 ms at 200 Hz: one count is 0.32 rad/s
+  c.velocity.window_samples = 2;  // 8 ms at 250 Hz: one count is 0.39 rad/s
   c.encoder.counts_per_rev = kDefaultCountsPerRev;
   // goBILDA 5203 71.2:1 at 12 V (config/robot/stride.yaml).
   c.motor.resistance_ohm = 1.3043f;
@@ -131,7 +132,19 @@ struct Controller {
   uint16_t joint_flags;
   uint16_t cycle_status;  ///< non-latched status bits of the last cycle
   float bus_voltage_V;    ///< NaN = not measured
+  // Derived once per Config / bus change, not per joint and cycle (each holds soft-float
+  // divisions of ~500 CPU cycles): docs/firmware.md "CPU budget".
+  float rad_per_count;
+  servo::MotorDrive drive;
+  uint32_t drive_bus_bits;  ///< bus voltage bits the drive was derived for
+  uint8_t drive_stale;      ///< 1: derive the drive at the next cycle
 };
+
+/// Re-derives what depends on the configuration.
+inline void controller_derive(Controller& c) {
+  c.rad_per_count = servo::rad_per_count(c.config.encoder);
+  c.drive_stale = 1;
+}
 
 inline void command_disabled(Controller& c) {
   for (uint8_t j = 0; j < kJoints; ++j) {
@@ -151,6 +164,7 @@ inline void controller_init(Controller& c) {
     c.bridge[j] = brake;
   }
   c.bus_voltage_V = protocol::nan_f();
+  controller_derive(c);
 }
 
 /// Encoder counts of joint j in the joint's direction (encoder inversion applied, no offset).
@@ -203,6 +217,7 @@ inline void controller_handle(Controller& c, const protocol::Message& msg, uint3
         break;
       }
       c.config = cfg;
+      controller_derive(c);
       c.configured = 1;
       c.config_rejected = 0;
       c.safety.timeout_ms = cfg.watchdog_timeout_ms;
@@ -238,6 +253,12 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
     }
   }
   safety_tick(c.safety, now_ms);
+  const uint32_t bus_bits = servo::float_bits_u32(bus);
+  if (c.drive_stale || bus_bits != c.drive_bus_bits) {
+    c.drive = servo::motor_drive(c.config.motor, bus);
+    c.drive_bus_bits = bus_bits;
+    c.drive_stale = 0;
+  }
 
   float duty[kJoints];
   uint16_t joint_flags = 0;
@@ -245,21 +266,25 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
   for (uint8_t j = 0; j < kJoints; ++j) {
     c.raw_counts[j] = raw_counts[j];
     const int32_t counts = signed_counts(c, j, raw_counts[j]) - c.offset_counts[j];
-    const float q = servo::counts_to_rad(counts, c.config.encoder);
+    const float q = servo::counts_to_rad_scaled(counts, c.rad_per_count);
     float qd;
     if (c.estimator_reset[j]) {
       servo::velocity_estimator_reset(c.estimator[j], q);
       c.estimator_reset[j] = 0;
       qd = 0.0f;
     } else {
+      STRIDE_FW_MARK_BEGIN(kMarkEstimator);
       qd = servo::velocity_estimator_update(c.estimator[j], c.config.velocity, q, dt_s);
+      STRIDE_FW_MARK_END(kMarkEstimator);
     }
     c.velocity_radps[j] = qd;
     // Disarmed, the servo still runs in disabled mode: its position-limit flag is reported.
     const bool enabled = safety_enabled(c.safety);
     static const servo::ServoCommand kOff = {servo::kModeDisabled, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
-    const servo::ServoOutput out = servo::servo_update(enabled ? c.command[j] : kOff, q, qd,
-                                                       c.config.limits[j], c.config.motor, bus);
+    STRIDE_FW_MARK_BEGIN(kMarkServo);
+    const servo::ServoOutput out =
+        servo::servo_update(enabled ? c.command[j] : kOff, q, qd, c.config.limits[j], c.drive);
+    STRIDE_FW_MARK_END(kMarkServo);
     joint_flags = static_cast<uint16_t>(joint_flags | ((out.flags & 0x0Fu) << (4u * j)));
     if (out.flags & servo::kFlagPositionLimit) status |= protocol::kStatusPositionLimit;
     if (out.flags & servo::kFlagInvalidInput) invalid = true;
