@@ -1,6 +1,10 @@
 add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp bench_measure.cpp
                cmd_sweep.cpp sweep_spec.cpp sweep_runner.cpp sweep_table.cpp cmd_report.cpp)
 target_link_libraries(stride PRIVATE stride_runtime)
+# DDS nodes and tools (src/bus)
+target_sources(stride PRIVATE node_support.cpp cmd_node.cpp cmd_launch.cpp cmd_topic.cpp
+                              cmd_bench_dds.cpp)
+target_link_libraries(stride PRIVATE stride_bus)
 target_compile_definitions(stride PRIVATE STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}"
                                           STRIDE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 # The tool lands at the top of the build tree: build/release/stride

@@ -10,6 +10,11 @@ namespace stride::app {
 int cmd_sim(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_report(const std::vector<std::string>& args);
+// DDS (src/bus): stride node sim|controller, stride launch, stride topic, stride bench dds.
+int cmd_node(const std::vector<std::string>& args);
+int cmd_launch(const std::vector<std::string>& args);
+int cmd_topic(const std::vector<std::string>& args);
+int cmd_bench_dds(const std::vector<std::string>& args);
 
 /// A scenario argument: an existing file, or a name under config/scenarios/ (the working
 /// directory's, then the source tree's). Throws config::ConfigError listing the known names.

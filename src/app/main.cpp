@@ -28,9 +28,19 @@ void usage(std::FILE* f) {
       "        DIR/cells/<cell>/, DIR/table.csv, DIR/table.json (default DIR: runs/sweeps/<name>)\n"
       "  report <run-or-sweep-dir> [--out DIR]\n"
       "                           figures (PNG, SVG) and index.html (default DIR: <dir>/report)\n"
+      "  node sim|controller <scenario> [--duration S] [--seed N] [--out DIR] [--no-log]\n"
+      "                           [--bus FILE] [--set key=value]... [--set bus.key=value]...\n"
+      "        one half of a lockstep run as its own process on DDS (ROS 2 topics, docs/ros2.md);\n"
+      "        the sim node writes the run folder (default DIR: runs/<scenario name>)\n"
+      "  launch <launch.yaml>     start a set of nodes, stop them all on Ctrl-C or when one fails\n"
+      "  topic list|echo <topic>|hz <topic> [--bus FILE] [--set bus.key=value] [--seconds S]\n"
+      "                           inspect stride's DDS topics without ROS 2\n"
+      "  bench dds [--seconds S] [--rate HZ] [--bus FILE] [--set bus.key=value] [--json]\n"
+      "                           one-hop DDS latency of the observation (two processes)\n"
       "  help                     this text\n"
       "\n"
-      "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files)\n",
+      "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files),\n"
+      "            3 a DDS peer went silent (motors to damping)\n",
       f);
 }
 
@@ -48,9 +58,15 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (cmd == "sim") return stride::app::cmd_sim(args);
+  if (cmd == "bench" && !args.empty() && args[0] == "dds") {
+    return stride::app::cmd_bench_dds({args.begin() + 1, args.end()});
+  }
   if (cmd == "bench") return stride::app::cmd_bench(args);
   if (cmd == "report") return stride::app::cmd_report(args);
   if (cmd == "sweep") return stride::app::cmd_sweep(args);
+  if (cmd == "node") return stride::app::cmd_node(args);
+  if (cmd == "launch") return stride::app::cmd_launch(args);
+  if (cmd == "topic") return stride::app::cmd_topic(args);
   std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
   return 2;
 }

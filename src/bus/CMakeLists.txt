@@ -1,6 +1,6 @@
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
-add_library(stride_bus STATIC bus_config.cpp participant.cpp)
+add_library(stride_bus STATIC bus_config.cpp participant.cpp topics.cpp bus_backend.cpp)
 target_include_directories(stride_bus PUBLIC ${STRIDE_SRC})
-target_link_libraries(stride_bus PUBLIC stride_config PRIVATE fastrtps fastcdr)
+target_link_libraries(stride_bus PUBLIC stride_config stride_log PRIVATE fastrtps fastcdr)
 target_compile_definitions(stride_bus PRIVATE STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}")

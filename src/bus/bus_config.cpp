@@ -66,8 +66,7 @@ BusConfig parse_bus_config(const config::Section& bus, const char* env_domain,
     c.domain_id = v;
     c.domain_source = "ROS_DOMAIN_ID";
   }
-  const std::string transport =
-      bus.choice("transport", {"loopback_shm", "loopback", "shm", "udp"});
+  const std::string transport = bus.choice("transport", {"loopback_shm", "loopback", "shm", "udp"});
   if (transport == "loopback_shm") c.transport = Transport::kLoopbackShm;
   if (transport == "loopback") c.transport = Transport::kLoopback;
   if (transport == "shm") c.transport = Transport::kShm;

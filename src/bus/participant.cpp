@@ -1,5 +1,9 @@
 #include "bus/participant.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
 #include <chrono>
 #include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -14,9 +18,6 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 #include <thread>
 
 namespace stride::bus {
@@ -187,9 +188,8 @@ Participant::Participant(const BusConfig& config, const std::string& node_name,
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos,
                                              listener_.get(), dds::StatusMask::none());
   if (participant_ == nullptr) {
-    throw BusError("cannot create a DDS participant on domain " +
-                   std::to_string(config.domain_id) + " with transport " +
-                   std::string(name(config.transport)));
+    throw BusError("cannot create a DDS participant on domain " + std::to_string(config.domain_id) +
+                   " with transport " + std::string(name(config.transport)));
   }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -238,6 +238,9 @@ Writer& Participant::writer(std::string_view ros_topic, std::string_view dds_typ
   } else {
     wq.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
     wq.history().depth = config_.lockstep_depth;
+    // A sample sent before the reader knew this writer is repaired at the next heartbeat: the
+    // default period (3 s) would stall the first lockstep cycle that long.
+    wq.reliable_writer_qos().times.heartbeatPeriod = duration(0.05);
   }
   wq.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   auto w = std::make_unique<Writer>();

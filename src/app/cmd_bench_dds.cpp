@@ -1,0 +1,208 @@
+// stride bench dds: one-hop latency of /stride/observation between two processes on this host,
+// with the transport of the bus config (default: UDP on 127.0.0.1 + shared memory).
+//
+// The sender (a child process, `stride bench dds --role sender`) stamps each observation's time
+// field with CLOCK_MONOTONIC just before encoding; the receiver subtracts it from its own
+// CLOCK_MONOTONIC after decoding. Both clocks are the same kernel clock, so the difference is the
+// whole hop: encode, DDS write, transport, DDS read, decode.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/node_support.hpp"
+#include "bus/topics.hpp"
+#include "config/config.hpp"
+#include "log/ros_messages.hpp"
+
+namespace stride::app {
+namespace {
+
+double monotonic_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct BenchArgs {
+  double seconds = 5.0;
+  double rate_hz = 1000.0;
+  bool json = false;
+  std::string role = "receiver";
+  std::vector<std::string> bus_args;  ///< --bus / --set bus.* as given (passed to the sender)
+  NodeArgs node;
+};
+
+BenchArgs parse(const std::vector<std::string>& args) {
+  BenchArgs b;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    auto value = [&](const char* opt) -> std::string {
+      if (i + 1 >= args.size()) throw config::ConfigError(std::string(opt) + ": needs a value");
+      return args[++i];
+    };
+    auto number = [&](const char* opt, double lo, double hi) {
+      const std::string v = value(opt);
+      try {
+        std::size_t used = 0;
+        const double d = std::stod(v, &used);
+        if (used == v.size() && d >= lo && d <= hi) return d;
+      } catch (const std::exception&) {
+      }
+      throw config::ConfigError(std::string(opt) + " " + v + ": expected a number in [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    };
+    if (args[i] == "--seconds") {
+      b.seconds = number("--seconds", 0.1, 3600.0);
+    } else if (args[i] == "--rate") {
+      b.rate_hz = number("--rate", 1.0, 20000.0);
+    } else if (args[i] == "--json") {
+      b.json = true;
+    } else if (args[i] == "--role") {
+      b.role = value("--role");
+      if (b.role != "sender" && b.role != "receiver") {
+        throw config::ConfigError("--role " + b.role + ": expected sender or receiver");
+      }
+    } else if (args[i] == "--bus" || args[i] == "--set") {
+      b.bus_args.push_back(args[i]);
+      b.bus_args.push_back(value(args[i].c_str()));
+    } else {
+      throw config::ConfigError(args[i] + ": unknown option of stride bench dds");
+    }
+  }
+  b.node = parse_node_args(b.bus_args, false);
+  if (!b.node.sets.empty()) {
+    throw config::ConfigError("--set " + b.node.sets[0].first + ": only bus.* keys apply here");
+  }
+  return b;
+}
+
+int run_sender(const BenchArgs& b, const bus::BusConfig& bc) {
+  bus::Participant p(bc, "stride_bench_sender");
+  bus::TopicWriter w(p, log::TopicId::kObservation);
+  if (!w.writer().wait_for_match(bc.discovery_timeout_s, 1, &stop_requested())) return 3;
+  const long n = static_cast<long>(b.seconds * b.rate_hz);
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / b.rate_hz));
+  auto next = std::chrono::steady_clock::now();
+  Observation obs;
+  obs.joint_position_rad = {0.1, -0.2, 0.3, -0.4};
+  bus::CdrSample& s = w.sample();
+  for (long i = 0; i < n && !stop_requested().load(); ++i) {
+    std::this_thread::sleep_until(next);
+    next += period;
+    obs.time_s = monotonic_s();
+    s.size =
+        static_cast<std::uint32_t>(log::encode_observation(obs, {s.bytes.data(), s.bytes.size()}));
+    w.publish_sample();
+  }
+  w.writer().wait_for_acknowledgments(2.0);
+  return 0;
+}
+
+double percentile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0.0;
+  const auto i = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5);
+  return sorted[std::min(i, sorted.size() - 1)];
+}
+
+int run_receiver(const BenchArgs& b, const bus::BusConfig& bc) {
+  bus::Participant p(bc, "stride_bench_receiver");
+  bus::TopicReader r(p, log::TopicId::kObservation);
+  const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
+  std::vector<std::string> argv_s = {exe,
+                                     "bench",
+                                     "dds",
+                                     "--role",
+                                     "sender",
+                                     "--seconds",
+                                     std::to_string(b.seconds),
+                                     "--rate",
+                                     std::to_string(b.rate_hz)};
+  argv_s.insert(argv_s.end(), b.bus_args.begin(), b.bus_args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t child = fork();
+  if (child == 0) {
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  const long expected = static_cast<long>(b.seconds * b.rate_hz);
+  std::vector<double> lat_us;
+  lat_us.reserve(static_cast<std::size_t>(expected));
+  Observation obs;
+  bool child_done = false;
+  int child_status = 0;
+  double idle_since = monotonic_s();
+  while (static_cast<long>(lat_us.size()) < expected && !stop_requested().load()) {
+    if (r.reader().wait(0.1, &stop_requested())) {
+      while (r.take()) {
+        if (!log::decode_observation(r.bytes(), obs)) continue;
+        lat_us.push_back(1e6 * (monotonic_s() - obs.time_s));
+      }
+      idle_since = monotonic_s();
+    }
+    if (!child_done && waitpid(child, &child_status, WNOHANG) == child) child_done = true;
+    const double idle = monotonic_s() - idle_since;
+    // Before the first sample the sender may still be discovering us; after it, a gap that long
+    // means it is done or gone.
+    if (child_done && idle > 0.5) break;
+    if (lat_us.empty() && idle > bc.discovery_timeout_s + 1.0) break;
+  }
+  if (!child_done) waitpid(child, &child_status, 0);
+  if (lat_us.empty()) {
+    std::fprintf(stderr, "stride bench dds: no observation arrived (sender exit status %d)\n",
+                 WIFEXITED(child_status) ? WEXITSTATUS(child_status) : -1);
+    return 3;
+  }
+  std::vector<double> sorted = lat_us;
+  std::sort(sorted.begin(), sorted.end());
+  double mean = 0.0;
+  for (double v : sorted) mean += v;
+  mean /= static_cast<double>(sorted.size());
+  const double p50 = percentile(sorted, 0.5), p99 = percentile(sorted, 0.99),
+               p999 = percentile(sorted, 0.999), mx = sorted.back();
+  const std::string transport(name(bc.transport));
+  if (b.json) {
+    std::printf(
+        "{\"transport\": \"%s\", \"rate_hz\": %.1f, \"sent\": %ld, \"received\": %zu, "
+        "\"latency_us\": {\"mean\": %.1f, \"p50\": %.1f, \"p99\": %.1f, \"p999\": %.1f, "
+        "\"max\": %.1f}}\n",
+        transport.c_str(), b.rate_hz, expected, sorted.size(), mean, p50, p99, p999, mx);
+  } else {
+    std::printf(
+        "dds one-hop latency, /stride/observation (%u bytes, reliable), %s, %.0f Hz for %.1f s\n"
+        "  received %zu / %ld\n  p50 %.1f us   p99 %.1f us   p99.9 %.1f us   max %.1f us   "
+        "mean %.1f us\n",
+        r.sample().size, transport.c_str(), b.rate_hz, b.seconds, sorted.size(), expected, p50, p99,
+        p999, mx, mean);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int cmd_bench_dds(const std::vector<std::string>& args) {
+  try {
+    const BenchArgs b = parse(args);
+    const bus::BusConfig bc = node_bus_config(b.node);
+    install_stop_signals();
+    return b.role == "sender" ? run_sender(b, bc) : run_receiver(b, bc);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "stride bench dds: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride bench dds: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace stride::app

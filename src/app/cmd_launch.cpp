@@ -1,0 +1,169 @@
+// stride launch <file.yaml>: starts a set of stride commands as child processes, forwards Ctrl-C
+// and SIGTERM to them, stops the rest when one fails, and fails if any child failed.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/node_support.hpp"
+#include "config/config.hpp"
+
+namespace stride::app {
+namespace {
+
+struct Child {
+  std::string name;
+  std::vector<std::string> args;
+  pid_t pid = -1;
+  bool running = false;
+  int exit_code = 0;  ///< exit status, or 128 + signal
+};
+
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string argv0 = exe;
+  argv.push_back(argv0.data());
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    // The child starts with default signal handling (the parent's handler does not survive exec).
+    execv(exe.c_str(), argv.data());
+    std::fprintf(stderr, "stride launch: cannot execute %s: %s\n", exe.c_str(),
+                 std::strerror(errno));
+    _exit(127);
+  }
+  return pid;
+}
+
+}  // namespace
+
+int cmd_launch(const std::vector<std::string>& args) {
+  std::vector<Child> children;
+  double stop_timeout_s = 5.0;
+  std::string launch_name;
+  try {
+    std::string file;
+    std::vector<std::pair<std::string, std::string>> sets;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      if (args[i] == "--set" && i + 1 < args.size()) {
+        const std::string kv = args[++i];
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) {
+          throw config::ConfigError("--set " + kv + ": expected key=value");
+        }
+        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      } else if (args[i].starts_with("--")) {
+        throw config::ConfigError(args[i] + ": unknown option (see: stride help)");
+      } else if (file.empty()) {
+        file = args[i];
+      } else {
+        throw config::ConfigError(args[i] + ": unexpected argument (one launch file)");
+      }
+    }
+    if (file.empty()) throw config::ConfigError("missing <launch.yaml> (see: stride help)");
+    config::Config cfg = config::Config::load_file(file);
+    for (const auto& [k, v] : sets) cfg.set(k, v);
+    const config::Section launch = cfg.section("launch");
+    launch_name = launch.string("name");
+    stop_timeout_s = launch.number("stop_timeout_s", 0.1, 600.0);
+    for (const config::Section& n : launch.list("nodes")) {
+      Child c;
+      c.name = n.string("name");
+      c.args = n.strings("args");
+      if (c.args.empty())
+        n.fail("args", "needs at least the command (e.g. [node, sim, <scenario>])");
+      if (c.args[0] == "launch") n.fail("args", "a launch file cannot start another launch");
+      children.push_back(std::move(c));
+    }
+    if (children.empty()) launch.fail("nodes", "needs at least one node");
+    cfg.check_all_used();
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "stride launch: %s\n", e.what());
+    return 2;
+  }
+
+  const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
+  install_stop_signals();
+  for (Child& c : children) {
+    c.pid = spawn(exe, c.args);
+    if (c.pid < 0) {
+      std::fprintf(stderr, "stride launch: cannot start %s: %s\n", c.name.c_str(),
+                   std::strerror(errno));
+      c.exit_code = 127;
+      continue;
+    }
+    c.running = true;
+    std::string line;
+    for (const auto& a : c.args) line += " " + a;
+    std::fprintf(stderr, "[launch] %s: started (pid %d): stride%s\n", c.name.c_str(), c.pid,
+                 line.c_str());
+  }
+
+  bool stopping = false;
+  std::chrono::steady_clock::time_point kill_at{};
+  auto stop_all = [&](const char* why) {
+    if (stopping) return;
+    stopping = true;
+    std::fprintf(stderr, "[launch] %s: stopping all nodes\n", why);
+    for (Child& c : children) {
+      if (c.running) kill(c.pid, SIGINT);
+    }
+    kill_at = std::chrono::steady_clock::now() +
+              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                  std::chrono::duration<double>(stop_timeout_s));
+  };
+  for (const Child& c : children) {
+    if (!c.running) stop_all("a node did not start");
+  }
+  bool killed = false;
+  for (;;) {
+    bool any = false;
+    for (Child& c : children) {
+      if (!c.running) continue;
+      int status = 0;
+      const pid_t r = waitpid(c.pid, &status, WNOHANG);
+      if (r == c.pid) {
+        c.running = false;
+        c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        std::fprintf(stderr, "[launch] %s: exited with %d\n", c.name.c_str(), c.exit_code);
+        if (c.exit_code != 0) stop_all((c.name + " failed").c_str());
+      } else {
+        any = true;
+      }
+    }
+    if (!any) break;
+    if (stop_requested().load()) stop_all("stop requested");
+    if (stopping && !killed && std::chrono::steady_clock::now() >= kill_at) {
+      for (Child& c : children) {
+        if (c.running) {
+          std::fprintf(stderr, "[launch] %s: still running after %.1f s, killing it\n",
+                       c.name.c_str(), stop_timeout_s);
+          kill(c.pid, SIGKILL);
+        }
+      }
+      killed = true;
+    }
+    // Child exit is polled: a SIGCHLD-driven wait would need the same loop for the timeout.
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  int code = 0;
+  for (const Child& c : children) {
+    if (c.exit_code != 0 && code == 0) code = c.exit_code;
+  }
+  std::fprintf(stderr, "[launch] %s: %s\n", launch_name.c_str(),
+               code == 0 ? "all nodes finished cleanly" : "a node failed");
+  return code;
+}
+
+}  // namespace stride::app

@@ -1,0 +1,221 @@
+// stride node sim|controller: the two halves of a lockstep run as separate processes on DDS.
+//
+// The sim node owns physics and the run folder: it publishes each observation (reliable), waits
+// for the controller's command and walking state stamped with that observation's time, logs the
+// cycle exactly as the in-process loop does (runtime::run_lockstep) and steps. The controller node
+// runs the unchanged loop against a BusBackend. Both stop on the same cycle because both evaluate
+// the same duration and fall rules on the same (bit-identical) data.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "app/commands.hpp"
+#include "app/node_support.hpp"
+#include "bus/bus_backend.hpp"
+#include "bus/topics.hpp"
+#include "config/config.hpp"
+#include "log/ros_messages.hpp"
+#include "runtime/csv_log.hpp"
+#include "runtime/loop.hpp"
+#include "runtime/scenario.hpp"
+
+namespace stride::app {
+namespace fs = std::filesystem;
+using log::TopicId;
+
+namespace {
+
+// Exit code of a node whose peer went silent (after the motors went to damping).
+constexpr int kExitLinkLost = 3;
+
+// Standard topics the sim node publishes every cycle (the observation itself goes first, alone).
+constexpr std::array kSimTopics = {TopicId::kJointStates, TopicId::kJointTargets,
+                                   TopicId::kImu,         TopicId::kContacts,
+                                   TopicId::kSimTruth,    TopicId::kPushForce};
+
+enum class WaitResult { kOk, kTimeout, kCancelled };
+
+// Takes messages until one stamped `stamp` decodes; older ones (answers to a previous cycle, e.g.
+// a late damping command) are dropped.
+template <typename Decode>
+WaitResult wait_stamped(bus::TopicReader& r, log::Stamp stamp, double timeout_s, Decode decode) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    while (r.take()) {
+      log::HeaderData h;
+      if (decode(r.bytes(), &h) && h.stamp.sec == stamp.sec && h.stamp.nanosec == stamp.nanosec) {
+        return WaitResult::kOk;
+      }
+    }
+    const double left =
+        std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+    if (stop_requested().load()) return WaitResult::kCancelled;
+    if (left <= 0.0) return WaitResult::kTimeout;
+    r.reader().wait(left, &stop_requested());
+  }
+}
+
+int run_sim_node(const NodeArgs& a) {
+  const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(a.scenario), a.sets);
+  const bus::BusConfig bc = node_bus_config(a);
+  const fs::path out_dir =
+      !a.log ? fs::path()
+             : (a.out_dir.empty() ? fs::path("runs") / scenario.name : fs::path(a.out_dir));
+
+  sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
+  runtime::MetricsAccumulator metrics(
+      scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
+      1.0 / scenario.controller.rate_hz, scenario.sim.mjcf.gravity_mps2);
+  std::unique_ptr<runtime::CsvLog> csv;
+  if (!out_dir.empty()) {
+    fs::create_directories(out_dir);
+    std::ofstream(out_dir / "config.yaml") << scenario.config.to_yaml();
+    csv = std::make_unique<runtime::CsvLog>((out_dir / "cycles.csv").string());
+  }
+
+  bus::Participant participant(bc, "stride_sim");
+  bus::TopicWriter obs_writer(participant, TopicId::kObservation);
+  bus::TopicReader cmd_reader(participant, TopicId::kJointCommand);
+  bus::TopicReader state_reader(participant, TopicId::kWalkingState);
+  bus::BusCycleLog standard(participant, kSimTopics);
+  std::fprintf(stderr, "stride node sim: %s on domain %d (%s), waiting for a controller\n",
+               scenario.name.c_str(), bc.domain_id, std::string(name(bc.transport)).c_str());
+  const double dt = bc.discovery_timeout_s;
+  const std::atomic<bool>* stop = &stop_requested();
+  if (!obs_writer.writer().wait_for_match(dt, 1, stop) ||
+      !cmd_reader.reader().wait_for_match(dt, 1, stop) ||
+      !state_reader.reader().wait_for_match(dt, 1, stop)) {
+    backend.stop();
+    if (stop->load()) return 0;
+    std::fprintf(stderr,
+                 "stride node sim: no controller matched within %.1f s (bus.discovery_timeout_s; "
+                 "start `stride node controller %s` on domain %d)\n",
+                 dt, a.scenario.c_str(), bc.domain_id);
+    return kExitLinkLost;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  long cycles = 0;
+  double fell_at_s = -1.0;
+  bool link_lost = false, cancelled = false;
+  JointCommand cmd;
+  ControllerState st;
+  Observation obs = backend.read();
+  obs_writer.publish(obs, cmd, st, nullptr);
+  while (obs.time_s < scenario.duration_s - 1e-9) {
+    const log::Stamp stamp = log::to_stamp(obs.time_s);
+    const double timeout = cycles == 0 ? dt : bc.command_timeout_s;
+    WaitResult w = wait_stamped(cmd_reader, stamp, timeout, [&](auto bytes, auto* h) {
+      return log::decode_joint_command(bytes, cmd, h);
+    });
+    if (w == WaitResult::kOk) {
+      w = wait_stamped(state_reader, stamp, timeout, [&](auto bytes, auto* h) {
+        return log::decode_walking_state(bytes, st, h);
+      });
+    }
+    if (w != WaitResult::kOk) {
+      backend.stop();
+      cancelled = w == WaitResult::kCancelled;
+      link_lost = !cancelled;
+      if (link_lost) {
+        std::fprintf(stderr,
+                     "stride node sim: no joint command and walking state for t = %.4f s within "
+                     "%.2f s (bus.command_timeout_s): motors to damping, run ends\n",
+                     obs.time_s, timeout);
+      }
+      break;
+    }
+    const Diagnostics* diag = backend.diagnostics();
+    metrics.add(obs, st, diag);
+    if (csv) csv->write(obs, cmd, st, diag);
+    standard.write(obs, cmd, st, diag);
+    backend.write(cmd);
+    ++cycles;
+    if (st.walk_state == WalkState::kFallen && fell_at_s < 0.0) fell_at_s = obs.time_s;
+    if (fell_at_s >= 0.0 && obs.time_s - fell_at_s >= runtime::LoopOptions{}.after_fall_s) break;
+    obs = backend.read();
+    obs_writer.publish(obs, cmd, st, nullptr);
+  }
+  // The last observation tells the controller the run is over: make sure it arrived.
+  obs_writer.writer().wait_for_acknowledgments(1.0);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const runtime::Summary s = metrics.finish(
+      static_cast<double>(cycles) / scenario.controller.rate_hz, wall,
+      backend.disturbance_rig().active() ? backend.disturbance_rig().first_start_s() : -1.0);
+  if (!out_dir.empty()) {
+    csv.reset();
+    std::ofstream(out_dir / "summary.json") << runtime::summary_json(scenario, s);
+    std::ofstream(out_dir / "report.md") << runtime::summary_markdown(scenario, s);
+  }
+  std::printf(
+      "%s (node sim): %s after %.1f s, %d steps, v = %.3f m/s (desired %.3f), RTF %.1fx%s%s\n",
+      scenario.name.c_str(),
+      link_lost   ? "LINK LOST"
+      : cancelled ? "stopped"
+      : s.fell    ? "FELL"
+                  : "walked",
+      s.duration_s, s.steps, s.mean_velocity_mps, s.velocity_desired_mps, s.real_time_factor,
+      out_dir.empty() ? "" : " -> ", out_dir.string().c_str());
+  if (link_lost) return kExitLinkLost;
+  return s.fell ? 1 : 0;
+}
+
+int run_controller_node(const NodeArgs& a) {
+  const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(a.scenario), a.sets);
+  const bus::BusConfig bc = node_bus_config(a);
+  control::WalkingController controller(scenario.robot, scenario.controller);
+  bus::Participant participant(bc, "stride_controller");
+  bus::BusBackend backend(participant, scenario.controller.damping_kd_Nms_per_rad,
+                          &stop_requested());
+  constexpr std::array kTopics = {TopicId::kWalkingState};
+  bus::BusCycleLog state_log(participant, kTopics);
+  std::fprintf(stderr, "stride node controller: %s on domain %d (%s), waiting for a robot\n",
+               scenario.name.c_str(), bc.domain_id, std::string(name(bc.transport)).c_str());
+  std::array<bus::Writer*, 1> extra = {&state_log.writers()[0].writer()};
+  try {
+    backend.connect(extra);
+    runtime::MetricsAccumulator unused(1.0, 1.0, 1.0, 9.81);  // the sim node keeps the metrics
+    runtime::LoopOptions opt;
+    opt.duration_s = scenario.duration_s;
+    opt.stop_at_s = scenario.stop_at_s;
+    std::array<CycleLog*, 1> logs = {&state_log};
+    const runtime::LoopResult r = runtime::run_lockstep(backend, controller, opt, unused, logs);
+    state_log.writers()[0].writer().wait_for_acknowledgments(1.0);
+    std::printf("%s (node controller): %s, %ld cycles, %d steps\n", scenario.name.c_str(),
+                r.fell ? "FELL" : "done", r.cycles, controller.state().steps);
+    return r.fell ? 1 : 0;
+  } catch (const bus::BusCancelled&) {
+    std::printf("%s (node controller): stopped after %ld observations\n", scenario.name.c_str(),
+                backend.observations());
+    return 0;
+  } catch (const bus::BusTimeout& e) {
+    std::fprintf(stderr, "stride node controller: %s; sent damping\n", e.what());
+    return kExitLinkLost;
+  }
+}
+
+}  // namespace
+
+int cmd_node(const std::vector<std::string>& args) {
+  const std::string kind = args.empty() ? "" : args[0];
+  const std::string prog = "stride node " + kind;
+  try {
+    if (kind != "sim" && kind != "controller") {
+      throw config::ConfigError(
+          "expected `stride node sim|controller <scenario>` (hardware and propellers nodes are "
+          "not built yet)");
+    }
+    const NodeArgs a = parse_node_args({args.begin() + 1, args.end()}, true);
+    install_stop_signals();
+    return kind == "sim" ? run_sim_node(a) : run_controller_node(a);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", prog.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", prog.c_str(), e.what());
+    return 2;
+  }
+}
+
+}  // namespace stride::app

@@ -1,0 +1,336 @@
+// stride topic list|echo|hz: look at DDS topics (stride's or any ROS 2 node's) without ROS 2.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/node_support.hpp"
+#include "bus/topics.hpp"
+#include "config/config.hpp"
+#include "log/ros_messages.hpp"
+
+namespace stride::app {
+namespace {
+
+using log::MessageType;
+
+// "sensor_msgs::msg::dds_::JointState_" -> "sensor_msgs/msg/JointState"; other names unchanged.
+std::string ros_type_name(const std::string& dds) {
+  const auto p = dds.find("::msg::dds_::");
+  if (p == std::string::npos || !dds.ends_with("_")) return dds;
+  return dds.substr(0, p) + "/msg/" + dds.substr(p + 13, dds.size() - p - 14);
+}
+
+std::string ros_topic_name(const std::string& dds) {
+  return dds.starts_with("rt/") ? dds.substr(2) : dds;
+}
+
+struct Discovered {
+  std::set<std::string> types;
+  int writers = 0, readers = 0;
+  bool reliable_writer = false;
+};
+
+class Discovery {
+ public:
+  void add(const bus::Endpoint& e) {
+    std::lock_guard<std::mutex> lock(m_);
+    Discovered& d = topics_[e.topic];
+    d.types.insert(e.type);
+    (e.writer ? d.writers : d.readers)++;
+    if (e.writer && e.reliable) d.reliable_writer = true;
+  }
+  std::map<std::string, Discovered> snapshot() {
+    std::lock_guard<std::mutex> lock(m_);
+    return topics_;
+  }
+
+ private:
+  std::mutex m_;
+  std::map<std::string, Discovered> topics_;
+};
+
+template <std::size_t N>
+std::string list(const std::array<double, N>& a, int n = N) {
+  std::string s = "[";
+  char buf[32];
+  for (int i = 0; i < n; ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.6g", i ? ", " : "", a[i]);
+    s += buf;
+  }
+  return s + "]";
+}
+
+void print_header(const log::HeaderData& h) {
+  std::printf("header:\n  stamp: {sec: %d, nanosec: %u}\n  frame_id: '%.*s'\n", h.stamp.sec,
+              h.stamp.nanosec, static_cast<int>(h.frame_id.size()), h.frame_id.data());
+}
+
+// Prints one message as ros2 topic echo would (YAML); false if it does not decode.
+bool print_message(MessageType type, std::span<const std::uint8_t> b) {
+  log::HeaderData h;
+  switch (type) {
+    case MessageType::kObservation: {
+      Observation o;
+      if (!log::decode_observation(b, o, &h)) return false;
+      print_header(h);
+      std::printf(
+          "time: %.6f\njoint_position: %s\njoint_velocity: %s\npelvis_pitch: %.6g\n"
+          "pelvis_pitch_rate: %.6g\npelvis_accel: %s\nboom_forward_speed: %.6g\n"
+          "contact_right: %s\ncontact_left: %s\nbus_voltage: %.4g\nlink_ok: %s\n",
+          o.time_s, list(o.joint_position_rad).c_str(), list(o.joint_velocity_radps).c_str(),
+          o.pelvis_pitch_rad, o.pelvis_pitch_rate_radps, list(o.pelvis_accel_mps2).c_str(),
+          o.boom_forward_speed_mps, o.contact_right ? "true" : "false",
+          o.contact_left ? "true" : "false", o.bus_voltage_V, o.link_ok ? "true" : "false");
+      return true;
+    }
+    case MessageType::kJointCommand: {
+      JointCommand c;
+      if (!log::decode_joint_command(b, c, &h)) return false;
+      print_header(h);
+      std::printf("mode: %d\nposition: %s\nvelocity: %s\nkp: %s\nkd: %s\neffort: %s\n",
+                  static_cast<int>(c.mode), list(c.q_des_rad).c_str(), list(c.qd_des_radps).c_str(),
+                  list(c.kp_Nm_per_rad).c_str(), list(c.kd_Nms_per_rad).c_str(),
+                  list(c.tau_ff_Nm).c_str());
+      return true;
+    }
+    case MessageType::kJointState: {
+      log::JointStateData j;
+      if (!log::decode_joint_state(b, j)) return false;
+      print_header(j.header);
+      std::printf("name:\n");
+      for (int i = 0; i < j.name_count; ++i) {
+        std::printf("- %.*s\n", static_cast<int>(j.name[i].size()), j.name[i].data());
+      }
+      std::printf(
+          "position: %s\nvelocity: %s\neffort: %s\n", list(j.position, j.position_count).c_str(),
+          list(j.velocity, j.velocity_count).c_str(), list(j.effort, j.effort_count).c_str());
+      return true;
+    }
+    case MessageType::kImu: {
+      log::ImuData m;
+      if (!log::decode_imu(b, m)) return false;
+      print_header(m.header);
+      std::printf(
+          "orientation: {x: %.6g, y: %.6g, z: %.6g, w: %.6g}\n"
+          "angular_velocity: %s\nlinear_acceleration: %s\n",
+          m.orientation_xyzw[0], m.orientation_xyzw[1], m.orientation_xyzw[2],
+          m.orientation_xyzw[3], list(m.angular_velocity).c_str(),
+          list(m.linear_acceleration).c_str());
+      return true;
+    }
+    case MessageType::kContactState: {
+      log::ContactData c;
+      if (!log::decode_contacts(b, c)) return false;
+      print_header(c.header);
+      std::printf("right: %s\nleft: %s\n", c.right ? "true" : "false", c.left ? "true" : "false");
+      return true;
+    }
+    case MessageType::kWalkingState: {
+      ControllerState s;
+      if (!log::decode_walking_state(b, s, &h)) return false;
+      print_header(h);
+      std::printf(
+          "walk_state: %d  # %s\nstance: %d\nsteps: %d\nphase_time: %.4f\n"
+          "velocity_desired: %.4g\nvelocity_command: %.4g\noutput_desired: %s\n"
+          "output_actual: %s\nhlip_p: %.5g\nhlip_v: %.5g\nstep_length: %.5g\n"
+          "ik_error: %.3g\nik_ok: %s\nq_des: %s\ntau_ff: %s\nfault_flags: %u\n",
+          static_cast<int>(s.walk_state), std::string(name(s.walk_state)).c_str(),
+          static_cast<int>(s.stance), s.steps, s.phase_time_s, s.velocity_desired_mps,
+          s.velocity_command_mps, list(s.output_desired).c_str(), list(s.output_actual).c_str(),
+          s.hlip_p_m, s.hlip_v_mps, s.step_length_m, s.ik_error, s.ik_ok ? "true" : "false",
+          list(s.q_des_rad).c_str(), list(s.tau_ff_Nm).c_str(), s.fault_flags);
+      return true;
+    }
+    case MessageType::kSimTruth: {
+      Diagnostics d;
+      if (!log::decode_sim_truth(b, d, &h)) return false;
+      print_header(h);
+      std::printf(
+          "base_x: %.6g\nbase_z: %.6g\nbase_xd: %.6g\npitch: %.6g\ncom_x: %.6g\ncom_xd: %.6g\n"
+          "q: %s\ntorque: %s\nvoltage: %s\nfoot_force: %s\npush_force: %s\ncollapsed: %s\n",
+          d.base_x_m, d.base_z_m, d.base_xd_mps, d.pitch_rad, d.com_x_m, d.com_xd_mps,
+          list(d.q_rad).c_str(), list(d.torque_Nm).c_str(), list(d.voltage_V).c_str(),
+          list(d.foot_force_N).c_str(), list(d.push_force_N).c_str(),
+          d.collapsed ? "true" : "false");
+      return true;
+    }
+    case MessageType::kWrenchStamped: {
+      log::WrenchData w;
+      if (!log::decode_wrench_stamped(b, w)) return false;
+      print_header(w.header);
+      std::printf("wrench:\n  force: %s\n  torque: %s\n", list(w.force).c_str(),
+                  list(w.torque).c_str());
+      return true;
+    }
+  }
+  return false;
+}
+
+struct TopicArgs {
+  std::string verb, topic;
+  double seconds = -1.0;
+  long count = -1;
+  NodeArgs node;
+};
+
+TopicArgs parse_topic_args(const std::vector<std::string>& args) {
+  TopicArgs t;
+  std::vector<std::string> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    auto number = [&](const char* opt) {
+      if (i + 1 >= args.size()) throw config::ConfigError(std::string(opt) + ": needs a value");
+      const std::string v = args[++i];
+      try {
+        std::size_t used = 0;
+        const double d = std::stod(v, &used);
+        if (used != v.size() || !(d > 0)) throw std::invalid_argument(v);
+        return d;
+      } catch (const std::exception&) {
+        throw config::ConfigError(std::string(opt) + " " + v + ": expected a positive number");
+      }
+    };
+    if (args[i] == "--seconds") {
+      t.seconds = number("--seconds");
+    } else if (args[i] == "--count") {
+      t.count = static_cast<long>(number("--count"));
+    } else if (args[i] == "--bus" || args[i] == "--set") {
+      rest.push_back(args[i]);
+      if (i + 1 < args.size()) rest.push_back(args[++i]);
+    } else if (args[i].starts_with("--")) {
+      throw config::ConfigError(args[i] + ": unknown option (see: stride help)");
+    } else if (t.verb.empty()) {
+      t.verb = args[i];
+    } else if (t.topic.empty()) {
+      t.topic = args[i];
+    } else {
+      throw config::ConfigError(args[i] + ": unexpected argument");
+    }
+  }
+  if (t.verb != "list" && t.verb != "echo" && t.verb != "hz") {
+    throw config::ConfigError("expected `stride topic list|echo <topic>|hz <topic>`");
+  }
+  if (t.verb != "list" && t.topic.empty()) {
+    throw config::ConfigError("stride topic " + t.verb + ": missing <topic> (e.g. /joint_states)");
+  }
+  if (t.verb == "list" && !t.topic.empty()) {
+    throw config::ConfigError(t.topic + ": unexpected argument");
+  }
+  if (!t.topic.empty() && !t.topic.starts_with('/')) t.topic = "/" + t.topic;
+  t.node = parse_node_args(rest, false);
+  if (!t.node.sets.empty()) {
+    throw config::ConfigError("--set " + t.node.sets[0].first + ": only bus.* keys apply here");
+  }
+  return t;
+}
+
+// The DDS type of a topic: stride's own from the registry, any other from discovery.
+std::string topic_type(const std::string& ros_topic, Discovery& disc, double timeout_s) {
+  for (const auto& t : log::kTopics) {
+    if (t.name == ros_topic) return std::string(log::message_type(t.type).dds_name);
+  }
+  const std::string dds = bus::dds_topic_name(ros_topic);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end && !stop_requested().load()) {
+    const auto snap = disc.snapshot();
+    if (auto it = snap.find(dds); it != snap.end() && it->second.writers > 0) {
+      return *it->second.types.begin();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw config::ConfigError(ros_topic + ": no such topic seen within " + std::to_string(timeout_s) +
+                            " s (try: stride topic list)");
+}
+
+}  // namespace
+
+int cmd_topic(const std::vector<std::string>& args) {
+  try {
+    const TopicArgs t = parse_topic_args(args);
+    const bus::BusConfig bc = node_bus_config(t.node);
+    install_stop_signals();
+    Discovery disc;
+    bus::Participant participant(bc, "stride_topic",
+                                 [&disc](const bus::Endpoint& e) { disc.add(e); });
+    if (t.verb == "list") {
+      // Discovery has no "done": listen for a while (announcements repeat every few seconds).
+      const double wait_s = t.seconds > 0 ? t.seconds : 3.0;
+      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+      while (std::chrono::steady_clock::now() < end && !stop_requested().load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      for (const auto& [topic, d] : disc.snapshot()) {
+        if (!topic.starts_with("rt/")) continue;  // services (rq/, rr/) and DDS-only topics
+        std::string types;
+        for (const auto& ty : d.types) types += (types.empty() ? "" : ", ") + ros_type_name(ty);
+        std::printf("%-24s %-32s %d writer(s)%s, %d reader(s)\n", ros_topic_name(topic).c_str(),
+                    types.c_str(), d.writers,
+                    d.writers == 0 ? "" : (d.reliable_writer ? " reliable" : " best effort"),
+                    d.readers);
+      }
+      return 0;
+    }
+    const std::string type = topic_type(t.topic, disc, bc.discovery_timeout_s);
+    const log::MessageTypeInfo* info = log::find_message_type(type);
+    // Best effort matches both reliable and best-effort writers.
+    bus::Reader& r = participant.reader(t.topic, type, bus::Qos::kSensorData,
+                                        static_cast<std::uint32_t>(log::kMaxMessageBytes));
+    bus::CdrSample sample(log::kMaxMessageBytes);
+    const auto start = std::chrono::steady_clock::now();
+    auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    long n = 0;
+    std::vector<double> periods;
+    double last_t = -1.0, last_report = 0.0;
+    long window_n = 0;
+    while (!stop_requested().load() && (t.seconds < 0 || elapsed() < t.seconds) &&
+           (t.count < 0 || n < t.count)) {
+      if (!r.wait(0.2, &stop_requested())) continue;
+      while (r.take(sample) && (t.count < 0 || n < t.count)) {
+        ++n;
+        const double now = elapsed();
+        if (t.verb == "echo") {
+          if (info == nullptr || !print_message(info->type, {sample.bytes.data(), sample.size})) {
+            std::printf("# %u bytes of %s (no decoder in stride)\n", sample.size, type.c_str());
+          }
+          std::printf("---\n");
+          std::fflush(stdout);
+        } else {
+          if (last_t >= 0.0) periods.push_back(now - last_t);
+          last_t = now;
+          ++window_n;
+        }
+      }
+      if (t.verb == "hz" && elapsed() - last_report >= 1.0 && periods.size() > 1) {
+        double mean = 0.0, sq = 0.0;
+        for (double p : periods) mean += p;
+        mean /= static_cast<double>(periods.size());
+        for (double p : periods) sq += (p - mean) * (p - mean);
+        const auto [mn, mx] = std::minmax_element(periods.begin(), periods.end());
+        std::printf("average rate: %.3f Hz\n\tmin: %.6fs max: %.6fs std dev: %.6fs window: %zu\n",
+                    1.0 / mean, *mn, *mx, std::sqrt(sq / static_cast<double>(periods.size())),
+                    periods.size() + 1);
+        std::fflush(stdout);
+        last_report = elapsed();
+        (void)window_n;
+      }
+    }
+    return 0;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "stride topic: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride topic: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace stride::app
