@@ -95,10 +95,13 @@ int run_sender(const BenchArgs& b, const bus::BusConfig& bc) {
   Observation obs;
   obs.joint_position_rad = {0.1, -0.2, 0.3, -0.4};
   bus::CdrSample& s = w.sample();
-  for (long i = 0; i < n && !stop_requested().load(); ++i) {
+  // A warm-up, not measured (time -1): samples sent while the reader has not yet matched this
+  // writer can fall out of the keep-last history before the first repair.
+  const long warmup = static_cast<long>(0.2 * b.rate_hz);
+  for (long i = -warmup; i < n && !stop_requested().load(); ++i) {
     std::this_thread::sleep_until(next);
     next += period;
-    obs.time_s = monotonic_s();
+    obs.time_s = i < 0 ? -1.0 : monotonic_s();
     s.size =
         static_cast<std::uint32_t>(log::encode_observation(obs, {s.bytes.data(), s.bytes.size()}));
     w.publish_sample();
@@ -145,7 +148,7 @@ int run_receiver(const BenchArgs& b, const bus::BusConfig& bc) {
   while (static_cast<long>(lat_us.size()) < expected && !stop_requested().load()) {
     if (r.reader().wait(0.1, &stop_requested())) {
       while (r.take()) {
-        if (!log::decode_observation(r.bytes(), obs)) continue;
+        if (!log::decode_observation(r.bytes(), obs) || obs.time_s < 0.0) continue;
         lat_us.push_back(1e6 * (monotonic_s() - obs.time_s));
       }
       idle_since = monotonic_s();

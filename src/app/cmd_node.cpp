@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <thread>
 
 #include "app/commands.hpp"
 #include "app/node_support.hpp"
@@ -135,6 +136,9 @@ int run_sim_node(const NodeArgs& a) {
     if (st.walk_state == WalkState::kFallen && fell_at_s < 0.0) fell_at_s = obs.time_s;
     if (fell_at_s >= 0.0 && obs.time_s - fell_at_s >= runtime::LoopOptions{}.after_fall_s) break;
     obs = backend.read();
+    // Lockstep runs as fast as the two processes allow; --real-time holds each observation until
+    // its time on the wall clock (for people and tools watching the topics live).
+    if (a.real_time) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(obs.time_s));
     obs_writer.publish(obs, cmd, st, nullptr);
   }
   // The last observation tells the controller the run is over: make sure it arrived.

@@ -40,6 +40,8 @@ NodeArgs parse_node_args(const std::vector<std::string>& args, bool need_scenari
       a.out_dir = value("--out");
     } else if (s == "--no-log") {
       a.log = false;
+    } else if (s == "--real-time") {
+      a.real_time = true;
     } else if (s == "--bus") {
       a.bus_file = value("--bus");
     } else if (s == "--set") {

@@ -19,9 +19,10 @@ struct NodeArgs {
   std::string bus_file;                                       ///< --bus FILE (default file if "")
   std::string out_dir;                                        ///< --out DIR
   bool log = true;                                            ///< not --no-log
+  bool real_time = false;  ///< --real-time: the sim node paces its cycles to the wall clock
 };
 
-/// Parses [<scenario>] [--duration S] [--seed N] [--out DIR] [--no-log] [--bus FILE]
+/// Parses [<scenario>] [--duration S] [--seed N] [--out DIR] [--no-log] [--real-time] [--bus FILE]
 /// [--set key=value]...; `need_scenario` makes the scenario mandatory. Throws ConfigError.
 NodeArgs parse_node_args(const std::vector<std::string>& args, bool need_scenario);
 

@@ -1,0 +1,273 @@
+// Unit tests of src/bus: the bus config (precedence, clear errors), the DDS wrappers on every
+// transport, QoS matching and the BusBackend against a fake robot. Each test runs in its own
+// network namespace with a private /dev/shm (isolated.sh), so participants see only each other.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+#include "bus/bus_backend.hpp"
+#include "bus/bus_config.hpp"
+#include "bus/participant.hpp"
+#include "bus/topics.hpp"
+#include "config/config.hpp"
+#include "log/ros_messages.hpp"
+
+namespace stride::bus {
+namespace {
+
+const std::filesystem::path kDefault =
+    std::filesystem::path(STRIDE_CONFIG_DIR) / "bus" / "default.yaml";
+
+BusConfig parse(const std::string& yaml, const char* env = nullptr, bool domain_set = false) {
+  auto cfg = config::Config::from_string(yaml, "test.yaml");
+  BusConfig c = parse_bus_config(cfg.section("bus"), env, domain_set);
+  cfg.check_all_used();
+  return c;
+}
+
+std::string base(const std::string& transport, const std::string& extra = "") {
+  return "bus:\n  domain_id: 3\n  transport: " + transport +
+         "\n  udp_interfaces: []\n  initial_peers: [127.0.0.1]\n  max_peer_participants: 4\n"
+         "  discovery_timeout_s: 5\n  observation_timeout_s: 1\n  command_timeout_s: 1\n"
+         "  sensor_depth: 5\n  lockstep_depth: 10\n" +
+         extra;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BusConfig, DefaultFileIsLoopbackAndSharedMemoryOnDomain0) {
+  const BusConfig c = load_bus_config(kDefault, {{"bus.domain_id", "0"}});
+  EXPECT_EQ(c.transport, Transport::kLoopbackShm);
+  EXPECT_EQ(c.domain_id, 0);
+  ASSERT_EQ(c.initial_peers.size(), 1u);
+  EXPECT_EQ(c.initial_peers[0].address, "127.0.0.1");
+  EXPECT_EQ(c.initial_peers[0].port, 0);
+  EXPECT_TRUE(c.udp_interfaces.empty());
+}
+
+TEST(BusConfig, BadTransportNameIsAClearError) {
+  const std::string e = error_of([] { parse(base("multicast")); });
+  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("bus.transport"), std::string::npos) << e;
+  EXPECT_NE(e.find("multicast"), std::string::npos) << e;
+  EXPECT_NE(e.find("loopback_shm"), std::string::npos) << e;  // lists what is allowed
+  const std::string via_set = error_of([] {
+    load_bus_config(kDefault, {{"bus.transport", "tcp"}});
+  });
+  EXPECT_NE(via_set.find("bus.transport"), std::string::npos) << via_set;
+}
+
+TEST(BusConfig, UdpNeedsInterfacesAndOnlyUdpTakesThem) {
+  EXPECT_NE(error_of([] { parse(base("udp")); }).find("at least one interface"), std::string::npos);
+  auto with_if = [](const std::string& t) {
+    std::string y = base(t);
+    y.replace(y.find("udp_interfaces: []"), 18, "udp_interfaces: [192.168.7.2]");
+    return y;
+  };
+  EXPECT_EQ(parse(with_if("udp")).udp_interfaces.at(0), "192.168.7.2");
+  EXPECT_NE(error_of([&] { parse(with_if("loopback")); }).find("only used with transport: udp"),
+            std::string::npos);
+}
+
+TEST(BusConfig, PeersAreCheckedAddressesWithOptionalPort) {
+  auto peers = [](const std::string& list) {
+    std::string y = base("loopback");
+    y.replace(y.find("initial_peers: [127.0.0.1]"), 26, "initial_peers: " + list);
+    return y;
+  };
+  const BusConfig c = parse(peers("[127.0.0.1, '127.0.0.1:7412']"));
+  ASSERT_EQ(c.initial_peers.size(), 2u);
+  EXPECT_EQ(c.initial_peers[1].port, 7412);
+  EXPECT_NE(error_of([&] { parse(peers("[localhost]")); }).find("not an IPv4 address"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { parse(peers("['127.0.0.1:99999']")); }).find("port"), std::string::npos);
+}
+
+TEST(BusConfig, RosDomainIdWinsOverTheFileButNotOverSet) {
+  EXPECT_EQ(parse(base("shm")).domain_id, 3);
+  const BusConfig env = parse(base("shm"), "42");
+  EXPECT_EQ(env.domain_id, 42);
+  EXPECT_EQ(env.domain_source, "ROS_DOMAIN_ID");
+  EXPECT_EQ(parse(base("shm"), "42", true).domain_id, 3);
+  EXPECT_NE(error_of([] { parse(base("shm"), "abc"); }).find("ROS_DOMAIN_ID"), std::string::npos);
+  EXPECT_NE(error_of([] { parse(base("shm"), "233"); }).find("[0, 232]"), std::string::npos);
+}
+
+TEST(BusConfig, UnknownKeyIsRejected) {
+  EXPECT_NE(error_of([] { parse(base("shm", "  transprt: shm\n")); }).find("transprt"),
+            std::string::npos);
+  EXPECT_NE(error_of([] {
+              load_bus_config(kDefault, {{"bus.domian_id", "1"}});
+            }).find("domian"),
+            std::string::npos);
+}
+
+TEST(BusConfig, TakeBusSetsSplitsTheOverrides) {
+  std::vector<std::pair<std::string, std::string>> sets = {{"bus.transport", "shm"},
+                                                           {"controller.hlip.z0_m", "0.3"}};
+  const auto bus = take_bus_sets(sets);
+  ASSERT_EQ(bus.size(), 1u);
+  EXPECT_EQ(bus[0].first, "bus.transport");
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].first, "controller.hlip.z0_m");
+}
+
+TEST(Topics, NamesAndTypesAreRos2s) {
+  EXPECT_EQ(dds_topic_name("/joint_states"), "rt/joint_states");
+  EXPECT_EQ(dds_topic_name("stride/observation"), "rt/stride/observation");
+  EXPECT_EQ(dds_type(log::TopicId::kJointStates), "sensor_msgs::msg::dds_::JointState_");
+  EXPECT_EQ(dds_type(log::TopicId::kImu), "sensor_msgs::msg::dds_::Imu_");
+  EXPECT_EQ(dds_type(log::TopicId::kPushForce), "geometry_msgs::msg::dds_::WrenchStamped_");
+  EXPECT_EQ(dds_type(log::TopicId::kJointCommand), "stride_msgs::msg::dds_::JointCommand_");
+  EXPECT_EQ(default_qos(log::TopicId::kObservation), Qos::kReliable);
+  EXPECT_EQ(default_qos(log::TopicId::kJointCommand), Qos::kReliable);
+  EXPECT_EQ(default_qos(log::TopicId::kJointStates), Qos::kSensorData);
+  EXPECT_EQ(default_qos(log::TopicId::kImu), Qos::kSensorData);
+}
+
+BusConfig test_config(Transport t) {
+  BusConfig c = load_bus_config(kDefault, {{"bus.domain_id", "7"}});
+  c.transport = t;
+  c.discovery_timeout_s = 10.0;
+  return c;
+}
+
+class Transports : public ::testing::TestWithParam<Transport> {};
+
+TEST_P(Transports, JointStatesArriveByteForByte) {
+  const BusConfig c = test_config(GetParam());
+  Participant a(c, "test_writer"), b(c, "test_reader");
+  TopicWriter w(a, log::TopicId::kJointStates);
+  TopicReader r(b, log::TopicId::kJointStates);
+  ASSERT_TRUE(w.writer().wait_for_match(10.0));
+  ASSERT_TRUE(r.reader().wait_for_match(10.0));
+  Observation obs;
+  Diagnostics diag;
+  int received = 0;
+  for (int i = 0; i < 20 && received == 0; ++i) {
+    obs.time_s = 0.001 * i;
+    obs.joint_position_rad = {0.1 * i, -0.2, 0.3, -0.4};
+    diag.torque_Nm = {1.0, 2.0, 3.0, 4.0 + i};
+    ASSERT_TRUE(w.publish(obs, {}, {}, &diag));
+    // Best effort: a sample may be lost, so wait a bounded time for any of them.
+    if (r.reader().wait(0.5) && r.take()) {
+      ++received;
+      ASSERT_EQ(r.sample().size, w.sample().size);
+      EXPECT_EQ(0, std::memcmp(r.sample().bytes.data(), w.sample().bytes.data(), w.sample().size));
+      log::JointStateData js;
+      ASSERT_TRUE(log::decode_joint_state(r.bytes(), js));
+      EXPECT_EQ(js.name_count, 4);
+      EXPECT_EQ(js.name[1], "right_knee");
+      EXPECT_DOUBLE_EQ(js.position[0], 0.1 * i);
+      EXPECT_DOUBLE_EQ(js.effort[3], 4.0 + i);
+    }
+  }
+  EXPECT_EQ(received, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Bus, Transports,
+                         ::testing::Values(Transport::kLoopbackShm, Transport::kLoopback,
+                                           Transport::kShm),
+                         [](const auto& info) { return std::string(name(info.param)); });
+
+TEST(Participant, LoopbackPeerReachesSharedMemoryAndLoopbackDefault) {
+  // A loopback-only participant (what ROS_LOCALHOST_ONLY=1 gives) and the default one match.
+  Participant a(test_config(Transport::kLoopback), "ros_localhost_only");
+  Participant b(test_config(Transport::kLoopbackShm), "stride_default");
+  Writer& w = b.writer("/probe", "stride_msgs::msg::dds_::Observation_", Qos::kReliable, 512);
+  Reader& r = a.reader("/probe", "stride_msgs::msg::dds_::Observation_", Qos::kSensorData, 512);
+  EXPECT_TRUE(w.wait_for_match(10.0));
+  EXPECT_TRUE(r.wait_for_match(10.0));
+}
+
+TEST(Participant, ReliableReaderDoesNotMatchBestEffortWriterAndTimesOut) {
+  const BusConfig c = test_config(Transport::kLoopbackShm);
+  Participant a(c, "a"), b(c, "b");
+  Writer& w = a.writer("/qos", "stride_msgs::msg::dds_::Observation_", Qos::kSensorData, 512);
+  Reader& r = b.reader("/qos", "stride_msgs::msg::dds_::Observation_", Qos::kReliable, 512);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(r.wait_for_match(0.5));
+  EXPECT_FALSE(w.wait_for_match(0.1));
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(waited, 0.55);
+  EXPECT_LT(waited, 3.0);
+}
+
+TEST(Participant, SameTopicWithAnotherTypeIsAnError) {
+  Participant a(test_config(Transport::kShm), "a");
+  a.writer("/x", "stride_msgs::msg::dds_::Observation_", Qos::kReliable, 512);
+  EXPECT_THROW(a.reader("/x", "sensor_msgs::msg::dds_::Imu_", Qos::kReliable, 512), BusError);
+}
+
+TEST(BusBackend, ConnectAndReadTimeOutWithClearErrors) {
+  BusConfig c = test_config(Transport::kLoopbackShm);
+  c.discovery_timeout_s = 0.3;
+  Participant p(c, "lonely_controller");
+  BusBackend backend(p, 1.0);
+  try {
+    backend.connect();
+    FAIL() << "connect() without a robot must time out";
+  } catch (const BusTimeout& e) {
+    EXPECT_NE(std::string(e.what()).find("rt/stride/observation"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("discovery_timeout_s"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(backend.read(), BusTimeout);
+  std::atomic<bool> cancel{true};
+  BusBackend cancelled(p, 1.0, &cancel);
+  EXPECT_THROW(cancelled.read(), BusCancelled);
+}
+
+TEST(BusBackend, LockstepWithAFakeRobot) {
+  const BusConfig c = test_config(Transport::kLoopbackShm);
+  Participant robot(c, "fake_robot"), ctl(c, "controller");
+  TopicWriter obs_w(robot, log::TopicId::kObservation);
+  TopicReader cmd_r(robot, log::TopicId::kJointCommand);
+  BusBackend backend(ctl, 2.5);
+  ASSERT_TRUE(obs_w.writer().wait_for_match(10.0));
+  ASSERT_TRUE(cmd_r.reader().wait_for_match(10.0));
+  backend.connect();
+  for (int k = 0; k < 50; ++k) {
+    Observation obs;
+    obs.time_s = 0.001 * (k + 1);
+    obs.joint_velocity_radps = {0.0, 0.0, 0.0, 1.0 * k};
+    obs.contact_left = k % 2 == 0;
+    ASSERT_TRUE(obs_w.publish(obs, {}, {}, nullptr));
+    const Observation got = backend.read();
+    EXPECT_EQ(got.time_s, obs.time_s);
+    EXPECT_EQ(got.joint_velocity_radps[3], 1.0 * k);
+    EXPECT_EQ(got.contact_left, obs.contact_left);
+    JointCommand cmd;
+    cmd.mode = JointMode::kActive;
+    cmd.q_des_rad = {0.5, 0.0, 0.0, -0.5 * k};
+    backend.write(cmd);
+    ASSERT_TRUE(cmd_r.reader().wait(5.0));
+    ASSERT_TRUE(cmd_r.take());
+    JointCommand back;
+    log::HeaderData h;
+    ASSERT_TRUE(log::decode_joint_command(cmd_r.bytes(), back, &h));
+    EXPECT_EQ(h.stamp.sec, log::to_stamp(obs.time_s).sec);
+    EXPECT_EQ(h.stamp.nanosec, log::to_stamp(obs.time_s).nanosec);  // answers this observation
+    EXPECT_EQ(back.q_des_rad[3], -0.5 * k);
+  }
+  EXPECT_EQ(backend.observations(), 50);
+  backend.stop();
+  ASSERT_TRUE(cmd_r.reader().wait(5.0));
+  ASSERT_TRUE(cmd_r.take());
+  JointCommand damping;
+  ASSERT_TRUE(log::decode_joint_command(cmd_r.bytes(), damping));
+  EXPECT_EQ(damping.mode, JointMode::kDamping);
+  EXPECT_EQ(damping.kd_Nms_per_rad[2], 2.5);
+}
+
+}  // namespace
+}  // namespace stride::bus
