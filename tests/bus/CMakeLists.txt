@@ -44,3 +44,13 @@ add_test(NAME bus_launch_stops_on_sigint
                  $<TARGET_FILE:stride>)
 set_tests_properties(bus_launch_stops_on_sigint PROPERTIES TIMEOUT 60)
 add_dependencies(bus_test stride jointstate_listener)
+
+# --- stride topic list|echo|hz on a live pair; the sim node's reaction to a killed controller ---
+add_test(NAME bus_topic_tools
+         COMMAND ${STRIDE_BUS_ISOLATED} sh ${CMAKE_CURRENT_SOURCE_DIR}/topic_tools_test.sh
+                 $<TARGET_FILE:stride>)
+set_tests_properties(bus_topic_tools PROPERTIES TIMEOUT 60)
+add_test(NAME bus_sim_node_controller_lost
+         COMMAND ${STRIDE_BUS_ISOLATED} sh ${CMAKE_CURRENT_SOURCE_DIR}/controller_lost_test.sh
+                 $<TARGET_FILE:stride>)
+set_tests_properties(bus_sim_node_controller_lost PROPERTIES TIMEOUT 60)
