@@ -16,6 +16,7 @@
 #include "bus/bus_backend.hpp"
 #include "bus/topics.hpp"
 #include "config/config.hpp"
+#include "log/mcap_log.hpp"
 #include "log/ros_messages.hpp"
 #include "runtime/csv_log.hpp"
 #include "runtime/loop.hpp"
@@ -68,11 +69,14 @@ int run_sim_node(const NodeArgs& a) {
   runtime::MetricsAccumulator metrics(
       scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
       1.0 / scenario.controller.rate_hz, scenario.sim.mjcf.gravity_mps2);
+  // The same run folder as `stride sim` writes (runtime::run_simulation).
   std::unique_ptr<runtime::CsvLog> csv;
+  std::unique_ptr<log::McapLog> mcap;
   if (!out_dir.empty()) {
     fs::create_directories(out_dir);
     std::ofstream(out_dir / "config.yaml") << scenario.config.to_yaml();
     csv = std::make_unique<runtime::CsvLog>((out_dir / "cycles.csv").string());
+    mcap = std::make_unique<log::McapLog>((out_dir / "log.mcap").string(), scenario.mcap);
   }
 
   bus::Participant participant(bc, "stride_sim");
@@ -130,6 +134,7 @@ int run_sim_node(const NodeArgs& a) {
     const Diagnostics* diag = backend.diagnostics();
     metrics.add(obs, st, diag);
     if (csv) csv->write(obs, cmd, st, diag);
+    if (mcap) mcap->write(obs, cmd, st, diag);
     standard.write(obs, cmd, st, diag);
     backend.write(cmd);
     ++cycles;
@@ -149,6 +154,7 @@ int run_sim_node(const NodeArgs& a) {
       backend.disturbance_rig().active() ? backend.disturbance_rig().first_start_s() : -1.0);
   if (!out_dir.empty()) {
     csv.reset();
+    mcap->close();  // summary + footer
     std::ofstream(out_dir / "summary.json") << runtime::summary_json(scenario, s);
     std::ofstream(out_dir / "report.md") << runtime::summary_markdown(scenario, s);
   }

@@ -15,6 +15,7 @@ int cmd_node(const std::vector<std::string>& args);
 int cmd_launch(const std::vector<std::string>& args);
 int cmd_topic(const std::vector<std::string>& args);
 int cmd_bench_dds(const std::vector<std::string>& args);
+int cmd_log(const std::vector<std::string>& args);
 
 /// A scenario argument: an existing file, or a name under config/scenarios/ (the working
 /// directory's, then the source tree's). Throws config::ConfigError listing the known names.

@@ -19,7 +19,7 @@ void usage(std::FILE* f) {
       "  sim <scenario.yaml|name> [--duration S] [--seed N] [--out DIR] [--no-log]\n"
       "                           [--set key=value]...\n"
       "        run a scenario headless in MuJoCo; writes DIR/summary.json, DIR/config.yaml,\n"
-      "        DIR/cycles.csv (default DIR: runs/<scenario name>)\n"
+      "        DIR/cycles.csv, DIR/log.mcap (default DIR: runs/<scenario name>)\n"
       "  bench [--json] [--scenario NAME] [--seconds S] [--repetitions N]\n"
       "                           time the controller tick, the closed loop and bare mj_step\n"
       "  sweep <sweep.yaml> [--out DIR] [--jobs N] [--shard I/N] [--no-log] [--dry-run]\n"
@@ -38,6 +38,10 @@ void usage(std::FILE* f) {
       "                           inspect stride's DDS topics without ROS 2\n"
       "  bench dds [--seconds S] [--rate HZ] [--bus FILE] [--set bus.key=value] [--json]\n"
       "                           one-hop DDS latency of the observation (two processes)\n"
+      "  log info <log.mcap>      topics, types, message counts, time range, chunks of a log\n"
+      "  log export-csv <log.mcap> [--topic T]... [--out DIR]\n"
+      "                           one CSV per topic, fields flattened, units in the column\n"
+      "                           names (default DIR: csv/ next to the log)\n"
       "  help                     this text\n"
       "\n"
       "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files),\n"
@@ -68,6 +72,7 @@ int main(int argc, char** argv) {
   if (cmd == "node") return stride::app::cmd_node(args);
   if (cmd == "launch") return stride::app::cmd_launch(args);
   if (cmd == "topic") return stride::app::cmd_topic(args);
+  if (cmd == "log") return stride::app::cmd_log(args);
   std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
   return 2;
 }

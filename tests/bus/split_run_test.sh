@@ -1,7 +1,7 @@
 #!/bin/sh
 # (b) The split run (sim node + controller node under stride launch) walks and matches the
 # in-process `stride sim` of the same scenario: summary metrics within 1e-9 (relative), and in
-# fact the per-cycle CSV is byte-identical (both loops are lockstep on the same doubles).
+# fact cycles.csv and log.mcap are byte-identical (both loops are lockstep on the same doubles).
 # usage: split_run_test.sh <stride> <duration_s>   (inside isolated.sh)
 set -eu
 STRIDE=$1
@@ -50,3 +50,5 @@ print(f"split == in-process: {split['steps']} steps, v = {split['mean_velocity_m
 PY
 cmp split/cycles.csv inproc/cycles.csv
 echo "cycles.csv byte-identical ($(wc -l < split/cycles.csv) lines)"
+cmp split/log.mcap inproc/log.mcap
+echo "log.mcap byte-identical ($(wc -c < split/log.mcap) bytes)"
