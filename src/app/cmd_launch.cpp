@@ -1,6 +1,7 @@
 // stride launch <file.yaml>: starts a set of stride commands as child processes, forwards Ctrl-C
 // and SIGTERM to them, stops the rest when one fails, and fails if any child failed.
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -37,6 +38,8 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
   argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
+    // If launch itself dies (even by SIGKILL), the node is asked to stop like on Ctrl-C.
+    prctl(PR_SET_PDEATHSIG, SIGINT);
     // The child starts with default signal handling (the parent's handler does not survive exec).
     execv(exe.c_str(), argv.data());
     std::fprintf(stderr, "stride launch: cannot execute %s: %s\n", exe.c_str(),

@@ -54,3 +54,7 @@ add_test(NAME bus_sim_node_controller_lost
          COMMAND ${STRIDE_BUS_ISOLATED} sh ${CMAKE_CURRENT_SOURCE_DIR}/controller_lost_test.sh
                  $<TARGET_FILE:stride>)
 set_tests_properties(bus_sim_node_controller_lost PROPERTIES TIMEOUT 60)
+add_test(NAME bus_launch_fails_when_a_node_fails
+         COMMAND ${STRIDE_BUS_ISOLATED} sh ${CMAKE_CURRENT_SOURCE_DIR}/launch_failure_test.sh
+                 $<TARGET_FILE:stride>)
+set_tests_properties(bus_launch_fails_when_a_node_fails PROPERTIES TIMEOUT 60)
