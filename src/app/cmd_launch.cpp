@@ -139,7 +139,12 @@ int cmd_launch(const std::vector<std::string>& args) {
       if (r == c.pid) {
         c.running = false;
         c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        std::fprintf(stderr, "[launch] %s: exited with %d\n", c.name.c_str(), c.exit_code);
+        // A node that had not yet installed its Ctrl-C handler dies of the SIGINT we sent: that
+        // is the stop we asked for, not a failure.
+        const bool stopped_early = stopping && WIFSIGNALED(status) && WTERMSIG(status) == SIGINT;
+        std::fprintf(stderr, "[launch] %s: exited with %d%s\n", c.name.c_str(), c.exit_code,
+                     stopped_early ? " (stopped before it was up)" : "");
+        if (stopped_early) c.exit_code = 0;
         if (c.exit_code != 0) stop_all((c.name + " failed").c_str());
       } else {
         any = true;

@@ -172,6 +172,11 @@ int run_sim_node(const NodeArgs& a) {
 }
 
 int run_controller_node(const NodeArgs& a) {
+  if (!a.out_dir.empty() || a.real_time || !a.log) {
+    throw config::ConfigError(
+        "--out, --no-log and --real-time belong to the sim node (it writes the run folder and "
+        "sets the pace)");
+  }
   const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(a.scenario), a.sets);
   const bus::BusConfig bc = node_bus_config(a);
   control::WalkingController controller(scenario.robot, scenario.controller);

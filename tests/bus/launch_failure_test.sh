@@ -25,7 +25,7 @@ cat fail.log
 [ $CODE -eq 2 ] || { echo "launch exited $CODE, expected the controller's 2"; exit 1; }
 grep -q "no_such_scenario: no such scenario" fail.log
 grep -q "controller failed: stopping all nodes" fail.log
-grep -q "sim: exited with 0" fail.log
+grep -Eq "sim: exited with (0|130 \(stopped before it was up\))" fail.log
 cat > bad.yaml <<YAML
 launch:
   name: bad
