@@ -3,7 +3,7 @@
 // No stride header or library is used, so it sees stride exactly as a ROS 2 node would.
 //
 //   jointstate_listener receive <out.csv> <min_messages> <timeout_s>
-//       subscribes to rt/joint_states (UDP on 127.0.0.1, unicast peers, like ROS_LOCALHOST_ONLY)
+//       subscribes to rt/joint_states (UDP on 127.0.0.1 only, like ROS_LOCALHOST_ONLY=1)
 //       and writes one row per message; exits 0 once min_messages arrived and the topic went
 //       quiet for 1 s, 1 on timeout.
 //   jointstate_listener compare <received.csv> <cycles.csv>
@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -42,8 +43,13 @@ int receive(const std::string& out_path, long min_messages, double timeout_s) {
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.push_back("127.0.0.1");
   qos.transport().user_transports.push_back(udp);
-  // Unicast discovery to the first participant ports of domain 0: 7400 + 10 + 2 * id.
-  for (int id = 0; id < 10; ++id) {
+  // As rmw_fastrtps does with ROS_LOCALHOST_ONLY=1: UDP on loopback only, no initial peers (its
+  // own announcements go to the default multicast 239.255.0.1:7400; stride's unicast
+  // announcements to the loopback participant ports reach it). With STRIDE_TEST_PEERS=1 it also
+  // announces itself by unicast to the first participant ports of domain 0 (7410 + 2 * id).
+  const char* peers = std::getenv("STRIDE_TEST_PEERS");
+  const int n_peers = peers != nullptr && std::string(peers) == "1" ? 10 : 0;
+  for (int id = 0; id < n_peers; ++id) {
     Locator_t loc;
     IPLocator::setIPv4(loc, 127, 0, 0, 1);
     loc.port = static_cast<std::uint32_t>(7410 + 2 * id);
