@@ -58,3 +58,7 @@ add_test(NAME bus_launch_fails_when_a_node_fails
          COMMAND ${STRIDE_BUS_ISOLATED} sh ${CMAKE_CURRENT_SOURCE_DIR}/launch_failure_test.sh
                  $<TARGET_FILE:stride>)
 set_tests_properties(bus_launch_fails_when_a_node_fails PROPERTIES TIMEOUT 60)
+add_test(NAME bus_bench_dds_smoke
+         COMMAND ${STRIDE_BUS_ISOLATED} sh ${CMAKE_CURRENT_SOURCE_DIR}/bench_dds_smoke_test.sh
+                 $<TARGET_FILE:stride>)
+set_tests_properties(bus_bench_dds_smoke PROPERTIES TIMEOUT 60)
