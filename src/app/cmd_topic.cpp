@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <set>
@@ -288,9 +289,9 @@ int cmd_topic(const std::vector<std::string>& args) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
     long n = 0;
-    std::vector<double> periods;
+    std::deque<double> periods;  // the last kHzWindow periods, as ros2 topic hz
+    constexpr std::size_t kHzWindow = 10000;
     double last_t = -1.0, last_report = 0.0;
-    long window_n = 0;
     while (!stop_requested().load() && (t.seconds < 0 || elapsed() < t.seconds) &&
            (t.count < 0 || n < t.count)) {
       if (!r.wait(0.2, &stop_requested())) continue;
@@ -305,8 +306,8 @@ int cmd_topic(const std::vector<std::string>& args) {
           std::fflush(stdout);
         } else {
           if (last_t >= 0.0) periods.push_back(now - last_t);
+          if (periods.size() > kHzWindow) periods.pop_front();
           last_t = now;
-          ++window_n;
         }
       }
       if (t.verb == "hz" && elapsed() - last_report >= 1.0 && periods.size() > 1) {
@@ -320,7 +321,6 @@ int cmd_topic(const std::vector<std::string>& args) {
                     periods.size() + 1);
         std::fflush(stdout);
         last_report = elapsed();
-        (void)window_n;
       }
     }
     return 0;
