@@ -16,6 +16,9 @@ bus:
   # Needs no multicast, so discovery also works on a host with no network at all.
   initial_peers: [127.0.0.1]
   max_peer_participants: 10
+  # Period of the participant announcements (Fast-DDS default 3 s). A participant that missed the
+  # first burst of announcements is found at the next one: shorter is faster to (re)discover.
+  announcement_period_s: 1.0
   # Give up when the peer's readers/writers have not matched within this time.
   discovery_timeout_s: 15
   # Controller node: longest wait for the next observation before it gives up.

@@ -101,6 +101,10 @@ int run_sim_node(const NodeArgs& a) {
   }
 
   const auto t0 = std::chrono::steady_clock::now();
+  // --real-time: cycle k is due at pace_origin + t_k. After a stall longer than kMaxLag the
+  // origin moves instead of the cycles catching up at full speed, so watchers never see bursts.
+  auto pace_origin = t0;
+  constexpr auto kMaxLag = std::chrono::milliseconds(20);
   long cycles = 0;
   double fell_at_s = -1.0;
   bool link_lost = false, cancelled = false;
@@ -143,7 +147,17 @@ int run_sim_node(const NodeArgs& a) {
     obs = backend.read();
     // Lockstep runs as fast as the two processes allow; --real-time holds each observation until
     // its time on the wall clock (for people and tools watching the topics live).
-    if (a.real_time) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(obs.time_s));
+    if (a.real_time) {
+      const auto due =
+          pace_origin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(obs.time_s));
+      const auto now = std::chrono::steady_clock::now();
+      if (now > due + kMaxLag) {
+        pace_origin += now - due;  // fell behind (CPU stall): carry on from now, no burst
+      } else {
+        std::this_thread::sleep_until(due);
+      }
+    }
     obs_writer.publish(obs, cmd, st, nullptr);
   }
   // The last observation tells the controller the run is over: make sure it arrived.

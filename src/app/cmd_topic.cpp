@@ -281,8 +281,11 @@ int cmd_topic(const std::vector<std::string>& args) {
     const std::string type = topic_type(t.topic, disc, bc.discovery_timeout_s);
     const log::MessageTypeInfo* info = log::find_message_type(type);
     // Best effort matches both reliable and best-effort writers.
-    bus::Reader& r = participant.reader(t.topic, type, bus::Qos::kSensorData,
-                                        static_cast<std::uint32_t>(log::kMaxMessageBytes));
+    // A deep local queue: a busy terminal must not turn into "lost" messages in hz.
+    constexpr int kToolDepth = 1000;
+    bus::Reader& r =
+        participant.reader(t.topic, type, bus::Qos::kSensorData,
+                           static_cast<std::uint32_t>(log::kMaxMessageBytes), kToolDepth);
     bus::CdrSample sample(log::kMaxMessageBytes);
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] {

@@ -83,6 +83,8 @@ BusConfig parse_bus_config(const config::Section& bus, const char* env_domain,
   }
   for (const auto& s : bus.strings("initial_peers")) c.initial_peers.push_back(parse_peer(bus, s));
   c.max_peer_participants = bus.integer("max_peer_participants", 1, 120);
+  // Below the 20 s lease: a peer that misses several announcements must not be dropped.
+  c.announcement_period_s = bus.number("announcement_period_s", 0.1, 10.0);
   c.discovery_timeout_s = bus.number("discovery_timeout_s", 0.1, 3600.0);
   c.observation_timeout_s = bus.number("observation_timeout_s", 0.01, 3600.0);
   c.command_timeout_s = bus.number("command_timeout_s", 0.01, 3600.0);

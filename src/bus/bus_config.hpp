@@ -32,6 +32,7 @@ struct BusConfig {
   std::vector<std::string> udp_interfaces;
   std::vector<Peer> initial_peers;
   int max_peer_participants = 10;
+  double announcement_period_s = 1.0;
   double discovery_timeout_s = 15.0;
   double observation_timeout_s = 2.0;
   double command_timeout_s = 2.0;

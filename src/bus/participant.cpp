@@ -183,6 +183,8 @@ Participant::Participant(const BusConfig& config, const std::string& node_name,
     qos.transport().user_transports.push_back(
         std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   }
+  qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+      duration(config.announcement_period_s);
   if (on_discovery) listener_ = std::make_unique<DiscoveryListener>(std::move(on_discovery));
   auto* factory = dds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos,
@@ -252,12 +254,12 @@ Writer& Participant::writer(std::string_view ros_topic, std::string_view dds_typ
 }
 
 Reader& Participant::reader(std::string_view ros_topic, std::string_view dds_type, Qos q,
-                            std::uint32_t max_bytes) {
-  return reader_dds(dds_topic_name(ros_topic), std::string(dds_type), q, max_bytes);
+                            std::uint32_t max_bytes, int depth) {
+  return reader_dds(dds_topic_name(ros_topic), std::string(dds_type), q, max_bytes, depth);
 }
 
 Reader& Participant::reader_dds(const std::string& name, const std::string& dds_type, Qos q,
-                                std::uint32_t max_bytes) {
+                                std::uint32_t max_bytes, int depth) {
   dds::Topic* t = topic(name, dds_type, max_bytes);
   dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
   rq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
@@ -269,6 +271,7 @@ Reader& Participant::reader_dds(const std::string& name, const std::string& dds_
     rq.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
     rq.history().depth = config_.lockstep_depth;
   }
+  if (depth > 0) rq.history().depth = depth;
   rq.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   auto r = std::make_unique<Reader>();
   r->reader_ = subscriber_->create_datareader(t, rq);

@@ -109,11 +109,12 @@ class Participant {
   /// message. Owned by the participant. Throws BusError.
   Writer& writer(std::string_view ros_topic, std::string_view dds_type, Qos qos,
                  std::uint32_t max_bytes);
+  /// `depth` > 0 overrides the profile's history depth (a tool that must not drop locally).
   Reader& reader(std::string_view ros_topic, std::string_view dds_type, Qos qos,
-                 std::uint32_t max_bytes);
+                 std::uint32_t max_bytes, int depth = 0);
   /// Same with a DDS topic name as discovered ("rt/joint_states"), for tools.
   Reader& reader_dds(const std::string& dds_topic, const std::string& dds_type, Qos qos,
-                     std::uint32_t max_bytes);
+                     std::uint32_t max_bytes, int depth = 0);
 
   const BusConfig& config() const { return config_; }
 

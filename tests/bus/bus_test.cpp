@@ -30,7 +30,8 @@ BusConfig parse(const std::string& yaml, const char* env = nullptr, bool domain_
 std::string base(const std::string& transport, const std::string& extra = "") {
   return "bus:\n  domain_id: 3\n  transport: " + transport +
          "\n  udp_interfaces: []\n  initial_peers: [127.0.0.1]\n  max_peer_participants: 4\n"
-         "  discovery_timeout_s: 5\n  observation_timeout_s: 1\n  command_timeout_s: 1\n"
+         "  announcement_period_s: 1\n  discovery_timeout_s: 5\n  observation_timeout_s: 1\n  "
+         "command_timeout_s: 1\n"
          "  sensor_depth: 5\n  lockstep_depth: 10\n" +
          extra;
 }
