@@ -245,7 +245,11 @@ bool run_lockstep(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long
 bool run_one_hop(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long& expected_out,
                  std::uint32_t& bytes) {
   bus::Participant p(bc, "stride_bench_receiver");
-  bus::TopicReader r(p, log::TopicId::kObservation);
+  // The observation's own QoS, except a deep local queue: a receiver descheduled for more than
+  // lockstep_depth periods would otherwise count as loss what is only late.
+  bus::Reader& r = p.reader(log::kTopics[0].name, bus::dds_type(log::TopicId::kObservation),
+                            bus::Qos::kReliable, log::kMaxMessageBytes, 10000);
+  bus::CdrSample sample(log::kMaxMessageBytes);
   const pid_t child = spawn_role("sender", b);
   const long expected = static_cast<long>(b.seconds * b.rate_hz);
   std::vector<double> lat_us;
@@ -255,9 +259,11 @@ bool run_one_hop(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long&
   int child_status = 0;
   double idle_since = monotonic_s();
   while (static_cast<long>(lat_us.size()) < expected && !stop_requested().load()) {
-    if (r.reader().wait(0.1, &stop_requested())) {
-      while (r.take()) {
-        if (!log::decode_observation(r.bytes(), obs) || obs.time_s < 0.0) continue;
+    if (r.wait(0.1, &stop_requested())) {
+      while (r.take(sample)) {
+        if (!log::decode_observation({sample.bytes.data(), sample.size}, obs) || obs.time_s < 0.0) {
+          continue;
+        }
         lat_us.push_back(1e6 * (monotonic_s() - obs.time_s));
       }
       idle_since = monotonic_s();
@@ -271,7 +277,7 @@ bool run_one_hop(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long&
   }
   if (!child_done) waitpid(child, &child_status, 0);
   expected_out = expected;
-  bytes = r.sample().size;
+  bytes = sample.size;
   if (lat_us.empty()) {
     std::fprintf(stderr, "stride bench dds: no observation arrived (sender exit status %d)\n",
                  WIFEXITED(child_status) ? WEXITSTATUS(child_status) : -1);
