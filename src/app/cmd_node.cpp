@@ -110,55 +110,61 @@ int run_sim_node(const NodeArgs& a) {
   bool link_lost = false, cancelled = false;
   JointCommand cmd;
   ControllerState st;
-  Observation obs = backend.read();
-  obs_writer.publish(obs, cmd, st, nullptr);
-  while (obs.time_s < scenario.duration_s - 1e-9) {
-    const log::Stamp stamp = log::to_stamp(obs.time_s);
-    const double timeout = cycles == 0 ? dt : bc.command_timeout_s;
-    WaitResult w = wait_stamped(cmd_reader, stamp, timeout, [&](auto bytes, auto* h) {
-      return log::decode_joint_command(bytes, cmd, h);
-    });
-    if (w == WaitResult::kOk) {
-      w = wait_stamped(state_reader, stamp, timeout, [&](auto bytes, auto* h) {
-        return log::decode_walking_state(bytes, st, h);
-      });
-    }
-    if (w != WaitResult::kOk) {
-      backend.stop();
-      cancelled = w == WaitResult::kCancelled;
-      link_lost = !cancelled;
-      if (link_lost) {
-        std::fprintf(stderr,
-                     "stride node sim: no joint command and walking state for t = %.4f s within "
-                     "%.2f s (bus.command_timeout_s): motors to damping, run ends\n",
-                     obs.time_s, timeout);
-      }
-      break;
-    }
-    const Diagnostics* diag = backend.diagnostics();
-    metrics.add(obs, st, diag);
-    if (csv) csv->write(obs, cmd, st, diag);
-    if (mcap) mcap->write(obs, cmd, st, diag);
-    standard.write(obs, cmd, st, diag);
-    backend.write(cmd);
-    ++cycles;
-    if (st.walk_state == WalkState::kFallen && fell_at_s < 0.0) fell_at_s = obs.time_s;
-    if (fell_at_s >= 0.0 && obs.time_s - fell_at_s >= runtime::LoopOptions{}.after_fall_s) break;
-    obs = backend.read();
-    // Lockstep runs as fast as the two processes allow; --real-time holds each observation until
-    // its time on the wall clock (for people and tools watching the topics live).
-    if (a.real_time) {
-      const auto due =
-          pace_origin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(obs.time_s));
-      const auto now = std::chrono::steady_clock::now();
-      if (now > due + kMaxLag) {
-        pace_origin += now - due;  // fell behind (CPU stall): carry on from now, no burst
-      } else {
-        std::this_thread::sleep_until(due);
-      }
-    }
+  // As runtime::run_lockstep: any exception puts the motors into their safe state first.
+  try {
+    Observation obs = backend.read();
     obs_writer.publish(obs, cmd, st, nullptr);
+    while (obs.time_s < scenario.duration_s - 1e-9) {
+      const log::Stamp stamp = log::to_stamp(obs.time_s);
+      const double timeout = cycles == 0 ? dt : bc.command_timeout_s;
+      WaitResult w = wait_stamped(cmd_reader, stamp, timeout, [&](auto bytes, auto* h) {
+        return log::decode_joint_command(bytes, cmd, h);
+      });
+      if (w == WaitResult::kOk) {
+        w = wait_stamped(state_reader, stamp, timeout, [&](auto bytes, auto* h) {
+          return log::decode_walking_state(bytes, st, h);
+        });
+      }
+      if (w != WaitResult::kOk) {
+        backend.stop();
+        cancelled = w == WaitResult::kCancelled;
+        link_lost = !cancelled;
+        if (link_lost) {
+          std::fprintf(stderr,
+                       "stride node sim: no joint command and walking state for t = %.4f s within "
+                       "%.2f s (bus.command_timeout_s): motors to damping, run ends\n",
+                       obs.time_s, timeout);
+        }
+        break;
+      }
+      const Diagnostics* diag = backend.diagnostics();
+      metrics.add(obs, st, diag);
+      if (csv) csv->write(obs, cmd, st, diag);
+      if (mcap) mcap->write(obs, cmd, st, diag);
+      standard.write(obs, cmd, st, diag);
+      backend.write(cmd);
+      ++cycles;
+      if (st.walk_state == WalkState::kFallen && fell_at_s < 0.0) fell_at_s = obs.time_s;
+      if (fell_at_s >= 0.0 && obs.time_s - fell_at_s >= runtime::LoopOptions{}.after_fall_s) break;
+      obs = backend.read();
+      // Lockstep runs as fast as the two processes allow; --real-time holds each observation until
+      // its time on the wall clock (for people and tools watching the topics live).
+      if (a.real_time) {
+        const auto due =
+            pace_origin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(obs.time_s));
+        const auto now = std::chrono::steady_clock::now();
+        if (now > due + kMaxLag) {
+          pace_origin += now - due;  // fell behind (CPU stall): carry on from now, no burst
+        } else {
+          std::this_thread::sleep_until(due);
+        }
+      }
+      obs_writer.publish(obs, cmd, st, nullptr);
+    }
+  } catch (...) {
+    backend.stop();
+    throw;
   }
   // The last observation tells the controller the run is over: make sure it arrived.
   obs_writer.writer().wait_for_acknowledgments(1.0);
