@@ -138,6 +138,8 @@ TEST(Topics, NamesAndTypesAreRos2s) {
 BusConfig test_config(Transport t) {
   BusConfig c = load_bus_config(kDefault, {{"bus.domain_id", "7"}});
   c.transport = t;
+  // The "real network" transport, exercised on the loopback address (the tests have no other).
+  if (t == Transport::kUdp) c.udp_interfaces = {"127.0.0.1"};
   c.discovery_timeout_s = 10.0;
   return c;
 }
@@ -177,7 +179,7 @@ TEST_P(Transports, JointStatesArriveByteForByte) {
 
 INSTANTIATE_TEST_SUITE_P(Bus, Transports,
                          ::testing::Values(Transport::kLoopbackShm, Transport::kLoopback,
-                                           Transport::kShm),
+                                           Transport::kShm, Transport::kUdp),
                          [](const auto& info) { return std::string(name(info.param)); });
 
 TEST(Participant, LoopbackPeerReachesSharedMemoryAndLoopbackDefault) {
@@ -202,6 +204,16 @@ TEST(Participant, ReliableReaderDoesNotMatchBestEffortWriterAndTimesOut) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GE(waited, 0.55);
   EXPECT_LT(waited, 3.0);
+}
+
+TEST(Participant, DifferentDomainsDoNotMatch) {
+  BusConfig other = test_config(Transport::kLoopbackShm);
+  other.domain_id = 8;
+  Participant a(test_config(Transport::kLoopbackShm), "domain7"), b(other, "domain8");
+  Writer& w = a.writer("/d", "stride_msgs::msg::dds_::Observation_", Qos::kReliable, 512);
+  Reader& r = b.reader("/d", "stride_msgs::msg::dds_::Observation_", Qos::kReliable, 512);
+  EXPECT_FALSE(w.wait_for_match(1.5));
+  EXPECT_EQ(r.matched(), 0);
 }
 
 TEST(Participant, SameTopicWithAnotherTypeIsAnError) {
