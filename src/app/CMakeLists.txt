@@ -5,6 +5,10 @@ target_link_libraries(stride PRIVATE stride_runtime)
 # stride view / stride render / stride sim --video (src/render)
 target_sources(stride PRIVATE cmd_view.cpp cmd_render.cpp video_command.cpp)
 target_link_libraries(stride PRIVATE stride_viewer stride_render)
+# DDS nodes and tools (src/bus)
+target_sources(stride PRIVATE node_support.cpp cmd_node.cpp cmd_launch.cpp cmd_topic.cpp
+                              cmd_bench_dds.cpp)
+target_link_libraries(stride PRIVATE stride_bus)
 target_compile_definitions(stride PRIVATE STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}"
                                           STRIDE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 # The tool lands at the top of the build tree: build/release/stride
