@@ -1,0 +1,8 @@
+# Host-side hardware tests, no devices needed: ptys with a fake Arduino (the firmware's own logic
+# on a host thread), a register-level fake ICM-20948, a fake GPIO line source.
+add_library(stride_hw_fakes STATIC fake_arduino.cpp)
+target_link_libraries(stride_hw_fakes PUBLIC stride_protocol stride_servo util)
+target_include_directories(stride_hw_fakes PUBLIC ${CMAKE_SOURCE_DIR}/firmware
+                           ${CMAKE_CURRENT_SOURCE_DIR})
+
+stride_add_test(hw_serial_test SOURCES serial_link_test.cpp LIBS stride_hw stride_hw_fakes util)
