@@ -251,6 +251,7 @@ LinkStats ProtocolClient::stats() const noexcept {
   LinkStats s = stats_;
   s.corrupt = static_cast<long>(protocol::rejected_total(folded_) +
                                 protocol::rejected_total(decoder_.stats));
+  s.bad_version = static_cast<long>(folded_.bad_version + decoder_.stats.bad_version);
   return s;
 }
 

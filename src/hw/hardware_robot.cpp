@@ -1,0 +1,453 @@
+#include "hw/hardware_robot.hpp"
+
+#include <time.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+#include "protocol/convert.h"
+
+namespace stride::hw {
+
+namespace {
+
+void sleep_s(double s) {
+  timespec ts{static_cast<time_t>(s), static_cast<long>((s - std::floor(s)) * 1e9)};
+  nanosleep(&ts, nullptr);
+}
+
+int us(double s) { return static_cast<int>(s * 1e6); }
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
+DeviceFactory DeviceFactory::linux_devices() {
+  DeviceFactory f;
+  f.i2c = [](const std::string& path) -> std::unique_ptr<I2cBus> {
+    return std::make_unique<LinuxI2cBus>(path);
+  };
+  f.gpio = [](const GpioLineOptions& o) { return open_gpiod_line(o); };
+  return f;
+}
+
+Sensors open_sensors(const HwParams& hw, const DeviceFactory& factory) {
+  Sensors s;
+  try {
+    s.i2c = factory.i2c(hw.i2c_bus);
+  } catch (const std::exception& e) {
+    s.i2c_error = e.what();
+  }
+  auto open_imu = [&](const ImuConfig& cfg, std::unique_ptr<Icm20948>& out, std::string& err) {
+    if (!s.i2c) {
+      err = s.i2c_error;
+      return;
+    }
+    try {
+      auto imu = std::make_unique<Icm20948>(*s.i2c, cfg);
+      imu->init();
+      out = std::move(imu);
+    } catch (const std::exception& e) {
+      err = e.what();
+    }
+  };
+  open_imu(hw.pelvis_imu, s.pelvis_imu, s.pelvis_error);
+  open_imu(hw.boom_imu, s.boom_imu, s.boom_error);
+  auto open_line = [&](const GpioLineOptions& o, std::unique_ptr<GpioInput>& out,
+                       std::string& err) {
+    try {
+      out = factory.gpio(o);
+    } catch (const std::exception& e) {
+      err = e.what();
+    }
+  };
+  open_line(hw.right_foot, s.right_foot, s.right_error);
+  open_line(hw.left_foot, s.left_foot, s.left_error);
+  return s;
+}
+
+std::string describe_status(std::uint16_t st) {
+  using namespace protocol;
+  std::string out;
+  auto add = [&](bool on, const char* w) {
+    if (!on) return;
+    if (!out.empty()) out += ' ';
+    out += w;
+  };
+  add(st & kStatusArmed, "armed");
+  add(st & kStatusConfigured, "configured");
+  add(st & kStatusZeroed, "zeroed");
+  add(st & kStatusFaultLatched, "FAULT");
+  add(st & kStatusWatchdog, "watchdog");
+  add(st & kStatusInvalidCommand, "invalid-command");
+  add(st & kStatusPositionLimit, "position-limit");
+  add(st & kStatusBusUndervoltage, "undervoltage");
+  add(st & kStatusLoopOverrun, "loop-overrun");
+  add(st & kStatusConfigRejected, "config-rejected");
+  add(st & kStatusRxOverflow, "rx-overflow");
+  return out.empty() ? "disarmed, not configured, not zeroed" : out;
+}
+
+void connect_firmware(const HwParams& hw, SerialPort& port, ProtocolClient& client) {
+  port.open(hw.serial);
+  client.send_delimiter();
+  if (client.wait_telemetry(us(hw.first_telemetry_timeout_s))) return;
+  const LinkStats s = client.stats();
+  std::string why;
+  if (s.bad_version > 0) {
+    why = "the firmware speaks another protocol version (" + std::to_string(s.bad_version) +
+          " frames rejected); flash the firmware of this checkout (docs/firmware.md)";
+  } else if (s.corrupt > 0) {
+    why = std::to_string(s.corrupt) +
+          " corrupt frames, none valid: wrong baud (hw.serial.baud " +
+          std::to_string(hw.serial.baud) + ") or not the stride firmware";
+  } else {
+    why = "nothing received: is the motor-controller firmware flashed (docs/firmware.md)?";
+  }
+  port.close();
+  throw DeviceError(hw.serial.device + ": no telemetry within " +
+                    fmt("%.1f s", hw.first_telemetry_timeout_s) + ": " + why);
+}
+
+HardwareRobot::HardwareRobot(const HwParams& hw, const model::RobotDescription& robot,
+                             const HardwareOptions& options, Sensors sensors)
+    : hw_(hw),
+      robot_(robot),
+      options_(options),
+      sensors_(std::move(sensors)),
+      client_(port_),
+      pacer_(1.0 / options.rate_hz),
+      pitch_filter_(hw.pitch_filter),
+      boom_speed_(robot.boom.radius_m, hw.boom_speed_sign, hw.boom_speed_lowpass_hz),
+      right_debounce_(robot.sensors.contact_debounce_s),
+      left_debounce_(robot.sensors.contact_debounce_s) {
+  counts_per_rad_ = robot.sensors.encoder_counts_per_rev / (2.0 * std::numbers::pi);
+}
+
+HardwareRobot::~HardwareRobot() {
+  if (armed_) stop();
+}
+
+void HardwareRobot::latch_fault(const std::string& why) noexcept {
+  if (fault_.empty()) fault_ = why;
+}
+
+JointCommand HardwareRobot::stop_command() const {
+  JointCommand c;
+  c.mode = options_.dry_run ? JointMode::kDisabled : JointMode::kDamping;
+  c.kd_Nms_per_rad.fill(hw_.stop_damping_kd_Nms_per_rad);
+  return c;
+}
+
+void HardwareRobot::start(const Calibration& calibration) {
+  using namespace protocol;
+  connect_firmware(hw_, port_, client_);
+  const int ack_us = us(hw_.ack_timeout_s);
+  auto acked = [&](const char* what) {
+    const std::uint16_t seq = client_.last_sent_seq();
+    if (!client_.wait_ack(seq, ack_us)) {
+      throw DeviceError(hw_.serial.device + ": the firmware did not acknowledge " + what +
+                        " within " + fmt("%.3f s", hw_.ack_timeout_s));
+    }
+  };
+  // A previous session may have left it armed (its watchdog has latched a fault since): a Config
+  // is refused while armed.
+  client_.send_disarm();
+  acked("Disarm");
+  if (!client_.send_config(firmware_config(hw_, robot_))) {
+    throw DeviceError(hw_.serial.device + ": the Config message could not be sent");
+  }
+  acked("Config");
+  const std::uint16_t st = client_.telemetry().status;
+  if ((st & kStatusConfigRejected) || !(st & kStatusConfigured)) {
+    throw DeviceError(hw_.serial.device +
+                      ": the firmware rejected the Config (motor constants or joint limits of the "
+                      "robot description, or hw.firmware values, outside its checks); status: " +
+                      describe_status(st));
+  }
+  // Encoder zero: the firmware's own (from the last SetZero) and the host's copy of its offsets.
+  const bool zeroed = (st & kStatusZeroed) != 0;
+  if (zeroed && calibration.has_encoders) {
+    offsets_ = calibration.encoder_offset_counts;
+  } else if (options_.dry_run) {
+    const TelemetryMsg& t = client_.telemetry();
+    for (int j = 0; j < 4; ++j) {
+      const bool inv = (hw_.encoder_invert_mask >> j) & 1u;
+      offsets_[j] = inv ? -t.encoder_counts[j] : t.encoder_counts[j];
+    }
+    notes_.push_back(std::string("stand-in: encoders ") +
+                     (zeroed ? "zeroed but no calibration file (" + hw_.calibration_file + ")"
+                             : "not zeroed since the firmware's reset") +
+                     ": joint angles read 0 at the start pose (dry-run only)");
+  } else {
+    throw DeviceError(
+        zeroed ? "no encoder calibration in " + hw_.calibration_file +
+                     ": hold the robot in the calibration pose and run `stride hw calibrate`"
+               : hw_.serial.device +
+                     ": encoders not zeroed since the firmware's last reset: hold the robot in "
+                     "the calibration pose and run `stride hw calibrate`");
+  }
+  // Sensors: absent ones are an error unless dry-run, where they get a stand-in.
+  auto need = [&](bool present, const std::string& what, const std::string& err,
+                  const std::string& stand_in) {
+    if (present) return;
+    if (!options_.dry_run) throw DeviceError(what + ": " + err);
+    notes_.push_back("stand-in: " + what + " absent (" + err + ") -> " + stand_in);
+  };
+  need(sensors_.pelvis_imu != nullptr, "pelvis IMU", sensors_.pelvis_error,
+       "pitch 0, pitch rate 0, accel (0, 0, g)");
+  need(sensors_.boom_imu != nullptr, "boom IMU", sensors_.boom_error, "forward speed 0");
+  need(sensors_.right_foot != nullptr, "right foot switch", sensors_.right_error,
+       "never in contact");
+  need(sensors_.left_foot != nullptr, "left foot switch", sensors_.left_error,
+       "never in contact");
+  auto calibrate = [&](Icm20948* imu, bool has_saved, const std::array<double, 3>& saved) {
+    if (imu == nullptr) return;
+    if (has_saved) imu->set_gyro_bias(saved);
+    if (hw_.gyro_calibration_s <= 0.0) return;
+    const double period = 0.005;
+    const int n = std::max(1, static_cast<int>(hw_.gyro_calibration_s / period));
+    try {
+      imu->calibrate_gyro_bias(n, period, hw_.gyro_max_std_radps);
+    } catch (const DeviceError&) {
+      throw;
+    } catch (const std::exception& e) {
+      notes_.push_back(std::string(e.what()) +
+                       (has_saved ? "; using the saved bias" : "; no saved bias: bias 0"));
+    }
+  };
+  calibrate(sensors_.pelvis_imu.get(), calibration.has_pelvis_gyro_bias,
+            calibration.pelvis_gyro_bias_radps);
+  calibrate(sensors_.boom_imu.get(), calibration.has_boom_gyro_bias,
+            calibration.boom_gyro_bias_radps);
+  if (!options_.dry_run) {
+    client_.send_arm();
+    acked("Arm");
+    if (!(client_.telemetry().status & kStatusArmed)) {
+      throw DeviceError(hw_.serial.device + ": the firmware refused to arm; status: " +
+                        describe_status(client_.telemetry().status));
+    }
+    armed_ = true;
+    // The watchdog runs from here: the first command must follow within its timeout.
+    client_.send_joint_command(stop_command());
+  }
+  last_telemetry_count_ = client_.telemetry_count();
+  client_.reset_stats();
+  started_ = true;
+}
+
+bool HardwareRobot::poll_link(double now_s) noexcept {
+  if (!port_.is_open()) {
+    if (now_s - last_reconnect_try_s_ >= hw_.reconnect_interval_s) {
+      last_reconnect_try_s_ = now_s;
+      if (port_.reconnect()) client_.on_reconnect();
+    }
+    if (!port_.is_open()) return false;
+  }
+  const long jumps_before = client_.stats().seq_jumps;
+  if (client_.poll(0) < 0) {
+    latch_fault("serial link lost: " + port_.last_error());
+    return false;
+  }
+  if (client_.telemetry_count() != last_telemetry_count_) {
+    last_telemetry_count_ = client_.telemetry_count();
+    last_telemetry_s_ = now_s;
+    if (client_.stats().seq_jumps != jumps_before &&
+        !(client_.telemetry().status & protocol::kStatusZeroed)) {
+      latch_fault("the firmware reset (telemetry sequence restarted, encoders no longer zeroed)");
+    }
+  }
+  return true;
+}
+
+void HardwareRobot::read_imus(Observation& obs, double dt_s) noexcept {
+  const double g = hw_.pitch_filter.gravity_mps2;
+  if (Icm20948* imu = sensors_.pelvis_imu.get()) {
+    ImuSample s;
+    if (imu->read(s)) {
+      pelvis_failures_ = 0;
+      if (!pitch_started_) {
+        pitch_filter_.reset(s.accel_mps2);
+        pitch_started_ = true;
+      }
+      obs.pelvis_pitch_rad = pitch_filter_.update(s.accel_mps2, s.gyro_radps[1], dt_s);
+      obs.pelvis_pitch_rate_radps = s.gyro_radps[1];
+      obs.pelvis_accel_mps2 = s.accel_mps2;
+      const double range = imu->config().gyro_range_dps * std::numbers::pi / 180.0;
+      for (double w : s.gyro_radps) {
+        if (std::abs(w) > 0.98 * range) latch_fault(imu->where() + ": gyro saturated");
+      }
+    } else {
+      ++imu_failed_reads_;
+      obs.pelvis_pitch_rad = last_.pelvis_pitch_rad;
+      obs.pelvis_pitch_rate_radps = last_.pelvis_pitch_rate_radps;
+      obs.pelvis_accel_mps2 = last_.pelvis_accel_mps2;
+      if (++pelvis_failures_ >= hw_.imu_max_failed_reads) {
+        latch_fault(imu->where() + ": " + std::to_string(pelvis_failures_) +
+                    " reads failed in a row: " + imu->last_error());
+      }
+    }
+  } else {
+    obs.pelvis_pitch_rad = 0.0;
+    obs.pelvis_pitch_rate_radps = 0.0;
+    obs.pelvis_accel_mps2 = {0.0, 0.0, g};
+  }
+  if (Icm20948* imu = sensors_.boom_imu.get()) {
+    ImuSample s;
+    if (imu->read(s)) {
+      boom_failures_ = 0;
+      obs.boom_forward_speed_mps = boom_speed_.update(s.gyro_radps[2], dt_s);
+    } else {
+      ++imu_failed_reads_;
+      obs.boom_forward_speed_mps = last_.boom_forward_speed_mps;
+      if (++boom_failures_ >= hw_.imu_max_failed_reads) {
+        latch_fault(imu->where() + ": " + std::to_string(boom_failures_) +
+                    " reads failed in a row: " + imu->last_error());
+      }
+    }
+  } else {
+    obs.boom_forward_speed_mps = 0.0;
+  }
+}
+
+void HardwareRobot::read_switches(Observation& obs, double now_s) noexcept {
+  auto one = [&](GpioInput* in, Debouncer& d, bool last) {
+    if (in == nullptr) return false;
+    bool raw = false;
+    if (!in->read(raw)) {
+      latch_fault(in->name() + ": read failed: " + in->last_error());
+      return last;
+    }
+    return d.update(raw, now_s);
+  };
+  obs.contact_right = one(sensors_.right_foot.get(), right_debounce_, last_.contact_right);
+  obs.contact_left = one(sensors_.left_foot.get(), left_debounce_, last_.contact_left);
+}
+
+bool HardwareRobot::plausible(const Observation& obs, std::string& why) const noexcept {
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double q = obs.joint_position_rad[j], qd = obs.joint_velocity_radps[j];
+    const model::Range r = robot_.joint_range(j);
+    const std::string name(kJointNames[j]);
+    if (!std::isfinite(qd)) {
+      why = name + " velocity is NaN (firmware estimator invalid)";
+      return false;
+    }
+    if (!std::isfinite(q) || q < r.min - hw_.joint_range_margin_rad ||
+        q > r.max + hw_.joint_range_margin_rad) {
+      why = name + " angle " + fmt("%.3f rad", q) + " outside its range + margin (zero lost?)";
+      return false;
+    }
+    if (std::abs(qd) > hw_.max_joint_speed_radps) {
+      why = name + " speed " + fmt("%.1f rad/s", qd) + " implausible";
+      return false;
+    }
+  }
+  const double vals[] = {obs.pelvis_pitch_rad, obs.pelvis_pitch_rate_radps,
+                         obs.pelvis_accel_mps2[0], obs.pelvis_accel_mps2[1],
+                         obs.pelvis_accel_mps2[2], obs.boom_forward_speed_mps};
+  for (double v : vals) {
+    if (!std::isfinite(v)) {
+      why = "IMU value is NaN";
+      return false;
+    }
+  }
+  return true;
+}
+
+Observation HardwareRobot::read() {
+  if (!started_) throw std::logic_error("HardwareRobot::read() before start()");
+  if (first_read_) {
+    pacer_.start();
+    first_read_ = false;
+    last_telemetry_s_ = 0.0;
+  } else {
+    pacer_.wait();
+  }
+  const double now = pacer_.elapsed_s();
+  const double dt = pacer_.period_s();
+  Observation obs = last_;
+  obs.time_s = now;
+  if (poll_link(now)) {
+    const protocol::TelemetryMsg& t = client_.telemetry();
+    protocol::TelemetrySi si{};
+    protocol::telemetry_to_si(t, si);
+    for (int j = 0; j < kNumJoints; ++j) {
+      const bool inv = (hw_.encoder_invert_mask >> j) & 1u;
+      const std::int32_t c = (inv ? -si.encoder_counts[j] : si.encoder_counts[j]) - offsets_[j];
+      obs.joint_position_rad[j] = static_cast<double>(c) / counts_per_rad_;
+      obs.joint_velocity_radps[j] = si.velocity_radps[j];
+      diag_.voltage_V[j] = std::isfinite(si.duty[j])
+                               ? si.duty[j] * (std::isfinite(si.bus_voltage_V)
+                                                   ? si.bus_voltage_V
+                                                   : robot_.motor_datasheet.voltage_nominal_V)
+                               : 0.0;
+    }
+    obs.bus_voltage_V = std::isfinite(si.bus_voltage_V) ? si.bus_voltage_V
+                                                        : robot_.motor_datasheet.voltage_nominal_V;
+    if (t.status & protocol::kStatusFaultLatched) {
+      latch_fault("firmware fault latched: " + describe_status(t.status));
+    } else if (armed_ && !(t.status & protocol::kStatusArmed)) {
+      latch_fault("the firmware is no longer armed: " + describe_status(t.status));
+    }
+  }
+  if (now - last_telemetry_s_ > hw_.telemetry_timeout_s) {
+    latch_fault("no telemetry for " + fmt("%.1f ms", (now - last_telemetry_s_) * 1e3) +
+                " (limit " + fmt("%.1f ms", hw_.telemetry_timeout_s * 1e3) + ")");
+  }
+  read_imus(obs, dt);
+  read_switches(obs, now);
+  if (std::string why; !plausible(obs, why)) latch_fault("implausible sensor: " + why);
+  if (interrupt_requested()) latch_fault("interrupted by the operator (Ctrl-C)");
+  obs.link_ok = fault_.empty();
+  diag_.q_rad = obs.joint_position_rad;
+  diag_.qd_radps = obs.joint_velocity_radps;
+  diag_.base_xd_mps = obs.boom_forward_speed_mps;
+  diag_.base_x_m += obs.boom_forward_speed_mps * dt;
+  diag_.pitch_rad = obs.pelvis_pitch_rad;
+  last_ = obs;
+  return obs;
+}
+
+void HardwareRobot::write(const JointCommand& command) {
+  JointCommand c = fault_.empty() ? command : stop_command();
+  if (options_.dry_run) c.mode = JointMode::kDisabled;
+  if (!port_.is_open()) return;
+  const long invalid_before = client_.stats().commands_invalid;
+  if (!client_.send_joint_command(c) && client_.stats().commands_invalid != invalid_before) {
+    latch_fault("the controller produced an invalid command (NaN/inf or negative gain); sent the "
+                "stop command instead");
+    client_.send_joint_command(stop_command());
+  }
+}
+
+void HardwareRobot::stop() noexcept {
+  try {
+    if (!started_) return;
+    const JointCommand c = stop_command();
+    for (int i = 0; i < hw_.stop_cycles; ++i) {
+      if (!port_.is_open() && port_.reconnect()) client_.on_reconnect();
+      if (port_.is_open() && client_.send_joint_command(c)) ++stop_commands_sent_;
+      if (first_read_) {
+        sleep_s(pacer_.period_s());
+      } else {
+        pacer_.wait();
+      }
+      client_.poll(0);
+    }
+    if (armed_) {
+      client_.send_disarm();
+      client_.wait_ack(client_.last_sent_seq(), us(hw_.ack_timeout_s));
+      armed_ = false;
+    }
+  } catch (...) {
+  }
+}
+
+}  // namespace stride::hw

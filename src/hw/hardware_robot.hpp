@@ -1,0 +1,123 @@
+// The real robot as a stride::Backend: one synchronous cycle per control period -- read()
+// sleeps to the period's deadline, drains the firmware's telemetry, reads both IMUs and the foot
+// switches and builds the Observation; write() sends the JointCommand. Anything missing, stale,
+// NaN or implausible latches a fault: link_ok goes false (the controller falls to its safe state)
+// and every later command is replaced by the stop command (damping; disabled in dry-run).
+//
+// Dry-run: the firmware is never armed and every command goes out with mode disabled, so the
+// motors cannot be driven; devices that are absent are replaced by stand-ins (reported), so the
+// whole stack can be exercised against a bare Arduino or the simulated firmware.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/interfaces.hpp"
+#include "hw/estimators.hpp"
+#include "hw/gpio_input.hpp"
+#include "hw/hw_params.hpp"
+#include "hw/i2c_bus.hpp"
+#include "hw/icm20948.hpp"
+#include "hw/protocol_client.hpp"
+#include "hw/realtime.hpp"
+#include "hw/serial_port.hpp"
+#include "model/robot_description.hpp"
+
+namespace stride::hw {
+
+/// How devices are opened (Linux by default; tests substitute fakes).
+struct DeviceFactory {
+  std::function<std::unique_ptr<I2cBus>(const std::string& path)> i2c;
+  std::function<std::unique_ptr<GpioInput>(const GpioLineOptions&)> gpio;
+  static DeviceFactory linux_devices();
+};
+
+/// The sensors that could be opened; null = absent (why in the matching *_error).
+struct Sensors {
+  std::unique_ptr<I2cBus> i2c;
+  std::unique_ptr<Icm20948> pelvis_imu, boom_imu;
+  std::unique_ptr<GpioInput> right_foot, left_foot;
+  std::string i2c_error, pelvis_error, boom_error, right_error, left_error;
+};
+
+/// Opens and initialises every sensor, recording why each absent one is absent. Never throws.
+Sensors open_sensors(const HwParams& hw, const DeviceFactory& factory);
+
+/// Firmware state words for messages: "armed configured zeroed" / "fault(watchdog)".
+std::string describe_status(std::uint16_t status);
+
+/// Opens the serial port and waits for the firmware's first telemetry; throws DeviceError with
+/// the device and the reason (no device, no telemetry: not flashed / wrong baud / other protocol).
+void connect_firmware(const HwParams& hw, SerialPort& port, ProtocolClient& client);
+
+struct HardwareOptions {
+  bool dry_run = true;
+  double rate_hz = 1000.0;
+};
+
+class HardwareRobot final : public Backend {
+ public:
+  HardwareRobot(const HwParams& hw, const model::RobotDescription& robot,
+                const HardwareOptions& options, Sensors sensors);
+  ~HardwareRobot() override;
+
+  /// Handshake before the loop: connect, Disarm, Config (checked), encoder zero (checked unless
+  /// dry-run), gyro-bias calibration, Arm (unless dry-run). Throws DeviceError / runtime_error
+  /// with the reason; the motors are never enabled when it throws.
+  void start(const Calibration& calibration);
+
+  Observation read() override;
+  void write(const JointCommand& command) override;
+  void stop() noexcept override;
+  const Diagnostics* diagnostics() const override { return &diag_; }
+
+  /// Why the run's first fault happened ("" if none).
+  const std::string& fault() const { return fault_; }
+  /// Stand-ins used (dry-run) and other notes for the operator, one per line.
+  const std::vector<std::string>& notes() const { return notes_; }
+  LinkStats link_stats() const { return client_.stats(); }
+  const RtPacer& pacer() const { return pacer_; }
+  long stop_commands_sent() const { return stop_commands_sent_; }
+  ProtocolClient& client() { return client_; }
+  SerialPort& port() { return port_; }
+  long imu_failed_reads() const { return imu_failed_reads_; }
+
+ private:
+  void latch_fault(const std::string& why) noexcept;
+  JointCommand stop_command() const;
+  bool poll_link(double now_s) noexcept;
+  void read_imus(Observation& obs, double dt_s) noexcept;
+  void read_switches(Observation& obs, double now_s) noexcept;
+  bool plausible(const Observation& obs, std::string& why) const noexcept;
+
+  HwParams hw_;
+  model::RobotDescription robot_;
+  HardwareOptions options_;
+  Sensors sensors_;
+  SerialPort port_;
+  ProtocolClient client_;
+  RtPacer pacer_;
+  PitchFilter pitch_filter_;
+  BoomSpeed boom_speed_;
+  Debouncer right_debounce_, left_debounce_;
+  std::array<std::int32_t, 4> offsets_{};
+  double counts_per_rad_ = 0.0;
+  bool started_ = false;
+  bool first_read_ = true;
+  bool armed_ = false;
+  std::string fault_;
+  std::vector<std::string> notes_;
+  Diagnostics diag_;
+  Observation last_{};
+  long last_telemetry_count_ = 0;
+  double last_telemetry_s_ = 0.0;
+  double last_reconnect_try_s_ = -1e9;
+  int pelvis_failures_ = 0, boom_failures_ = 0;
+  long imu_failed_reads_ = 0;
+  long stop_commands_sent_ = 0;
+  bool pitch_started_ = false;
+};
+
+}  // namespace stride::hw
