@@ -7,9 +7,9 @@
 namespace stride::hw {
 
 struct PitchFilterParams {
-  double kp_per_s = 2.0;        ///< proportional gain on the accelerometer's pitch error
-  double ki_per_s2 = 0.05;      ///< integral gain: tracks the residual gyro bias
-  double accel_gate_mps2 = 2.0; ///< accelerometer trusted only when | |a| - g | is below this
+  double kp_per_s = 2.0;         ///< proportional gain on the accelerometer's pitch error
+  double ki_per_s2 = 0.05;       ///< integral gain: tracks the residual gyro bias
+  double accel_gate_mps2 = 2.0;  ///< accelerometer trusted only when | |a| - g | is below this
   double gravity_mps2 = 9.81;
 };
 

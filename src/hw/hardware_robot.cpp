@@ -104,8 +104,7 @@ void connect_firmware(const HwParams& hw, SerialPort& port, ProtocolClient& clie
     why = "the firmware speaks another protocol version (" + std::to_string(s.bad_version) +
           " frames rejected); flash the firmware of this checkout (docs/firmware.md)";
   } else if (s.corrupt > 0) {
-    why = std::to_string(s.corrupt) +
-          " corrupt frames, none valid: wrong baud (hw.serial.baud " +
+    why = std::to_string(s.corrupt) + " corrupt frames, none valid: wrong baud (hw.serial.baud " +
           std::to_string(hw.serial.baud) + ") or not the stride firmware";
   } else {
     why = "nothing received: is the motor-controller firmware flashed (docs/firmware.md)?";
@@ -145,32 +144,82 @@ JointCommand HardwareRobot::stop_command() const {
   return c;
 }
 
-void HardwareRobot::start(const Calibration& calibration) {
+void handshake(const HwParams& hw, const model::RobotDescription& robot, SerialPort& port,
+               ProtocolClient& client) {
   using namespace protocol;
-  connect_firmware(hw_, port_, client_);
-  const int ack_us = us(hw_.ack_timeout_s);
+  connect_firmware(hw, port, client);
+  const int ack_us = us(hw.ack_timeout_s);
   auto acked = [&](const char* what) {
-    const std::uint16_t seq = client_.last_sent_seq();
-    if (!client_.wait_ack(seq, ack_us)) {
-      throw DeviceError(hw_.serial.device + ": the firmware did not acknowledge " + what +
-                        " within " + fmt("%.3f s", hw_.ack_timeout_s));
+    if (!client.wait_ack(client.last_sent_seq(), ack_us)) {
+      throw DeviceError(hw.serial.device + ": the firmware did not acknowledge " + what +
+                        " within " + fmt("%.3f s", hw.ack_timeout_s));
     }
   };
   // A previous session may have left it armed (its watchdog has latched a fault since): a Config
   // is refused while armed.
-  client_.send_disarm();
+  client.send_disarm();
   acked("Disarm");
-  if (!client_.send_config(firmware_config(hw_, robot_))) {
-    throw DeviceError(hw_.serial.device + ": the Config message could not be sent");
+  if (!client.send_config(firmware_config(hw, robot))) {
+    throw DeviceError(hw.serial.device + ": the Config message could not be encoded");
   }
   acked("Config");
-  const std::uint16_t st = client_.telemetry().status;
+  const std::uint16_t st = client.telemetry().status;
   if ((st & kStatusConfigRejected) || !(st & kStatusConfigured)) {
-    throw DeviceError(hw_.serial.device +
+    throw DeviceError(hw.serial.device +
                       ": the firmware rejected the Config (motor constants or joint limits of the "
                       "robot description, or hw.firmware values, outside its checks); status: " +
                       describe_status(st));
   }
+}
+
+std::array<std::int32_t, 4> zero_encoders(const HwParams& hw, const model::RobotDescription& robot,
+                                          ProtocolClient& client) {
+  const int ack_us = us(hw.ack_timeout_s);
+  protocol::SetZeroSi zero{0x0F, {}};
+  for (int j = 0; j < 4; ++j) zero.angle_rad[j] = static_cast<float>(hw.calibration_pose_rad[j]);
+  auto signed_counts = [&](const protocol::TelemetryMsg& t) {
+    std::array<std::int32_t, 4> c{};
+    for (int j = 0; j < 4; ++j) {
+      const bool inv = (hw.encoder_invert_mask >> j) & 1u;
+      c[j] = inv ? -t.encoder_counts[j] : t.encoder_counts[j];
+    }
+    return c;
+  };
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    if (!client.wait_telemetry(ack_us)) break;
+    const auto before = signed_counts(client.telemetry());
+    if (!client.send_set_zero(zero) || !client.wait_ack(client.last_sent_seq(), ack_us)) {
+      throw DeviceError(hw.serial.device + ": SetZero was not acknowledged");
+    }
+    if (!(client.telemetry().status & protocol::kStatusZeroed)) {
+      throw DeviceError(hw.serial.device + ": the firmware did not apply SetZero (armed?); " +
+                        "status: " + describe_status(client.telemetry().status));
+    }
+    // The firmware zeroed at the counts of its cycle before the acknowledging telemetry; both
+    // telemetries agree when the robot was still, so the host's offsets equal the firmware's.
+    if (signed_counts(client.telemetry()) != before) continue;
+    std::array<std::int32_t, 4> offsets{};
+    for (int j = 0; j < 4; ++j) {
+      offsets[j] = zero_offset_counts(before[j], hw.calibration_pose_rad[j],
+                                      robot.sensors.encoder_counts_per_rev);
+    }
+    return offsets;
+  }
+  throw std::runtime_error(
+      "the encoders kept moving while zeroing: hold the robot still in the calibration pose");
+}
+
+void HardwareRobot::start(const Calibration& calibration) {
+  using namespace protocol;
+  handshake(hw_, robot_, port_, client_);
+  const int ack_us = us(hw_.ack_timeout_s);
+  auto acked = [&](const char* what) {
+    if (!client_.wait_ack(client_.last_sent_seq(), ack_us)) {
+      throw DeviceError(hw_.serial.device + ": the firmware did not acknowledge " + what +
+                        " within " + fmt("%.3f s", hw_.ack_timeout_s));
+    }
+  };
+  const std::uint16_t st = client_.telemetry().status;
   // Encoder zero: the firmware's own (from the last SetZero) and the host's copy of its offsets.
   const bool zeroed = (st & kStatusZeroed) != 0;
   if (zeroed && calibration.has_encoders) {
@@ -205,8 +254,7 @@ void HardwareRobot::start(const Calibration& calibration) {
   need(sensors_.boom_imu != nullptr, "boom IMU", sensors_.boom_error, "forward speed 0");
   need(sensors_.right_foot != nullptr, "right foot switch", sensors_.right_error,
        "never in contact");
-  need(sensors_.left_foot != nullptr, "left foot switch", sensors_.left_error,
-       "never in contact");
+  need(sensors_.left_foot != nullptr, "left foot switch", sensors_.left_error, "never in contact");
   auto calibrate = [&](Icm20948* imu, bool has_saved, const std::array<double, 3>& saved) {
     if (imu == nullptr) return;
     if (has_saved) imu->set_gyro_bias(saved);
@@ -349,7 +397,7 @@ bool HardwareRobot::plausible(const Observation& obs, std::string& why) const no
       return false;
     }
   }
-  const double vals[] = {obs.pelvis_pitch_rad, obs.pelvis_pitch_rate_radps,
+  const double vals[] = {obs.pelvis_pitch_rad,     obs.pelvis_pitch_rate_radps,
                          obs.pelvis_accel_mps2[0], obs.pelvis_accel_mps2[1],
                          obs.pelvis_accel_mps2[2], obs.boom_forward_speed_mps};
   for (double v : vals) {
@@ -398,8 +446,8 @@ Observation HardwareRobot::read() {
     }
   }
   if (now - last_telemetry_s_ > hw_.telemetry_timeout_s) {
-    latch_fault("no telemetry for " + fmt("%.1f ms", (now - last_telemetry_s_) * 1e3) +
-                " (limit " + fmt("%.1f ms", hw_.telemetry_timeout_s * 1e3) + ")");
+    latch_fault("no telemetry for " + fmt("%.1f ms", (now - last_telemetry_s_) * 1e3) + " (limit " +
+                fmt("%.1f ms", hw_.telemetry_timeout_s * 1e3) + ")");
   }
   read_imus(obs, dt);
   read_switches(obs, now);
@@ -421,8 +469,9 @@ void HardwareRobot::write(const JointCommand& command) {
   if (!port_.is_open()) return;
   const long invalid_before = client_.stats().commands_invalid;
   if (!client_.send_joint_command(c) && client_.stats().commands_invalid != invalid_before) {
-    latch_fault("the controller produced an invalid command (NaN/inf or negative gain); sent the "
-                "stop command instead");
+    latch_fault(
+        "the controller produced an invalid command (NaN/inf or negative gain); sent the "
+        "stop command instead");
     client_.send_joint_command(stop_command());
   }
 }

@@ -52,6 +52,17 @@ std::string describe_status(std::uint16_t status);
 /// the device and the reason (no device, no telemetry: not flashed / wrong baud / other protocol).
 void connect_firmware(const HwParams& hw, SerialPort& port, ProtocolClient& client);
 
+/// connect_firmware, then Disarm (a previous session may have left it armed) and Config, checked
+/// through the acknowledging telemetry. Throws DeviceError with the reason.
+void handshake(const HwParams& hw, const model::RobotDescription& robot, SerialPort& port,
+               ProtocolClient& client);
+
+/// `stride hw calibrate`'s encoder part, robot held still in hw.calibration_pose_rad: SetZero of
+/// all four joints (firmware offsets) and the same offsets for the host, computed from the counts
+/// the firmware zeroed at. Retries when the robot moved meanwhile; throws when it keeps moving.
+std::array<std::int32_t, 4> zero_encoders(const HwParams& hw, const model::RobotDescription& robot,
+                                          ProtocolClient& client);
+
 struct HardwareOptions {
   bool dry_run = true;
   double rate_hz = 1000.0;

@@ -45,8 +45,8 @@ ImuConfig parse_imu(const config::Section& s, const std::string& name) {
     c.axis_index[i] = idx;
     c.axis_sign[i] = sign;
   }
-  c.gyro_range_dps = static_cast<int>(
-      std::stoi(s.choice("gyro_range_dps", {"250", "500", "1000", "2000"})));
+  c.gyro_range_dps =
+      static_cast<int>(std::stoi(s.choice("gyro_range_dps", {"250", "500", "1000", "2000"})));
   c.accel_range_g = static_cast<int>(std::stoi(s.choice("accel_range_g", {"2", "4", "8", "16"})));
   c.gyro_dlpf = s.integer("gyro_dlpf", 0, 7);
   c.accel_dlpf = s.integer("accel_dlpf", 0, 7);
@@ -211,8 +211,7 @@ void save_calibration(const std::filesystem::path& path, const Calibration& c) {
   }
   if (c.has_boom_gyro_bias) {
     std::snprintf(buf, sizeof buf, "  boom_gyro_bias_radps: [%.9g, %.9g, %.9g]\n",
-                  c.boom_gyro_bias_radps[0], c.boom_gyro_bias_radps[1],
-                  c.boom_gyro_bias_radps[2]);
+                  c.boom_gyro_bias_radps[0], c.boom_gyro_bias_radps[1], c.boom_gyro_bias_radps[2]);
     out << buf;
   }
 }

@@ -41,8 +41,7 @@ bool LinuxI2cBus::write_reg(std::uint8_t address, std::uint8_t reg, std::uint8_t
 
 bool LinuxI2cBus::read_regs(std::uint8_t address, std::uint8_t reg, std::uint8_t* out,
                             std::size_t n) noexcept {
-  i2c_msg msgs[2] = {{address, 0, 1, &reg},
-                     {address, I2C_M_RD, static_cast<__u16>(n), out}};
+  i2c_msg msgs[2] = {{address, 0, 1, &reg}, {address, I2C_M_RD, static_cast<__u16>(n), out}};
   i2c_rdwr_ioctl_data xfer{msgs, 2};
   if (ioctl(fd_, I2C_RDWR, &xfer) < 0) {
     error_ = std::strerror(errno);

@@ -77,8 +77,8 @@ void Icm20948::init() {
                       "); check wiring, power and the AD0 address jumper");
   }
   if (who != kWhoAmIValue) {
-    throw DeviceError(where() + ": WHO_AM_I reads " + hex(who) + ", expected " +
-                      hex(kWhoAmIValue) + " (not an ICM-20948)");
+    throw DeviceError(where() + ": WHO_AM_I reads " + hex(who) + ", expected " + hex(kWhoAmIValue) +
+                      " (not an ICM-20948)");
   }
   write_checked(0, kPwrMgmt1, kPwrDeviceReset, "PWR_MGMT_1 (reset)");
   sleep_s(0.01);  // reset takes < 10 ms; the bank register is back at 0
@@ -93,8 +93,7 @@ void Icm20948::init() {
       range_index(kAccelRangesG, config_.accel_range_g, "accel range (g)"));
   // FCHOICE = 1 (bit 0) enables the DLPF selected by bits 5:3; FS_SEL in bits 2:1.
   const auto gyro_cfg = static_cast<std::uint8_t>((config_.gyro_dlpf << 3) | (gyro_fs << 1) | 1);
-  const auto accel_cfg =
-      static_cast<std::uint8_t>((config_.accel_dlpf << 3) | (accel_fs << 1) | 1);
+  const auto accel_cfg = static_cast<std::uint8_t>((config_.accel_dlpf << 3) | (accel_fs << 1) | 1);
   write_checked(2, kGyroSmplrtDiv, static_cast<std::uint8_t>(div), "GYRO_SMPLRT_DIV");
   write_checked(2, kGyroConfig1, gyro_cfg, "GYRO_CONFIG_1");
   write_checked(2, kAccelSmplrtDiv1, 0, "ACCEL_SMPLRT_DIV_1");
@@ -105,8 +104,8 @@ void Icm20948::init() {
   if (!bus_.read_regs(config_.address, kGyroConfig1, &back_g, 1) ||
       !bus_.read_regs(config_.address, kAccelConfig, &back_a, 1) || back_g != gyro_cfg ||
       back_a != accel_cfg) {
-    throw DeviceError(where() + ": configuration did not read back (GYRO_CONFIG_1 " +
-                      hex(back_g) + ", ACCEL_CONFIG " + hex(back_a) + ")");
+    throw DeviceError(where() + ": configuration did not read back (GYRO_CONFIG_1 " + hex(back_g) +
+                      ", ACCEL_CONFIG " + hex(back_a) + ")");
   }
   if (!select_bank(0)) throw DeviceError(where() + ": bank select failed: " + bus_.last_error());
   sleep_s(0.02);  // the DLPF's group delay before the first valid samples
@@ -132,8 +131,7 @@ bool Icm20948::read(ImuSample& out) noexcept {
   return true;
 }
 
-GyroCalibration Icm20948::calibrate_gyro_bias(int samples, double period_s,
-                                              double max_std_radps) {
+GyroCalibration Icm20948::calibrate_gyro_bias(int samples, double period_s, double max_std_radps) {
   GyroCalibration c;
   const std::array<double, 3> old = bias_;
   bias_ = {};

@@ -52,7 +52,7 @@ struct LinkStats {
   long telemetry_ok = 0;      ///< accepted Telemetry frames
   long other_ok = 0;          ///< accepted frames of other types (ignored)
   long corrupt = 0;           ///< frames the decoder rejected (CRC, COBS, length, ...)
-  long bad_version = 0;  ///< of those: intact frames of another protocol version
+  long bad_version = 0;       ///< of those: intact frames of another protocol version
   long lost = 0;              ///< Telemetry frames missing from sequence gaps
   long seq_jumps = 0;         ///< Telemetry sequence restarted (firmware reset) or repeated
   long acked = 0;             ///< sent frames seen in last_seq_received (RTT samples)

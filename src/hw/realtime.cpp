@@ -4,8 +4,8 @@
 #include <sched.h>
 #include <sys/mman.h>
 
-#include <csignal>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 
 namespace stride::hw {
@@ -52,9 +52,8 @@ std::vector<std::string> apply_realtime(const RealtimeOptions& o) noexcept {
       sched_param sp{};
       sp.sched_priority = o.priority;
       if (const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); e != 0) {
-        warnings.push_back("SCHED_FIFO priority " + std::to_string(o.priority) +
-                           " not applied: " + std::strerror(e) +
-                           " (needs root, CAP_SYS_NICE or an rtprio ulimit)");
+        warnings.push_back("SCHED_FIFO priority " + std::to_string(o.priority) + " not applied: " +
+                           std::strerror(e) + " (needs root, CAP_SYS_NICE or an rtprio ulimit)");
       }
     }
   } catch (...) {

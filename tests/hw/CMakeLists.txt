@@ -6,3 +6,5 @@ target_include_directories(stride_hw_fakes PUBLIC ${CMAKE_SOURCE_DIR}/firmware
                            ${CMAKE_CURRENT_SOURCE_DIR})
 
 stride_add_test(hw_serial_test SOURCES serial_link_test.cpp LIBS stride_hw stride_hw_fakes util)
+stride_add_test(hw_sensors_test SOURCES sensors_test.cpp LIBS stride_hw stride_hw_fakes)
+stride_add_test(hw_robot_test SOURCES hardware_robot_test.cpp LIBS stride_hw stride_hw_fakes)

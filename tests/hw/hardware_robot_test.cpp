@@ -1,0 +1,327 @@
+// The whole HardwareRobot cycle against the fake Arduino over a pty (the firmware's own logic:
+// arming, watchdog, telemetry echoing the last sequence number) with fake IMUs and switches.
+#include "hw/hardware_robot.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include "config/config.hpp"
+#include "fake_arduino.hpp"
+#include "fake_devices.hpp"
+#include "hw/hw_params.hpp"
+#include "model/robot_description.hpp"
+
+namespace stride::hw {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::FakeArduino;
+using testing::FakeI2cBus;
+using testing::FakeIcm20948;
+using testing::FakeLine;
+
+fs::path ScratchDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  fs::path d = fs::temp_directory_path() / "stride_hw_robot_test" / info->name();
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+HwParams DefaultParams(const std::string& device) {
+  const config::Config cfg =
+      config::Config::load_file(fs::path(STRIDE_CONFIG_DIR) / "hw" / "default.yaml");
+  HwParams p = parse_hw_params(cfg.section(""));
+  cfg.check_all_used();
+  p.serial.device = device;
+  p.first_telemetry_timeout_s = 0.5;
+  p.gyro_calibration_s = 0.05;
+  p.telemetry_timeout_s = 0.05;  // the test machine is shared: give the pty some slack
+  return p;
+}
+
+model::RobotDescription Robot() {
+  return model::load_robot_description(std::string(STRIDE_CONFIG_DIR) + "/robot/stride.yaml");
+}
+
+/// Fake sensors that the robot owns; raw pointers stay valid for the test.
+struct Rig {
+  FakeIcm20948* pelvis_chip = new FakeIcm20948;
+  FakeIcm20948* boom_chip = new FakeIcm20948;
+  FakeLine* right = nullptr;
+  FakeLine* left = nullptr;
+  std::unique_ptr<FakeIcm20948> own_pelvis{pelvis_chip}, own_boom{boom_chip};
+
+  Sensors Make(const HwParams& p, bool with_imus = true, bool with_switches = true) {
+    DeviceFactory f;
+    f.i2c = [&, with_imus](const std::string& path) -> std::unique_ptr<I2cBus> {
+      auto bus = std::make_unique<FakeI2cBus>(path);
+      if (with_imus) {
+        bus->attach(p.pelvis_imu.address, pelvis_chip);
+        bus->attach(p.boom_imu.address, boom_chip);
+      }
+      return bus;
+    };
+    f.gpio = [&, with_switches](const GpioLineOptions& o) -> std::unique_ptr<GpioInput> {
+      if (!with_switches) throw DeviceError(o.chip + " line " + std::to_string(o.line) + ": none");
+      auto line = std::make_unique<FakeLine>(o.label);
+      (o.label == "right foot" ? right : left) = line.get();
+      return line;
+    };
+    return open_sensors(p, f);
+  }
+};
+
+JointCommand ActiveCommand() {
+  JointCommand c;
+  c.mode = JointMode::kActive;
+  c.kp_Nm_per_rad.fill(10.0);
+  c.kd_Nms_per_rad.fill(0.2);
+  c.q_des_rad = {0.1, 0.2, -0.1, 0.3};
+  return c;
+}
+
+TEST(HardwareRobot, DryRunCycleBuildsObservationsAndNeverArms) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  fake.set_counts(1, 500);
+  const HwParams p = DefaultParams(fake.device());
+  const auto robot = Robot();
+  Rig rig;
+  // Pelvis pitched 0.1 rad nose-down, boom turning at 0.1 rad/s.
+  const double kG = icm20948::kStandardGravity / icm20948::kStandardGravity;
+  rig.pelvis_chip->set_motion({0.0, 0.0, 0.0}, {-std::sin(0.1) * kG, 0.0, std::cos(0.1) * kG});
+  HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p));
+  hw.start({});
+  ASSERT_NE(rig.right, nullptr);
+  rig.boom_chip->set_motion({0.0, 0.0, 0.1 * 180.0 / std::numbers::pi}, {0.0, 0.0, 1.0});
+  Observation obs;
+  for (int k = 0; k < 400; ++k) {
+    // The knee turns by 317 counts (1 rad at 1993.6 counts/rev) at 3 rad/s.
+    if (k < 317) fake.set_counts(1, 500 + k + 1);
+    if (k == 100) rig.right->set(true);
+    obs = hw.read();
+    ASSERT_TRUE(obs.link_ok) << "cycle " << k << ": " << hw.fault();
+    hw.write(ActiveCommand());
+  }
+  EXPECT_NEAR(obs.joint_position_rad[1], 317.0 / (1993.6 / (2 * std::numbers::pi)), 1e-9)
+      << "angle relative to the start pose (dry-run stand-in zero)";
+  EXPECT_NEAR(obs.joint_position_rad[0], 0.0, 1e-12);
+  EXPECT_NEAR(obs.pelvis_pitch_rad, 0.1, 2e-3);
+  EXPECT_NEAR(obs.boom_forward_speed_mps, 0.1 * robot.boom.radius_m, 2e-3);
+  EXPECT_TRUE(obs.contact_right);
+  EXPECT_FALSE(obs.contact_left);
+  EXPECT_GT(obs.time_s, 0.25);
+  EXPECT_EQ(fake.arms_received(), 0) << "dry-run never arms";
+  EXPECT_EQ(fake.last_mode(), protocol::kCommandDisabled) << "dry-run sends mode disabled";
+  EXPECT_EQ(fake.status() & protocol::kStatusArmed, 0);
+  EXPECT_GE(fake.commands_received(), 390);
+  const LinkStats s = hw.link_stats();
+  EXPECT_EQ(s.corrupt, 0) << s.summary();
+  EXPECT_EQ(s.lost, 0) << s.summary();
+  EXPECT_GT(s.rtt.count(), 100) << s.summary();
+  bool noted = false;
+  for (const auto& n : hw.notes()) noted |= n.find("stand-in: encoders") != std::string::npos;
+  EXPECT_TRUE(noted);
+  hw.stop();
+  EXPECT_GE(hw.stop_commands_sent(), 5);
+}
+
+TEST(HardwareRobot, ArmedRunNeedsZeroedEncodersThenArmsAndStopsToDamping) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  fake.set_counts(0, 1000);
+  const HwParams p = DefaultParams(fake.device());
+  const auto robot = Robot();
+  {
+    Rig rig;
+    HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+    try {
+      hw.start({});
+      FAIL() << "armed without an encoder zero";
+    } catch (const DeviceError& e) {
+      EXPECT_NE(std::string(e.what()).find("stride hw calibrate"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(fake.arms_received(), 0);
+  }
+  Calibration cal;
+  {
+    SerialPort port;
+    ProtocolClient client(port);
+    handshake(p, robot, port, client);
+    cal.encoder_offset_counts = zero_encoders(p, robot, client);
+    cal.has_encoders = true;
+  }
+  EXPECT_EQ(cal.encoder_offset_counts[0], 1000);
+  EXPECT_EQ(fake.offsets(), cal.encoder_offset_counts) << "host and firmware offsets agree";
+  Rig rig;
+  HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  hw.start(cal);
+  EXPECT_EQ(fake.arms_received(), 1);
+  Observation obs;
+  for (int k = 0; k < 100; ++k) {
+    obs = hw.read();
+    ASSERT_TRUE(obs.link_ok) << hw.fault();
+    hw.write(ActiveCommand());
+  }
+  EXPECT_NEAR(obs.joint_position_rad[0], 0.0, 1e-12);
+  EXPECT_EQ(fake.last_mode(), protocol::kCommandActive);
+  EXPECT_NE(fake.status() & protocol::kStatusArmed, 0);
+  const long before = fake.commands_received();
+  hw.stop();
+  EXPECT_GE(hw.stop_commands_sent(), 5);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_GE(fake.commands_received() - before, 5);
+  EXPECT_EQ(fake.last_mode(), protocol::kCommandDamping);
+  EXPECT_EQ(fake.status() & protocol::kStatusArmed, 0) << "disarmed at the end";
+  EXPECT_EQ(fake.status() & protocol::kStatusFaultLatched, 0) << "a clean stop, no watchdog";
+}
+
+/// An armed robot whose encoders the fake has zeroed (through the real client).
+Calibration ZeroedCalibration(const HwParams& p, const model::RobotDescription& robot) {
+  SerialPort port;
+  ProtocolClient client(port);
+  handshake(p, robot, port, client);
+  Calibration cal;
+  cal.encoder_offset_counts = zero_encoders(p, robot, client);
+  cal.has_encoders = true;
+  return cal;
+}
+
+TEST(HardwareRobot, FirmwareWatchdogFiresWhenCommandsStopAndTheHostSeesTheFault) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  HwParams p = DefaultParams(fake.device());
+  p.telemetry_timeout_s = 0.5;
+  const auto robot = Robot();
+  const Calibration cal = ZeroedCalibration(p, robot);
+  Rig rig;
+  HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  hw.start(cal);
+  for (int k = 0; k < 50; ++k) {
+    ASSERT_TRUE(hw.read().link_ok) << hw.fault();
+    hw.write(ActiveCommand());
+  }
+  // The host hangs: reads, but sends nothing.
+  Observation obs;
+  for (int k = 0; k < 120 && obs.link_ok; ++k) obs = hw.read();
+  EXPECT_FALSE(obs.link_ok);
+  EXPECT_NE(hw.fault().find("watchdog"), std::string::npos) << hw.fault();
+  const long fired = fake.watchdog_fired_ms(), last = fake.last_command_ms();
+  ASSERT_GE(fired, 0);
+  EXPECT_EQ(fired - last, p.watchdog_timeout_ms) << "fired exactly at the configured timeout";
+  std::printf("watchdog fired %ld ms after the last command (timeout %d ms)\n", fired - last,
+              p.watchdog_timeout_ms);
+}
+
+TEST(HardwareRobot, SilentFirmwareIsAFaultWithinTheTelemetryTimeout) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  HwParams p = DefaultParams(fake.device());
+  const auto robot = Robot();
+  Rig rig;
+  HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p));
+  hw.start({});
+  for (int k = 0; k < 20; ++k) {
+    ASSERT_TRUE(hw.read().link_ok) << hw.fault();
+    hw.write(ActiveCommand());
+  }
+  fake.set_silent(true);
+  int cycles = 0;
+  Observation obs;
+  do {
+    obs = hw.read();
+    hw.write(ActiveCommand());
+  } while (obs.link_ok && ++cycles < 1000);
+  EXPECT_FALSE(obs.link_ok);
+  EXPECT_NE(hw.fault().find("no telemetry"), std::string::npos) << hw.fault();
+  EXPECT_LE(cycles, 50 + 20) << "detected about telemetry_timeout_s after the last frame";
+}
+
+TEST(HardwareRobot, ImplausibleEncoderAngleLatchesAFaultAndSendsStopCommands) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  const HwParams p = DefaultParams(fake.device());
+  const auto robot = Robot();
+  const Calibration cal = ZeroedCalibration(p, robot);
+  Rig rig;
+  HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  hw.start(cal);
+  for (int k = 0; k < 20; ++k) {
+    ASSERT_TRUE(hw.read().link_ok);
+    hw.write(ActiveCommand());
+  }
+  fake.set_counts(2, 5000);  // 15.8 rad: a lost zero or a broken encoder
+  Observation obs;
+  for (int k = 0; k < 50 && obs.link_ok; ++k) {
+    obs = hw.read();
+    hw.write(ActiveCommand());
+  }
+  EXPECT_FALSE(obs.link_ok);
+  EXPECT_NE(hw.fault().find("left_hip angle"), std::string::npos) << hw.fault();
+  for (int k = 0; k < 10; ++k) {
+    hw.read();
+    hw.write(ActiveCommand());  // the controller's command is replaced by the stop command
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(fake.last_mode(), protocol::kCommandDamping);
+  hw.stop();
+}
+
+TEST(HardwareRobot, NanCommandIsNeverSentAndFaults) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  const HwParams p = DefaultParams(fake.device());
+  Rig rig;
+  HardwareRobot hw(p, Robot(), {true, 1000.0}, rig.Make(p));
+  hw.start({});
+  hw.read();
+  JointCommand bad = ActiveCommand();
+  bad.tau_ff_Nm[3] = std::nan("");
+  hw.write(bad);
+  EXPECT_FALSE(hw.read().link_ok);
+  EXPECT_NE(hw.fault().find("invalid command"), std::string::npos) << hw.fault();
+  EXPECT_EQ(hw.link_stats().commands_invalid, 1);
+}
+
+TEST(HardwareRobot, MissingSensorsAreAnErrorUnlessDryRun) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  const HwParams p = DefaultParams(fake.device());
+  const auto robot = Robot();
+  const Calibration cal = ZeroedCalibration(p, robot);
+  {
+    Rig rig;
+    HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p, /*with_imus=*/false));
+    try {
+      hw.start(cal);
+      FAIL();
+    } catch (const DeviceError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("pelvis IMU"), std::string::npos) << m;
+      EXPECT_NE(m.find("0x69"), std::string::npos) << m;
+    }
+    EXPECT_EQ(fake.arms_received(), 0);
+  }
+  Rig rig;
+  HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p, false, false));
+  hw.start(cal);
+  EXPECT_EQ(hw.notes().size(), 4u) << "two IMUs and two switches replaced";
+  const Observation obs = hw.read();
+  EXPECT_TRUE(obs.link_ok) << hw.fault();
+  EXPECT_DOUBLE_EQ(obs.pelvis_pitch_rad, 0.0);
+  EXPECT_FALSE(obs.contact_left);
+}
+
+TEST(HardwareRobot, FirmwareResetMidRunIsAFault) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  HwParams p = DefaultParams(fake.device());
+  Rig rig;
+  HardwareRobot hw(p, Robot(), {true, 1000.0}, rig.Make(p));
+  hw.start({});
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(hw.read().link_ok);
+  fake.reset_mcu();
+  Observation obs;
+  for (int k = 0; k < 50 && obs.link_ok; ++k) obs = hw.read();
+  EXPECT_FALSE(obs.link_ok);
+  EXPECT_NE(hw.fault().find("reset"), std::string::npos) << hw.fault();
+}
+
+}  // namespace
+}  // namespace stride::hw
