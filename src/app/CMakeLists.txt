@@ -1,6 +1,7 @@
 add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp bench_measure.cpp
-               cmd_sweep.cpp sweep_spec.cpp sweep_runner.cpp sweep_table.cpp cmd_report.cpp)
-target_link_libraries(stride PRIVATE stride_runtime)
+               cmd_sweep.cpp sweep_spec.cpp sweep_runner.cpp sweep_table.cpp cmd_report.cpp
+               cmd_hw.cpp)
+target_link_libraries(stride PRIVATE stride_runtime stride_hw)
 target_compile_definitions(stride PRIVATE STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}"
                                           STRIDE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 # The tool lands at the top of the build tree: build/release/stride

@@ -10,6 +10,7 @@ namespace stride::app {
 int cmd_sim(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_report(const std::vector<std::string>& args);
+int cmd_hw(const std::vector<std::string>& args);
 
 /// A scenario argument: an existing file, or a name under config/scenarios/ (the working
 /// directory's, then the source tree's). Throws config::ConfigError listing the known names.

@@ -28,6 +28,11 @@ void usage(std::FILE* f) {
       "        DIR/cells/<cell>/, DIR/table.csv, DIR/table.json (default DIR: runs/sweeps/<name>)\n"
       "  report <run-or-sweep-dir> [--out DIR]\n"
       "                           figures (PNG, SVG) and index.html (default DIR: <dir>/report)\n"
+      "  hw <scenario|check|calibrate> [--dry-run] [--duration S] [--out DIR] [--hw FILE]\n"
+      "                           [--set key=value]...\n"
+      "        the scenario on the real robot (docs/hardware.md); --dry-run never enables the\n"
+      "        motors; check probes every device; calibrate zeroes the encoders at the known\n"
+      "        pose and measures the gyro biases (default DIR: runs/<scenario name>_hw)\n"
       "  help                     this text\n"
       "\n"
       "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files)\n",
@@ -51,6 +56,7 @@ int main(int argc, char** argv) {
   if (cmd == "bench") return stride::app::cmd_bench(args);
   if (cmd == "report") return stride::app::cmd_report(args);
   if (cmd == "sweep") return stride::app::cmd_sweep(args);
+  if (cmd == "hw") return stride::app::cmd_hw(args);
   std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
   return 2;
 }
