@@ -467,6 +467,8 @@ void HardwareRobot::write(const JointCommand& command) {
   JointCommand c = fault_.empty() ? command : stop_command();
   if (options_.dry_run) c.mode = JointMode::kDisabled;
   if (!port_.is_open()) return;
+  // A slower firmware build gets every n-th command (the stop command always goes out).
+  if (writes_++ % hw_.command_every_n_cycles != 0 && fault_.empty()) return;
   const long invalid_before = client_.stats().commands_invalid;
   if (!client_.send_joint_command(c) && client_.stats().commands_invalid != invalid_before) {
     latch_fault(

@@ -128,6 +128,7 @@ class HardwareRobot final : public Backend {
   int pelvis_failures_ = 0, boom_failures_ = 0;
   long imu_failed_reads_ = 0;
   long stop_commands_sent_ = 0;
+  long writes_ = 0;
   bool pitch_started_ = false;
 };
 
