@@ -12,3 +12,21 @@ stride_add_test(hw_robot_test SOURCES hardware_robot_test.cpp LIBS stride_hw str
 stride_add_test(hw_cli_test SOURCES hw_cli_test.cpp LIBS stride_hw_fakes nlohmann_json::nlohmann_json)
 target_compile_definitions(hw_cli_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
 add_dependencies(hw_cli_test stride)
+# The done-criterion against the real firmware in simavr (tools/simavr_host, tests/simavr build the
+# ELF): ~12 s of real time, labelled long.
+find_program(STRIDE_AVR_GXX avr-g++)
+if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
+  if(NOT DEFINED STRIDE_FW_CONTROL_HZ)
+    set(STRIDE_FW_CONTROL_HZ 1000)
+  endif()
+  # One ctest entry (not gtest-discovered) so that it can carry its label and timeout.
+  add_executable(hw_simavr_test hw_simavr_test.cpp)
+  target_link_libraries(hw_simavr_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+  add_test(NAME hw_simavr_test COMMAND hw_simavr_test)
+  target_compile_definitions(hw_simavr_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>"
+    STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"
+    STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
+    STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ})
+  add_dependencies(hw_simavr_test stride stride_simavr_host stride_fw_motor_controller)
+  set_tests_properties(hw_simavr_test PROPERTIES LABELS "long;simavr" TIMEOUT 60)
+endif()
