@@ -10,7 +10,7 @@ endif()
 # The shipped builds of both firmwares, with their default options (a nested CMake project each,
 # as firmware/*/CMakeLists.txt documents); rebuilt whenever the main build runs (a no-op when
 # nothing changed).
-set(STRIDE_FW_CONTROL_HZ 1000 CACHE STRING "motor-controller control rate of the FIL build")
+set(STRIDE_FW_CONTROL_HZ 250 CACHE STRING "motor-controller control rate of the FIL build")
 set(_fw_elves)
 foreach(fw motor_controller disturbance)
   if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/${fw}/CMakeLists.txt)
@@ -28,7 +28,7 @@ foreach(fw motor_controller disturbance)
 endforeach()
 
 stride_add_test(firmware_sim_test
-  SOURCES motor_controller_sim_test.cpp
+  SOURCES motor_controller_sim_test.cpp disturbance_sim_test.cpp
   LIBS stride_protocol stride_simavr)
 target_compile_definitions(firmware_sim_test PRIVATE
   STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
