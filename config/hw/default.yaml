@@ -9,9 +9,9 @@ serial:
   ack_timeout_s: 0.2         # Config / Arm / SetZero must be acknowledged within this
   telemetry_timeout_s: 0.02  # no telemetry for this long -> link_ok false (fault)
   reconnect_interval_s: 0.2  # while the port is gone, try to re-open it this often
-  command_every_n_cycles: 1  # send a JointCommand every n-th control cycle: 1 for the 1 kHz
-                             # firmware, 5 for a 200 Hz build (faster than the firmware consumes
-                             # them overflows its RX buffer: docs/firmware.md, CPU budget)
+  command_every_n_cycles: 4  # send a JointCommand every n-th control cycle (1 kHz): 4 for the
+                             # firmware's 250 Hz default (STRIDE_FW_CONTROL_HZ); sending faster than
+                             # it consumes overflows its RX buffer (docs/firmware.md, CPU budget)
 # Sent to the firmware once per connection as its Config message.
 firmware:
   watchdog_timeout_ms: 50          # no valid JointCommand this long -> motors off, fault latched

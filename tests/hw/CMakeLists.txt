@@ -16,9 +16,8 @@ add_dependencies(hw_cli_test stride)
 # ELF): ~12 s of real time, labelled long.
 find_program(STRIDE_AVR_GXX avr-g++)
 if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
-  if(NOT DEFINED STRIDE_FW_CONTROL_HZ)
-    set(STRIDE_FW_CONTROL_HZ 1000)
-  endif()
+  # The same cache entry as tests/simavr's (whichever is configured first defines it).
+  set(STRIDE_FW_CONTROL_HZ 250 CACHE STRING "motor-controller control rate of the FIL build")
   # One ctest entry (not gtest-discovered) so that it can carry its label and timeout.
   add_executable(hw_simavr_test hw_simavr_test.cpp)
   target_link_libraries(hw_simavr_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -39,7 +39,8 @@ HwParams DefaultParams(const std::string& device) {
   p.serial.device = device;
   p.first_telemetry_timeout_s = 0.5;
   p.gyro_calibration_s = 0.05;
-  p.telemetry_timeout_s = 0.3;  // the test machine is shared: a stalled cycle is no fault here
+  p.command_every_n_cycles = 1;  // the fake runs its cycle at 1 kHz
+  p.telemetry_timeout_s = 0.3;   // the test machine is shared: a stalled cycle is no fault here
   return p;
 }
 
