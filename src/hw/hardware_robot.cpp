@@ -467,8 +467,8 @@ void HardwareRobot::write(const JointCommand& command) {
   JointCommand c = fault_.empty() ? command : stop_command();
   if (options_.dry_run) c.mode = JointMode::kDisabled;
   if (!port_.is_open()) return;
-  // A slower firmware build gets every n-th command (the stop command always goes out).
-  if (writes_++ % hw_.command_every_n_cycles != 0 && fault_.empty()) return;
+  // The firmware takes every n-th command (its control rate); more would overflow its RX ring.
+  if (writes_++ % hw_.command_every_n_cycles != 0) return;
   const long invalid_before = client_.stats().commands_invalid;
   if (!client_.send_joint_command(c) && client_.stats().commands_invalid != invalid_before) {
     latch_fault(
@@ -482,9 +482,13 @@ void HardwareRobot::stop() noexcept {
   try {
     if (!started_) return;
     const JointCommand c = stop_command();
-    for (int i = 0; i < hw_.stop_cycles; ++i) {
+    // stop_cycles commands at the firmware's command rate (every n-th host cycle).
+    for (int i = 0; i < hw_.stop_cycles * hw_.command_every_n_cycles; ++i) {
       if (!port_.is_open() && port_.reconnect()) client_.on_reconnect();
-      if (port_.is_open() && client_.send_joint_command(c)) ++stop_commands_sent_;
+      if (i % hw_.command_every_n_cycles == 0 && port_.is_open() &&
+          client_.send_joint_command(c)) {
+        ++stop_commands_sent_;
+      }
       if (first_read_) {
         sleep_s(pacer_.period_s());
       } else {

@@ -64,7 +64,7 @@ HwParams parse_hw_params(const config::Section& hw) {
   p.serial.exclusive = se.boolean("exclusive");
   p.first_telemetry_timeout_s = se.number("first_telemetry_timeout_s", 0.01, 30.0);
   p.ack_timeout_s = se.number("ack_timeout_s", 0.001, 5.0);
-  p.telemetry_timeout_s = se.number("telemetry_timeout_s", 0.001, 1.0);
+  p.telemetry_timeout_s = se.number("telemetry_timeout_s", 0.001, 10.0);
   p.reconnect_interval_s = se.number("reconnect_interval_s", 0.001, 10.0);
   p.command_every_n_cycles = se.integer("command_every_n_cycles", 1, 100);
 

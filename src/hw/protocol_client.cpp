@@ -158,7 +158,8 @@ void ProtocolClient::on_accepted(std::int64_t t_ns) noexcept {
   telemetry_time_ns_ = t_ns;
   ++telemetry_count_;
   ++stats_.telemetry_ok;
-  stats_.firmware_rx_rejected = tm->rx_rejected;
+  stats_.firmware_rx_rejected =
+      static_cast<std::uint16_t>(tm->rx_rejected - firmware_rejected_base_);
   Sent& s = sent_[tm->last_seq_received & 0xFFu];
   if (s.pending && s.seq == tm->last_seq_received) {
     s.pending = false;
@@ -244,6 +245,7 @@ void ProtocolClient::reset_stats() noexcept {
   stats_.reconnects = reconnects;
   folded_ = protocol::DecoderStats{};
   decoder_.stats = protocol::DecoderStats{};
+  firmware_rejected_base_ = telemetry_count_ > 0 ? telemetry_.rx_rejected : 0;
   for (Sent& s : sent_) s.pending = false;
 }
 

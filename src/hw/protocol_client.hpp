@@ -57,7 +57,7 @@ struct LinkStats {
   long seq_jumps = 0;         ///< Telemetry sequence restarted (firmware reset) or repeated
   long acked = 0;             ///< sent frames seen in last_seq_received (RTT samples)
   long reconnects = 0;
-  long firmware_rx_rejected = 0;  ///< firmware's own rejection counter (latest telemetry)
+  long firmware_rx_rejected = 0;  ///< frames the firmware rejected since reset_stats()
   RttHistogram rtt;
   /// "telemetry 9998 ok, 0 corrupt, 0 lost, 0 seq jumps; sent 10000 (0 failed); ..."
   std::string summary() const;
@@ -131,6 +131,7 @@ class ProtocolClient {
   protocol::DecoderStats folded_{};  // counters of decoders replaced at reconnects
   long telemetry_seen_in_decoder_ = 0;
   bool have_telemetry_seq_ = false;
+  std::uint16_t firmware_rejected_base_ = 0;  // firmware's rx_rejected at reset_stats()
 };
 
 }  // namespace stride::hw

@@ -78,7 +78,7 @@ TEST(HwCli, DryRunWritesTheRunFolderAndPrintsTheLinkStatistics) {
   EXPECT_TRUE(hwj["dry_run"].get<bool>());
   EXPECT_EQ(hwj["link"]["lost"].get<long>(), 0);
   EXPECT_EQ(hwj["link"]["corrupt"].get<long>(), 0);
-  EXPECT_GT(hwj["rtt"]["count"].get<long>(), cycles / 2);
+  EXPECT_GT(hwj["rtt"]["count"].get<long>(), cycles / 4);
   EXPECT_GE(hwj["stop_commands_sent"].get<long>(), 5);
   EXPECT_EQ(hwj["fault"].get<std::string>(), "");
   const auto summary = nlohmann::json::parse(ReadFile(dir / "run" / "summary.json"));

@@ -58,17 +58,23 @@ class SimavrFirmware {
       }
     }
   }
-  ~SimavrFirmware() {
+  ~SimavrFirmware() { stop(); }
+  /// Stops it and returns what it printed at exit (its statistics).
+  std::string stop() {
     if (pid_ > 0) {
       kill(pid_, SIGTERM);
       int st = 0;
       waitpid(pid_, &st, 0);
+      pid_ = -1;
     }
+    std::string text;
     if (out_ != nullptr) {
       char line[512];
-      while (std::fgets(line, sizeof line, out_) != nullptr) std::printf("simavr: %s", line);
+      while (std::fgets(line, sizeof line, out_) != nullptr) text += line;
       std::fclose(out_);
+      out_ = nullptr;
     }
+    return text;
   }
   bool ready() const { return ready_; }
 
@@ -92,16 +98,33 @@ TEST(HwSimavr, DryRunAgainstTheFirmwareInSimavrLosesNoFrames) {
                " --set hw.serial.command_every_n_cycles=" + std::to_string(every) +
                " --set hw.gyro_calibration.duration_s=0 --set hw.calibration.file=cal.yaml"
                // simavr in real time shares the CI machine: a stall is no fault here
-               " --set hw.serial.telemetry_timeout_s=0.3 --set hw.serial.ack_timeout_s=1");
+               " --set hw.serial.telemetry_timeout_s=2 --set hw.serial.ack_timeout_s=1");
   std::printf("%s", r.out.c_str());
+  const std::string sim = fw.stop();
+  std::printf("%s", sim.c_str());
+  // "simulated 10.140 s (...) in 10.143 s wall (1.00x real time)"
+  const auto x = sim.find("x real time");
+  ASSERT_NE(x, std::string::npos) << sim;
+  const double speed = std::stod(sim.substr(sim.rfind('(', x) + 1));
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const auto hwj = nlohmann::json::parse(ReadFile(dir / "run" / "hw.json"));
   const auto& link = hwj["link"];
   EXPECT_EQ(link["lost"].get<long>(), 0) << link.dump();
   EXPECT_EQ(link["corrupt"].get<long>(), 0) << link.dump();
   EXPECT_EQ(link["seq_jumps"].get<long>(), 0) << link.dump();
-  EXPECT_EQ(link["firmware_rx_rejected"].get<long>(), 0) << "host -> firmware: " << link.dump();
-  EXPECT_GT(link["telemetry_ok"].get<long>(), 10 * hz / 2) << link.dump();
+  // The firmware takes commands at its control rate in *simulated* time; when an overloaded
+  // machine slows simavr below real time, the host's commands (paced in wall time) pile up in
+  // its 255-byte RX ring and overflow it. That says nothing about the link, so it is only
+  // checked when simavr kept up.
+  if (speed >= 0.98) {
+    EXPECT_EQ(link["firmware_rx_rejected"].get<long>(), 0) << "host -> firmware: " << link.dump();
+  } else {
+    std::printf(
+        "NOTE: simavr ran at %.2fx real time (machine overloaded): firmware-side "
+        "rejections (%ld) not checked\n",
+        speed, link["firmware_rx_rejected"].get<long>());
+  }
+  EXPECT_GT(link["telemetry_ok"].get<long>(), 10 * hz * speed * 0.9) << link.dump();
   EXPECT_GT(hwj["rtt"]["count"].get<long>(), 100);
   EXPECT_NE(r.out.find("round trip: n "), std::string::npos);
 }
