@@ -485,8 +485,7 @@ void HardwareRobot::stop() noexcept {
     // stop_cycles commands at the firmware's command rate (every n-th host cycle).
     for (int i = 0; i < hw_.stop_cycles * hw_.command_every_n_cycles; ++i) {
       if (!port_.is_open() && port_.reconnect()) client_.on_reconnect();
-      if (i % hw_.command_every_n_cycles == 0 && port_.is_open() &&
-          client_.send_joint_command(c)) {
+      if (i % hw_.command_every_n_cycles == 0 && port_.is_open() && client_.send_joint_command(c)) {
         ++stop_commands_sent_;
       }
       if (first_read_) {

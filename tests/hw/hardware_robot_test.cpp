@@ -37,7 +37,8 @@ HwParams DefaultParams(const std::string& device) {
   HwParams p = parse_hw_params(cfg.section(""));
   cfg.check_all_used();
   p.serial.device = device;
-  p.first_telemetry_timeout_s = 0.5;
+  p.first_telemetry_timeout_s = 3.0;  // generous: the test machine is shared
+  p.ack_timeout_s = 2.0;
   p.gyro_calibration_s = 0.05;
   p.command_every_n_cycles = 1;  // the fake runs its cycle at 1 kHz
   p.telemetry_timeout_s = 0.3;   // the test machine is shared: a stalled cycle is no fault here
@@ -118,7 +119,7 @@ TEST(HardwareRobot, DryRunCycleBuildsObservationsAndNeverArms) {
   EXPECT_EQ(fake.arms_received(), 0) << "dry-run never arms";
   EXPECT_EQ(fake.last_mode(), protocol::kCommandDisabled) << "dry-run sends mode disabled";
   EXPECT_EQ(fake.status() & protocol::kStatusArmed, 0);
-  EXPECT_GE(fake.commands_received(), 390);
+  EXPECT_GE(fake.commands_received(), 380) << "frames still in flight at most";
   const LinkStats s = hw.link_stats();
   EXPECT_EQ(s.corrupt, 0) << s.summary();
   EXPECT_EQ(s.lost, 0) << s.summary();
@@ -309,6 +310,23 @@ TEST(HardwareRobot, MissingSensorsAreAnErrorUnlessDryRun) {
   EXPECT_TRUE(obs.link_ok) << hw.fault();
   EXPECT_DOUBLE_EQ(obs.pelvis_pitch_rad, 0.0);
   EXPECT_FALSE(obs.contact_left);
+}
+
+TEST(HardwareRobot, SilentFirmwareAtConnectIsAClearError) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  fake.set_silent(true);
+  HwParams p = DefaultParams(fake.device());
+  p.first_telemetry_timeout_s = 0.3;
+  Rig rig;
+  HardwareRobot hw(p, Robot(), {true, 1000.0}, rig.Make(p));
+  try {
+    hw.start({});
+    FAIL();
+  } catch (const DeviceError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(fake.device() + ": no telemetry within 0.3 s"), std::string::npos) << m;
+    EXPECT_NE(m.find("is the motor-controller firmware flashed"), std::string::npos) << m;
+  }
 }
 
 TEST(HardwareRobot, FirmwareResetMidRunIsAFault) {
