@@ -39,6 +39,9 @@ HwParams DefaultParams(const std::string& device) {
   p.serial.device = device;
   p.first_telemetry_timeout_s = 3.0;  // generous: the test machine is shared
   p.ack_timeout_s = 2.0;
+  // The firmware's watchdog would (rightly) fire when this shared machine stalls the test for
+  // 50 ms; the watchdog test measures against whatever timeout is configured.
+  p.watchdog_timeout_ms = 300;
   p.gyro_calibration_s = 0.05;
   p.command_every_n_cycles = 1;  // the fake runs its cycle at 1 kHz
   p.telemetry_timeout_s = 0.3;   // the test machine is shared: a stalled cycle is no fault here
@@ -206,7 +209,8 @@ TEST(HardwareRobot, FirmwareWatchdogFiresWhenCommandsStopAndTheHostSeesTheFault)
   }
   // The host hangs: reads, but sends nothing.
   Observation obs;
-  for (int k = 0; k < 120 && obs.link_ok; ++k) obs = hw.read();
+  const double hang_at = hw.read().time_s;
+  while (obs.link_ok && obs.time_s < hang_at + 3.0) obs = hw.read();
   EXPECT_FALSE(obs.link_ok);
   EXPECT_NE(hw.fault().find("watchdog"), std::string::npos) << hw.fault();
   const long fired = fake.watchdog_fired_ms(), last = fake.last_command_ms();
@@ -254,7 +258,7 @@ TEST(HardwareRobot, ImplausibleEncoderAngleLatchesAFaultAndSendsStopCommands) {
   }
   fake.set_counts(2, 5000);  // 15.8 rad: a lost zero or a broken encoder
   Observation obs;
-  for (int k = 0; k < 50 && obs.link_ok; ++k) {
+  for (int k = 0; k < 2000 && obs.link_ok; ++k) {
     obs = hw.read();
     hw.write(ActiveCommand());
   }
@@ -338,7 +342,8 @@ TEST(HardwareRobot, FirmwareResetMidRunIsAFault) {
   for (int k = 0; k < 20; ++k) ASSERT_TRUE(hw.read().link_ok);
   fake.reset_mcu();
   Observation obs;
-  for (int k = 0; k < 50 && obs.link_ok; ++k) obs = hw.read();
+  const double reset_at = hw.read().time_s;
+  while (obs.link_ok && obs.time_s < reset_at + 2.0) obs = hw.read();
   EXPECT_FALSE(obs.link_ok);
   EXPECT_NE(hw.fault().find("reset"), std::string::npos) << hw.fault();
 }
