@@ -122,7 +122,30 @@ TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
   configure_zero_arm(host);
   const int16_t tau[4] = {500, -500, 1000, -1000};
   board.reset_markers();
+  board.enable_profile(true);
   stream_commands(host, 200, tau);
+  uint64_t total = 0;
+  const auto prof = board.profile();
+  for (const auto& e : prof) total += e.cycles;
+  std::printf("where the CPU time goes (flat profile, 200 ms armed at %d Hz):\n",
+              STRIDE_FW_CONTROL_HZ);
+  for (size_t i = 0; i < prof.size() && i < 12; ++i) {
+    std::printf("  %5.1f %%  %s\n", 100.0 * prof[i].cycles / total, prof[i].function.c_str());
+  }
+  uint64_t soft_float = 0, isr = 0;
+  for (const auto& e : prof) {
+    const std::string& f = e.function;
+    if (f.rfind("__vector_", 0) == 0) {
+      isr += e.cycles;
+    } else if (f.rfind("__fp_", 0) == 0 || f.find("sf") != std::string::npos) {
+      soft_float += e.cycles;
+    }
+  }
+  const double periods = 0.2 * STRIDE_FW_CONTROL_HZ;
+  std::printf(
+      "  per period: soft-float library %.0f cycles, ISRs %.0f cycles (main's share "
+      "includes the idle wait)\n",
+      soft_float / periods, isr / periods);
   const auto* t = host.last_telemetry();
   ASSERT_NE(t, nullptr);
   EXPECT_NE(t->status & proto::kStatusArmed, 0) << "status 0x" << std::hex << t->status;
@@ -164,12 +187,6 @@ namespace {
 
 TEST(MotorControllerSim, ArmingCommandTelemetryRoundTripWithInjectedQuadrature) {
   SimBoard board(options());
-  // Encoder lines driven low before the firmware samples their initial state (its pull-ups
-  // would otherwise make the first injected edge a double transition).
-  for (int j = 0; j < 4; ++j) {
-    board.set_pin_input(kEncA[j], false);
-    board.set_pin_input(kEncB[j], false);
-  }
   Host host(board);
   host.send_empty(proto::kMsgArm);  // refused: neither configured nor zeroed
   host.run_ms(10);
@@ -199,10 +216,11 @@ TEST(MotorControllerSim, ArmingCommandTelemetryRoundTripWithInjectedQuadrature) 
     // Joints 2 and 3 take channel B through PCINT9/10 (port J); in simavr 1.6 those edges
     // do not reach the firmware (the count stays ~0), so only joints 0 and 1 are compared
     // (docs/firmware.md, "Known gaps").
-    // Open: the firmware ends 2 counts short of the driven edges on joints 0 and 1 (both
-    // directions); not explained yet (docs/firmware.md, "Known gaps").
+    // Joints 2 and 3 take channel B through PCINT9/10 (port J). simavr 1.6 sets PCIFR.PCIF1 for
+    // them but never vectors to PCINT1 (seen with PCICR.PCIE1 and SREG.I set), so their counts
+    // stay ~0 in simulation: only joints 0 and 1 are compared (docs/firmware.md, "Known gaps").
     if (j < 2) {
-      EXPECT_NEAR(t->encoder_counts[j], board.quadrature_count(j), 2) << "joint " << j;
+      EXPECT_EQ(t->encoder_counts[j], board.quadrature_count(j)) << "joint " << j;
     }
     EXPECT_NE(board.quadrature_count(j), 0);
     // Applied duty in telemetry = the bridge registers: sign from INA/INB, magnitude OCR + 1.
@@ -216,7 +234,9 @@ TEST(MotorControllerSim, ArmingCommandTelemetryRoundTripWithInjectedQuadrature) 
   bool first = true;
   for (const auto& m : host.received) {
     if (!proto::as_telemetry(m)) continue;
-    if (!first) EXPECT_EQ(static_cast<uint16_t>(prev + 1), m.seq);
+    if (!first) {
+      EXPECT_EQ(static_cast<uint16_t>(prev + 1), m.seq);
+    }
     prev = m.seq;
     first = false;
   }
@@ -297,6 +317,8 @@ TEST(MotorControllerSim, CorruptFramesAreRejectedCountedAndNotApplied) {
       proto::detail::finish_frame(buf, proto::kProtocolVersion, proto::kMsgJointCommand, m.seq,
                                   proto::kJointCommandPayloadBytes);
   host.send_raw(buf, nb);
+  host.run_ms(2);
+  while (board.rx_pending() > 0) host.run_ms(1);  // simavr's UART takes bytes below line rate
   host.run_ms(10);
   const auto* t = host.last_telemetry();
   ASSERT_NE(t, nullptr);
