@@ -27,5 +27,6 @@ if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
     STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
     STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ})
   add_dependencies(hw_simavr_test stride stride_simavr_host stride_fw_motor_controller)
-  set_tests_properties(hw_simavr_test PROPERTIES LABELS "long;simavr" TIMEOUT 60)
+  # Alone: simavr must keep real time, which a parallel test on 2 cores can prevent.
+  set_tests_properties(hw_simavr_test PROPERTIES LABELS "long;simavr" TIMEOUT 60 RUN_SERIAL TRUE)
 endif()

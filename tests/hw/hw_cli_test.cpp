@@ -120,15 +120,19 @@ TEST(HwCli, ArmedRunRefusesWithoutZeroAndWithMissingSensorsAndNeverArms) {
 TEST(HwCli, CtrlCSendsStopCommandsAndExitsCleanly) {
   const fs::path dir = FreshTestDir("hw_cli");
   FakeArduino fake(dir / "ttyFAKE");
-  const auto r = RunStride(dir,
-                           "hw rigid_walk --dry-run --duration 30 --no-log " + Devices(fake) +
-                               " --set hw.gyro_calibration.duration_s=0",
-                           "timeout --preserve-status -s INT 1.5");
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("stopped: interrupted by the operator (Ctrl-C)"), std::string::npos)
-      << r.out;
-  EXPECT_NE(r.out.find("stop commands sent"), std::string::npos) << r.out;
-  EXPECT_LT(fake.commands_received(), 5000) << "stopped long before 30 s";
+  // SIGINT half a second after the loop has started (it prints "Ctrl-C stops" then).
+  const std::string cmd = "cd '" + dir.string() + "' && ('" + STRIDE_EXE +
+                          "' hw rigid_walk --dry-run --duration 30 --no-log " + Devices(fake) +
+                          " --set hw.gyro_calibration.duration_s=0 > stdout.txt 2> stderr.txt &"
+                          " pid=$!; for i in $(seq 200); do grep -q 'Ctrl-C stops' stdout.txt &&"
+                          " break; sleep 0.05; done; sleep 0.5; kill -INT $pid; wait $pid)";
+  const int status = std::system(cmd.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const std::string out = ReadFile(dir / "stdout.txt");
+  EXPECT_EQ(code, 0) << out << ReadFile(dir / "stderr.txt");
+  EXPECT_NE(out.find("stopped: interrupted by the operator (Ctrl-C)"), std::string::npos) << out;
+  EXPECT_NE(out.find("10 stop commands sent"), std::string::npos) << out;
+  EXPECT_LT(fake.commands_received(), 10000) << "stopped long before 30 s";
 }
 
 TEST(HwCli, BadConfigurationNamesFileAndKey) {
