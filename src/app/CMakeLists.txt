@@ -1,7 +1,7 @@
 add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp bench_measure.cpp bench_log.cpp
                cmd_sweep.cpp sweep_spec.cpp sweep_runner.cpp sweep_table.cpp cmd_report.cpp
-               cmd_log.cpp)
-target_link_libraries(stride PRIVATE stride_runtime)
+               cmd_log.cpp cmd_hw.cpp)
+target_link_libraries(stride PRIVATE stride_runtime stride_hw)
 # stride view / stride render / stride sim --video (src/render)
 target_sources(stride PRIVATE cmd_view.cpp cmd_render.cpp video_command.cpp)
 target_link_libraries(stride PRIVATE stride_viewer stride_render)

@@ -55,6 +55,11 @@ void usage(std::FILE* f) {
       "                           main signals, one HTML file (default: <dir>/report/run.html)\n"
       "  serve <dir> [--port N] [--host ADDR]\n"
       "                           static HTTP file server (default 127.0.0.1:8000)\n"
+      "  hw <scenario|check|calibrate> [--dry-run] [--duration S] [--out DIR] [--hw FILE]\n"
+      "                           [--set key=value]...\n"
+      "        the scenario on the real robot (docs/hardware.md); --dry-run never enables the\n"
+      "        motors; check probes every device; calibrate zeroes the encoders at the known\n"
+      "        pose and measures the gyro biases (default DIR: runs/<scenario name>_hw)\n"
       "  help                     this text\n"
       "\n"
       "exit codes: 0 ok, 1 the robot fell, 2 bad input (config, arguments, files),\n"
@@ -90,6 +95,7 @@ int main(int argc, char** argv) {
   if (cmd == "render") return stride::app::cmd_render(args);
   if (cmd == "page") return stride::app::cmd_page(args);
   if (cmd == "serve") return stride::app::cmd_serve(args);
+  if (cmd == "hw") return stride::app::cmd_hw(args);
   std::fprintf(stderr, "stride: unknown command '%s' (try: stride help)\n", cmd.c_str());
   return 2;
 }
