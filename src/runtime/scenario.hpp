@@ -12,8 +12,8 @@
 
 #include "config/config.hpp"
 #include "control/walking_controller.hpp"
-#include "log/mcap_writer.hpp"
 #include "controllers/raibert_walker.hpp"
+#include "log/mcap_writer.hpp"
 #include "model/robot_description.hpp"
 #include "runtime/metrics.hpp"
 #include "sim/mujoco_backend.hpp"
