@@ -19,6 +19,9 @@ sensors:
 motors:
   bus_voltage_V: 12.0
   servo_limit_margin_rad: 0.2     # servo falls back to damping this far past a joint limit
+  # The joint servo's rate (the motor-controller firmware's loop); voltages hold in between.
+  # Must divide the physics rate. 2000: every physics step (the firmware runs 250, docs/firmware.md)
+  servo_rate_hz: 2000
   safe_damping_kd_Nms_per_rad: 1.0
 fall_height_m: 0.15               # pitch axis below this height: collapsed
 start:                            # the operator's hands

@@ -14,7 +14,7 @@ std::array<EncoderModel, kNumJoints> make_encoders(const model::RobotDescription
                                                    const SimParams& p) {
   EncoderParams e;
   e.counts_per_rev = r.sensors.encoder_counts_per_rev;
-  e.sample_period_s = p.mjcf.timestep_s;  // the servo samples its encoder every physics step
+  e.sample_period_s = p.mjcf.timestep_s * p.servo_period_steps;  // sampled by the servo
   e.velocity_cutoff_hz = p.encoder_velocity_cutoff_hz;
   e.velocity_window_samples = p.encoder_velocity_window_samples;
   return {EncoderModel(e), EncoderModel(e), EncoderModel(e), EncoderModel(e)};
@@ -94,6 +94,14 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s) {
   const auto mo = s.child("motors");
   p.bus_voltage_V = mo.number("bus_voltage_V", 1.0, 60.0);
   p.servo_limit_margin_rad = mo.number("servo_limit_margin_rad", 0.0, 1.0);
+  const double physics_rate_hz = 1.0 / p.mjcf.timestep_s;
+  const double servo_rate_hz = mo.number_or("servo_rate_hz", physics_rate_hz, 1.0, physics_rate_hz);
+  const double servo_ratio = physics_rate_hz / servo_rate_hz;
+  if (std::abs(servo_ratio - std::round(servo_ratio)) > 1e-6) {
+    mo.fail("servo_rate_hz", "must divide the physics rate (1/physics.timestep_s = " +
+                                 std::to_string(physics_rate_hz) + " Hz) into whole steps");
+  }
+  p.servo_period_steps = static_cast<int>(std::round(servo_ratio));
   p.safe_damping_kd_Nms_per_rad = mo.number("safe_damping_kd_Nms_per_rad", 0.0, 50.0);
   p.fall_height_m = s.number("fall_height_m", 0.0, 1.0);
   const auto st = s.child("start");
@@ -201,9 +209,11 @@ void MujocoBackend::physics_step() {
       released_ = true;
     }
   }
-  // Joint servo at the physics rate, on what the encoders report (as on the Arduino).
+  // Joint servo at the firmware's rate, on what the encoders report (as on the Arduino); its
+  // voltages hold between its samples.
   std::uint32_t flags = 0;
-  for (int j = 0; j < kNumJoints; ++j) {
+  const bool servo_tick = physics_steps_++ % params_.servo_period_steps == 0;
+  for (int j = 0; servo_tick && j < kNumJoints; ++j) {
     const int dof = model::dof_of_joint(j);
     encoders_[j].update(t, d->qpos[dof]);
     const bool ideal = params_.ideal_joint_sensing;

@@ -44,6 +44,9 @@ struct SimParams {
   int encoder_velocity_window_samples = 20;   ///< firmware velocity difference window
   double bus_voltage_V = 12.0;
   double servo_limit_margin_rad = 0.2;
+  /// The firmware's servo runs every this many physics steps (its output held in between):
+  /// `motors.servo_rate_hz`, default the physics rate.
+  int servo_period_steps = 1;
   double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
   double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
   StartParams start;
@@ -95,6 +98,7 @@ class MujocoBackend final : public Backend {
   MjModelPtr model_;
   MjDataPtr data_;
   int substeps_ = 1;
+  long physics_steps_ = 0;  // since construction: the servo's sampling phase
   std::array<int, 2> foot_geom_{};
   int accel_adr_ = -1;
   servo::MotorParams motor_{};

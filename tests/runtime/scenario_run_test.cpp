@@ -290,5 +290,29 @@ TEST(ScenarioLoadTest, BadOverrideIsRejectedWithKey) {
   }
 }
 
+TEST(ScenarioLoadTest, ServoRateMustDivideThePhysicsRate) {
+  EXPECT_EQ(RigidWalk(1.0).sim.servo_period_steps, 1);
+  EXPECT_EQ(RigidWalk(1.0, {{"sim.motors.servo_rate_hz", "250"}}).sim.servo_period_steps, 8);
+  try {
+    RigidWalk(1.0, {{"sim.motors.servo_rate_hz", "300"}});
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("servo_rate_hz"));
+  }
+}
+
+// The servo's rate is physics, not bookkeeping: a servo that samples and holds at 250 Hz (the
+// Mega's loop today) tracks the gait's joint trajectories visibly worse than one at 2 kHz, and
+// the walk no longer reaches its speed (docs/firmware.md has the whole table).
+TEST(ScenarioRunTest, SlowServoTracksWorse) {
+  const Summary fast = run_simulation(RigidWalk(6.0), "").summary;
+  const Summary slow =
+      run_simulation(RigidWalk(6.0, {{"sim.motors.servo_rate_hz", "250"},
+                                     {"sim.sensors.encoder_velocity_window_samples", "5"}}),
+                     "")
+          .summary;
+  EXPECT_GT(slow.joint_error_rms_rad, 1.5 * fast.joint_error_rms_rad);
+}
+
 }  // namespace
 }  // namespace stride::runtime
