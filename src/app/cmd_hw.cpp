@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/hw_support.hpp"
 #include "config/config.hpp"
 #include "control/walking_controller.hpp"
 #include "hw/hardware_robot.hpp"
@@ -81,12 +82,12 @@ fs::path default_hw_file() {
 /// The resolved tree: `base` (a scenario, or just the robot) with an `hw` section from the hw
 /// file unless it already has one (a run folder's config.yaml), then the --set overrides.
 config::Config load_tree(const std::string& base_yaml, const fs::path& base_source,
-                         const HwArgs& a) {
-  const fs::path hw_file = a.hw_file.empty() ? default_hw_file() : fs::path(a.hw_file);
+                         const std::string& hw_arg, const std::vector<runtime::Override>& sets) {
+  const fs::path hw_file = hw_arg.empty() ? default_hw_file() : fs::path(hw_arg);
   if (!fs::exists(hw_file)) throw config::ConfigError(hw_file.string() + ": no such file");
   std::string text = base_yaml + "hw:\n  include: " + fs::absolute(hw_file).string() + "\n";
   config::Config cfg = config::Config::from_string(text, base_source.string(), ".");
-  for (const auto& o : a.sets) cfg.set(o.key, o.value, o.source);
+  for (const auto& o : sets) cfg.set(o.key, o.value, o.source);
   return cfg;
 }
 
@@ -101,7 +102,7 @@ DeviceSetup load_device_setup(const HwArgs& a) {
                                   ? fs::path("config") / "robot" / "stride.yaml"
                                   : fs::path(STRIDE_CONFIG_DIR) / "robot" / "stride.yaml";
   DeviceSetup d{load_tree("robot:\n  include: " + fs::absolute(robot_file).string() + "\n",
-                          "stride hw " + a.target, a),
+                          "stride hw " + a.target, a.hw_file, a.sets),
                 {},
                 {}};
   d.hw = hw::parse_hw_params(d.cfg.section("hw"));
@@ -244,7 +245,9 @@ int cmd_calibrate(const HwArgs& a) {
   return failed ? 2 : 0;
 }
 
-std::string hw_json(const hw::HardwareRobot& r, bool dry_run, bool interrupted) {
+}  // namespace
+
+std::string hw_run_json(const hw::HardwareRobot& r, bool dry_run, bool interrupted) {
   const hw::LinkStats s = r.link_stats();
   nlohmann::json j;
   j["dry_run"] = dry_run;
@@ -281,18 +284,24 @@ std::string hw_json(const hw::HardwareRobot& r, bool dry_run, bool interrupted) 
   return j.dump(2) + "\n";
 }
 
-int cmd_run(const HwArgs& a) {
-  const fs::path scenario_path = resolve_scenario(a.target);
+config::Config load_hw_run_config(const std::string& scenario_arg, const std::string& hw_file,
+                                  const std::vector<runtime::Override>& sets) {
+  const fs::path scenario_path = resolve_scenario(scenario_arg);
   // A run folder's config.yaml already has its hw section: rerun it as it was.
   const config::Config probe = config::Config::load_file(scenario_path);
-  config::Config cfg = [&] {
-    if (probe.has("hw")) {
-      config::Config c = config::Config::load_file(scenario_path);
-      for (const auto& o : a.sets) c.set(o.key, o.value, o.source);
-      return c;
-    }
-    return load_tree("include: " + fs::absolute(scenario_path).string() + "\n", scenario_path, a);
-  }();
+  if (probe.has("hw")) {
+    config::Config c = config::Config::load_file(scenario_path);
+    for (const auto& o : sets) c.set(o.key, o.value, o.source);
+    return c;
+  }
+  return load_tree("include: " + fs::absolute(scenario_path).string() + "\n", scenario_path,
+                   hw_file, sets);
+}
+
+namespace {
+
+int cmd_run(const HwArgs& a) {
+  config::Config cfg = load_hw_run_config(a.target, a.hw_file, a.sets);
   const hw::HwParams hwp = hw::parse_hw_params(cfg.section("hw"));
   const runtime::Scenario scenario = runtime::scenario_from_config(cfg);
 
@@ -342,7 +351,7 @@ int cmd_run(const HwArgs& a) {
     mcap->close();
     std::ofstream(fs::path(out_dir) / "summary.json") << runtime::summary_json(scenario, summary);
     std::ofstream(fs::path(out_dir) / "report.md") << runtime::summary_markdown(scenario, summary);
-    std::ofstream(fs::path(out_dir) / "hw.json") << hw_json(robot, a.dry_run, interrupted);
+    std::ofstream(fs::path(out_dir) / "hw.json") << hw_run_json(robot, a.dry_run, interrupted);
     std::ofstream(fs::path(out_dir) / "rtt.csv") << robot.link_stats().rtt.csv();
   }
   const hw::LinkStats s = robot.link_stats();

@@ -1,4 +1,5 @@
-// stride node sim|controller: the two halves of a lockstep run as separate processes on DDS.
+// stride node sim|controller|hardware: the two halves of a lockstep run as separate processes on
+// DDS. The hardware node serves hw::HardwareRobot with the sim node's loop (serve_backend).
 //
 // The sim node owns physics and the run folder: it publishes each observation (reliable), waits
 // for the controller's command and walking state stamped with that observation's time, logs the
@@ -8,14 +9,18 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <memory>
+#include <span>
 #include <thread>
 
 #include "app/commands.hpp"
+#include "app/hw_support.hpp"
 #include "app/node_support.hpp"
 #include "bus/bus_backend.hpp"
 #include "bus/topics.hpp"
 #include "config/config.hpp"
+#include "hw/hardware_robot.hpp"
 #include "log/mcap_log.hpp"
 #include "log/ros_messages.hpp"
 #include "runtime/csv_log.hpp"
@@ -58,14 +63,30 @@ WaitResult wait_stamped(bus::TopicReader& r, log::Stamp stamp, double timeout_s,
   }
 }
 
-int run_sim_node(const NodeArgs& a) {
-  const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(a.scenario), a.sets);
-  const bus::BusConfig bc = node_bus_config(a);
-  const fs::path out_dir =
-      !a.log ? fs::path()
-             : (a.out_dir.empty() ? fs::path("runs") / scenario.name : fs::path(a.out_dir));
+// What a robot node (sim or hardware) serves on the bus.
+struct ServeSetup {
+  const char* node;                       // "sim" / "hardware", for messages
+  const char* participant;                // DDS participant name
+  std::span<const TopicId> topics;        // standard topics published each cycle
+  std::function<void()> start;            // after the controller matched (e.g. arm the robot)
+  std::function<double()> first_start_s;  // disturbance start for the summary (-1: none)
+};
 
-  sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
+struct ServeResult {
+  bool matched = true;
+  bool link_lost = false, cancelled = false;
+  long cycles = 0;
+  runtime::Summary summary;
+};
+
+// The robot node's loop, for any Backend: it owns the run folder, publishes each observation
+// (reliable), waits for the controller's command and walking state stamped with that
+// observation's time, logs the cycle exactly as the in-process loop does (runtime::run_lockstep)
+// and writes the command. No answer within bus.command_timeout_s -> backend.stop().
+ServeResult serve_backend(Backend& backend, const runtime::Scenario& scenario, const NodeArgs& a,
+                          const bus::BusConfig& bc, const fs::path& out_dir,
+                          const ServeSetup& setup) {
+  ServeResult res;
   runtime::MetricsAccumulator metrics(
       scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
       1.0 / scenario.controller.rate_hz, scenario.sim.mjcf.gravity_mps2);
@@ -79,26 +100,31 @@ int run_sim_node(const NodeArgs& a) {
     mcap = std::make_unique<log::McapLog>((out_dir / "log.mcap").string(), scenario.mcap);
   }
 
-  bus::Participant participant(bc, "stride_sim");
+  bus::Participant participant(bc, setup.participant);
   bus::TopicWriter obs_writer(participant, TopicId::kObservation);
   bus::TopicReader cmd_reader(participant, TopicId::kJointCommand);
   bus::TopicReader state_reader(participant, TopicId::kWalkingState);
-  bus::BusCycleLog standard(participant, kSimTopics);
-  std::fprintf(stderr, "stride node sim: %s on domain %d (%s), waiting for a controller\n",
-               scenario.name.c_str(), bc.domain_id, std::string(name(bc.transport)).c_str());
+  bus::BusCycleLog standard(participant, setup.topics);
+  std::fprintf(stderr, "stride node %s: %s on domain %d (%s), waiting for a controller\n",
+               setup.node, scenario.name.c_str(), bc.domain_id,
+               std::string(name(bc.transport)).c_str());
   const double dt = bc.discovery_timeout_s;
   const std::atomic<bool>* stop = &stop_requested();
   if (!obs_writer.writer().wait_for_match(dt, 1, stop) ||
       !cmd_reader.reader().wait_for_match(dt, 1, stop) ||
       !state_reader.reader().wait_for_match(dt, 1, stop)) {
     backend.stop();
-    if (stop->load()) return 0;
-    std::fprintf(stderr,
-                 "stride node sim: no controller matched within %.1f s (bus.discovery_timeout_s; "
-                 "start `stride node controller %s` on domain %d)\n",
-                 dt, a.scenario.c_str(), bc.domain_id);
-    return kExitLinkLost;
+    res.matched = false;
+    res.cancelled = stop->load();
+    if (!res.cancelled) {
+      std::fprintf(stderr,
+                   "stride node %s: no controller matched within %.1f s (bus.discovery_timeout_s; "
+                   "start `stride node controller %s` on domain %d)\n",
+                   setup.node, dt, a.scenario.c_str(), bc.domain_id);
+    }
+    return res;
   }
+  if (setup.start) setup.start();
 
   const auto t0 = std::chrono::steady_clock::now();
   // --real-time: cycle k is due at pace_origin + t_k. After a stall longer than kMaxLag the
@@ -107,7 +133,6 @@ int run_sim_node(const NodeArgs& a) {
   constexpr auto kMaxLag = std::chrono::milliseconds(20);
   long cycles = 0;
   double fell_at_s = -1.0;
-  bool link_lost = false, cancelled = false;
   JointCommand cmd;
   ControllerState st;
   // As runtime::run_lockstep: any exception puts the motors into their safe state first.
@@ -127,13 +152,13 @@ int run_sim_node(const NodeArgs& a) {
       }
       if (w != WaitResult::kOk) {
         backend.stop();
-        cancelled = w == WaitResult::kCancelled;
-        link_lost = !cancelled;
-        if (link_lost) {
+        res.cancelled = w == WaitResult::kCancelled;
+        res.link_lost = !res.cancelled;
+        if (res.link_lost) {
           std::fprintf(stderr,
-                       "stride node sim: no joint command and walking state for t = %.4f s within "
+                       "stride node %s: no joint command and walking state for t = %.4f s within "
                        "%.2f s (bus.command_timeout_s): motors to damping, run ends\n",
-                       obs.time_s, timeout);
+                       setup.node, obs.time_s, timeout);
         }
         break;
       }
@@ -169,26 +194,112 @@ int run_sim_node(const NodeArgs& a) {
   // The last observation tells the controller the run is over: make sure it arrived.
   obs_writer.writer().wait_for_acknowledgments(1.0);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const runtime::Summary s = metrics.finish(
-      static_cast<double>(cycles) / scenario.controller.rate_hz, wall,
-      backend.disturbance_rig().active() ? backend.disturbance_rig().first_start_s() : -1.0);
+  res.cycles = cycles;
+  res.summary = metrics.finish(static_cast<double>(cycles) / scenario.controller.rate_hz, wall,
+                               setup.first_start_s ? setup.first_start_s() : -1.0);
   if (!out_dir.empty()) {
     csv.reset();
     mcap->close();  // summary + footer
-    std::ofstream(out_dir / "summary.json") << runtime::summary_json(scenario, s);
-    std::ofstream(out_dir / "report.md") << runtime::summary_markdown(scenario, s);
+    std::ofstream(out_dir / "summary.json") << runtime::summary_json(scenario, res.summary);
+    std::ofstream(out_dir / "report.md") << runtime::summary_markdown(scenario, res.summary);
   }
+  return res;
+}
+
+void print_result(const char* node, const runtime::Scenario& scenario, const ServeResult& r,
+                  const fs::path& out_dir) {
+  const runtime::Summary& s = r.summary;
   std::printf(
-      "%s (node sim): %s after %.1f s, %d steps, v = %.3f m/s (desired %.3f), RTF %.1fx%s%s\n",
-      scenario.name.c_str(),
-      link_lost   ? "LINK LOST"
-      : cancelled ? "stopped"
-      : s.fell    ? "FELL"
-                  : "walked",
+      "%s (node %s): %s after %.1f s, %d steps, v = %.3f m/s (desired %.3f), RTF %.1fx%s%s\n",
+      scenario.name.c_str(), node,
+      r.link_lost   ? "LINK LOST"
+      : r.cancelled ? "stopped"
+      : s.fell      ? "FELL"
+                    : "walked",
       s.duration_s, s.steps, s.mean_velocity_mps, s.velocity_desired_mps, s.real_time_factor,
       out_dir.empty() ? "" : " -> ", out_dir.string().c_str());
-  if (link_lost) return kExitLinkLost;
-  return s.fell ? 1 : 0;
+}
+
+int run_sim_node(const NodeArgs& a) {
+  const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(a.scenario), a.sets);
+  const bus::BusConfig bc = node_bus_config(a);
+  const fs::path out_dir =
+      !a.log ? fs::path()
+             : (a.out_dir.empty() ? fs::path("runs") / scenario.name : fs::path(a.out_dir));
+  sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
+  ServeSetup setup{"sim", "stride_sim", kSimTopics, {}, [&] {
+                     return backend.disturbance_rig().active()
+                                ? backend.disturbance_rig().first_start_s()
+                                : -1.0;
+                   }};
+  const ServeResult r = serve_backend(backend, scenario, a, bc, out_dir, setup);
+  if (!r.matched) return r.cancelled ? 0 : kExitLinkLost;
+  print_result("sim", scenario, r, out_dir);
+  if (r.link_lost) return kExitLinkLost;
+  return r.summary.fell ? 1 : 0;
+}
+
+// The hardware node: hw::HardwareRobot served exactly as the sim node serves MuJoCo. Sim truth
+// does not exist here and the push force belongs to the propeller node.
+constexpr std::array kHardwareTopics = {TopicId::kJointStates, TopicId::kJointTargets,
+                                        TopicId::kImu, TopicId::kContacts};
+
+int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_run) {
+  if (a.real_time) {
+    throw config::ConfigError("--real-time: the hardware node always runs on the wall clock");
+  }
+  std::vector<runtime::Override> sets;
+  for (const auto& [k, v] : a.sets) sets.push_back({k, v, "--set"});
+  config::Config cfg = load_hw_run_config(a.scenario, hw_file, sets);
+  const hw::HwParams hwp = hw::parse_hw_params(cfg.section("hw"));
+  const runtime::Scenario scenario = runtime::scenario_from_config(cfg);
+  const bus::BusConfig bc = node_bus_config(a);
+  const fs::path out_dir = !a.log ? fs::path()
+                                  : (a.out_dir.empty() ? fs::path("runs") / (scenario.name + "_hw")
+                                                       : fs::path(a.out_dir));
+  for (const auto& w : hw::apply_realtime(hwp.realtime)) {
+    std::fprintf(stderr, "stride node hardware: warning: %s\n", w.c_str());
+  }
+  hw::HardwareRobot robot(hwp, scenario.robot, {dry_run, scenario.controller.rate_hz},
+                          hw::open_sensors(hwp, hw::DeviceFactory::linux_devices()));
+  // The handshake (and arming) waits for the controller: an armed firmware without commands
+  // would trip its watchdog during discovery.
+  ServeSetup setup{"hardware",
+                   "stride_hardware",
+                   kHardwareTopics,
+                   [&] {
+                     robot.start(hw::load_calibration(hwp.calibration_file));
+                     for (const auto& n : robot.notes()) {
+                       std::fprintf(stderr, "stride node hardware: %s\n", n.c_str());
+                     }
+                     std::fprintf(stderr, "stride node hardware: %s on %s, %.0f Hz; Ctrl-C stops\n",
+                                  dry_run ? "DRY RUN (motors never enabled)" : "ARMED",
+                                  hwp.serial.device.c_str(), scenario.controller.rate_hz);
+                   },
+                   {}};
+  ServeResult r;
+  try {
+    r = serve_backend(robot, scenario, a, bc, out_dir, setup);
+  } catch (...) {
+    robot.stop();
+    throw;
+  }
+  robot.stop();
+  if (!r.matched) return r.cancelled ? 0 : kExitLinkLost;
+  if (!out_dir.empty()) {
+    std::ofstream(out_dir / "hw.json") << hw_run_json(robot, dry_run, r.cancelled);
+    std::ofstream(out_dir / "rtt.csv") << robot.link_stats().rtt.csv();
+  }
+  print_result("hardware", scenario, r, out_dir);
+  const hw::LinkStats s = robot.link_stats();
+  std::printf("link: %s\n", s.summary().c_str());
+  std::printf("round trip: %s\n", s.rtt.summary().c_str());
+  std::printf("stop: %ld stop commands sent%s\n", robot.stop_commands_sent(),
+              dry_run ? " (mode disabled)" : " (damping), then disarmed");
+  if (!robot.fault().empty()) std::printf("FAULT: %s\n", robot.fault().c_str());
+  if (r.link_lost) return kExitLinkLost;
+  if (!robot.fault().empty() && !r.cancelled) return 1;
+  return r.summary.fell ? 1 : 0;
 }
 
 int run_controller_node(const NodeArgs& a) {
@@ -237,15 +348,33 @@ int cmd_node(const std::vector<std::string>& args) {
   const std::string kind = args.empty() ? "" : args[0];
   const std::string prog = "stride node " + kind;
   try {
-    if (kind != "sim" && kind != "controller") {
+    if (kind != "sim" && kind != "controller" && kind != "hardware") {
       throw config::ConfigError(
-          "expected `stride node sim|controller <scenario>` (hardware and propellers nodes are "
+          "expected `stride node sim|controller|hardware <scenario>` (the propellers node is "
           "not built yet)");
     }
-    const NodeArgs a = parse_node_args({args.begin() + 1, args.end()}, true);
+    // The hardware node's own options; the rest are every node's.
+    std::vector<std::string> rest;
+    std::string hw_file;
+    bool dry_run = false;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      if (kind == "hardware" && args[i] == "--dry-run") {
+        dry_run = true;
+      } else if (kind == "hardware" && args[i] == "--hw") {
+        if (i + 1 >= args.size()) throw config::ConfigError("--hw: needs a value");
+        hw_file = args[++i];
+      } else {
+        rest.push_back(args[i]);
+      }
+    }
+    const NodeArgs a = parse_node_args(rest, true);
     install_stop_signals();
+    if (kind == "hardware") return run_hardware_node(a, hw_file, dry_run);
     return kind == "sim" ? run_sim_node(a) : run_controller_node(a);
   } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", prog.c_str(), e.what());
+    return 2;
+  } catch (const hw::DeviceError& e) {
     std::fprintf(stderr, "%s: %s\n", prog.c_str(), e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -31,3 +31,13 @@ if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
   # Alone: simavr must keep real time, which a parallel test on 2 cores can prevent.
   set_tests_properties(hw_simavr_test PROPERTIES LABELS "long;simavr" TIMEOUT 60 RUN_SERIAL TRUE)
 endif()
+# `stride node hardware` + `stride node controller` over DDS against the fake Arduino; inside
+# tests/bus/isolated.sh like every DDS test (own network namespace, private /dev/shm).
+add_executable(hw_node_test hw_node_test.cpp)
+target_link_libraries(hw_node_test PRIVATE stride_hw_fakes nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(hw_node_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
+add_test(NAME hw_node_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/bus/isolated.sh
+                                   $<TARGET_FILE:hw_node_test>)
+set_tests_properties(hw_node_test PROPERTIES TIMEOUT 60)
+add_dependencies(hw_node_test stride)
