@@ -67,3 +67,16 @@ safety:
 calibration:
   file: hw_calibration.yaml        # written by stride hw calibrate, read by stride hw
   pose_rad: [0.0, 0.0, 0.0, 0.0]   # the known pose of stride hw calibrate: legs straight, hanging
+# The disturbance rig's Arduino Uno (firmware/disturbance, `stride node propellers`). The thrust
+# curve sent to it is the sim's (config/sim propellers.thrust_curve): one curve for sim and rig.
+propellers:
+  device: /dev/ttyUSB0       # the Uno's USB serial
+  baud: 250000               # the firmware's rate (firmware/disturbance/main.cpp: why 250 kbaud)
+  exclusive: true
+  first_telemetry_timeout_s: 3.0   # opening the port resets the Uno: bootloader ~1 s
+  ack_timeout_s: 0.2         # PropellerConfig / Arm must be acknowledged within this
+  telemetry_timeout_s: 0.1   # no telemetry this long -> link lost, the node stops
+  failsafe_ms: 50            # firmware: no PropellerCommand this long -> thrust 0, disarmed (<= 100)
+  command_period_s: 0.01     # PropellerCommand this often (at most half of failsafe_ms)
+  request_timeout_s: 0.5     # no force request on the bus this long -> zero thrust
+  ramp_N_per_s: 50.0         # firmware thrust slew limit

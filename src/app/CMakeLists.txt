@@ -7,7 +7,7 @@ target_sources(stride PRIVATE cmd_view.cpp cmd_render.cpp video_command.cpp)
 target_link_libraries(stride PRIVATE stride_viewer stride_render)
 # DDS nodes and tools (src/bus)
 target_sources(stride PRIVATE node_support.cpp cmd_node.cpp cmd_launch.cpp cmd_topic.cpp
-                              cmd_bench_dds.cpp)
+                              cmd_bench_dds.cpp cmd_node_propellers.cpp)
 target_link_libraries(stride PRIVATE stride_bus)
 target_compile_definitions(stride PRIVATE STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}"
                                           STRIDE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")

@@ -71,6 +71,8 @@ HwArgs parse_args(const std::vector<std::string>& args) {
   return a;
 }
 
+}  // namespace
+
 fs::path default_hw_file() {
   for (const fs::path& p : {fs::path("config") / "hw" / "default.yaml",
                             fs::path(STRIDE_CONFIG_DIR) / "hw" / "default.yaml"}) {
@@ -78,6 +80,8 @@ fs::path default_hw_file() {
   }
   throw config::ConfigError("config/hw/default.yaml: not found");
 }
+
+namespace {
 
 /// The resolved tree: `base` (a scenario, or just the robot) with an `hw` section from the hw
 /// file unless it already has one (a run folder's config.yaml), then the --set overrides.

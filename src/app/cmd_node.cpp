@@ -348,27 +348,28 @@ int cmd_node(const std::vector<std::string>& args) {
   const std::string kind = args.empty() ? "" : args[0];
   const std::string prog = "stride node " + kind;
   try {
-    if (kind != "sim" && kind != "controller" && kind != "hardware") {
+    if (kind != "sim" && kind != "controller" && kind != "hardware" && kind != "propellers") {
       throw config::ConfigError(
-          "expected `stride node sim|controller|hardware <scenario>` (the propellers node is "
-          "not built yet)");
+          "expected `stride node sim|controller|hardware <scenario>` or `stride node propellers`");
     }
     // The hardware node's own options; the rest are every node's.
     std::vector<std::string> rest;
     std::string hw_file;
     bool dry_run = false;
     for (std::size_t i = 1; i < args.size(); ++i) {
+      const bool hw_node = kind == "hardware" || kind == "propellers";
       if (kind == "hardware" && args[i] == "--dry-run") {
         dry_run = true;
-      } else if (kind == "hardware" && args[i] == "--hw") {
+      } else if (hw_node && args[i] == "--hw") {
         if (i + 1 >= args.size()) throw config::ConfigError("--hw: needs a value");
         hw_file = args[++i];
       } else {
         rest.push_back(args[i]);
       }
     }
-    const NodeArgs a = parse_node_args(rest, true);
+    const NodeArgs a = parse_node_args(rest, kind != "propellers");
     install_stop_signals();
+    if (kind == "propellers") return run_propellers_node(a, hw_file);
     if (kind == "hardware") return run_hardware_node(a, hw_file, dry_run);
     return kind == "sim" ? run_sim_node(a) : run_controller_node(a);
   } catch (const config::ConfigError& e) {

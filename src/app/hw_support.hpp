@@ -1,14 +1,22 @@
 // Pieces of `stride hw` that `stride node hardware` shares (implemented in cmd_hw.cpp).
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "app/node_support.hpp"
 #include "config/config.hpp"
 #include "hw/hardware_robot.hpp"
 #include "runtime/scenario.hpp"
 
 namespace stride::app {
+
+/// config/hw/default.yaml (the working directory's, then the source tree's). Throws ConfigError.
+std::filesystem::path default_hw_file();
+
+/// `stride node propellers` (cmd_node_propellers.cpp).
+int run_propellers_node(const NodeArgs& a, const std::string& hw_file);
 
 /// The resolved tree of a hardware run: the scenario with an `hw` section from `hw_file`
 /// (config/hw/default.yaml if "") unless it already has one (a run folder's config.yaml), then

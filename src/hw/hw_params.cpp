@@ -124,6 +124,22 @@ HwParams parse_hw_params(const config::Section& hw) {
   p.calibration_file = ca.string("file");
   const auto pose = ca.numbers("pose_rad", 4, -3.2, 3.2);
   for (int j = 0; j < 4; ++j) p.calibration_pose_rad[j] = pose[static_cast<std::size_t>(j)];
+  if (hw.has("propellers")) {
+    const auto pr = hw.child("propellers");
+    PropellerLinkParams& q = p.propellers;
+    q.present = true;
+    q.serial.device = pr.string("device");
+    q.serial.baud = pr.integer("baud", 1200, 4000000);
+    q.serial.exclusive = pr.boolean("exclusive");
+    q.first_telemetry_timeout_s = pr.number("first_telemetry_timeout_s", 0.01, 30.0);
+    q.ack_timeout_s = pr.number("ack_timeout_s", 0.001, 5.0);
+    q.telemetry_timeout_s = pr.number("telemetry_timeout_s", 0.001, 10.0);
+    q.failsafe_ms = pr.integer("failsafe_ms", 1, 100);  // the firmware's bound
+    // A command must arrive well inside the firmware's failsafe or it cuts thrust in a run.
+    q.command_period_s = pr.number("command_period_s", 0.001, 0.5 * q.failsafe_ms * 1e-3);
+    q.request_timeout_s = pr.number("request_timeout_s", 0.01, 10.0);
+    q.ramp_N_per_s = pr.number("ramp_N_per_s", 0.01, 1000.0);
+  }
   return p;
 }
 

@@ -18,7 +18,21 @@
 
 namespace stride::hw {
 
+/// The disturbance rig's Arduino Uno (firmware/disturbance; `hw.propellers`, optional).
+struct PropellerLinkParams {
+  bool present = false;  ///< hw.propellers exists
+  SerialOptions serial{"/dev/ttyUSB0", 250000, true};
+  double first_telemetry_timeout_s = 3.0;
+  double ack_timeout_s = 0.2;
+  double telemetry_timeout_s = 0.1;  ///< no PropellerTelemetry this long -> link lost
+  double command_period_s = 0.01;    ///< PropellerCommand this often (well inside failsafe_ms)
+  double request_timeout_s = 0.5;    ///< no force request this long -> zero thrust
+  double ramp_N_per_s = 50.0;
+  int failsafe_ms = 50;
+};
+
 struct HwParams {
+  PropellerLinkParams propellers;
   SerialOptions serial;
   double first_telemetry_timeout_s = 3.0;
   double ack_timeout_s = 0.2;

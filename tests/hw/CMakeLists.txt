@@ -28,6 +28,17 @@ if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
     STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
     STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ})
   add_dependencies(hw_simavr_test stride stride_simavr_host stride_fw_motor_controller)
+  # `stride node propellers` against the propeller firmware ELF in simavr, over DDS (isolated).
+  add_executable(hw_propeller_node_test hw_propeller_node_test.cpp)
+  target_link_libraries(hw_propeller_node_test PRIVATE stride_hw stride_bus GTest::gtest_main)
+  target_compile_definitions(hw_propeller_node_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>"
+    STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"
+    STRIDE_DIST_ELF="${CMAKE_BINARY_DIR}/firmware/disturbance/disturbance.elf")
+  add_test(NAME hw_propeller_node_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/bus/isolated.sh
+                                               $<TARGET_FILE:hw_propeller_node_test>)
+  add_dependencies(hw_propeller_node_test stride stride_simavr_host stride_fw_disturbance)
+  set_tests_properties(hw_propeller_node_test PROPERTIES LABELS "simavr" TIMEOUT 60
+                       RUN_SERIAL TRUE)
   # Alone: simavr must keep real time, which a parallel test on 2 cores can prevent.
   set_tests_properties(hw_simavr_test PROPERTIES LABELS "long;simavr" TIMEOUT 60 RUN_SERIAL TRUE)
 endif()

@@ -1,0 +1,154 @@
+// stride node propellers: the disturbance rig on the bus. Force requests (geometry_msgs/
+// WrenchStamped on /stride/propeller_command: force.x along the track, force.z vertical, N) become
+// PropellerCommand thrusts through the sim's propeller directions; the firmware's telemetry (thrust
+// after its ramp) is published as the applied force on /stride/push_force, as the sim publishes
+// its propellers' force. No request for propellers.request_timeout_s -> zero thrust; link loss,
+// Ctrl-C or any error -> zero thrust and Disarm (the firmware's own failsafe is the backstop).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "app/hw_support.hpp"
+#include "app/node_support.hpp"
+#include "bus/participant.hpp"
+#include "bus/topics.hpp"
+#include "hw/propeller_client.hpp"
+#include "log/ros_messages.hpp"
+#include "sim/propellers.hpp"
+
+namespace stride::app {
+namespace fs = std::filesystem;
+
+namespace {
+constexpr std::string_view kRequestTopic = "/stride/propeller_command";
+constexpr std::string_view kWrenchType = "geometry_msgs::msg::dds_::WrenchStamped_";
+constexpr int kExitLinkLost = 3;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
+  if (!a.out_dir.empty() || a.real_time || !a.log) {
+    throw config::ConfigError("--out, --no-log and --real-time do not apply to the propeller node");
+  }
+  // The rig's link from the hw file; the thrust curve and directions from the sim config (one
+  // curve for the simulated and the real rig).
+  const fs::path hw_path = hw_file.empty() ? default_hw_file() : fs::path(hw_file);
+  if (!fs::exists(hw_path)) throw config::ConfigError(hw_path.string() + ": no such file");
+  const fs::path sim_path =
+      fs::path(default_hw_file()).parent_path().parent_path() / "sim" / "default.yaml";
+  config::Config hw_cfg = config::Config::from_string(
+      "hw:\n  include: " + fs::absolute(hw_path).string() + "\n", "stride node propellers", ".");
+  config::Config sim_cfg = config::Config::from_string(
+      "sim:\n  include: " + fs::absolute(sim_path).string() + "\n", "stride node propellers", ".");
+  for (const auto& [k, v] : a.sets) (k.starts_with("sim.") ? sim_cfg : hw_cfg).set(k, v, "--set");
+  const hw::HwParams hwp = hw::parse_hw_params(hw_cfg.section("hw"));
+  hw_cfg.check_all_used();
+  if (!hwp.propellers.present) {
+    throw config::ConfigError(hw_path.string() + ": no `propellers:` section (the rig's link)");
+  }
+  const hw::PropellerLinkParams& link = hwp.propellers;
+  const sim::DisturbanceParams dist = sim::parse_disturbance_params(sim_cfg.section("sim"));
+  const protocol::PropellerConfigMsg pcfg = hw::propeller_config(dist.curve, link);
+  const double dir_h = dist.propellers[0].direction, dir_v = dist.propellers[1].direction;
+  const bus::BusConfig bc = node_bus_config(a);
+
+  bus::Participant participant(bc, "stride_propellers");
+  bus::Reader& requests =
+      participant.reader(kRequestTopic, kWrenchType, bus::Qos::kReliable, log::kMaxMessageBytes);
+  bus::TopicWriter applied(participant, log::TopicId::kPushForce);
+  hw::SerialPort port;
+  hw::PropellerClient client(port);
+  hw::propeller_handshake(link, pcfg, port, client);
+  std::fprintf(stderr,
+               "stride node propellers: ARMED on %s (%d baud), %u-point thrust curve up to %.2f N; "
+               "listening on %s; Ctrl-C stops\n",
+               link.serial.device.c_str(), link.serial.baud, pcfg.points,
+               static_cast<double>(pcfg.thrust_N[pcfg.points - 1]),
+               std::string(kRequestTopic).c_str());
+
+  bus::CdrSample sample(log::kMaxMessageBytes);
+  const auto t0 = std::chrono::steady_clock::now();
+  double last_request_s = -1e9, last_telemetry_s = 0.0, next_send_s = 0.0;
+  double want_h = 0.0, want_v = 0.0;
+  long requests_taken = 0, published = 0, last_published_count = 0;
+  log::Stamp stamp;
+  std::string why;
+  int code = 0;
+  try {
+    while (!stop_requested().load()) {
+      while (requests.take(sample)) {
+        log::WrenchData w;
+        if (!log::decode_wrench_stamped({sample.bytes.data(), sample.size}, w)) continue;
+        ++requests_taken;
+        last_request_s = seconds_since(t0);
+        stamp = w.header.stamp;
+        // The ESCs do not reverse: a push against a propeller's direction is not possible.
+        want_h = std::clamp(w.force[0] * dir_h, 0.0,
+                            static_cast<double>(pcfg.thrust_N[pcfg.points - 1]));
+        want_v = std::clamp(w.force[2] * dir_v, 0.0,
+                            static_cast<double>(pcfg.thrust_N[pcfg.points - 1]));
+        if (!std::isfinite(want_h) || !std::isfinite(want_v)) want_h = want_v = 0.0;
+      }
+      const double now = seconds_since(t0);
+      if (now - last_request_s > link.request_timeout_s) want_h = want_v = 0.0;
+      if (now >= next_send_s) {
+        client.send_thrust(want_h, want_v);
+        next_send_s = now + link.command_period_s;
+      }
+      const int n = client.poll(
+          static_cast<int>(std::max(0.0, std::min(next_send_s - seconds_since(t0), 0.005)) * 1e6));
+      if (n < 0) {
+        why = link.serial.device + ": " + port.last_error();
+        code = kExitLinkLost;
+        break;
+      }
+      if (client.telemetry_count() != last_published_count) {
+        last_published_count = client.telemetry_count();
+        last_telemetry_s = seconds_since(t0);
+        const auto& t = client.telemetry();
+        if (t.status & protocol::kPropFailsafe) {
+          why = "firmware failsafe (no PropellerCommand within " +
+                std::to_string(link.failsafe_ms) + " ms)";
+          code = kExitLinkLost;
+          break;
+        }
+        Diagnostics d{};
+        d.push_force_N = {dir_h * t.thrust_mN[0] * 1e-3, dir_v * t.thrust_mN[1] * 1e-3};
+        const double ts = requests_taken > 0 ? log::to_seconds(stamp) : last_telemetry_s;
+        Observation o{};
+        o.time_s = ts;
+        if (applied.publish(o, JointCommand{}, ControllerState{}, &d)) {
+          ++published;
+        }
+      } else if (seconds_since(t0) - last_telemetry_s > link.telemetry_timeout_s) {
+        why = link.serial.device + ": no propeller telemetry for " +
+              std::to_string(link.telemetry_timeout_s) + " s";
+        code = kExitLinkLost;
+        break;
+      }
+    }
+  } catch (...) {
+    hw::propeller_safe_stop(client, static_cast<int>(link.ack_timeout_s * 1e6));
+    throw;
+  }
+  // What the rig did last while it ran (the telemetry after the stop shows zero).
+  const protocol::PropellerTelemetryMsg t = client.telemetry();
+  hw::propeller_safe_stop(client, static_cast<int>(link.ack_timeout_s * 1e6));
+  const auto& after = client.telemetry();
+  std::printf("propellers: %s; %ld requests, %ld applied-force messages in %.1f s\n",
+              code ? ("LINK LOST: " + why).c_str() : "stopped", requests_taken, published,
+              seconds_since(t0));
+  std::printf("link: %s\n", client.stats().summary().c_str());
+  std::printf("last telemetry: throttle %u %u, thrust %.3f %.3f N, status %s\n", t.throttle[0],
+              t.throttle[1], t.thrust_mN[0] * 1e-3, t.thrust_mN[1] * 1e-3,
+              hw::describe_propeller_status(t.status).c_str());
+  std::printf("after stop: throttle %u %u, status %s\n", after.throttle[0], after.throttle[1],
+              hw::describe_propeller_status(after.status).c_str());
+  return code;
+}
+
+}  // namespace stride::app

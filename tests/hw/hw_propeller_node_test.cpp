@@ -1,0 +1,145 @@
+// `stride node propellers` against the real propeller firmware ELF in simavr (stride_simavr_host,
+// UART0 on a pty at 250 kbaud, real time): a force requested on /stride/propeller_command arrives
+// as the DShot throttle the sim's thrust curve gives (firmware telemetry) and comes back as the
+// applied force on /stride/push_force; Ctrl-C leaves the firmware disarmed at throttle 0. Runs
+// inside tests/bus/isolated.sh (own network namespace, private /dev/shm).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "../app/cli_support.hpp"
+#include "bus/bus_config.hpp"
+#include "bus/participant.hpp"
+#include "bus/topics.hpp"
+#include "hw/propeller_client.hpp"
+#include "log/ros_messages.hpp"
+
+namespace stride::hw {
+namespace {
+
+namespace fs = std::filesystem;
+using stride::testing_support::FreshTestDir;
+using stride::testing_support::ReadFile;
+
+pid_t Spawn(const fs::path& dir, const std::vector<std::string>& argv, const char* out,
+            const char* err) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    if (std::freopen(out, "w", stdout) == nullptr || std::freopen(err, "w", stderr) == nullptr) {
+      _exit(126);
+    }
+    std::vector<char*> a;
+    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int Wait(pid_t pid) {
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+bool WaitFor(const fs::path& file, const std::string& text, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (ReadFile(file).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+// Upstream's linear curve of config/sim/default.yaml, written out independently of both the
+// firmware's and the sim's interpolation: throttle 48..2047 -> 0..1271.51 gf, rounded up.
+int ExpectedThrottle(double thrust_N) {
+  const double max_N = 1271.51e-3 * 9.80665;
+  return static_cast<int>(std::ceil(48.0 + (2047.0 - 48.0) * thrust_N / max_N - 1e-6));
+}
+
+TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
+  const fs::path dir = FreshTestDir("hw_propeller_node");
+  const fs::path tty = dir / "ttyUNO";
+  const pid_t avr = Spawn(dir,
+                          {STRIDE_SIMAVR_HOST, STRIDE_DIST_ELF, "--mcu", "atmega328p", "--baud",
+                           "250000", "--realtime", "--link", tty.string()},
+                          "avr.out", "avr.err");
+  ASSERT_TRUE(WaitFor(dir / "avr.out", "ready", 10.0)) << ReadFile(dir / "avr.err");
+  const pid_t node = Spawn(
+      dir,
+      {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.device=" + tty.string(), "--set",
+       "hw.propellers.first_telemetry_timeout_s=5", "--set", "hw.propellers.ack_timeout_s=1",
+       // simavr keeps real time only roughly on a shared CI machine
+       "--set", "hw.propellers.telemetry_timeout_s=1"},
+      "node.out", "node.err");
+  const bool armed = WaitFor(dir / "node.err", "ARMED on", 10.0);
+
+  bus::Participant p(bus::load_bus_config(bus::default_bus_config_path(), {}), "test_requester");
+  bus::Writer& req =
+      p.writer("/stride/propeller_command", "geometry_msgs::msg::dds_::WrenchStamped_",
+               bus::Qos::kReliable, log::kMaxMessageBytes);
+  bus::TopicReader applied(p, log::TopicId::kPushForce);
+  const double fx = 1.5, fz = 3.0;
+  Diagnostics want{};
+  want.push_force_N = {fx, fz};
+  bus::CdrSample s(log::kMaxMessageBytes);
+  log::WrenchData got;
+  bool reached = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; armed && i < 800 && !reached; ++i) {  // 8 s at most
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.size = static_cast<std::uint32_t>(log::encode_push_force(want, t, s.bytes));
+    req.publish(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    while (applied.take()) {
+      if (log::decode_wrench_stamped(applied.bytes(), got) && std::abs(got.force[0] - fx) < 0.01 &&
+          std::abs(got.force[2] - fz) < 0.01) {
+        reached = true;
+      }
+    }
+  }
+  // Keep requesting a little longer (steady state), then Ctrl-C.
+  for (int i = 0; i < 20; ++i) {
+    s.size = static_cast<std::uint32_t>(log::encode_push_force(want, 0.0, s.bytes));
+    req.publish(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(node, SIGINT);
+  const int code = Wait(node);
+  const std::string out = ReadFile(dir / "node.out"), err = ReadFile(dir / "node.err");
+  EXPECT_TRUE(armed) << err;
+  EXPECT_TRUE(reached) << "last applied force " << got.force[0] << " " << got.force[2] << "\n"
+                       << out << err;
+  EXPECT_EQ(code, 0) << out << err;
+  char line[96];
+  std::snprintf(line, sizeof line, "last telemetry: throttle %d %d, thrust 1.500 3.000 N",
+                ExpectedThrottle(fx), ExpectedThrottle(fz));
+  EXPECT_NE(out.find(line), std::string::npos) << "want: " << line << "\n" << out;
+  EXPECT_NE(out.find("after stop: throttle 0 0, status configured"), std::string::npos) << out;
+
+  // The firmware itself, read after the node exited: disarmed, both ESCs at DShot 0.
+  {
+    SerialPort port;
+    PropellerClient client(port);
+    port.open({tty.string(), 250000, true});
+    ASSERT_TRUE(client.wait_telemetry(2000000));
+    ASSERT_TRUE(client.wait_telemetry(2000000));
+    EXPECT_EQ(client.telemetry().throttle[0], 0);
+    EXPECT_EQ(client.telemetry().throttle[1], 0);
+    EXPECT_EQ(client.telemetry().status & protocol::kPropArmed, 0);
+  }
+  kill(avr, SIGTERM);
+  Wait(avr);
+}
+
+}  // namespace
+}  // namespace stride::hw
