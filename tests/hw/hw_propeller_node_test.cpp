@@ -141,5 +141,63 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
   Wait(avr);
 }
 
+TEST(HwPropellerNode, KilledNodeTripsTheFirmwareFailsafe) {
+  const fs::path dir = FreshTestDir("hw_propeller_node");
+  const fs::path tty = dir / "ttyUNO";
+  const pid_t avr = Spawn(dir,
+                          {STRIDE_SIMAVR_HOST, STRIDE_DIST_ELF, "--mcu", "atmega328p", "--baud",
+                           "250000", "--realtime", "--link", tty.string()},
+                          "avr.out", "avr.err");
+  ASSERT_TRUE(WaitFor(dir / "avr.out", "ready", 10.0)) << ReadFile(dir / "avr.err");
+  const pid_t node =
+      Spawn(dir,
+            {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.device=" + tty.string(),
+             "--set", "hw.propellers.first_telemetry_timeout_s=5", "--set",
+             "hw.propellers.ack_timeout_s=1", "--set", "hw.propellers.telemetry_timeout_s=1"},
+            "node.out", "node.err");
+  ASSERT_TRUE(WaitFor(dir / "node.err", "ARMED on", 10.0)) << ReadFile(dir / "node.err");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // No chance to clean up: only the firmware's failsafe (failsafe_ms) can stop the propellers.
+  kill(node, SIGKILL);
+  Wait(node);
+  SerialPort port;
+  PropellerClient client(port);
+  port.open({tty.string(), 250000, true});
+  const auto t0 = std::chrono::steady_clock::now();
+  bool failsafe = false;
+  while (!failsafe && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(3)) {
+    if (client.wait_telemetry(500000)) {
+      failsafe = (client.telemetry().status & protocol::kPropFailsafe) != 0;
+    }
+  }
+  EXPECT_TRUE(failsafe) << describe_propeller_status(client.telemetry().status);
+  EXPECT_EQ(client.telemetry().status & protocol::kPropArmed, 0);
+  EXPECT_EQ(client.telemetry().throttle[0], 0);
+  EXPECT_EQ(client.telemetry().throttle[1], 0);
+  kill(avr, SIGTERM);
+  Wait(avr);
+}
+
+TEST(HwPropellerNode, BadConfigurationIsNamed) {
+  const fs::path dir = FreshTestDir("hw_propeller_node");
+  const pid_t typo = Spawn(dir, {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.bad=1"},
+                           "typo.out", "typo.err");
+  EXPECT_EQ(Wait(typo), 2);
+  EXPECT_NE(ReadFile(dir / "typo.err").find("hw.propellers.bad"), std::string::npos)
+      << ReadFile(dir / "typo.err");
+  const pid_t slow =
+      Spawn(dir, {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.command_period_s=0.04"},
+            "slow.out", "slow.err");
+  EXPECT_EQ(Wait(slow), 2);
+  EXPECT_NE(ReadFile(dir / "slow.err").find("hw.propellers.command_period_s"), std::string::npos)
+      << ReadFile(dir / "slow.err");
+  const pid_t none =
+      Spawn(dir, {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.device=/dev/ttyNONE97"},
+            "none.out", "none.err");
+  EXPECT_EQ(Wait(none), 2);
+  EXPECT_NE(ReadFile(dir / "none.err").find("/dev/ttyNONE97"), std::string::npos)
+      << ReadFile(dir / "none.err");
+}
+
 }  // namespace
 }  // namespace stride::hw
