@@ -79,7 +79,8 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
       {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.device=" + tty.string(), "--set",
        "hw.propellers.first_telemetry_timeout_s=5", "--set", "hw.propellers.ack_timeout_s=1",
        // simavr keeps real time only roughly on a shared CI machine
-       "--set", "hw.propellers.telemetry_timeout_s=1"},
+       "--set", "hw.propellers.telemetry_timeout_s=1", "--set",
+       "hw.propellers.request_timeout_s=0.2"},
       "node.out", "node.err");
   const bool armed = WaitFor(dir / "node.err", "ARMED on", 10.0);
 
@@ -107,9 +108,23 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
       }
     }
   }
-  // Keep requesting a little longer (steady state), then Ctrl-C.
-  for (int i = 0; i < 20; ++i) {
-    s.size = static_cast<std::uint32_t>(log::encode_push_force(want, 0.0, s.bytes));
+  // Requests stop: after request_timeout_s (0.2 s here) the rig goes back to zero thrust.
+  bool zeroed = false;
+  for (int i = 0; armed && i < 300 && !zeroed; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    while (applied.take()) {
+      if (log::decode_wrench_stamped(applied.bytes(), got) && got.force[0] == 0.0 &&
+          got.force[2] == 0.0) {
+        zeroed = true;
+      }
+    }
+  }
+  const double zeroed_after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(zeroed) << "thrust stayed on without requests";
+  // Request again for a little while (steady state), then Ctrl-C.
+  for (int i = 0; i < 40; ++i) {
+    s.size = static_cast<std::uint32_t>(log::encode_push_force(want, zeroed_after_s, s.bytes));
     req.publish(s);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
