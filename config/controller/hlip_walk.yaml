@@ -48,9 +48,12 @@ ik:
 # encoder velocity estimate) lags during steps; fusing it walked the simulated robot backwards.
 estimator:
   lip_filter: true
-  # The ratio of these two sets the filter's bandwidth (tuned in simulation; the real kinematic
-  # p noise from encoder counts and IMU pitch is nearer 0.5-1 mm).
-  accel_noise_mps2: 5.0          # process noise density: how far the robot is from a LIP
+  # The ratio of these two sets the filter's bandwidth, (q/(r dt))^(1/4): 20 Hz here. At 45 Hz
+  # (accel 5.0) the filter passed the mm jumps of the kinematic p on grains (the contact point
+  # hops between grains, the stance foot micro-slips) through as +-0.3 m/s velocity spikes that
+  # the per-tick step planner turned into +-0.1 m swing-target jumps: the falls of docs/terrain.md.
+  # (The real kinematic p noise from encoder counts and IMU pitch is nearer 0.5-1 mm.)
+  accel_noise_mps2: 1.0          # process noise density: how far the robot is from a LIP
   position_noise_m: 0.002        # kinematic p noise (1 sigma)
   fuse_kinematic_velocity: false
   velocity_noise_mps: 0.15       # kinematic v noise (1 sigma), used only when fused

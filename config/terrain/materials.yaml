@@ -15,7 +15,7 @@ poppy_seeds:
   grain_radius_m: 0.0006
   grain_height_m: 0.0  # 1 mm seeds: no geometry worth a contact, only a soft layer
 pebbles:
-  friction: 0.7   # the slipperiest of the four; below ~0.6 this controller falls (docs/terrain.md)
+  friction: 0.5   # the slipperiest of the four: smooth stone on printed PLA (docs/terrain.md)
   solref: [0.02, 1.0]
   solimp: [0.9, 0.95, 0.001, 0.5, 2.0]
   grain_radius_m: 0.02

@@ -1,13 +1,14 @@
 // The paper's experiments as scenarios (config/scenarios): the 3 N push with the fixed and the
 // adaptive stepping controller (§V-C), walking over a terrain track (§V-B), and the windowed
 // metrics of summary.json (COM velocity, slip, power, cost of transport, push errors).
-// Shortened runs: about 5 s of CPU in all.
+// Shortened runs: about 10 s of CPU in all.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -155,6 +156,37 @@ TEST(TerrainExperiment, IsDeterministic) {
       << WithoutTiming(Chickpeas().json).dump(2) << "\nvs\n"
       << WithoutTiming(again.json).dump(2);
 }
+
+// Seeds that fell on rough ground (IK fault after a runaway, at 9.7-12.7 s) while the LIP
+// filter's bandwidth let the contact-point jumps on grains through as velocity spikes into the
+// step planner (docs/terrain.md, "Why seeds fell"). 15 s each covers the old falls.
+struct RoughCase {
+  const char* scenario;
+  int seed;
+};
+
+void PrintTo(const RoughCase& c, std::ostream* os) { *os << c.scenario << " seed " << c.seed; }
+
+class RoughTerrainWalk : public ::testing::TestWithParam<RoughCase> {};
+
+TEST_P(RoughTerrainWalk, DoesNotFall) {
+  const RoughCase c = GetParam();
+  const RunResult r = RunScenario(c.scenario, 15.0, {{"scenario.seed", std::to_string(c.seed)}});
+  const Summary& s = r.summary;
+  EXPECT_FALSE(s.fell) << c.scenario << " seed " << c.seed << ": fault_flags " << s.fault_flags;
+  EXPECT_NEAR(s.mean_velocity_mps, 0.2, 0.02);
+  // The runaway before the old falls showed as COM velocity std 0.2-0.4 m/s.
+  EXPECT_LT(s.com_velocity_std_mps, 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(FormerFalls, RoughTerrainWalk,
+                         ::testing::Values(RoughCase{"terrain_clay_pebbles", 2},
+                                           RoughCase{"terrain_chickpeas", 4},
+                                           RoughCase{"terrain_pebbles", 3}),
+                         [](const ::testing::TestParamInfo<RoughCase>& i) {
+                           return std::string(i.param.scenario) + "_seed" +
+                                  std::to_string(i.param.seed);
+                         });
 
 // --- Stepping in place -------------------------------------------------------------------------
 
