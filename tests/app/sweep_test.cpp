@@ -214,21 +214,22 @@ TEST_F(SweepTest, ShardsPlusCollectEqualTheUnshardedTable) {
   EXPECT_EQ(WithoutWallTime(whole), WithoutWallTime(sharded));
 }
 
-// A cell whose robot falls (no hip stiffness) is a result with exit code 1; the other cells run.
+// A cell whose robot falls (no knee stiffness: the stance knee buckles) is a result with exit code
+// 1; the other cells run.
 // Without --no-log the children are `stride sim` itself, so the cells also hold cycles.csv.
 TEST_F(SweepTest, FallingCellIsRecordedAndDoesNotStopTheSweep) {
-  WriteSweep("    controller.joint_pd.kp_hip_Nm_per_rad: [0, 40]\n");
+  WriteSweep("    controller.joint_pd.kp_knee_Nm_per_rad: [0, 40]\n");
   const CliRun r = Stride("sweep sweep.yaml --out out --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("1 fell, 0 failed"));
   const json table = Table("out");
   ASSERT_EQ(table["rows"].size(), 2u);
-  EXPECT_EQ(table["rows"][0]["cell"], "rigid_walk__kp_hip_Nm_per_rad=0__seed1");
+  EXPECT_EQ(table["rows"][0]["cell"], "rigid_walk__kp_knee_Nm_per_rad=0__seed1");
   EXPECT_EQ(table["rows"][0]["exit_code"], 1);
   EXPECT_EQ(table["rows"][0]["fell"], true);
   EXPECT_EQ(table["rows"][1]["exit_code"], 0);
   EXPECT_EQ(table["rows"][1]["fell"], false);
-  const fs::path fallen = work / "out" / "cells" / "rigid_walk__kp_hip_Nm_per_rad=0__seed1";
+  const fs::path fallen = work / "out" / "cells" / "rigid_walk__kp_knee_Nm_per_rad=0__seed1";
   EXPECT_TRUE(fs::is_regular_file(fallen / "cycles.csv"));
   EXPECT_THAT(ReadFile(fallen / "stdout.txt"), HasSubstr("FELL"));
 }
