@@ -38,9 +38,13 @@ int log_info(const std::vector<std::string>& args) {
   const double t0 = static_cast<double>(s.start_time_ns) * 1e-9;
   const double t1 = static_cast<double>(s.end_time_ns) * 1e-9;
   std::printf("time:     %.6f .. %.6f s (%.3f s)\n", t0, t1, t1 - t0);
-  std::printf("messages: %llu in %u chunks (%.1f MB of records)\n",
+  std::string compression;
+  for (const auto& c : s.compressions) compression += (compression.empty() ? "" : "+") + c;
+  std::printf("messages: %llu in %u chunks (%.1f MB of records, %.1f MB stored, %s)\n",
               static_cast<unsigned long long>(s.message_count), s.chunk_count,
-              static_cast<double>(s.chunk_bytes) / 1e6);
+              static_cast<double>(s.chunk_bytes) / 1e6,
+              static_cast<double>(s.stored_chunk_bytes) / 1e6,
+              compression.empty() ? "uncompressed" : compression.c_str());
   std::printf("\n%-24s %-34s %10s %10s\n", "topic", "type", "messages", "rate_hz");
   for (const auto& [id, ch] : s.channels) {
     const auto sc = s.schemas.find(ch.schema_id);

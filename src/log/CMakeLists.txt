@@ -10,5 +10,7 @@ stride_msg_schemas(${CMAKE_SOURCE_DIR}/msg ${STRIDE_LOG_GENERATED}/log/msg_schem
 add_library(stride_log STATIC ros_messages.cpp crc32.cpp mcap_writer.cpp mcap_reader.cpp
             mcap_log.cpp msg_flatten.cpp)
 find_package(ZLIB REQUIRED)
-target_link_libraries(stride_log PUBLIC stride_core PRIVATE ZLIB::ZLIB)
+# Chunk compression (log.mcap.compression: zstd); Debian's libzstd-dev ships a CMake config.
+find_package(zstd CONFIG REQUIRED)
+target_link_libraries(stride_log PUBLIC stride_core PRIVATE ZLIB::ZLIB zstd::libzstd_shared)
 target_include_directories(stride_log PRIVATE ${STRIDE_LOG_GENERATED})

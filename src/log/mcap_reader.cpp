@@ -1,5 +1,7 @@
 #include "log/mcap_reader.hpp"
 
+#include <zstd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -183,12 +185,37 @@ class Scanner {
     const std::uint64_t uncompressed_size = c.u64();
     const std::uint32_t crc = c.u32();
     const std::string compression = c.string();
-    const std::uint64_t n = c.u64();
-    auto records = c.bytes(n);
+    std::uint64_t n = c.u64();
+    std::span<const std::uint8_t> records = c.bytes(n);
     if (!c.ok) return;
-    if (!compression.empty()) {
+    if (compression == "zstd") {
+      // A corrupt size must not make us allocate gigabytes: the chunk's field must match the
+      // content size in the zstd frame header.
+      const unsigned long long frame_size = ZSTD_getFrameContentSize(records.data(), n);
+      if (uncompressed_size > (std::uint64_t{1} << 32) ||
+          (frame_size != ZSTD_CONTENTSIZE_UNKNOWN && frame_size != uncompressed_size)) {
+        problem("zstd chunk claims " + std::to_string(uncompressed_size) + " bytes: skipped");
+        return;
+      }
+      if (!dctx_) dctx_ = {ZSTD_createDCtx(), &ZSTD_freeDCtx};
+      unpacked_.resize(uncompressed_size);
+      const std::size_t got = ZSTD_decompressDCtx(dctx_.get(), unpacked_.data(), unpacked_.size(),
+                                                  records.data(), records.size());
+      if (ZSTD_isError(got) || got != uncompressed_size) {
+        problem(std::string("zstd chunk does not decompress to its size") +
+                (ZSTD_isError(got) ? std::string(": ") + ZSTD_getErrorName(got) : "") +
+                ": skipped");
+        return;
+      }
+      scan_.compressions.insert("zstd");
+      scan_.stored_chunk_bytes += n;
+      records = unpacked_;
+      n = uncompressed_size;
+    } else if (!compression.empty()) {
       problem("chunk compressed with '" + compression + "' (not supported): skipped");
       return;
+    } else {
+      scan_.stored_chunk_bytes += n;
     }
     if (n != uncompressed_size) problem("chunk size fields disagree");
     if (crc != 0 && crc32_update(0, records.data(), records.size()) != crc) {
@@ -210,6 +237,8 @@ class Scanner {
     }
   }
 
+  std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> dctx_{nullptr, nullptr};
+  std::vector<std::uint8_t> unpacked_;  // the current chunk's records, decompressed
   McapScan& scan_;
   const McapMessageCallback& on_message_;
   const McapChannelCallback& on_channel_;

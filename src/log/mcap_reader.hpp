@@ -1,4 +1,5 @@
-// A streaming MCAP reader (https://mcap.dev/spec) for stride's logs and any uncompressed MCAP file:
+// A streaming MCAP reader (https://mcap.dev/spec) for stride's logs and any MCAP file whose chunks
+// are uncompressed or zstd-compressed (lz4 chunks are reported and skipped):
 // reads records front to back, the records inside chunks included, and stops cleanly at the first
 // incomplete record, so a file cut short by a killed writer reads up to its last complete chunk.
 // Checks the CRC-32s the writer left (chunks, data section, summary) and reports mismatches.
@@ -7,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <set>
 #include <span>
 #include <string>
 #include <utility>
@@ -43,7 +45,9 @@ struct McapScan {
   std::uint64_t message_count = 0;
   std::uint64_t start_time_ns = 0, end_time_ns = 0;  ///< log time range of the messages read
   std::uint32_t chunk_count = 0;
-  std::uint64_t chunk_bytes = 0;  ///< total size of the chunks' records
+  std::uint64_t chunk_bytes = 0;         ///< total size of the chunks' records (uncompressed)
+  std::uint64_t stored_chunk_bytes = 0;  ///< ... as stored in the file (compressed)
+  std::set<std::string> compressions;    ///< chunk compressions seen ("zstd"; none: empty)
   std::uint32_t message_index_count = 0;
   bool data_end = false;  ///< the Data End record was reached
   bool complete = false;  ///< footer and trailing magic were read: the writer finished

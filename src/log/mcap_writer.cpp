@@ -1,5 +1,7 @@
 #include "log/mcap_writer.hpp"
 
+#include <zstd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -14,6 +16,29 @@ using namespace mcap;  // NOLINT: opcodes and byte appenders of the format
 
 McapWriter::McapWriter(const std::string& path, McapWriterOptions options)
     : path_(path), options_(std::move(options)) {
+  chunk_.reserve(options_.chunk_bytes + 4096);
+  if (options_.compression == McapCompression::kZstd) {
+    zstd_ = {ZSTD_createCCtx(), &ZSTD_freeCCtx};
+    if (!zstd_ ||
+        ZSTD_isError(
+            ZSTD_CCtx_setParameter(zstd_.get(), ZSTD_c_compressionLevel, options_.zstd_level)) ||
+        ZSTD_isError(ZSTD_CCtx_setParameter(zstd_.get(), ZSTD_c_checksumFlag, 0))) {
+      throw std::runtime_error(path + ": cannot set up zstd (level " +
+                               std::to_string(options_.zstd_level) + ")");
+    }
+    // Sizes the output buffer and zstd's workspace for the largest chunk now, not mid-run; the
+    // dummy is random-looking bytes so zstd cannot take a shortcut on it.
+    chunk_.resize(options_.chunk_bytes + 4096);
+    std::uint32_t x = 2463534242u;
+    for (std::uint8_t& b : chunk_) {
+      x ^= x << 13;
+      x ^= x >> 17;
+      x ^= x << 5;
+      b = static_cast<std::uint8_t>(x);
+    }
+    compress_chunk();
+    chunk_.clear();
+  }
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr) {
     throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
@@ -22,7 +47,6 @@ McapWriter::McapWriter(const std::string& path, McapWriterOptions options)
   constexpr std::size_t kFileBufferBytes = 1 << 16;
   file_buffer_ = std::make_unique<char[]>(kFileBufferBytes);
   std::setvbuf(file_, file_buffer_.get(), _IOFBF, kFileBufferBytes);
-  chunk_.reserve(options_.chunk_bytes + 4096);
   chunk_indexes_.reserve(1024);
   index_offsets_.reserve(8192);
 
@@ -132,36 +156,55 @@ void McapWriter::write(std::uint16_t channel_id, std::uint32_t sequence, std::ui
   }
 }
 
+std::size_t McapWriter::compress_chunk() {
+  const std::size_t bound = ZSTD_compressBound(chunk_.size());
+  if (compressed_.size() < bound) compressed_.resize(bound);  // only for an oversized message
+  const std::size_t n = ZSTD_compress2(zstd_.get(), compressed_.data(), compressed_.size(),
+                                       chunk_.data(), chunk_.size());
+  if (ZSTD_isError(n)) {
+    throw std::runtime_error(path_ + ": zstd compression failed: " + ZSTD_getErrorName(n));
+  }
+  return n;
+}
+
 void McapWriter::close_chunk() {
   if (chunk_.empty()) return;
   const std::uint64_t chunk_offset = file_offset_;
   const std::uint32_t crc = crc32_update(0, chunk_.data(), chunk_.size());
   const std::uint64_t start = chunk_has_messages_ ? chunk_start_ns_ : 0;
   const std::uint64_t end = chunk_has_messages_ ? chunk_end_ns_ : 0;
-  // Opcode, length and the fixed fields before `records` (compression is the empty string).
-  std::uint8_t head[1 + 8 + 8 + 8 + 8 + 4 + 4 + 8];
+  const bool zstd = options_.compression == McapCompression::kZstd;
+  const std::string_view compression = zstd ? "zstd" : "";
+  const std::uint64_t records = chunk_.size();
+  const std::uint64_t stored = zstd ? compress_chunk() : records;
+  const std::uint8_t* stored_data = zstd ? compressed_.data() : chunk_.data();
+  // Opcode, length and the fixed fields before `records`.
+  std::uint8_t head[1 + 8 + 8 + 8 + 8 + 4 + 4 + 4 + 8];
   std::size_t n = 0;
   auto put = [&](const void* p, std::size_t k) {
     std::memcpy(head + n, p, k);
     n += k;
   };
   const std::uint8_t op = kOpChunk;
-  const std::uint64_t records = chunk_.size();
-  const std::uint64_t body = 8 + 8 + 8 + 4 + 4 + 8 + records;
-  const std::uint32_t no_compression = 0;
+  const auto compression_len = static_cast<std::uint32_t>(compression.size());
+  const std::uint64_t body = 8 + 8 + 8 + 4 + 4 + compression.size() + 8 + stored;
   put(&op, 1);
   put(&body, 8);
   put(&start, 8);
   put(&end, 8);
   put(&records, 8);
   put(&crc, 4);
-  put(&no_compression, 4);
-  put(&records, 8);
+  put(&compression_len, 4);
+  put(compression.data(), compression.size());
+  put(&stored, 8);
   write_file(head, n);
-  write_file(chunk_.data(), chunk_.size());
+  write_file(stored_data, stored);
   const std::uint64_t chunk_length = file_offset_ - chunk_offset;
+  records_bytes_ += records;
+  stored_records_bytes_ += stored;
 
-  ChunkIndex ci{start, end, chunk_offset, chunk_length, 0, records, index_offsets_.size(), 0};
+  ChunkIndex ci{start, end, chunk_offset, chunk_length, 0, records, stored, index_offsets_.size(),
+                0};
   const std::uint64_t index_start = file_offset_;
   for (Channel& c : channels_) {
     if (c.index.empty()) continue;
@@ -234,8 +277,8 @@ void McapWriter::close() {
         put_u64(b, index_offsets_[ci.first_index_offset + i].second);
       }
       put_u64(b, ci.index_length);
-      put_string(b, "");
-      put_u64(b, ci.records_size);
+      put_string(b, options_.compression == McapCompression::kZstd ? "zstd" : "");
+      put_u64(b, ci.stored_size);
       put_u64(b, ci.records_size);
       write_record_to_file(kOpChunkIndex, b);
     }

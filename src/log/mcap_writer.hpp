@@ -1,6 +1,6 @@
 // A writer of MCAP files (https://mcap.dev/spec, format version 0), written from the public
-// specification: magic, Header, Chunks of Schema/Channel/Message records (uncompressed) each
-// followed by its Message Index records, Data End, then a summary section (Schema, Channel,
+// specification: magic, Header, Chunks of Schema/Channel/Message records (zstd-compressed or not)
+// each followed by its Message Index records, Data End, then a summary section (Schema, Channel,
 // Chunk Index, Statistics groups), Summary Offset records and the Footer, with the CRC-32 of every
 // chunk and of the summary (the optional data-section CRC is left 0, "not available").
 //
@@ -8,8 +8,10 @@
 // killed at any time leaves a file whose complete chunks a streaming reader can read. Chunks close
 // when they reach chunk_bytes or span chunk_max_s of log time.
 //
-// Steady state (write()) does not allocate: the chunk buffer and the per-channel index buffers are
-// reserved up front, the chunk index list grows by doubling only.
+// Steady state (write()) does not allocate: the chunk buffer, the per-channel index buffers, the
+// compressed-chunk buffer and the zstd context's workspace are sized up front (the constructor
+// compresses one chunk_bytes-sized dummy so zstd sizes its workspace once); the chunk index list
+// grows by doubling only. Compression runs when a chunk closes, not per message.
 #pragma once
 
 #include <cstdint>
@@ -21,13 +23,21 @@
 #include <utility>
 #include <vector>
 
+struct ZSTD_CCtx_s;
+using ZSTD_CCtx = ZSTD_CCtx_s;
+
 namespace stride::log {
+
+/// Chunk compression. MCAP's compression strings: "zstd" (a Zstandard frame) and "" (none).
+enum class McapCompression { kNone, kZstd };
 
 struct McapWriterOptions {
   std::string profile = "ros2";
   std::string library = "stride";
   std::size_t chunk_bytes = 262144;  ///< close a chunk once its records reach this size
   double chunk_max_s = 0.5;          ///< ... or once they span this much log time
+  McapCompression compression = McapCompression::kZstd;
+  int zstd_level = 1;  ///< -7 (fastest) .. 19 (smallest)
 };
 
 class McapWriter {
@@ -60,6 +70,9 @@ class McapWriter {
   std::uint32_t chunk_count() const { return static_cast<std::uint32_t>(chunk_indexes_.size()); }
   /// Bytes written to the file so far.
   std::uint64_t bytes_written() const { return file_offset_; }
+  /// Sum of the chunks' records before / after compression (equal when uncompressed).
+  std::uint64_t records_bytes() const { return records_bytes_; }
+  std::uint64_t stored_records_bytes() const { return stored_records_bytes_; }
 
  private:
   struct Schema {
@@ -74,11 +87,14 @@ class McapWriter {
     std::vector<std::uint8_t> index;  // this chunk's (log_time, offset) pairs, serialized
   };
   struct ChunkIndex {
-    std::uint64_t start_ns, end_ns, chunk_offset, chunk_length, index_length, records_size;
+    std::uint64_t start_ns, end_ns, chunk_offset, chunk_length, index_length, records_size,
+        stored_size;
     std::size_t first_index_offset, index_offset_count;  // into index_offsets_
   };
 
   void close_chunk();
+  // Compresses `chunk_` into `compressed_`; returns the compressed size.
+  std::size_t compress_chunk();
   void write_file(const void* data, std::size_t size);
   // Serializes one record (opcode + length + body) and writes it to the file.
   void write_record_to_file(std::uint8_t opcode, const std::vector<std::uint8_t>& body);
@@ -95,7 +111,10 @@ class McapWriter {
 
   std::vector<Schema> schemas_;
   std::vector<Channel> channels_;
-  std::vector<std::uint8_t> chunk_;  // records of the open chunk
+  std::vector<std::uint8_t> chunk_;       // records of the open chunk
+  std::vector<std::uint8_t> compressed_;  // the closing chunk's compressed records
+  std::unique_ptr<ZSTD_CCtx, std::size_t (*)(ZSTD_CCtx*)> zstd_{nullptr, nullptr};
+  std::uint64_t records_bytes_ = 0, stored_records_bytes_ = 0;
   std::uint64_t chunk_start_ns_ = 0, chunk_end_ns_ = 0;
   bool chunk_has_messages_ = false;
   std::vector<ChunkIndex> chunk_indexes_;

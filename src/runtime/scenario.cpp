@@ -36,6 +36,10 @@ Scenario scenario_from_config(config::Config config) {
     const auto mcap = s.config.section("log.mcap");
     s.mcap.chunk_bytes = static_cast<std::size_t>(mcap.integer("chunk_bytes", 4096, 1 << 28));
     s.mcap.chunk_max_s = mcap.number("chunk_max_s", 0.001, 3600.0);
+    s.mcap.compression = mcap.choice("compression", {"zstd", "none"}) == "zstd"
+                             ? stride::log::McapCompression::kZstd
+                             : stride::log::McapCompression::kNone;
+    s.mcap.zstd_level = mcap.integer("zstd_level", -7, 19);
   }
   s.config.check_all_used();
   return s;

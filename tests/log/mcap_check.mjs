@@ -1,12 +1,16 @@
 // Independent check of a stride log.mcap with third-party readers: @mcap/core (McapIndexedReader
 // for a finished run, McapStreamReader for a file cut short by kill -9) and, for the CDR payloads,
 // @foxglove/rosmsg (parses the ros2msg schema text in the file) + @foxglove/rosmsg2-serialization
-// (decodes CDR from that parsed schema). No stride code is involved: a schema that does not match
-// the bytes, a wrong alignment or a broken index fails here.
+// (decodes CDR from that parsed schema); zstd chunks are decompressed with fzstd. No stride code is
+// involved: a schema that does not match the bytes, a wrong alignment, a bad zstd frame or a broken
+// index fails here.
 //
-//   node mcap_check.mjs full <run_dir>        log.mcap of a finished run against its cycles.csv
-//   node mcap_check.mjs truncated <run_dir>   log.mcap of a killed run (no footer) against the
-//                                             rows cycles.csv has for the same cycles
+//   node mcap_check.mjs full <run_dir> [zstd|none]       log.mcap of a finished run against its
+//                                                        cycles.csv
+//   node mcap_check.mjs truncated <run_dir> [zstd|none]  log.mcap of a killed run (no footer)
+//                                                        against the rows cycles.csv has for the
+//                                                        same cycles
+// The optional last argument is the chunk compression every chunk must have.
 // Exit code 0 = pass, 1 = a check failed (each failure printed), 2 = bad usage.
 import { open, readFile } from "node:fs/promises";
 import { createRequire } from "node:module";
@@ -21,6 +25,21 @@ const require = createRequire(path.join(webDir, "package.json"));
 const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { parse: parseRosMsg } = require("@foxglove/rosmsg");
 const { MessageReader } = require("@foxglove/rosmsg2-serialization");
+const fzstd = require("fzstd");
+
+// @mcap/core hands each compressed chunk and its uncompressed size to these.
+const decompressHandlers = {
+  zstd: (data, size) => {
+    const out = fzstd.decompress(data, new Uint8Array(Number(size)));
+    if (out.length !== Number(size)) throw new Error(`zstd chunk: ${out.length} bytes, header says ${size}`);
+    return out;
+  },
+};
+let expectCompression;  // "zstd", "none" or undefined (any)
+function checkCompression(what, compression) {
+  const c = compression === "" ? "none" : compression;
+  if (expectCompression !== undefined && c !== expectCompression) fail(`${what}: compression '${c}', expected '${expectCompression}'`);
+}
 
 const JOINTS = ["right_hip", "right_knee", "left_hip", "left_knee"];
 const TOPICS = {
@@ -135,7 +154,7 @@ async function full(runDir) {
       return buf;
     },
   };
-  const reader = await McapIndexedReader.Initialize({ readable });
+  const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
   if (reader.header.profile !== "ros2") fail(`profile '${reader.header.profile}'`);
   const readers = new Map();
   const byTopic = new Map();
@@ -150,6 +169,12 @@ async function full(runDir) {
   }
   for (const topic of Object.keys(TOPICS)) if (!byTopic.has(topic)) fail(`topic ${topic} missing`);
   if (reader.chunkIndexes.length === 0) fail("no chunk indexes");
+  let stored = 0n, records = 0n;
+  for (const ci of reader.chunkIndexes) {
+    checkCompression(`chunk at ${ci.chunkStartOffset}`, ci.compression);
+    stored += ci.compressedSize;
+    records += ci.uncompressedSize;
+  }
   const stats = reader.statistics;
   if (!stats) fail("no statistics record");
 
@@ -180,13 +205,13 @@ async function full(runDir) {
   const expected = rows.filter((r) => BigInt(Math.round(r.time_s * 1e9)) >= mid).length;
   if (Math.abs(later - expected) > 1) fail(`indexed time-range read: ${later} messages, expected ${expected}`);
   await fh.close();
-  console.log(`full: ${total} messages on ${counts.size} topics, ${reader.chunkIndexes.length} chunks, ${rows.length} cycles`);
+  console.log(`full: ${total} messages on ${counts.size} topics, ${reader.chunkIndexes.length} chunks (${reader.chunkIndexes[0]?.compression || "uncompressed"}, ${records} bytes of records stored in ${stored}), ${rows.length} cycles`);
 }
 
 async function truncated(runDir) {
   const rows = await readCsv(path.join(runDir, "cycles.csv"));
   const data = await readFile(path.join(runDir, "log.mcap"));
-  const stream = new McapStreamReader({ validateCrcs: true });
+  const stream = new McapStreamReader({ validateCrcs: true, includeChunks: true, decompressHandlers });
   stream.append(data);
   const readers = new Map();
   const channels = new Map();
@@ -198,8 +223,9 @@ async function truncated(runDir) {
       readers.set(rec.id, readerFor(rec));
     } else if (rec.type === "Channel") {
       channels.set(rec.id, rec);
-    } else if (rec.type === "MessageIndex") {
-      chunks++;  // at least one per chunk; counted loosely
+    } else if (rec.type === "Chunk") {
+      chunks++;
+      checkCompression(`chunk ${chunks}`, rec.compression);
     } else if (rec.type === "Footer") {
       sawFooter = true;
     } else if (rec.type === "Message") {
@@ -213,18 +239,19 @@ async function truncated(runDir) {
   }
   if (sawFooter) fail("file has a footer: the run was not cut short (kill came too late?)");
   const obs = counts.get("/stride/observation") ?? 0;
-  if (obs === 0) fail("no complete chunk was read");
+  if (obs === 0 || chunks === 0) fail("no complete chunk was read");
   for (const topic of Object.keys(TOPICS)) {
     const c = counts.get(topic) ?? 0;
     // A chunk closes after any message, so topics differ by at most one cycle.
     if (Math.abs(c - obs) > 1) fail(`${topic}: ${c} messages vs ${obs} observations`);
   }
-  console.log(`truncated: ${obs} cycles readable from ${data.length} bytes (${stream.bytesRemaining()} bytes of an incomplete chunk left), cycles.csv has ${rows.length} rows`);
+  console.log(`truncated: ${obs} cycles in ${chunks} chunks readable from ${data.length} bytes (${stream.bytesRemaining()} bytes of an incomplete chunk left), cycles.csv has ${rows.length} rows`);
 }
 
-const [mode, dir] = process.argv.slice(2);
-if (!dir || (mode !== "full" && mode !== "truncated")) {
-  console.error("usage: node mcap_check.mjs full|truncated <run_dir>");
+const [mode, dir, compression] = process.argv.slice(2);
+expectCompression = compression;
+if (!dir || (mode !== "full" && mode !== "truncated") || ![undefined, "zstd", "none"].includes(compression)) {
+  console.error("usage: node mcap_check.mjs full|truncated <run_dir> [zstd|none]");
   process.exit(2);
 }
 try {

@@ -1,8 +1,10 @@
 #!/bin/sh
 # Runs `stride sim` and checks its log.mcap with the independent Node reader (mcap_check.mjs).
-#   mcap_node_check.sh full <stride> <scenario>   finished 3 s run, indexed read vs cycles.csv
+#   mcap_node_check.sh full <stride> <scenario>   finished 3 s run (zstd chunks, the default),
+#                                                 indexed read vs cycles.csv; then a 1 s run with
+#                                                 log.mcap.compression=none, the same check
 #   mcap_node_check.sh kill <stride> <scenario>   kill -9 mid-run after the first flushes,
-#                                                 streaming read of the cut file
+#                                                 streaming read of the cut (zstd) file
 # Exit 77 (skipped) only when node is not installed.
 set -u
 mode=$1 stride=$2 scenario=$3
@@ -13,7 +15,10 @@ trap 'rm -rf "$dir"' EXIT
 
 if [ "$mode" = full ]; then
   "$stride" sim "$scenario" --duration 3 --out "$dir/run" >/dev/null || exit 1
-  node "$here/mcap_check.mjs" full "$dir/run"
+  node "$here/mcap_check.mjs" full "$dir/run" zstd || exit 1
+  "$stride" sim "$scenario" --duration 1 --set log.mcap.compression=none --out "$dir/plain" \
+    >/dev/null || exit 1
+  node "$here/mcap_check.mjs" full "$dir/plain" none
   exit $?
 fi
 
@@ -21,11 +26,11 @@ fi
 "$stride" sim "$scenario" --duration 120 --set log.mcap.chunk_bytes=65536 --out "$dir/run" \
   >/dev/null 2>&1 &
 pid=$!
-# Wait until at least ~4 chunks (256 KB) are on disk, at most 60 s.
+# Wait until at least ~4 chunks (zstd: ~16 KB each on disk) are written, at most 60 s.
 i=0
 while :; do
   size=$(stat -c %s "$dir/run/log.mcap" 2>/dev/null || echo 0)
-  [ "$size" -gt 262144 ] && break
+  [ "$size" -gt 65536 ] && break
   i=$((i + 1))
   if [ $i -gt 600 ] || ! kill -0 $pid 2>/dev/null; then
     echo "stride sim did not write log.mcap in time (size $size)"
@@ -36,12 +41,21 @@ while :; do
 done
 kill -9 $pid
 wait $pid 2>/dev/null
-node "$here/mcap_check.mjs" truncated "$dir/run" || exit 1
-# The kill usually lands between two chunks; cut 3000 bytes more to end inside one as well.
+cycles() { sed -n 's/^truncated: \([0-9]*\) cycles.*/\1/p' "$1"; }
+node "$here/mcap_check.mjs" truncated "$dir/run" zstd >"$dir/run.out" || { cat "$dir/run.out"; exit 1; }
+cat "$dir/run.out"
+# The kill usually lands between two chunks; cut 12000 bytes more (more than one chunk's message
+# indexes, less than a compressed 64 KB chunk) so the file also ends inside a compressed chunk.
 mkdir -p "$dir/cut"
 cp "$dir/run/cycles.csv" "$dir/cut/"
 size=$(stat -c %s "$dir/run/log.mcap")
-head -c $((size - 3000)) "$dir/run/log.mcap" >"$dir/cut/log.mcap"
-node "$here/mcap_check.mjs" truncated "$dir/cut" || exit 1
+head -c $((size - 12000)) "$dir/run/log.mcap" >"$dir/cut/log.mcap"
+node "$here/mcap_check.mjs" truncated "$dir/cut" zstd >"$dir/cut.out" || { cat "$dir/cut.out"; exit 1; }
+cat "$dir/cut.out"
+if [ "$(cycles "$dir/cut.out")" -ge "$(cycles "$dir/run.out")" ]; then
+  echo "FAIL: the cut did not end inside a chunk (as many cycles as the uncut file)"
+  exit 1
+fi
 # stride's own reader reads the same file up to its last complete chunk.
 "$stride" log info "$dir/run/log.mcap" || exit 1
+"$stride" log info "$dir/cut/log.mcap" || exit 1

@@ -81,9 +81,11 @@ TEST(Crc32, KnownValuesAndIncremental) {
 }
 
 // Writes `n` messages on two channels, small chunks so there are several.
-void write_test_file(const fs::path& p, int n, McapWriter** keep_open = nullptr) {
+void write_test_file(const fs::path& p, int n, McapWriter** keep_open = nullptr,
+                     McapCompression compression = McapCompression::kZstd) {
   McapWriterOptions o;
   o.chunk_bytes = 1000;
+  o.compression = compression;
   auto* w = new McapWriter(p.string(), o);
   const auto s = w->add_schema("test_msgs/msg/A", "ros2msg", "int32 a\n");
   const auto a = w->add_channel(s, "/a", "cdr", {{"k", "v"}});
@@ -174,7 +176,7 @@ TEST(Mcap, FooterAndSummaryOffsetsPointAtTheirRecords) {
 
 TEST(Mcap, ChunkIndexesLeadToMessageIndexesAndMessages) {
   const fs::path p = temp_path("index.mcap");
-  write_test_file(p, 120);
+  write_test_file(p, 120, nullptr, McapCompression::kNone);  // offsets into the stored records
   const auto b = read_bytes(p);
   const std::size_t footer = b.size() - 8 - 29;
   const auto summary_offset_start = le<std::uint64_t>(b, footer + 17);
@@ -209,27 +211,79 @@ TEST(Mcap, ChunkIndexesLeadToMessageIndexesAndMessages) {
   EXPECT_EQ(checked, 120u);
 }
 
-TEST(Mcap, ACutFileReadsUpToItsLastCompleteChunk) {
-  const fs::path p = temp_path("full.mcap");
-  write_test_file(p, 150);
-  const auto b = read_bytes(p);
-  const McapScan full = scan_mcap(p.string());
-  const fs::path cut = temp_path("cut.mcap");
-  std::uint64_t previous = 0;
-  for (std::size_t n = 8; n < b.size(); n += 37) {
-    write_bytes(cut, b, n);
-    McapScan s;
-    ASSERT_NO_THROW(s = scan_mcap(cut.string())) << n;
-    EXPECT_FALSE(s.complete);
-    EXPECT_NE(s.stopped, "");
-    EXPECT_TRUE(s.problems.empty()) << n << ": " << s.problems.front();
-    EXPECT_LE(s.valid_bytes, n);
-    EXPECT_GE(s.message_count, previous);  // more file, never fewer messages
-    previous = s.message_count;
+TEST(Mcap, ZstdAndUncompressedFilesHoldTheSameMessages) {
+  const fs::path pz = temp_path("zstd.mcap");
+  const fs::path pn = temp_path("none.mcap");
+  write_test_file(pz, 300, nullptr, McapCompression::kZstd);
+  write_test_file(pn, 300, nullptr, McapCompression::kNone);
+  auto read_all = [](const fs::path& p, McapScan* scan) {
+    std::vector<std::vector<std::uint8_t>> out;
+    *scan = scan_mcap(p.string(), [&](const McapChannelInfo&, const McapMessageView& m) {
+      out.emplace_back(m.data.begin(), m.data.end());
+    });
+    return out;
+  };
+  McapScan z, n;
+  const auto mz = read_all(pz, &z);
+  const auto mn = read_all(pn, &n);
+  EXPECT_TRUE(z.complete);
+  EXPECT_TRUE(z.problems.empty()) << z.problems.front();
+  EXPECT_EQ(z.compressions, (std::set<std::string>{"zstd"}));
+  EXPECT_TRUE(n.compressions.empty());
+  EXPECT_EQ(mz.size(), 300u);
+  EXPECT_EQ(mz, mn);
+  EXPECT_EQ(z.chunk_bytes, n.chunk_bytes);
+  EXPECT_EQ(n.stored_chunk_bytes, n.chunk_bytes);
+  EXPECT_LT(z.stored_chunk_bytes, z.chunk_bytes / 2);  // runs of equal bytes compress well
+  EXPECT_LT(fs::file_size(pz), fs::file_size(pn));
+  // The chunk indexes in the summary name the compression and both sizes.
+  const auto b = read_bytes(pz);
+  const std::size_t footer = b.size() - 8 - 29;
+  const auto summary_offset_start = le<std::uint64_t>(b, footer + 17);
+  int indexes = 0;
+  for (std::size_t at = summary_offset_start; at < footer; at += 9 + le<std::uint64_t>(b, at + 1)) {
+    if (b[at + 9] != mcap::kOpChunkIndex) continue;
+    for (std::size_t ci = le<std::uint64_t>(b, at + 10), end = ci + le<std::uint64_t>(b, at + 18);
+         ci < end; ci += 9 + le<std::uint64_t>(b, ci + 1), ++indexes) {
+      const auto chunk = le<std::uint64_t>(b, ci + 9 + 16);
+      std::size_t f = ci + 9 + 32;
+      f += 4 + le<std::uint32_t>(b, f) + 8;  // message index offsets, message index length
+      ASSERT_EQ(le<std::uint32_t>(b, f), 4u);
+      EXPECT_EQ(std::string(b.begin() + f + 4, b.begin() + f + 8), "zstd");
+      const auto compressed = le<std::uint64_t>(b, f + 8);
+      const auto uncompressed = le<std::uint64_t>(b, f + 16);
+      // Chunk: op, len, start, end, uncompressed size, crc, "zstd", records length.
+      EXPECT_EQ(le<std::uint64_t>(b, chunk + 9 + 16), uncompressed);
+      EXPECT_EQ(le<std::uint64_t>(b, chunk + 9 + 24 + 4 + 8), compressed);
+    }
   }
-  EXPECT_EQ(previous, full.message_count);
-  write_bytes(cut, b, 5);
-  EXPECT_THROW(scan_mcap(cut.string()), std::runtime_error);
+  EXPECT_EQ(indexes, static_cast<int>(z.chunk_count));
+}
+
+TEST(Mcap, ACutFileReadsUpToItsLastCompleteChunk) {
+  for (const auto compression : {McapCompression::kZstd, McapCompression::kNone}) {
+    const fs::path p = temp_path("full.mcap");
+    write_test_file(p, 150, nullptr, compression);
+    const auto b = read_bytes(p);
+    const McapScan full = scan_mcap(p.string());
+    const fs::path cut = temp_path("cut.mcap");
+    std::uint64_t previous = 0;
+    for (std::size_t n = 8; n < b.size(); n += 37) {
+      write_bytes(cut, b, n);
+      McapScan s;
+      ASSERT_NO_THROW(s = scan_mcap(cut.string())) << n;
+      EXPECT_FALSE(s.complete);
+      EXPECT_NE(s.stopped, "");
+      EXPECT_TRUE(s.problems.empty()) << n << ": " << s.problems.front();
+      EXPECT_LE(s.valid_bytes, n);
+      EXPECT_GE(s.message_count, previous);  // more file, never fewer messages
+      previous = s.message_count;
+    }
+    EXPECT_EQ(previous, full.message_count);
+    EXPECT_GT(full.chunk_count, 3u);
+    write_bytes(cut, b, 5);
+    EXPECT_THROW(scan_mcap(cut.string()), std::runtime_error);
+  }
 }
 
 TEST(Mcap, AnUnclosedWriterLeavesItsFlushedChunksReadable) {
@@ -246,14 +300,18 @@ TEST(Mcap, AnUnclosedWriterLeavesItsFlushedChunksReadable) {
 }
 
 TEST(Mcap, CorruptedChunkIsReportedNotDecoded) {
-  const fs::path p = temp_path("corrupt.mcap");
-  write_test_file(p, 60);
-  auto b = read_bytes(p);
-  b[200] ^= 0xFF;  // inside the first chunk's records
-  const fs::path q = temp_path("corrupt2.mcap");
-  write_bytes(q, b, b.size());
-  const McapScan s = scan_mcap(q.string());
-  EXPECT_FALSE(s.problems.empty());
+  for (const auto compression : {McapCompression::kZstd, McapCompression::kNone}) {
+    const fs::path p = temp_path("corrupt.mcap");
+    write_test_file(p, 60, nullptr, compression);
+    const McapScan good = scan_mcap(p.string());
+    auto b = read_bytes(p);
+    b[200] ^= 0xFF;  // inside the first chunk's (compressed or not) records
+    const fs::path q = temp_path("corrupt2.mcap");
+    write_bytes(q, b, b.size());
+    const McapScan s = scan_mcap(q.string());
+    EXPECT_FALSE(s.problems.empty());
+    EXPECT_LT(s.chunk_count, good.chunk_count);  // the broken chunk was skipped
+  }
 }
 
 TEST(McapLog, WritesEveryTopicEachCycle) {
