@@ -133,6 +133,34 @@ TEST_F(LogCli, BadInputExitsWithTwoAndNamesIt) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+TEST_F(LogCli, ChunksAreZstdByDefaultNoneOnRequestAndBadSettingsAreNamed) {
+  auto r = RunStride(*work_, "log info run/log.mcap");
+  EXPECT_NE(r.out.find(" stored, zstd)"), std::string::npos) << r.out;
+  r = RunStride(*work_,
+                "sim rigid_walk --duration 0.3 --set log.mcap.compression=none --out plain");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunStride(*work_, "log info plain/log.mcap");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(" stored, uncompressed)"), std::string::npos) << r.out;
+  // The same cycles, compressed and not, export to the same CSV.
+  r = RunStride(*work_, "sim rigid_walk --duration 0.3 --out zstd");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* d : {"plain", "zstd"}) {
+    r = RunStride(*work_, std::string("log export-csv ") + d +
+                              "/log.mcap --topic /joint_states --out " + d + "/csv");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const std::string a = ReadFile(*work_ / "plain/csv/joint_states.csv");
+  EXPECT_GT(CountLines(a), 250);
+  EXPECT_EQ(a, ReadFile(*work_ / "zstd/csv/joint_states.csv"));
+  r = RunStride(*work_, "sim rigid_walk --duration 0.1 --set log.mcap.compression=lz5 --out bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("log.mcap.compression: 'lz5'"), std::string::npos) << r.err;
+  r = RunStride(*work_, "sim rigid_walk --duration 0.1 --set log.mcap.zstd_level=20 --out bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("log.mcap.zstd_level"), std::string::npos) << r.err;
+}
+
 TEST_F(LogCli, InfoOnACutFileSaysIncompleteAndCountsWhatIsReadable) {
   const std::string full = ReadFile(*work_ / "run/log.mcap");
   {
