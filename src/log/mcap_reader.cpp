@@ -192,6 +192,10 @@ class Scanner {
       // A corrupt size must not make us allocate gigabytes: the chunk's field must match the
       // content size in the zstd frame header.
       const unsigned long long frame_size = ZSTD_getFrameContentSize(records.data(), n);
+      if (frame_size == ZSTD_CONTENTSIZE_ERROR) {
+        problem("chunk marked zstd is not a zstd frame: skipped");
+        return;
+      }
       if (uncompressed_size > (std::uint64_t{1} << 32) ||
           (frame_size != ZSTD_CONTENTSIZE_UNKNOWN && frame_size != uncompressed_size)) {
         problem("zstd chunk claims " + std::to_string(uncompressed_size) + " bytes: skipped");
