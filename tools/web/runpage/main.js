@@ -50,8 +50,8 @@ const lerp = (arr, i, a) => (a > 0 ? arr[i] + a * (arr[i + 1] - arr[i]) : arr[i]
 
 const terrain = data.terrain;
 const footRadius = data.robot.foot_radius_m;
-const pxPerM = 600; // 1.6 m of track across the 960 px canvas
-const groundY = 290; // canvas y of z = 0
+const pxPerM = 450; // 2.1 m of track across the 960 px canvas, 0.67 m above the ground
+const groundY = 300; // canvas y of z = 0
 
 function materialColor(m) {
   const palette = ['#c8b88a', '#9c9c9c', '#b5653b', '#d8c27a', '#8fae6b', '#9a7fb0'];
