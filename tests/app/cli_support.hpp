@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -38,7 +39,10 @@ struct CliRun {
 /// A fresh, empty directory TempDir()/<suite>/<current test name>.
 inline fs::path FreshTestDir(const std::string& suite) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / suite / info->name();
+  // Keyed by the build's executable: two checkouts testing at once stay out of each other's
+  // files, and a rerun of the same build still starts from (and cleans) its own old folder.
+  const std::string build_key = std::to_string(std::hash<std::string>{}(STRIDE_EXE) % 1000000);
+  const fs::path dir = fs::path(::testing::TempDir()) / (suite + "_" + build_key) / info->name();
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
