@@ -8,4 +8,5 @@ stride_add_test(experiments_test SOURCES experiments_test.cpp
 # --- end experiments_test ---
 
 # Its own executable: it replaces the global operator new to count allocations.
-stride_add_test(runtime_no_alloc_test SOURCES no_alloc_test.cpp LIBS stride_runtime)
+stride_add_test(runtime_no_alloc_test SOURCES no_alloc_test.cpp
+                ${CMAKE_SOURCE_DIR}/tests/support/update_allocations.cpp LIBS stride_runtime)
