@@ -14,7 +14,8 @@ set(STRIDE_FW_MCU atmega2560 CACHE STRING "AVR part")
 set(STRIDE_FW_F_CPU 16000000UL CACHE STRING "CPU clock (Hz)")
 option(STRIDE_FW_BUS_SENSE "Measure the bus voltage on ADC0 (divider, docs/wiring.md)" OFF)
 set(STRIDE_FW_BUS_DIVIDER 4.0f CACHE STRING "bus voltage / ADC0 pin voltage")
-set(STRIDE_FW_CONTROL_HZ 250 CACHE STRING "control/telemetry rate (Hz), a divisor of 1000")
+set(STRIDE_FW_CONTROL_HZ 1000 CACHE STRING "servo rate (Hz), a divisor of 1000")
+set(STRIDE_FW_LINK_HZ 250 CACHE STRING "telemetry/command rate (Hz), a divisor of the servo rate")
 set(AVRDUDE_PORT /dev/ttyACM0 CACHE STRING "serial port of the Mega's bootloader")
 
 # The shared freestanding sources: src/protocol and src/control/servo, unchanged.
@@ -24,7 +25,7 @@ add_executable(motor_controller main.cpp)
 set_target_properties(motor_controller PROPERTIES SUFFIX .elf)
 target_include_directories(motor_controller PRIVATE ${CMAKE_CURRENT_LIST_DIR} ${STRIDE_SRC})
 target_compile_definitions(motor_controller PRIVATE F_CPU=${STRIDE_FW_F_CPU}
-  STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ}
+  STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ} STRIDE_FW_LINK_HZ=${STRIDE_FW_LINK_HZ}
   STRIDE_FW_BUS_SENSE=$<BOOL:${STRIDE_FW_BUS_SENSE}> STRIDE_FW_BUS_DIVIDER=${STRIDE_FW_BUS_DIVIDER})
 # gnu++11: avr-g++ 5.4 with avr-libc (no libstdc++); no heap, exceptions or RTTI anywhere.
 # -O2, not -Os: measured 35 % faster decode and telemetry (flash is not the constraint, CPU is).

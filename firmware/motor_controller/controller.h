@@ -3,14 +3,13 @@
 // (velocity estimator -> joint servo -> bridge commands) and fills the telemetry message.
 // main.cpp only moves bytes, counts and register values in and out of it.
 //
-// Uses src/protocol and src/control/servo unchanged: the servo and the estimator are the very
-// source the simulation runs.
+// Uses src/protocol and src/control/servo unchanged: the integer servo and estimator
+// (fixed_servo.h) are the very source the simulation runs.
 #pragma once
 
 #include <stdint.h>  // C header on purpose: avr-libc has no <cstdint>
 
-#include "control/servo/joint_servo.h"
-#include "control/servo/velocity_estimator.h"
+#include "control/servo/fixed_servo.h"
 #include "markers.h"
 #include "protocol/protocol.h"
 #include "pwm_duty.h"
@@ -20,18 +19,27 @@ namespace stride {
 namespace firmware {
 
 const uint8_t kJoints = protocol::kNumJoints;
-/// Control rate (build option STRIDE_FW_CONTROL_HZ, a divisor of 1000). 250 Hz, not 1 kHz:
-/// measured in simavr (tests/simavr CycleBudget), one cycle + one decoded command take ~45k CPU
-/// cycles with the ISRs (4 x estimator + servo ~26k, telemetry ~6k, decode ~6k, apply ~6k), i.e.
-/// 70 % of a 4 ms period; 1 kHz would need ~45k of 16k (docs/firmware.md, "CPU budget").
+/// Control rate (build option STRIDE_FW_CONTROL_HZ, a divisor of 1000). 1 kHz with the integer
+/// servo: the budget measured in simavr is in docs/firmware.md, "CPU budget".
 #ifndef STRIDE_FW_CONTROL_HZ
-#define STRIDE_FW_CONTROL_HZ 250
+#define STRIDE_FW_CONTROL_HZ 1000
 #endif
 const uint16_t kControlHz = STRIDE_FW_CONTROL_HZ;
 static_assert(1000 % STRIDE_FW_CONTROL_HZ == 0, "control rate must divide 1 kHz");
 /// Millisecond ticks per control cycle.
 const uint8_t kTicksPerCycle = static_cast<uint8_t>(1000 / STRIDE_FW_CONTROL_HZ);
 const float kControlPeriodS = 1.0f / static_cast<float>(kControlHz);
+/// Telemetry rate (build option STRIDE_FW_LINK_HZ, a divisor of the control rate): one frame
+/// every kCyclesPerTelemetry cycles. The host sends its commands at this rate too; between two,
+/// the servo extrapolates q_des with qd_des (fixed_extrapolate_q_des). 250 Hz: the UART bytes of
+/// a faster link (RX/TX ISRs, decode, encode: ~10 000 CPU cycles per command + telemetry pair)
+/// do not fit next to a 1 kHz servo on a 16 MHz AVR; 500 Hz measured 99 % of the budget
+/// (docs/firmware.md, "CPU budget").
+#ifndef STRIDE_FW_LINK_HZ
+#define STRIDE_FW_LINK_HZ 250
+#endif
+static_assert(STRIDE_FW_CONTROL_HZ % STRIDE_FW_LINK_HZ == 0, "link rate must divide control rate");
+const uint8_t kCyclesPerTelemetry = static_cast<uint8_t>(STRIDE_FW_CONTROL_HZ / STRIDE_FW_LINK_HZ);
 /// Bus voltage the servo assumes when it is not measured (config/robot/stride.yaml: 12 V).
 const float kNominalBusVoltageV = 12.0f;
 /// Below this the VNH5019 (5.5 V minimum) and the servo's voltage model are not trustworthy.
@@ -39,7 +47,8 @@ const float kBusUndervoltageV = 6.0f;
 /// goBILDA 5203 71.2:1, 4x decoding.
 const float kDefaultCountsPerRev = 1993.6f;
 
-/// The applied configuration, SI units (a validated protocol::ConfigMsg).
+/// The applied configuration: SI units (a validated protocol::ConfigMsg) and what the integer
+/// servo derives from them once (not per cycle: the derivation is float work).
 struct ControllerConfig {
   uint16_t watchdog_timeout_ms;
   uint8_t encoder_invert_mask;
@@ -48,7 +57,20 @@ struct ControllerConfig {
   servo::EncoderConfig encoder;
   servo::MotorParams motor;
   servo::JointLimits limits[kJoints];
+  servo::FixedVelocityParams fixed_velocity;
+  servo::FixedJointLimits fixed_limits[kJoints];
 };
+
+/// Derives the integer servo's constants of c; false if any does not fit (config rejected).
+inline bool config_derive(ControllerConfig& c) {
+  c.fixed_velocity = servo::fixed_velocity_derive(c.velocity, c.encoder, kControlPeriodS);
+  bool ok = c.fixed_velocity.valid != 0;
+  for (uint8_t j = 0; j < kJoints; ++j) {
+    c.fixed_limits[j] = servo::fixed_joint_limits_derive(c.limits[j], c.encoder);
+    ok = ok && c.fixed_limits[j].valid;
+  }
+  return ok && servo::fixed_motor_drive_derive(c.motor, kNominalBusVoltageV).valid;
+}
 
 /// Power-on configuration: valid for the servo's validators but with zero torque and duty limits,
 /// so nothing can move before the host has sent its Config (Arm is refused until then anyway).
@@ -58,7 +80,7 @@ inline ControllerConfig default_config() {
   c.encoder_invert_mask = 0;
   c.motor_invert_mask = 0;
   c.velocity.cutoff_hz = 100.0f;
-  c.velocity.window_samples = 2;  // 8 ms at 250 Hz: one count is 0.39 rad/s
+  c.velocity.window_samples = 8;  // 8 ms at 1 kHz: one count is 0.39 rad/s
   c.encoder.counts_per_rev = kDefaultCountsPerRev;
   // goBILDA 5203 71.2:1 at 12 V (config/robot/stride.yaml).
   c.motor.resistance_ohm = 1.3043f;
@@ -73,6 +95,7 @@ inline ControllerConfig default_config() {
     c.limits[j].duty_max = 0.0f;
     c.limits[j].limit_margin_rad = 0.2f;
   }
+  config_derive(c);
   return c;
 }
 
@@ -110,6 +133,7 @@ inline bool config_from_msg(const protocol::ConfigMsg& m, ControllerConfig& out)
       return false;
     }
   }
+  if (!config_derive(c)) return false;
   out = c;
   return true;
 }
@@ -121,34 +145,36 @@ struct Controller {
   uint8_t zeroed_mask;  ///< joints zeroed since reset
   uint8_t config_rejected;
   int32_t offset_counts[kJoints];  ///< SetZero offsets (signed-count domain), RAM only
-  servo::ServoCommand command[kJoints];
-  servo::VelocityEstimator estimator[kJoints];
+  servo::FixedServoCommand command[kJoints];
+  uint8_t command_age;  ///< control cycles since the command arrived (q_des extrapolation)
+  servo::FixedVelocityEstimator estimator[kJoints];
   uint8_t estimator_reset[kJoints];  ///< restart the estimator at the next sample
   uint16_t last_seq_received;
   // Outputs of the last cycle, for telemetry.
   int32_t raw_counts[kJoints];
-  float velocity_radps[kJoints];
+  int16_t velocity_mradps[kJoints];
   BridgeCommand bridge[kJoints];
   uint16_t joint_flags;
   uint16_t cycle_status;  ///< non-latched status bits of the last cycle
   float bus_voltage_V;    ///< NaN = not measured
-  // Derived once per Config / bus change, not per joint and cycle (each holds soft-float
-  // divisions of ~500 CPU cycles): docs/firmware.md "CPU budget".
-  float rad_per_count;
-  servo::MotorDrive drive;
-  uint32_t drive_bus_bits;  ///< bus voltage bits the drive was derived for
-  uint8_t drive_stale;      ///< 1: derive the drive at the next cycle
+  // Derived once per Config and whenever the measured bus moves by more than kBusRederiveFraction
+  // (float work, ~2 000 CPU cycles): docs/firmware.md "CPU budget".
+  servo::FixedMotorDrive drive;
+  float drive_bus_V;    ///< bus voltage the drive was derived for
+  uint8_t drive_stale;  ///< 1: derive the drive at the next cycle
 };
 
+/// A measured bus voltage re-derives the drive once it is this far (relative) from the one the
+/// drive was derived for: the duty is then at most 1 % off (ADC noise must not cost a float
+/// derivation every cycle).
+const float kBusRederiveFraction = 0.01f;
+
 /// Re-derives what depends on the configuration.
-inline void controller_derive(Controller& c) {
-  c.rad_per_count = servo::rad_per_count(c.config.encoder);
-  c.drive_stale = 1;
-}
+inline void controller_derive(Controller& c) { c.drive_stale = 1; }
 
 inline void command_disabled(Controller& c) {
   for (uint8_t j = 0; j < kJoints; ++j) {
-    const servo::ServoCommand off = {servo::kModeDisabled, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    const servo::FixedServoCommand off = {servo::kModeDisabled, 0, 0, 0, 0, 0};
     c.command[j] = off;
   }
 }
@@ -179,17 +205,19 @@ inline void controller_handle(Controller& c, const protocol::Message& msg, uint3
   c.last_seq_received = msg.seq;
   switch (msg.type) {
     case protocol::kMsgJointCommand: {
-      protocol::JointCommandSi si;
-      protocol::joint_command_to_si(msg.body.joint_command, si);
+      // The wire's fixed-point fields are the integer servo's units: copied, not converted.
+      const protocol::JointCommandMsg& m = msg.body.joint_command;
       for (uint8_t j = 0; j < kJoints; ++j) {
-        servo::ServoCommand& s = c.command[j];
-        s.mode = si.mode;
-        s.q_des = si.joint[j].q_des_rad;
-        s.qd_des = si.joint[j].qd_des_radps;
-        s.kp = si.joint[j].kp_Nm_per_rad;
-        s.kd = si.joint[j].kd_Nms_per_rad;
-        s.tau_ff = si.joint[j].tau_ff_Nm;
+        servo::FixedServoCommand& s = c.command[j];
+        const protocol::JointSetpointMsg& w = m.joint[j];
+        s.mode = m.mode;
+        s.q_des_e4 = w.q_des_100urad;
+        s.qd_des_mradps = w.qd_des_mradps;
+        s.kp_cNm_per_rad = w.kp_cNm_per_rad;
+        s.kd_mNms_per_rad = w.kd_mNms_per_rad;
+        s.tau_ff_mNm = w.tau_ff_mNm;
       }
+      c.command_age = 0;
       safety_command(c.safety, now_ms);
       break;
     }
@@ -238,10 +266,11 @@ inline void controller_handle(Controller& c, const protocol::Message& msg, uint3
   }
 }
 
-/// One control cycle at tick now_ms: raw encoder counts sampled dt_s after the previous cycle's,
-/// bus voltage (NaN if not measured). Leaves the bridge commands in c.bridge.
+/// One control cycle at tick now_ms: raw encoder counts sampled periods control periods after the
+/// previous cycle's (1 unless a cycle overran), bus voltage (NaN if not measured). Leaves the
+/// bridge commands in c.bridge.
 inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], uint32_t now_ms,
-                             float dt_s, float bus_voltage_V) {
+                             uint8_t periods, float bus_voltage_V) {
   c.bus_voltage_V = bus_voltage_V;
   uint16_t status = 0;
   float bus = kNominalBusVoltageV;
@@ -253,50 +282,54 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
     }
   }
   safety_tick(c.safety, now_ms);
-  const uint32_t bus_bits = servo::float_bits_u32(bus);
-  if (c.drive_stale || bus_bits != c.drive_bus_bits) {
-    c.drive = servo::motor_drive(c.config.motor, bus);
-    c.drive_bus_bits = bus_bits;
+  // Unmeasured, the bus is the nominal constant: no float comparison per cycle.
+  if (c.drive_stale || (protocol::finite_f(bus_voltage_V) &&
+                        servo::abs_f(bus - c.drive_bus_V) > kBusRederiveFraction * c.drive_bus_V)) {
+    c.drive = servo::fixed_motor_drive_derive(c.config.motor, bus);
+    c.drive_bus_V = bus;
     c.drive_stale = 0;
   }
 
-  float duty[kJoints];
+  int16_t duty[kJoints];
   uint16_t joint_flags = 0;
   bool invalid = false;
   for (uint8_t j = 0; j < kJoints; ++j) {
     c.raw_counts[j] = raw_counts[j];
     const int32_t counts = signed_counts(c, j, raw_counts[j]) - c.offset_counts[j];
-    const float q = servo::counts_to_rad_scaled(counts, c.rad_per_count);
-    float qd;
+    const servo::FixedJointLimits& lim = c.config.fixed_limits[j];
+    const int16_t q = servo::fixed_counts_to_angle_e4(counts, lim);
     if (c.estimator_reset[j]) {
-      servo::velocity_estimator_reset(c.estimator[j], q);
+      servo::fixed_velocity_reset(c.estimator[j], counts);
       c.estimator_reset[j] = 0;
-      qd = 0.0f;
     } else {
       STRIDE_FW_MARK_BEGIN(kMarkEstimator);
-      qd = servo::velocity_estimator_update(c.estimator[j], c.config.velocity, q, dt_s);
+      servo::fixed_velocity_update(c.estimator[j], c.config.fixed_velocity, counts, periods);
       STRIDE_FW_MARK_END(kMarkEstimator);
     }
-    c.velocity_radps[j] = qd;
+    const int16_t qd = servo::fixed_velocity_mradps(c.estimator[j]);
+    c.velocity_mradps[j] = qd;
     // Disarmed, the servo still runs in disabled mode: its position-limit flag is reported.
     const bool enabled = safety_enabled(c.safety);
-    static const servo::ServoCommand kOff = {servo::kModeDisabled, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    static const servo::FixedServoCommand kOff = {servo::kModeDisabled, 0, 0, 0, 0, 0};
+    servo::FixedServoCommand cmd = enabled ? c.command[j] : kOff;
+    cmd.q_des_e4 = servo::fixed_extrapolate_q_des(cmd, c.command_age, c.config.fixed_velocity);
     STRIDE_FW_MARK_BEGIN(kMarkServo);
-    const servo::ServoOutput out =
-        servo::servo_update(enabled ? c.command[j] : kOff, q, qd, c.config.limits[j], c.drive);
+    const servo::FixedServoOutput out = servo::fixed_servo_update(cmd, q, qd, lim, c.drive);
     STRIDE_FW_MARK_END(kMarkServo);
     joint_flags = static_cast<uint16_t>(joint_flags | ((out.flags & 0x0Fu) << (4u * j)));
     if (out.flags & servo::kFlagPositionLimit) status |= protocol::kStatusPositionLimit;
     if (out.flags & servo::kFlagInvalidInput) invalid = true;
     const bool invert = (c.config.motor_invert_mask >> j) & 1u;
-    duty[j] = invert ? -out.duty : out.duty;
+    duty[j] = invert ? static_cast<int16_t>(-out.duty_e4) : out.duty_e4;
   }
   if (invalid) safety_fault(c.safety, kFaultInvalidCommand);
   // Decided after all four joints: a fault in any joint stops all of them in this same cycle.
   const bool enabled = safety_enabled(c.safety);
-  for (uint8_t j = 0; j < kJoints; ++j) c.bridge[j] = bridge_from_duty(enabled ? duty[j] : 0.0f);
+  for (uint8_t j = 0; j < kJoints; ++j) c.bridge[j] = bridge_from_duty_e4(enabled ? duty[j] : 0);
   c.joint_flags = joint_flags;
   c.cycle_status = status;
+  const uint16_t age = static_cast<uint16_t>(c.command_age + periods);
+  c.command_age = static_cast<uint8_t>(age > 255u ? 255u : age);
 }
 
 /// Telemetry of the last cycle; extra_status: bits only main.cpp knows (loop overrun, RX
@@ -306,11 +339,7 @@ inline void controller_telemetry(const Controller& c, uint16_t loop_time_us, uin
                                  uint16_t extra_status, protocol::TelemetryMsg& out) {
   for (uint8_t j = 0; j < kJoints; ++j) {
     out.encoder_counts[j] = c.raw_counts[j];
-    uint8_t flags = 0;
-    out.velocity_mradps[j] =
-        protocol::finite_f(c.velocity_radps[j])
-            ? protocol::to_i16(c.velocity_radps[j], protocol::kVelocityScale, flags)
-            : protocol::kInvalidI16;
+    out.velocity_mradps[j] = c.velocity_mradps[j];
     out.duty_e4[j] = duty_e4(c.bridge[j]);
   }
   if (protocol::finite_f(c.bus_voltage_V)) {

@@ -8,7 +8,7 @@
 //
 // Data flow (docs/firmware.md): UART0 RX ISR -> ring buffer -> protocol Decoder (main loop) ->
 // Controller; Timer5 tick ISR (1 ms) samples the encoder counts -> every kTicksPerCycle
-// ticks (200 Hz by default, controller.h) the main loop runs one control cycle (estimator -> servo
+// ticks (1 kHz by default, controller.h) the main loop runs one control cycle (estimator -> servo
 // -> bridge commands) -> PWM registers and INA/INB -> one Telemetry frame, sent by the UDRE ISR.
 // Pins: docs/wiring.md (the upstream robot's wiring).
 #include <avr/interrupt.h>
@@ -257,11 +257,23 @@ int main() {
   uint16_t seq = 0;
   uint16_t loop_time_us = 0;
   uint8_t overrun = 0;
+  uint8_t telemetry_phase = 0;
+  uint8_t telemetry_pending = 0;  // filled by a cycle, not yet encoded
+  proto::TelemetryMsg telemetry;
   int32_t counts[fw::kJoints] = {0, 0, 0, 0};
   for (;;) {
     uint32_t tick;
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { tick = g_tick; }
     if (tick - last_tick < fw::kTicksPerCycle) {
+      if (telemetry_pending) {
+        STRIDE_FW_MARK_BEGIN(fw::kMarkEncode);
+        const uint16_t n = proto::encode_telemetry(telemetry, seq, g_tx, sizeof g_tx);
+        ++seq;
+        uart_start_tx(static_cast<uint8_t>(n));
+        telemetry_pending = 0;
+        STRIDE_FW_MARK_END(fw::kMarkEncode);
+        continue;
+      }
       // Between ticks: decode what has arrived, one byte at a time so a tick is noticed promptly.
       uint8_t byte;
       if (!fw::ring_pop(g_rx, byte)) continue;
@@ -289,24 +301,28 @@ int main() {
     if (elapsed > fw::kTicksPerCycle) overrun = 1;
     last_tick = tick;
     STRIDE_FW_MARK_BEGIN(fw::kMarkServoAll);
-    fw::controller_cycle(g_ctl, counts, tick, static_cast<float>(elapsed) * 1e-3f, bus_voltage());
+    const uint32_t periods = elapsed / fw::kTicksPerCycle;
+    fw::controller_cycle(g_ctl, counts, tick, static_cast<uint8_t>(periods > 255u ? 255u : periods),
+                         bus_voltage());
     STRIDE_FW_MARK_END(fw::kMarkServoAll);
     for (uint8_t j = 0; j < fw::kJoints; ++j) apply_bridge(j, g_ctl.bridge[j]);
 
-    if (g_tx_len == 0) {  // the previous frame is out (0.53 ms of the 5 ms cycle)
+    // Telemetry every kCyclesPerTelemetry cycles, once the previous frame is out (0.53 ms). The
+    // message is filled here (this cycle's values); COBS + CRC (~3 000 CPU cycles) run between
+    // cycles, like decoding, so they never lengthen a control cycle.
+    if (telemetry_phase < fw::kCyclesPerTelemetry) ++telemetry_phase;
+    if (telemetry_phase == fw::kCyclesPerTelemetry && g_tx_len == 0 && !telemetry_pending) {
+      telemetry_phase = 0;
       STRIDE_FW_MARK_BEGIN(fw::kMarkTelemetry);
       uint16_t extra = 0;
       if (overrun) extra |= proto::kStatusLoopOverrun;
       if (g_rx_overflow) extra |= proto::kStatusRxOverflow;
       g_rx_overflow = 0;
       overrun = 0;
-      proto::TelemetryMsg t;
       fw::controller_telemetry(g_ctl, loop_time_us,
                                static_cast<uint16_t>(proto::rejected_total(g_decoder.stats)), extra,
-                               t);
-      const uint16_t n = proto::encode_telemetry(t, seq, g_tx, sizeof g_tx);
-      ++seq;
-      uart_start_tx(static_cast<uint8_t>(n));
+                               telemetry);
+      telemetry_pending = 1;
       STRIDE_FW_MARK_END(fw::kMarkTelemetry);
     }
 

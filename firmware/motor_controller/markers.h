@@ -19,11 +19,12 @@ namespace firmware {
 enum Marker {
   kMarkCycle = 1,       ///< one control cycle: tick seen -> telemetry queued
   kMarkServoAll = 2,    ///< controller_cycle(): 4 x (estimator + servo_update)
-  kMarkTelemetry = 3,   ///< telemetry fill + encode
+  kMarkTelemetry = 3,   ///< telemetry fill (in the cycle)
   kMarkDecodeByte = 4,  ///< ring pop + decoder_push of one byte
   kMarkHandle = 5,      ///< controller_handle() of one accepted frame
   kMarkEstimator = 6,   ///< one joint's velocity estimator
   kMarkServo = 7,       ///< one joint's servo_update
+  kMarkEncode = 8,      ///< telemetry COBS + CRC encode and TX start (between cycles)
   kMarkDshot = 10,      ///< disturbance: one DShot frame to both ESCs (interrupts off)
   kMarkPropCycle = 11,  ///< disturbance: one control cycle
 };

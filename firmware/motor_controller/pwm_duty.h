@@ -33,25 +33,19 @@ struct BridgeCommand {
   int8_t direction;      ///< +1: INA = 1, INB = 0; -1: INA = 0, INB = 1; 0: brake INA = INB = 0
 };
 
-/// The bridge command for signed duty (|duty| > 1 and NaN are treated as 1 and 0: the servo never
-/// produces them, but a bad value must not become an out-of-range register write).
-inline BridgeCommand bridge_from_duty(float duty) {
+/// The bridge command for a signed duty in 1e-4 units (the integer servo's output; |duty| above
+/// 10000 is treated as 10000). h = round(|d| * 800 / 1e4) = round(0.08 |d|), computed as
+/// (|d| * 5243 + 2^15) >> 16 (5243 / 2^16 = 0.0800018): exact for every |d| <= 10000, because
+/// 0.08 |d| is a multiple of 0.04 and never within 0.02 of a rounding tie (firmware_logic_test).
+inline BridgeCommand bridge_from_duty_e4(int16_t duty_e4) {
   BridgeCommand c = {kPwmPeriodClocks, 0};
-  if (!(duty == duty)) return c;  // NaN: brake
-  const float mag = duty < 0.0f ? -duty : duty;
-  const float clocks = (mag > 1.0f ? 1.0f : mag) * static_cast<float>(kPwmPeriodClocks);
-  const uint16_t h = static_cast<uint16_t>(clocks + 0.5f);  // clocks >= 0: rounds to nearest
+  uint16_t mag = static_cast<uint16_t>(duty_e4 < 0 ? -static_cast<int32_t>(duty_e4) : duty_e4);
+  if (mag > 10000u) mag = 10000u;
+  const uint16_t h = static_cast<uint16_t>((static_cast<uint32_t>(mag) * 5243u + 32768u) >> 16);
   if (h == 0) return c;
   c.high_clocks = h;
-  c.direction = duty < 0.0f ? -1 : 1;
+  c.direction = duty_e4 < 0 ? -1 : 1;
   return c;
-}
-
-/// The signed duty this command applies (0 in brake): what telemetry reports.
-inline float bridge_duty(const BridgeCommand& c) {
-  if (c.direction == 0) return 0.0f;
-  const float d = static_cast<float>(c.high_clocks) / static_cast<float>(kPwmPeriodClocks);
-  return c.direction < 0 ? -d : d;
 }
 
 /// The applied duty in telemetry units (1e-4): 1e4 h / 800 = 12.5 h, rounded half away from zero
@@ -63,7 +57,7 @@ inline int16_t duty_e4(const BridgeCommand& c) {
 }
 
 /// Output-compare value for a high time of 1 .. kPwmPeriodClocks clocks (see the header comment;
-/// 0 is clamped to 1 clock, bridge_from_duty never produces it).
+/// 0 is clamped to 1 clock, bridge_from_duty_e4 never produces it).
 inline uint16_t pwm_compare_value(uint16_t high_clocks) {
   if (high_clocks == 0) return 0;
   return high_clocks > kPwmPeriodClocks ? kPwmTop : static_cast<uint16_t>(high_clocks - 1u);

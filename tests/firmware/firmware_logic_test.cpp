@@ -70,26 +70,40 @@ TEST(Quadrature, OutputRevolutionIs1993Point6Counts) {
 
 TEST(Pwm, TwentyKilohertzAndExactDutyScaling) {
   EXPECT_EQ(16000000 / (fw::kPwmTop + 1), 20000);
-  fw::BridgeCommand c = fw::bridge_from_duty(0.5f);
+  fw::BridgeCommand c = fw::bridge_from_duty_e4(5000);
   EXPECT_EQ(c.high_clocks, 400);  // upstream's scaling would have asked for 2.55x this
   EXPECT_EQ(c.direction, 1);
   EXPECT_EQ(fw::pwm_compare_value(c.high_clocks), 399);  // high for OCR + 1 clocks
-  c = fw::bridge_from_duty(1.0f);
+  c = fw::bridge_from_duty_e4(10000);
   EXPECT_EQ(c.high_clocks, 800);
   EXPECT_EQ(fw::pwm_compare_value(c.high_clocks), fw::kPwmTop);  // OCR = TOP: high all period
-  c = fw::bridge_from_duty(-0.25f);
+  c = fw::bridge_from_duty_e4(-2500);
   EXPECT_EQ(c.high_clocks, 200);
   EXPECT_EQ(c.direction, -1);
-  EXPECT_FLOAT_EQ(fw::bridge_duty(c), -0.25f);
-  EXPECT_EQ(fw::bridge_from_duty(-7.0f).high_clocks, 800);
+  EXPECT_EQ(fw::duty_e4(c), -2500);
+  EXPECT_EQ(fw::bridge_from_duty_e4(-32768).high_clocks, 800);
+  EXPECT_EQ(fw::bridge_from_duty_e4(32767).high_clocks, 800);
 }
 
 TEST(Pwm, ZeroDutyIsBrakeWithPwmHigh) {
-  for (float d : {0.0f, 0.0006f, -0.0006f, std::nanf("")}) {
-    const fw::BridgeCommand c = fw::bridge_from_duty(d);
+  for (int16_t d : {0, 6, -6}) {  // below half a clock (6.25 units)
+    const fw::BridgeCommand c = fw::bridge_from_duty_e4(d);
     EXPECT_EQ(c.direction, 0) << d;
     EXPECT_EQ(c.high_clocks, fw::kPwmPeriodClocks) << d;
-    EXPECT_EQ(fw::bridge_duty(c), 0.0f);
+    EXPECT_EQ(fw::duty_e4(c), 0);
+  }
+}
+
+TEST(Pwm, IntegerDutyScalingIsRoundToNearestForEveryDuty) {
+  for (int d = -10000; d <= 10000; ++d) {
+    const fw::BridgeCommand c = fw::bridge_from_duty_e4(static_cast<int16_t>(d));
+    const long want = std::lround(std::abs(d) * 800.0 / 10000.0);
+    if (want == 0) {
+      ASSERT_EQ(c.direction, 0) << d;
+    } else {
+      ASSERT_EQ(c.high_clocks, want) << d;
+      ASSERT_EQ(c.direction, d < 0 ? -1 : 1) << d;
+    }
   }
 }
 
@@ -99,10 +113,8 @@ TEST(Pwm, TelemetryDutyIsTheAppliedDutyForEveryHighTime) {
       const fw::BridgeCommand c = {h, dir};
       // The exact value 12.5 h rounded half away from zero (float h / 800 * 1e4 can miss ties).
       EXPECT_EQ(fw::duty_e4(c), dir * ((25 * h + 1) / 2)) << h;
-      EXPECT_NEAR(fw::duty_e4(c) * 1e-4, fw::bridge_duty(c), 0.5e-4 + 1e-7) << h;
-      // Quantisation: the applied duty is within half a clock of the requested one.
-      const float want = dir * (h / 800.0f);
-      EXPECT_EQ(fw::bridge_from_duty(want).high_clocks, h);
+      // Quantisation: the reported duty maps back to the same high time.
+      EXPECT_EQ(fw::bridge_from_duty_e4(fw::duty_e4(c)).high_clocks, h);
     }
   }
 }
@@ -228,9 +240,7 @@ class ControllerTest : public ::testing::Test {
  protected:
   void SetUp() override { fw::controller_init(c_); }
   void handle(const proto::Message& m) { fw::controller_handle(c_, m, now_, counts_); }
-  void cycle() {
-    fw::controller_cycle(c_, counts_, now_, fw::kTicksPerCycle * 1e-3f, std::nanf(""));
-  }
+  void cycle() { fw::controller_cycle(c_, counts_, now_, 1, std::nanf("")); }
   void advance(uint32_t ms) { now_ += ms; }
   proto::TelemetryMsg telemetry() {
     proto::TelemetryMsg t;
@@ -347,7 +357,7 @@ TEST_F(ControllerTest, ServoInvalidInputLatchesAFault) {
   bring_up();
   handle(command_message(proto::kCommandActive, 1000, 4));
   // A measured bus of 4 V: undervoltage latches while armed.
-  fw::controller_cycle(c_, counts_, now_, 0.005f, 4.0f);
+  fw::controller_cycle(c_, counts_, now_, 1, 4.0f);
   EXPECT_TRUE(braked());
   const auto t = telemetry();
   EXPECT_EQ(t.status & proto::kStatusBusUndervoltage, proto::kStatusBusUndervoltage);
@@ -410,14 +420,14 @@ TEST_F(ControllerTest, VelocityFromCountsAndTelemetryRoundTrip) {
   handle(config_message(valid_config(), 1));
   handle(zero_message(2));
   cycle();
-  // 2 counts per control cycle (4 ms at 250 Hz: 500 counts/s = 1.576 rad/s).
+  // 2 counts per control cycle (1 ms at 1 kHz: 2000 counts/s = 6.303 rad/s).
   for (int k = 0; k < 50; ++k) {
     for (auto& n : counts_) n += 2;
     advance(fw::kTicksPerCycle);
     cycle();
   }
   const float expected = 2.0f / fw::kControlPeriodS * 2.0f * stride::servo::kPi / 1993.6f;
-  EXPECT_NEAR(c_.velocity_radps[0], expected, 1e-3f);
+  EXPECT_NEAR(c_.velocity_mradps[0] * 1e-3f, expected, 1e-3f);
   const auto t = telemetry();
   uint8_t buf[proto::kMaxFrameBytes];
   const uint16_t n = proto::encode_telemetry(t, 42, buf, sizeof buf);

@@ -18,7 +18,8 @@ add_dependencies(hw_cli_test stride)
 find_program(STRIDE_AVR_GXX avr-g++)
 if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
   # The same cache entry as tests/simavr's (whichever is configured first defines it).
-  set(STRIDE_FW_CONTROL_HZ 250 CACHE STRING "motor-controller control rate of the FIL build")
+  set(STRIDE_FW_CONTROL_HZ 1000 CACHE STRING "motor-controller servo rate of the FIL build")
+  set(STRIDE_FW_LINK_HZ 250 CACHE STRING "motor-controller telemetry/command rate of the FIL build")
   # One ctest entry (not gtest-discovered) so that it can carry its label and timeout.
   add_executable(hw_simavr_test hw_simavr_test.cpp)
   target_link_libraries(hw_simavr_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -26,7 +27,7 @@ if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
   target_compile_definitions(hw_simavr_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>"
     STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"
     STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
-    STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ})
+    STRIDE_FW_LINK_HZ=${STRIDE_FW_LINK_HZ})
   add_dependencies(hw_simavr_test stride stride_simavr_host stride_fw_motor_controller)
   # `stride node propellers` against the propeller firmware ELF in simavr, over DDS (isolated).
   add_executable(hw_propeller_node_test hw_propeller_node_test.cpp)

@@ -22,14 +22,14 @@ using stride::testing_support::ReadFile;
 using stride::testing_support::RunStride;
 
 /// The firmware under test: the suite's FIL build, or (for a manual run against another build)
-/// STRIDE_HW_SIM_ELF with its control rate in STRIDE_HW_SIM_HZ.
+/// STRIDE_HW_SIM_ELF with its link (telemetry/command) rate in STRIDE_HW_SIM_HZ.
 std::string FirmwareElf() {
   const char* e = std::getenv("STRIDE_HW_SIM_ELF");
   return e != nullptr ? e : STRIDE_MC_ELF;
 }
 int FirmwareHz() {
   const char* e = std::getenv("STRIDE_HW_SIM_HZ");
-  return e != nullptr ? std::atoi(e) : STRIDE_FW_CONTROL_HZ;
+  return e != nullptr ? std::atoi(e) : STRIDE_FW_LINK_HZ;
 }
 
 /// stride_simavr_host as a child process, stopped (SIGTERM, by pid) at the end.
@@ -88,7 +88,7 @@ TEST(HwSimavr, DryRunAgainstTheFirmwareInSimavrLosesNoFrames) {
   const fs::path dir = FreshTestDir("hw_simavr");
   SimavrFirmware fw(dir / "ttySIM", 40.0);
   ASSERT_TRUE(fw.ready());
-  // The firmware's control rate (a build option) decides how often it takes a command.
+  // The firmware's link rate (a build option) decides how often it takes a command.
   const int hz = FirmwareHz();
   ASSERT_TRUE(hz > 0 && 1000 % hz == 0) << hz;
   const int every = 1000 / hz;

@@ -1,5 +1,6 @@
 stride_add_test(servo_test
   SOURCES motor_model_test.cpp joint_servo_test.cpp velocity_estimator_test.cpp
+          fixed_servo_test.cpp
   LIBS stride_servo stride_core)
 
 # The servo headers are also firmware source: prove they build as freestanding C++11 with no C++

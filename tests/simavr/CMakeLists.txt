@@ -10,7 +10,8 @@ endif()
 # The shipped builds of both firmwares, with their default options (a nested CMake project each,
 # as firmware/*/CMakeLists.txt documents); rebuilt whenever the main build runs (a no-op when
 # nothing changed).
-set(STRIDE_FW_CONTROL_HZ 250 CACHE STRING "motor-controller control rate of the FIL build")
+set(STRIDE_FW_CONTROL_HZ 1000 CACHE STRING "motor-controller servo rate of the FIL build")
+set(STRIDE_FW_LINK_HZ 250 CACHE STRING "motor-controller telemetry/command rate of the FIL build")
 set(_fw_elves)
 foreach(fw motor_controller disturbance)
   if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/${fw}/CMakeLists.txt)
@@ -20,7 +21,8 @@ foreach(fw motor_controller disturbance)
   add_custom_target(stride_fw_${fw} ALL
     COMMAND ${CMAKE_COMMAND} -S ${CMAKE_SOURCE_DIR}/firmware/${fw} -B ${_bin} -G Ninja
             -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/firmware/cmake/avr-toolchain.cmake
-            -DCMAKE_BUILD_TYPE= -DSTRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ} > /dev/null
+            -DCMAKE_BUILD_TYPE= -DSTRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ}
+            -DSTRIDE_FW_LINK_HZ=${STRIDE_FW_LINK_HZ} > /dev/null
     COMMAND ${CMAKE_COMMAND} --build ${_bin}
     BYPRODUCTS ${_bin}/${fw}.elf
     COMMENT "firmware/${fw} (avr-g++)")
@@ -28,12 +30,13 @@ foreach(fw motor_controller disturbance)
 endforeach()
 
 # Micro-benchmark ELF: the hot functions between markers (CycleBench test).
+file(GLOB _bench_headers ${STRIDE_SRC}/control/servo/*.h ${STRIDE_SRC}/protocol/*.h)
 set(_bench_elf ${CMAKE_CURRENT_BINARY_DIR}/cycle_bench.elf)
 add_custom_command(OUTPUT ${_bench_elf}
   COMMAND ${STRIDE_AVR_GXX} -mmcu=atmega2560 -std=gnu++11 -O2 -DF_CPU=16000000UL
           -fno-exceptions -fno-rtti -Wall -Wextra -Wdouble-promotion -Werror -I${STRIDE_SRC}
           ${CMAKE_CURRENT_SOURCE_DIR}/avr_bench/cycle_bench.cpp -o ${_bench_elf} -lm
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avr_bench/cycle_bench.cpp
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avr_bench/cycle_bench.cpp ${_bench_headers}
   COMMENT "cycle_bench.elf (avr-g++)")
 add_custom_target(stride_cycle_bench_elf ALL DEPENDS ${_bench_elf})
 list(APPEND _fw_elves stride_cycle_bench_elf)
@@ -45,7 +48,7 @@ stride_add_test(firmware_sim_test
 target_compile_definitions(firmware_sim_test PRIVATE
   STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
   STRIDE_DIST_ELF="${CMAKE_BINARY_DIR}/firmware/disturbance/disturbance.elf"
-  STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ}
+  STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ} STRIDE_FW_LINK_HZ=${STRIDE_FW_LINK_HZ}
   STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"
   STRIDE_CYCLE_BENCH_ELF="${_bench_elf}")
 add_dependencies(firmware_sim_test ${_fw_elves} stride_simavr_host)

@@ -13,7 +13,7 @@ TEST(CycleBench, HotFunctionsOnTheMega) {
   stride::simavr::SimBoardOptions o;
   o.elf_path = STRIDE_CYCLE_BENCH_ELF;
   stride::simavr::SimBoard board(o);
-  for (int i = 0; i < 200 && board.marker(10).count == 0; ++i) ASSERT_TRUE(board.run_ms(1));
+  for (int i = 0; i < 200 && board.marker(16).count == 0; ++i) ASSERT_TRUE(board.run_ms(1));
   const char* names[] = {nullptr,
                          "CRC-16, 51 bytes, table in flash",
                          "CRC-16, 51 bytes, shift/xor",
@@ -24,8 +24,14 @@ TEST(CycleBench, HotFunctionsOnTheMega) {
                          "one float division",
                          "one float multiplication",
                          "int32 -> float",
-                         "CRC-16, 51 bytes, _crc_xmodem_update"};
-  for (uint8_t id = 1; id <= 10; ++id) {
+                         "CRC-16, 51 bytes, _crc_xmodem_update",
+                         "int32*int32 -> int64 >> 16",
+                         "int32*int32 -> int32",
+                         "int16*int16 -> int32",
+                         "fixed_servo_update, active",
+                         "fixed_velocity_update, W=10, steady",
+                         "fixed_counts_to_angle_e4"};
+  for (uint8_t id = 1; id <= 16; ++id) {
     const auto& m = board.marker(id);
     ASSERT_EQ(m.count, 1u) << names[id];
     std::printf("  %-36s %6llu cycles\n", names[id], static_cast<unsigned long long>(m.min_cycles));

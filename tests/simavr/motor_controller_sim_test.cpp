@@ -88,8 +88,8 @@ TEST(MotorControllerSim, BootsDisarmedBrakedAndStreamsTelemetry) {
   expect_all_braked(board);
   int telemetry = 0;
   for (const auto& m : host.received) telemetry += proto::as_telemetry(m) != nullptr;
-  // One frame per control cycle (the first one or two leave before the port is read).
-  EXPECT_GE(telemetry, 30 * STRIDE_FW_CONTROL_HZ / 1000 - 3);
+  // One frame per link period (the first one or two leave before the port is read).
+  EXPECT_GE(telemetry, 30 * STRIDE_FW_LINK_HZ / 1000 - 3);
   const auto* t = host.last_telemetry();
   ASSERT_NE(t, nullptr);
   EXPECT_EQ(t->status & proto::kStatusArmed, 0);
@@ -102,18 +102,18 @@ TEST(MotorControllerSim, BootsDisarmedBrakedAndStreamsTelemetry) {
 
 namespace {
 
-/// Streams one JointCommand per control period for ms milliseconds.
+/// Streams one JointCommand per link period (the host's command rate) for ms milliseconds.
 void stream_commands(Host& h, double ms, const int16_t tau_ff_mNm[4]) {
-  const double period_ms = 1000.0 / STRIDE_FW_CONTROL_HZ;
+  const double period_ms = 1000.0 / STRIDE_FW_LINK_HZ;
   for (double t = 0; t < ms; t += period_ms) {
     h.send(command_message(tau_ff_mNm));
     h.run_ms(period_ms);
   }
 }
 
-const char* const kMarkerNames[] = {nullptr,     "control cycle", "4 x (estimator + servo)",
-                                    "telemetry", "decode byte",   "handle frame",
-                                    "estimator", "servo_update"};
+const char* const kMarkerNames[] = {nullptr,          "control cycle", "4 x (estimator + servo)",
+                                    "telemetry fill", "decode byte",   "handle frame",
+                                    "estimator",      "servo_update",  "telemetry encode"};
 
 TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
   SimBoard board(options());
@@ -152,7 +152,7 @@ TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
   const uint64_t budget = board.frequency_hz() / STRIDE_FW_CONTROL_HZ;
   std::printf("control rate %d Hz: %llu CPU cycles per period\n", STRIDE_FW_CONTROL_HZ,
               static_cast<unsigned long long>(budget));
-  for (uint8_t id = 1; id < 8; ++id) {
+  for (uint8_t id = 1; id < 9; ++id) {
     const auto& m = board.marker(id);
     std::printf("  %-24s n=%6llu  cycles min %6llu mean %8.0f max %6llu\n", kMarkerNames[id],
                 static_cast<unsigned long long>(m.count),
@@ -170,12 +170,19 @@ TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
     }
   }
   std::printf("  telemetry loop_time_us max %u, overrun flags %d\n", max_loop_us, overruns);
-  // Everything the CPU does in one period (the cycle itself plus decoding one command between
-  // cycles) fits, with the ISRs' share on top of the markers.
+  // Everything the CPU does in one link period (its control cycles, one with telemetry, plus
+  // decoding one command and encoding one telemetry frame between them) fits, with the ISRs' share
+  // inside the markers.
   const auto& cycle = board.marker(1);
-  const double per_period = cycle.mean() + 50.0 * board.marker(4).mean() + board.marker(5).mean();
-  std::printf("  cycle + one command decoded and handled: %.0f of %llu cycles (%.0f %%)\n",
-              per_period, static_cast<unsigned long long>(budget), 100.0 * per_period / budget);
+  const int cycles_per_link = STRIDE_FW_CONTROL_HZ / STRIDE_FW_LINK_HZ;
+  const double per_link = cycle.mean() * cycles_per_link + 50.0 * board.marker(4).mean() +
+                          board.marker(5).mean() + board.marker(8).mean();
+  const double link_budget = static_cast<double>(budget) * cycles_per_link;
+  std::printf(
+      "  link period (%d Hz): %d cycles + one command decoded and handled: %.0f of %.0f cycles "
+      "(%.0f %%)\n",
+      STRIDE_FW_LINK_HZ, cycles_per_link, per_link, link_budget, 100.0 * per_link / link_budget);
+  EXPECT_LT(per_link, link_budget);
   EXPECT_EQ(overruns, 0);
   EXPECT_LT(cycle.max_cycles, budget);
   EXPECT_LT(max_loop_us, 1000000 / STRIDE_FW_CONTROL_HZ);
@@ -261,7 +268,7 @@ TEST(MotorControllerSim, WatchdogBrakesWithinItsBoundAfterCommandsStop) {
   }
   ASSERT_NE(brake, 0u) << "joint 0 was never braked";
   const double ms = static_cast<double>(brake - last_cmd) / 16e3;
-  const double period_ms = 1000.0 / STRIDE_FW_CONTROL_HZ;
+  const double period_ms = 1000.0 / STRIDE_FW_CONTROL_HZ;  // the watchdog is checked per cycle
   std::printf("watchdog (50 ms): bridges braked %.2f ms (simulated) after the last command byte\n",
               ms);
   EXPECT_GE(ms, 50.0 - 1.0);

@@ -31,10 +31,10 @@ const uint16_t kOcrAddr[4] = {0xAA, 0xAC, 0x88, 0x8A};  // OCR4B, OCR4C, OCR1A, 
 const Pin kIna[4] = {{'A', 6}, {'C', 6}, {'C', 4}, {'C', 3}};
 const Pin kInb[4] = {{'A', 7}, {'C', 7}, {'C', 5}, {'C', 2}};
 // Marker ids written to GPIOR0 by the firmware (firmware/motor_controller/markers.h).
-const char* const kMarkerNames[] = {nullptr,     "control cycle", "servo+estimator x4",
-                                    "telemetry", "decode byte",   "handle frame",
-                                    "estimator", "servo_update",  nullptr,
-                                    nullptr,     "dshot frame",   "propeller cycle"};
+const char* const kMarkerNames[] = {nullptr,          "control cycle", "servo+estimator x4",
+                                    "telemetry fill", "decode byte",   "handle frame",
+                                    "estimator",      "servo_update",  "telemetry encode",
+                                    nullptr,          "dshot frame",   "propeller cycle"};
 
 int usage(const char* msg) {
   std::fprintf(stderr,

@@ -5,6 +5,7 @@
 #include <stdint.h>
 #include <util/crc16.h>
 
+#include "control/servo/fixed_servo.h"
 #include "control/servo/joint_servo.h"
 #include "control/servo/velocity_estimator.h"
 #include "protocol/protocol.h"
@@ -89,6 +90,51 @@ int main() {
   for (uint8_t i = 0; i < 51; ++i) crc = _crc_xmodem_update(crc, buf[i]);
   MARK_END(10);
   g_sink16 = crc;
+  // 11: int32 x int32 -> int64, >> 16 back to int32; 12: int32 x int32 -> int32; 13: int16 x
+  // int16 -> int32 (the fixed-point servo's multiplications).
+  const int32_t x32 = static_cast<int32_t>(g_bytes[5]) * 100003L,
+                y32 = static_cast<int32_t>(g_bytes[6]) * 7001L;
+  volatile int32_t sink32;
+  MARK_BEGIN(11);
+  sink32 = static_cast<int32_t>((static_cast<int64_t>(x32) * y32) >> 16);
+  MARK_END(11);
+  MARK_BEGIN(12);
+  sink32 = x32 * y32;
+  MARK_END(12);
+  const int16_t x16 = static_cast<int16_t>(x32), y16 = static_cast<int16_t>(y32);
+  MARK_BEGIN(13);
+  sink32 = static_cast<int32_t>(x16) * y16;
+  MARK_END(13);
+  (void)sink32;
+
+  // 14: fixed_servo_update, active, inside every limit (the firmware's path since the 1 kHz
+  // build); 15: fixed_velocity_update, W = 10, steady, filter on; 16: counts -> angle.
+  const servo::EncoderConfig enc = {1993.6f};
+  const servo::FixedJointLimits flim = servo::fixed_joint_limits_derive(lim, enc);
+  const servo::FixedMotorDrive fdrive = servo::fixed_motor_drive_derive(motor, 12.0f);
+  const servo::FixedServoCommand fcmd = {servo::kModeActive,
+                                         static_cast<int16_t>(g_bytes[7] * 10),
+                                         static_cast<int16_t>(g_bytes[8] * 5),
+                                         2000,
+                                         100,
+                                         static_cast<int16_t>(g_bytes[9])};
+  const int16_t fq = static_cast<int16_t>(g_bytes[10] * 7), fqd = static_cast<int16_t>(g_bytes[11]);
+  MARK_BEGIN(14);
+  const servo::FixedServoOutput fout = servo::fixed_servo_update(fcmd, fq, fqd, flim, fdrive);
+  MARK_END(14);
+  g_sink16 = static_cast<uint16_t>(fout.duty_e4);
+  const servo::FixedVelocityParams fvp = servo::fixed_velocity_derive(params, enc, 1e-3f);
+  servo::FixedVelocityEstimator fest;
+  servo::fixed_velocity_reset(fest, 0);
+  int32_t fc = 0;
+  for (uint8_t k = 0; k < 40; ++k) servo::fixed_velocity_update(fest, fvp, fc += 2, 1);
+  fc += g_bytes[12] & 3;
+  MARK_BEGIN(15);
+  sink32 = servo::fixed_velocity_update(fest, fvp, fc, 1);
+  MARK_END(15);
+  MARK_BEGIN(16);
+  g_sink16 = static_cast<uint16_t>(servo::fixed_counts_to_angle_e4(fc, flim));
+  MARK_END(16);
   GPIOR0 = 0x7F;  // done
   for (;;) {
   }
