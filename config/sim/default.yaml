@@ -1,6 +1,6 @@
 # MuJoCo simulation settings (physics numerics, sensors as reported, the start sequence).
 physics:
-  timestep_s: 0.0005          # the joint servo runs every physics step (2 kHz)
+  timestep_s: 0.0005          # 2 kHz physics; the joint servo runs every 2nd step (motors.servo_rate_hz)
   integrator: Euler           # implicit in joint damping, which carries the motors' back-EMF
   solver: PGS
   iterations: 50
@@ -14,14 +14,14 @@ sensors:
   noise: true                     # IMU/boom noise and bias from the robot description
   ideal_joint_sensing: false      # true: exact joint angles/velocities (debugging, teaching)
   # Firmware joint velocity: difference over a window of servo samples, then a low-pass.
-  encoder_velocity_window_samples: 20   # 10 ms at 2 kHz: one encoder count is 0.3 rad/s
+  encoder_velocity_window_samples: 10   # 10 ms at 1 kHz: one encoder count is 0.3 rad/s
   encoder_velocity_cutoff_hz: 100
 motors:
   bus_voltage_V: 12.0
   servo_limit_margin_rad: 0.2     # servo falls back to damping this far past a joint limit
-  # The joint servo's rate (the motor-controller firmware's loop); voltages hold in between.
-  # Must divide the physics rate. 2000: every physics step (the firmware runs 250, docs/firmware.md)
-  servo_rate_hz: 2000
+  # The joint servo's rate (the motor-controller firmware's loop: 1 kHz, the same integer servo,
+  # docs/firmware.md); voltages hold in between. Must divide the physics rate.
+  servo_rate_hz: 1000
   safe_damping_kd_Nms_per_rad: 1.0
 fall_height_m: 0.15               # pitch axis below this height: collapsed
 start:                            # the operator's hands

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
-#include "control/servo/velocity_estimator.h"
+#include "control/servo/fixed_servo.h"
+#include "protocol/host_convert.hpp"
 
 namespace stride::sim {
 namespace {
@@ -148,13 +150,29 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const SimPara
   motor_ = {static_cast<float>(m.resistance_ohm), static_cast<float>(m.torque_constant_Nm_per_A),
             static_cast<float>(m.back_emf_constant_Vs_per_rad), static_cast<float>(m.gear_ratio),
             static_cast<float>(m.voltage_limit_V)};
+  // The constants the firmware derives from its Config, from the same description.
+  const servo::EncoderConfig encoder{static_cast<float>(robot_.sensors.encoder_counts_per_rev)};
   for (int j = 0; j < kNumJoints; ++j) {
     const auto r = robot_.joint_range(j);
-    limits_[j] = {static_cast<float>(r.min), static_cast<float>(r.max),
-                  static_cast<float>(m.torque_max_Nm()), static_cast<float>(m.duty_max),
-                  static_cast<float>(params_.servo_limit_margin_rad)};
-    servo_cmd_[j] = {servo::kModeDisabled, 0.f, 0.f, 0.f, 0.f, 0.f};
+    const servo::JointLimits limits{
+        static_cast<float>(r.min), static_cast<float>(r.max), static_cast<float>(m.torque_max_Nm()),
+        static_cast<float>(m.duty_max), static_cast<float>(params_.servo_limit_margin_rad)};
+    fixed_limits_[j] = servo::fixed_joint_limits_derive(limits, encoder);
+    if (!fixed_limits_[j].valid) {
+      throw std::invalid_argument("joint " + std::to_string(j) +
+                                  ": limits, torque limit or encoder do not fit the firmware's "
+                                  "integer servo (|limit| <= 3.2767 rad, tau_max <= 1000 N m)");
+    }
+    servo_cmd_[j] = {servo::kModeDisabled, 0, 0, 0, 0, 0};
   }
+  fixed_drive_ = servo::fixed_motor_drive_derive(motor_, static_cast<float>(params_.bus_voltage_V));
+  if (!fixed_drive_.valid) {
+    throw std::invalid_argument(
+        "motor constants at sim.motors.bus_voltage_V do not fit the "
+        "firmware's integer servo");
+  }
+  extrapolation_ = servo::fixed_velocity_derive(
+      {0.0f, 1}, encoder, static_cast<float>(params_.mjcf.timestep_s * params_.servo_period_steps));
 
   // Start: straight legs, held so that the feet clear the floor by clearance_m.
   mj_resetData(model_.get(), data_.get());
@@ -216,15 +234,22 @@ void MujocoBackend::physics_step() {
   for (int j = 0; servo_tick && j < kNumJoints; ++j) {
     const int dof = model::dof_of_joint(j);
     encoders_[j].update(t, d->qpos[dof]);
+    // What the firmware's servo sees: counts -> 1e-4 rad and its own velocity estimate.
     const bool ideal = params_.ideal_joint_sensing;
-    const double q_meas = ideal ? d->qpos[dof] : encoders_[j].position_rad();
-    const double qd_meas = ideal ? d->qvel[dof] : encoders_[j].velocity_radps();
-    const servo::ServoOutput out =
-        servo::servo_update(servo_cmd_[j], static_cast<float>(q_meas), static_cast<float>(qd_meas),
-                            limits_[j], motor_, static_cast<float>(params_.bus_voltage_V));
-    d->ctrl[j] = out.voltage_V;
+    const std::int16_t q_e4 =
+        ideal ? servo::angle_e4_from_rad(static_cast<float>(d->qpos[dof]))
+              : servo::fixed_counts_to_angle_e4(encoders_[j].last_counts(), fixed_limits_[j]);
+    const std::int16_t qd_mradps =
+        ideal ? servo::velocity_mradps_from_radps(static_cast<float>(d->qvel[dof]))
+              : encoders_[j].velocity_mradps();
+    servo::FixedServoCommand cmd = servo_cmd_[j];
+    cmd.q_des_e4 = servo::fixed_extrapolate_q_des(cmd, command_age_, extrapolation_);
+    const servo::FixedServoOutput out =
+        servo::fixed_servo_update(cmd, q_e4, qd_mradps, fixed_limits_[j], fixed_drive_);
+    d->ctrl[j] = out.duty_e4 * 1e-4 * params_.bus_voltage_V;
     flags |= out.flags;
   }
+  if (servo_tick && command_age_ < 255) ++command_age_;
   diag_.servo_flags |= flags;
   // Propellers on the boom: their thrust reaches the pelvis at the pitch axis (no pitch torque).
   rig_.step(t, m->opt.timestep);
@@ -311,12 +336,21 @@ Observation MujocoBackend::read() {
 }
 
 void MujocoBackend::write(const JointCommand& command) {
+  // Through the wire format, as the hardware back-end sends it: the same quantization.
+  protocol::JointCommandMsg wire{};
+  const bool invalid = (protocol::to_wire(command, wire) & protocol::kConvertInvalid) != 0;
   for (int j = 0; j < kNumJoints; ++j) {
-    servo_cmd_[j] = {
-        static_cast<std::uint8_t>(command.mode),       static_cast<float>(command.q_des_rad[j]),
-        static_cast<float>(command.qd_des_radps[j]),   static_cast<float>(command.kp_Nm_per_rad[j]),
-        static_cast<float>(command.kd_Nms_per_rad[j]), static_cast<float>(command.tau_ff_Nm[j])};
+    const protocol::JointSetpointMsg& w = wire.joint[j];
+    // A command the host could not encode (NaN, negative gain) reaches the servo as an invalid
+    // mode: duty 0 and kFlagInvalidInput, the fault the firmware would latch.
+    servo_cmd_[j] = {invalid ? std::uint8_t{0xFF} : wire.mode,
+                     w.q_des_100urad,
+                     w.qd_des_mradps,
+                     w.kp_cNm_per_rad,
+                     w.kd_mNms_per_rad,
+                     w.tau_ff_mNm};
   }
+  command_age_ = 0;
   diag_.servo_flags = 0;
   // Terrain near the robot into the model (moves only pieces no foot can reach yet).
   track_.update(model_.get(), data_->qpos[kDofX]);
@@ -325,8 +359,9 @@ void MujocoBackend::write(const JointCommand& command) {
 }
 
 void MujocoBackend::stop() noexcept {
-  const float kd = static_cast<float>(params_.safe_damping_kd_Nms_per_rad);
-  for (auto& c : servo_cmd_) c = {servo::kModeDamping, 0.f, 0.f, 0.f, kd, 0.f};
+  const auto kd =
+      static_cast<std::uint16_t>(std::lround(params_.safe_damping_kd_Nms_per_rad * 1e3));
+  for (auto& c : servo_cmd_) c = {servo::kModeDamping, 0, 0, 0, kd, 0};
 }
 
 }  // namespace stride::sim

@@ -102,13 +102,17 @@ class MujocoBackend final : public Backend {
   std::array<int, 2> foot_geom_{};
   int accel_adr_ = -1;
   servo::MotorParams motor_{};
-  std::array<servo::JointLimits, kNumJoints> limits_{};
+  // The firmware's integer servo constants, derived once (as the firmware does per Config).
+  std::array<servo::FixedJointLimits, kNumJoints> fixed_limits_{};
+  servo::FixedMotorDrive fixed_drive_{};
+  servo::FixedVelocityParams extrapolation_{};  // the servo period's q_des extrapolation scale
   std::array<EncoderModel, kNumJoints> encoders_;
   PelvisImuModel imu_;
   BoomSpeedModel boom_speed_;
   std::array<ContactSwitchModel, 2> switches_;
   DisturbanceRig rig_;
-  std::array<servo::ServoCommand, kNumJoints> servo_cmd_{};
+  std::array<servo::FixedServoCommand, kNumJoints> servo_cmd_{};  // as received over the wire
+  std::uint8_t command_age_ = 0;  // servo ticks since the last command (q_des extrapolation)
   Diagnostics diag_;
   std::array<double, 2> pelvis_force_{};
   // Start sequence state.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace stride::sim {
 
@@ -38,8 +40,18 @@ constexpr double kTimeTolerance_s = 1e-9;
 EncoderModel::EncoderModel(const EncoderParams& params)
     : params_(params),
       config_{static_cast<float>(params.counts_per_rev)},
-      filter_{static_cast<float>(params.velocity_cutoff_hz),
-              static_cast<std::uint8_t>(params.velocity_window_samples)} {}
+      filter_{
+          servo::fixed_velocity_derive({static_cast<float>(params.velocity_cutoff_hz),
+                                        static_cast<std::uint8_t>(params.velocity_window_samples)},
+                                       config_, static_cast<float>(params.sample_period_s))} {
+  if (!filter_.valid) {
+    throw std::invalid_argument(
+        "encoder velocity estimator: the sample period (" + std::to_string(params.sample_period_s) +
+        " s), window (" + std::to_string(params.velocity_window_samples) +
+        " samples) and counts/rev do not fit the firmware's integer estimator (one count over the "
+        "window must be below 32.767 rad/s, the period below 6.25 ms)");
+  }
+}
 
 std::int32_t EncoderModel::counts(double q_true_rad) const {
   const double c = std::floor((q_true_rad - params_.zero_offset_rad) * params_.counts_per_rev /
@@ -61,7 +73,7 @@ double EncoderModel::resolution_rad() const {
 void EncoderModel::reset(double time_s, double q_true_rad) {
   last_counts_ = counts(q_true_rad);
   position_rad_ = counts_to_rad(last_counts_);
-  servo::velocity_estimator_reset(estimator_, static_cast<float>(position_rad_));
+  servo::fixed_velocity_reset(estimator_, last_counts_);
   last_sample_time_s_ = time_s;
   next_sample_time_s_ = time_s + params_.sample_period_s;
   started_ = true;
@@ -79,9 +91,8 @@ void EncoderModel::update(double time_s, double q_true_rad) {
 void EncoderModel::sample(double time_s, double q_true_rad) {
   last_counts_ = counts(q_true_rad);
   position_rad_ = counts_to_rad(last_counts_);
-  // The firmware differences over its own measured dt, which the simulation knows exactly.
-  const auto dt_s = static_cast<float>(time_s - last_sample_time_s_);
-  servo::velocity_estimator_update(estimator_, filter_, static_cast<float>(position_rad_), dt_s);
+  // One sample per firmware period, as its tick-driven loop takes them.
+  servo::fixed_velocity_update(estimator_, filter_, last_counts_, 1);
   last_sample_time_s_ = time_s;
   if (params_.sample_period_s > 0.0) {
     next_sample_time_s_ += params_.sample_period_s;

@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <random>
 
+#include "control/servo/fixed_servo.h"
 #include "control/servo/joint_servo.h"
-#include "control/servo/velocity_estimator.h"
 
 namespace stride::sim {
 
@@ -40,7 +40,7 @@ class GaussianNoise {
 struct EncoderParams {
   double counts_per_rev = 0.0;      ///< counts per output turn as counted (from config; 4x: 1993.6)
   double zero_offset_rad = 0.0;     ///< true joint angle (rad) at which the counter reads 0
-  double sample_period_s = 0.0;     ///< firmware sampling period (s); <= 0: every update() call
+  double sample_period_s = 0.0;     ///< firmware sampling period (s), > 0 (the estimator's dt)
   double velocity_cutoff_hz = 0.0;  ///< velocity low-pass cutoff (Hz); <= 0: raw difference
   int velocity_window_samples = 1;  ///< velocity difference window (samples, 1..31)
 };
@@ -68,8 +68,10 @@ class EncoderModel {
 
   /// Last sampled quantized angle (rad).
   double position_rad() const { return position_rad_; }
-  /// Last velocity estimate (rad/s), as the firmware computes it.
-  double velocity_radps() const { return estimator_.qd_radps; }
+  /// Last velocity estimate (rad/s), as the firmware computes and reports it (1e-3 rad/s steps).
+  double velocity_radps() const { return velocity_mradps() * 1e-3; }
+  /// Last velocity estimate in the firmware's units (1e-3 rad/s): what its servo uses.
+  std::int16_t velocity_mradps() const { return servo::fixed_velocity_mradps(estimator_); }
   /// Last sampled counter value.
   std::int32_t last_counts() const { return last_counts_; }
 
@@ -78,8 +80,8 @@ class EncoderModel {
 
   EncoderParams params_;
   servo::EncoderConfig config_;
-  servo::VelocityEstimatorParams filter_;
-  servo::VelocityEstimator estimator_{};
+  servo::FixedVelocityParams filter_;  // the firmware's integer estimator, at the sample period
+  servo::FixedVelocityEstimator estimator_{};
   double last_sample_time_s_ = 0.0;
   double next_sample_time_s_ = 0.0;
   double position_rad_ = 0.0;

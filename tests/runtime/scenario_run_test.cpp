@@ -291,7 +291,7 @@ TEST(ScenarioLoadTest, BadOverrideIsRejectedWithKey) {
 }
 
 TEST(ScenarioLoadTest, ServoRateMustDivideThePhysicsRate) {
-  EXPECT_EQ(RigidWalk(1.0).sim.servo_period_steps, 1);
+  EXPECT_EQ(RigidWalk(1.0).sim.servo_period_steps, 2);  // 1 kHz, the firmware's rate
   EXPECT_EQ(RigidWalk(1.0, {{"sim.motors.servo_rate_hz", "250"}}).sim.servo_period_steps, 8);
   try {
     RigidWalk(1.0, {{"sim.motors.servo_rate_hz", "300"}});
@@ -302,8 +302,8 @@ TEST(ScenarioLoadTest, ServoRateMustDivideThePhysicsRate) {
 }
 
 // The servo's rate is physics, not bookkeeping: a servo that samples and holds at 250 Hz (the
-// Mega's loop today) tracks the gait's joint trajectories visibly worse than one at 2 kHz, and
-// the walk no longer reaches its speed (docs/firmware.md has the whole table).
+// Mega's loop with the float servo) tracks the gait's joint trajectories visibly worse than the
+// 1 kHz integer servo, and the walk no longer reaches its speed (docs/firmware.md has the table).
 TEST(ScenarioRunTest, SlowServoTracksWorse) {
   const Summary fast = run_simulation(RigidWalk(6.0), "").summary;
   const Summary slow =

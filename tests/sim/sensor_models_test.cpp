@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace stride::sim {
@@ -17,7 +19,7 @@ constexpr double kPhysicsDt_s = 0.0005;
 // --- Encoder -------------------------------------------------------------------------------
 
 TEST(EncoderModel, QuantizationStepIsTwoPiOverCpr) {
-  const EncoderModel enc({.counts_per_rev = kCpr});
+  const EncoderModel enc({.counts_per_rev = kCpr, .sample_period_s = 0.001});
   EXPECT_DOUBLE_EQ(enc.resolution_rad(), kStep_rad);
   EXPECT_NEAR(kStep_rad, 3.1517e-3, 1e-7);
   for (int k = -3000; k <= 3000; k += 7) {
@@ -26,7 +28,7 @@ TEST(EncoderModel, QuantizationStepIsTwoPiOverCpr) {
 }
 
 TEST(EncoderModel, CountsFloorLikeACounter) {
-  const EncoderModel enc({.counts_per_rev = kCpr});
+  const EncoderModel enc({.counts_per_rev = kCpr, .sample_period_s = 0.001});
   EXPECT_EQ(enc.counts(0.0), 0);
   EXPECT_EQ(enc.counts(0.999 * kStep_rad), 0);
   EXPECT_EQ(enc.counts(1.001 * kStep_rad), 1);
@@ -43,14 +45,15 @@ TEST(EncoderModel, CountsFloorLikeACounter) {
 }
 
 TEST(EncoderModel, ZeroOffsetShiftsTheCounterZero) {
-  const EncoderModel enc({.counts_per_rev = kCpr, .zero_offset_rad = 0.05});
+  const EncoderModel enc(
+      {.counts_per_rev = kCpr, .zero_offset_rad = 0.05, .sample_period_s = 0.001});
   EXPECT_EQ(enc.counts(0.05 + 1e-9), 0);
   EXPECT_EQ(enc.counts(0.05 - 1e-9), -1);
   EXPECT_NEAR(enc.quantized_rad(0.55), 0.5, kStep_rad);
 }
 
 TEST(EncoderModel, ExactWithoutNoiseAtCountBoundaries) {
-  const EncoderModel enc({.counts_per_rev = kCpr});
+  const EncoderModel enc({.counts_per_rev = kCpr, .sample_period_s = 0.001});
   for (int k = -500; k <= 500; ++k) {
     const double q = enc.counts_to_rad(k);
     EXPECT_EQ(enc.quantized_rad(enc.counts_to_rad(k) + 0.5 * kStep_rad), q) << k;
@@ -62,10 +65,11 @@ TEST(EncoderModel, VelocityIsTheServoEstimatorAtTheFirmwareRate) {
       .counts_per_rev = kCpr, .sample_period_s = 0.001, .velocity_cutoff_hz = 20.0};
   EncoderModel enc(params);
   const servo::EncoderConfig cfg{static_cast<float>(kCpr)};
-  servo::VelocityEstimator ref{};
+  const servo::FixedVelocityParams fp = servo::fixed_velocity_derive({20.0f, 1}, cfg, 0.001f);
+  servo::FixedVelocityEstimator ref{};
   const double v = 1.0;
   enc.reset(0.0, 0.0);
-  servo::velocity_estimator_reset(ref, 0.0f);
+  servo::fixed_velocity_reset(ref, 0);
   int samples = 0;
   double sum = 0.0;
   const int n = 4000;  // 2 s of physics
@@ -78,8 +82,10 @@ TEST(EncoderModel, VelocityIsTheServoEstimatorAtTheFirmwareRate) {
       ++samples;
       const std::int32_t c = enc.counts(q);
       ASSERT_EQ(enc.last_counts(), c) << i;
-      servo::velocity_estimator_update(ref, {20.0f, 1}, servo::counts_to_rad(c, cfg), 0.001f);
-      ASSERT_EQ(enc.velocity_radps(), ref.qd_radps) << i;  // bit-identical to the firmware code
+      servo::fixed_velocity_update(ref, fp, c, 1);
+      // Exactly the firmware's integer estimate, in its telemetry unit (1e-3 rad/s).
+      ASSERT_EQ(enc.velocity_mradps(), servo::fixed_velocity_mradps(ref)) << i;
+      ASSERT_EQ(enc.velocity_radps(), servo::fixed_velocity_mradps(ref) * 1e-3) << i;
     } else {
       ASSERT_EQ(enc.position_rad(), before) << i;  // held between firmware samples
     }
@@ -89,12 +95,13 @@ TEST(EncoderModel, VelocityIsTheServoEstimatorAtTheFirmwareRate) {
   EXPECT_NEAR(sum / (n / 2), v, 0.01);
 }
 
-TEST(EncoderModel, EverySampleWhenPeriodIsZero) {
-  EncoderModel enc({.counts_per_rev = kCpr});
-  enc.reset(0.0, 0.0);
-  enc.update(kPhysicsDt_s, 10.0 * kStep_rad + 1e-9);
-  EXPECT_EQ(enc.last_counts(), 10);
-  EXPECT_NEAR(enc.velocity_radps(), 10.0 * kStep_rad / kPhysicsDt_s, 1e-3);
+TEST(EncoderModel, PeriodTheIntegerEstimatorCannotUseIsRefused) {
+  try {
+    EncoderModel enc({.counts_per_rev = kCpr, .sample_period_s = 0.0});
+    FAIL() << "a zero sample period was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sample period"), std::string::npos) << e.what();
+  }
 }
 
 // --- Noise -----------------------------------------------------------------------------------

@@ -123,6 +123,9 @@ TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
   const int16_t tau[4] = {500, -500, 1000, -1000};
   board.reset_markers();
   board.enable_profile(true);
+  // Overruns are counted from the second frame of the stream on: the first may still report the
+  // Config's handling (~2.6 ms of float validation and derivation, while disarmed).
+  const size_t stream_start = host.received.size() + 1;
   stream_commands(host, 200, tau);
   uint64_t total = 0;
   const auto prof = board.profile();
@@ -161,8 +164,8 @@ TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
   }
   uint16_t max_loop_us = 0;
   int overruns = 0;
-  for (const auto& m : host.received) {
-    if (const auto* tm = proto::as_telemetry(m)) {
+  for (size_t i = stream_start; i < host.received.size(); ++i) {
+    if (const auto* tm = proto::as_telemetry(host.received[i])) {
       if (tm->status & proto::kStatusArmed) {
         max_loop_us = std::max(max_loop_us, tm->loop_time_us);
         overruns += (tm->status & proto::kStatusLoopOverrun) != 0;

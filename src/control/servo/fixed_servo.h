@@ -54,6 +54,15 @@ inline int32_t sat_add_i32(int32_t a, int32_t b) {
   return s;
 }
 
+/// round(a * k / 2^32) for |a|, |k| < 2^31. The high word is taken by bytes: avr-gcc 5.4 turns a
+/// 64-bit `>> 32` into a bit-by-bit library loop (~300 CPU cycles); both targets are little-endian.
+inline int32_t mul_q32_round(int32_t a, int32_t k) {
+  const int64_t p = static_cast<int64_t>(a) * k + (static_cast<int64_t>(1) << 31);
+  int32_t hi;
+  __builtin_memcpy(&hi, reinterpret_cast<const unsigned char*>(&p) + 4, sizeof hi);
+  return hi;
+}
+
 /// round(x) for finite x with |x| < 2^31 (half away from zero); the derive functions use it.
 inline int32_t round_to_i32(float x) {
   return static_cast<int32_t>(x < 0.0f ? x - 0.5f : x + 0.5f);
@@ -233,9 +242,7 @@ inline FixedServoOutput fixed_servo_update(const FixedServoCommand& cmd, int16_t
   const int32_t emf =
       (static_cast<int32_t>(qd_mradps) * drive.emf_uNm_per_mradps_qs) >> drive.emf_shift;
   const int32_t total = tau + emf;
-  const int32_t duty = static_cast<int32_t>(
-      (static_cast<int64_t>(total) * drive.duty_e4_per_uNm_q32 + (static_cast<int64_t>(1) << 31)) >>
-      32);
+  const int32_t duty = mul_q32_round(total, drive.duty_e4_per_uNm_q32);
   const int16_t limit =
       lim.duty_max_e4 < drive.voltage_duty_limit_e4 ? lim.duty_max_e4 : drive.voltage_duty_limit_e4;
   if (duty > limit || duty < -limit) {
