@@ -1,6 +1,7 @@
 // The joint servo below the controller: one joint's PD + feed-forward set-point to an H-bridge
-// duty cycle, with the motor's back-EMF compensated (paper eq. 12). It runs at the physics rate in
-// simulation and at the loop rate on the Arduino Mega, from this same source.
+// duty cycle, with the motor's back-EMF compensated (paper eq. 12), in float: the reference model.
+// The firmware and the simulation run its integer form (fixed_servo.h), which is tested against
+// this one (tests/servo/fixed_servo_test.cpp).
 //
 // Freestanding (see motor_model.h): C++11 subset, no std::, no heap, no exceptions, float only.
 #pragma once

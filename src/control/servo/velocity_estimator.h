@@ -1,6 +1,6 @@
-// Joint velocity from encoder positions, as the motor controller computes it. The host simulation
-// and the firmware share this source, so the simulated Observation::joint_velocity_radps has the
-// same quantization noise, lag and filter as the robot's.
+// Joint velocity from encoder positions, in float: the reference model of the estimator the motor
+// controller runs. The firmware and the simulation share its integer form (fixed_servo.h), so the
+// simulated Observation::joint_velocity_radps has the robot's quantization noise, lag and filter.
 //
 // Discretisation: raw velocity v_k = (q_k - q_{k-W}) / (t_k - t_{k-W}), a backward difference
 // over the last W accepted samples and their *measured* intervals (W = window_samples; W = 1 is
