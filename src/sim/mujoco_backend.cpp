@@ -104,6 +104,14 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s) {
                                  std::to_string(physics_rate_hz) + " Hz) into whole steps");
   }
   p.servo_period_steps = static_cast<int>(std::round(servo_ratio));
+  const double control_rate_hz = 1.0 / control_period_s;
+  const double link_rate_hz = mo.number_or("link_rate_hz", control_rate_hz, 1.0, control_rate_hz);
+  const double link_ratio = control_rate_hz / link_rate_hz;
+  if (std::abs(link_ratio - std::round(link_ratio)) > 1e-6) {
+    mo.fail("link_rate_hz", "must divide the control rate (" + std::to_string(control_rate_hz) +
+                                " Hz) into whole cycles");
+  }
+  p.link_period_cycles = static_cast<int>(std::round(link_ratio));
   p.safe_damping_kd_Nms_per_rad = mo.number("safe_damping_kd_Nms_per_rad", 0.0, 50.0);
   p.fall_height_m = s.number("fall_height_m", 0.0, 1.0);
   const auto st = s.child("start");
@@ -312,12 +320,18 @@ Observation MujocoBackend::read() {
   const mjData* d = data_.get();
   Observation o;
   o.time_s = d->time;
+  // The joints as the last telemetry frame reported them (the link's cadence, as on the robot).
+  if (reads_++ % params_.link_period_cycles == 0) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      const int dof = model::dof_of_joint(j);
+      reported_q_rad_[j] = params_.ideal_joint_sensing ? d->qpos[dof] : encoders_[j].position_rad();
+      reported_qd_radps_[j] =
+          params_.ideal_joint_sensing ? d->qvel[dof] : encoders_[j].velocity_radps();
+    }
+  }
   for (int j = 0; j < kNumJoints; ++j) {
-    const int dof = model::dof_of_joint(j);
-    o.joint_position_rad[j] =
-        params_.ideal_joint_sensing ? d->qpos[dof] : encoders_[j].position_rad();
-    o.joint_velocity_radps[j] =
-        params_.ideal_joint_sensing ? d->qvel[dof] : encoders_[j].velocity_radps();
+    o.joint_position_rad[j] = reported_q_rad_[j];
+    o.joint_velocity_radps[j] = reported_qd_radps_[j];
   }
   ImuTruth truth;
   truth.pitch_rad = d->qpos[kDofPitch];
@@ -336,6 +350,18 @@ Observation MujocoBackend::read() {
 }
 
 void MujocoBackend::write(const JointCommand& command) {
+  // The link takes every link_period_cycles-th command (the hardware back-end sends only those);
+  // the physics advances either way.
+  const bool sent = writes_++ % params_.link_period_cycles == 0;
+  if (sent) take_command(command);
+  diag_.servo_flags = 0;
+  // Terrain near the robot into the model (moves only pieces no foot can reach yet).
+  track_.update(model_.get(), data_->qpos[kDofX]);
+  for (int i = 0; i < substeps_; ++i) physics_step();
+  update_truth();
+}
+
+void MujocoBackend::take_command(const JointCommand& command) {
   // Through the wire format, as the hardware back-end sends it: the same quantization.
   protocol::JointCommandMsg wire{};
   const bool invalid = (protocol::to_wire(command, wire) & protocol::kConvertInvalid) != 0;
@@ -351,11 +377,6 @@ void MujocoBackend::write(const JointCommand& command) {
                      w.tau_ff_mNm};
   }
   command_age_ = 0;
-  diag_.servo_flags = 0;
-  // Terrain near the robot into the model (moves only pieces no foot can reach yet).
-  track_.update(model_.get(), data_->qpos[kDofX]);
-  for (int i = 0; i < substeps_; ++i) physics_step();
-  update_truth();
 }
 
 void MujocoBackend::stop() noexcept {

@@ -47,6 +47,10 @@ struct SimParams {
   /// The firmware's servo runs every this many physics steps (its output held in between):
   /// `motors.servo_rate_hz`, default the physics rate.
   int servo_period_steps = 1;
+  /// The host <-> motor-controller link takes a command and reports the joints once every this
+  /// many control periods (`motors.link_rate_hz`, the firmware's STRIDE_FW_LINK_HZ); between two
+  /// the servo extrapolates q_des with qd_des and the observation holds the last report.
+  int link_period_cycles = 1;
   double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
   double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
   StartParams start;
@@ -87,6 +91,7 @@ class MujocoBackend final : public Backend {
 
  private:
   void physics_step();
+  void take_command(const JointCommand& command);
   void update_truth();
   void foot_forces(std::array<double, 2>& out) const;
 
@@ -113,6 +118,9 @@ class MujocoBackend final : public Backend {
   DisturbanceRig rig_;
   std::array<servo::FixedServoCommand, kNumJoints> servo_cmd_{};  // as received over the wire
   std::uint8_t command_age_ = 0;  // servo ticks since the last command (q_des extrapolation)
+  long writes_ = 0;               // write() calls: the link takes every link_period_cycles-th
+  long reads_ = 0;                // read() calls: the joints are reported at the same cadence
+  std::array<double, kNumJoints> reported_q_rad_{}, reported_qd_radps_{};
   Diagnostics diag_;
   std::array<double, 2> pelvis_force_{};
   // Start sequence state.

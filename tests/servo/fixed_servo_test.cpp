@@ -282,5 +282,18 @@ TEST(FixedVelocity, EncoderJumpSaturatesInsteadOfOverflowing) {
   EXPECT_FALSE(velocity_params(10, 0.0f, 0.0f).valid);
 }
 
+TEST(FixedServo, SetPointIsExtrapolatedWithItsVelocityBetweenCommands) {
+  const FixedVelocityParams p = velocity_params(10, 100.0f);    // 1 ms periods
+  ASSERT_EQ(p.e4_per_mradps_period_q16, 655);                   // 0.01 units per mrad/s and ms
+  const FixedServoCommand c{kModeActive, 1000, 1000, 0, 0, 0};  // 0.1 rad moving at 1 rad/s
+  EXPECT_EQ(fixed_extrapolate_q_des(c, 0, p), 1000);
+  EXPECT_EQ(fixed_extrapolate_q_des(c, 1, p), 1010);  // + 1 mrad after 1 ms
+  EXPECT_EQ(fixed_extrapolate_q_des(c, 4, p), 1040);
+  // Held after kFixedExtrapolateMaxPeriods: a lost link does not run the set-point away.
+  EXPECT_EQ(fixed_extrapolate_q_des(c, 200, p), 1000 + 10 * kFixedExtrapolateMaxPeriods);
+  const FixedServoCommand back{kModeActive, -32000, -32767, 0, 0, 0};
+  EXPECT_EQ(fixed_extrapolate_q_des(back, 200, p), -kFixedMax16);  // saturates, never wraps
+}
+
 }  // namespace
 }  // namespace stride::servo

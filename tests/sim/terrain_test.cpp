@@ -22,13 +22,13 @@
 #include "model/robot_description.hpp"
 #include "sim/mujoco_backend.hpp"
 #include "sim/mujoco_loader.hpp"
+#include "world.hpp"
 
 namespace stride::sim {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-using Sets = std::vector<std::pair<std::string, std::string>>;
 
 const fs::path kSimDefault = fs::path(STRIDE_CONFIG_DIR) / "sim" / "default.yaml";
 const fs::path kMaterials = fs::path(STRIDE_CONFIG_DIR) / "terrain" / "materials.yaml";
@@ -383,25 +383,6 @@ TEST(TerrainTrack, BindFailsOnAModelWithoutThePools) {
 }
 
 // --- In the simulation -------------------------------------------------------------------------
-
-/// What MujocoBackend needs from a scenario file, read without the runtime layer (this is the
-/// same parsing runtime::load_scenario does for robot, controller.rate_hz, sim and seed).
-struct World {
-  model::RobotDescription robot;
-  SimParams sim;
-  std::uint64_t seed = 0;
-};
-
-World LoadWorld(const fs::path& scenario, const Sets& sets = {}) {
-  config::Config c = config::Config::load_file(scenario);
-  for (const auto& [k, v] : sets) c.set(k, v);
-  World w;
-  w.robot = model::parse_robot_description(c.section("robot"));
-  const double rate_hz = c.section("controller").number("rate_hz", 50.0, 10000.0);
-  w.sim = parse_sim_params(c.section("sim"), 1.0 / rate_hz);
-  w.seed = static_cast<std::uint64_t>(c.section("scenario").integer("seed", 0, 2147483647));
-  return w;
-}
 
 std::vector<int> GeomsNamed(const mjModel* m, const std::string& prefix) {
   std::vector<int> out;

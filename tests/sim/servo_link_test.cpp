@@ -1,0 +1,85 @@
+// The simulated motor controller's link and servo, as the Mega runs them: the link takes a command
+// and reports the joints once per link period, the servo runs at its own rate in between.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+#include "sim/mujoco_backend.hpp"
+#include "world.hpp"
+
+namespace stride::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kRigidWalk = fs::path(STRIDE_CONFIG_DIR) / "scenarios" / "rigid_walk.yaml";
+
+JointCommand Hold(double q0_rad) {
+  JointCommand c;
+  c.mode = JointMode::kActive;
+  for (int j = 0; j < kNumJoints; ++j) {
+    c.q_des_rad[j] = 0.0;
+    c.kp_Nm_per_rad[j] = 10.0;
+    c.kd_Nms_per_rad[j] = 0.1;
+  }
+  c.q_des_rad[0] = q0_rad;
+  return c;
+}
+
+TEST(ServoLink, JointsAreReportedOncePerLinkPeriod) {
+  const World w = LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "250"}});
+  ASSERT_EQ(w.sim.link_period_cycles, 4);  // 1 kHz controller, 250 Hz link
+  MujocoBackend backend(w.robot, w.sim, w.seed);
+  std::vector<double> q0;
+  for (int i = 0; i < 200; ++i) {  // held in the air: the hip swings towards 0.4 rad
+    q0.push_back(backend.read().joint_position_rad[0]);
+    backend.write(Hold(0.4));
+  }
+  int changes = 0;
+  for (int i = 1; i < static_cast<int>(q0.size()); ++i) {
+    if (i % 4 != 0) {
+      ASSERT_EQ(q0[i], q0[i - 1]) << "read " << i << " is between two reports";
+    } else {
+      changes += q0[i] != q0[i - 1];
+    }
+  }
+  EXPECT_GT(changes, 20);
+  EXPECT_GT(q0.back(), 0.2);
+}
+
+TEST(ServoLink, CommandsBetweenLinkSlotsNeverReachTheServo) {
+  const World w = LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "250"}});
+  MujocoBackend backend(w.robot, w.sim, w.seed);
+  // The link takes writes 0, 4, 8, ...: those ask for +0.4 rad, the others for -0.4 rad.
+  for (int i = 0; i < 300; ++i) {
+    (void)backend.read();
+    backend.write(Hold(i % 4 == 0 ? 0.4 : -0.4));
+  }
+  EXPECT_GT(backend.read().joint_position_rad[0], 0.3);
+  // At the full rate every command counts: three of four ask for -0.4 rad, so the joint settles
+  // on the negative side.
+  const World fast = LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "1000"}});
+  ASSERT_EQ(fast.sim.link_period_cycles, 1);
+  MujocoBackend every(fast.robot, fast.sim, fast.seed);
+  for (int i = 0; i < 300; ++i) {
+    (void)every.read();
+    every.write(Hold(i % 4 == 3 ? 0.4 : -0.4));
+  }
+  EXPECT_LT(every.read().joint_position_rad[0], -0.1);
+}
+
+TEST(ServoLink, LinkRateMustDivideTheControlRate) {
+  try {
+    LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "300"}});
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("link_rate_hz"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace stride::sim
