@@ -41,14 +41,26 @@ add_custom_command(OUTPUT ${_bench_elf}
 add_custom_target(stride_cycle_bench_elf ALL DEPENDS ${_bench_elf})
 list(APPEND _fw_elves stride_cycle_bench_elf)
 
+# The servo exactness program: the integer servo's results computed on the AVR (ServoExactness).
+set(_exact_elf ${CMAKE_CURRENT_BINARY_DIR}/servo_exactness.elf)
+add_custom_command(OUTPUT ${_exact_elf}
+  COMMAND ${STRIDE_AVR_GXX} -mmcu=atmega2560 -std=gnu++11 -O2 -DF_CPU=16000000UL
+          -fno-exceptions -fno-rtti -Wall -Wextra -Wdouble-promotion -Werror -I${STRIDE_SRC}
+          ${CMAKE_CURRENT_SOURCE_DIR}/avr_exactness/servo_exactness.cpp -o ${_exact_elf} -lm
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avr_exactness/servo_exactness.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/avr_exactness/exactness_cases.h ${_bench_headers}
+  COMMENT "servo_exactness.elf (avr-g++)")
+add_custom_target(stride_servo_exactness_elf ALL DEPENDS ${_exact_elf})
+list(APPEND _fw_elves stride_servo_exactness_elf)
+
 stride_add_test(firmware_sim_test
   SOURCES motor_controller_sim_test.cpp disturbance_sim_test.cpp simavr_host_cli_test.cpp
-          cycle_bench_test.cpp
+          cycle_bench_test.cpp servo_exactness_test.cpp
   LIBS stride_protocol stride_simavr)
 target_compile_definitions(firmware_sim_test PRIVATE
   STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
   STRIDE_DIST_ELF="${CMAKE_BINARY_DIR}/firmware/disturbance/disturbance.elf"
   STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ} STRIDE_FW_LINK_HZ=${STRIDE_FW_LINK_HZ}
   STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"
-  STRIDE_CYCLE_BENCH_ELF="${_bench_elf}")
+  STRIDE_CYCLE_BENCH_ELF="${_bench_elf}" STRIDE_EXACTNESS_ELF="${_exact_elf}")
 add_dependencies(firmware_sim_test ${_fw_elves} stride_simavr_host)
