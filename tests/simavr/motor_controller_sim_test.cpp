@@ -23,6 +23,7 @@ const uint16_t kOcrAddr[4] = {0xAA, 0xAC, 0x88, 0x8A};  // OCR4B, OCR4C, OCR1A, 
 const Pin kIna[4] = {{'A', 6}, {'C', 6}, {'C', 4}, {'C', 3}};
 const Pin kInb[4] = {{'A', 7}, {'C', 7}, {'C', 5}, {'C', 2}};
 const uint16_t kPwmTop = 799;
+const uint16_t kPcifrAddr = 0x3B;  // PCIFR, data space (ATmega2560 register summary)
 
 stride::simavr::SimBoardOptions options() {
   stride::simavr::SimBoardOptions o;
@@ -208,12 +209,31 @@ TEST(MotorControllerSim, ArmingCommandTelemetryRoundTripWithInjectedQuadrature) 
   ASSERT_NE(t, nullptr);
   const uint16_t want = proto::kStatusArmed | proto::kStatusConfigured | proto::kStatusZeroed;
   EXPECT_EQ(t->status & want, want) << std::hex << t->status;
-  // Encoders turning both ways on all four joints (joints 2 and 3 use the PCINT pins).
-  const double rate[4] = {1500, -800, 600, -300};
-  for (int j = 0; j < 4; ++j) board.set_quadrature(j, kEncA[j], kEncB[j], rate[j]);
+  // Every joint turns one way, then the other, and its telemetry count must equal the edges
+  // injected, exactly. Joints 2 and 3 take channel B through PCINT9/10 (PJ0/PJ1): the PCINT1
+  // vector simavr 1.6 lacks is supplied by SimBoard (sim_board.cpp, kMega2560Pcint).
+  const double rate[2][4] = {{1500, -800, 600, -300}, {-700, 1100, -900, 1300}};
   const int16_t tau[4] = {300, -300, 600, -600};
-  stream_commands(host, 100, tau);
-  for (int j = 0; j < 4; ++j) board.set_quadrature(j, kEncA[j], kEncB[j], 0.0);
+  int64_t before[4] = {0, 0, 0, 0};
+  for (int phase = 0; phase < 2; ++phase) {
+    for (int j = 0; j < 4; ++j) board.set_quadrature(j, kEncA[j], kEncB[j], rate[phase][j]);
+    stream_commands(host, 80, tau);
+    for (int j = 0; j < 4; ++j) board.set_quadrature(j, kEncA[j], kEncB[j], 0.0);
+    stream_commands(host, 12, tau);  // the tick samples and a telemetry frame carries the counts
+    t = host.last_telemetry();
+    ASSERT_NE(t, nullptr);
+    for (int j = 0; j < 4; ++j) {
+      const int64_t injected = board.quadrature_count(j);
+      EXPECT_EQ(t->encoder_counts[j], injected) << "joint " << j << ", phase " << phase;
+      // It moved this phase, in the commanded direction (>= 20 counts at these rates).
+      EXPECT_GE((injected - before[j]) * (rate[phase][j] > 0 ? 1 : -1), 20)
+          << "joint " << j << ", phase " << phase;
+      before[j] = injected;
+    }
+  }
+  // The firmware cleared PCIFR.PCIF1 at start-up by writing a 1 (it stays clear in simavr only
+  // with SimBoard's handler) and every PCINT1 request was taken, which clears it too.
+  EXPECT_EQ(board.data8(kPcifrAddr) & 0x02, 0);
   uint16_t last = 0;
   stream_commands(host, 100, tau);  // the velocity estimate settles to 0: duty stops changing
   last = static_cast<uint16_t>(host.seq - 1);
@@ -223,15 +243,7 @@ TEST(MotorControllerSim, ArmingCommandTelemetryRoundTripWithInjectedQuadrature) 
   EXPECT_EQ(t->last_seq_received, last);
   EXPECT_EQ(t->rx_rejected, 0);
   for (int j = 0; j < 4; ++j) {
-    // Joints 2 and 3 take channel B through PCINT9/10 (port J); in simavr 1.6 those edges
-    // do not reach the firmware (the count stays ~0), so only joints 0 and 1 are compared
-    // (docs/firmware.md, "Known gaps").
-    // Joints 2 and 3 take channel B through PCINT9/10 (port J). simavr 1.6 sets PCIFR.PCIF1 for
-    // them but never vectors to PCINT1 (seen with PCICR.PCIE1 and SREG.I set), so their counts
-    // stay ~0 in simulation: only joints 0 and 1 are compared (docs/firmware.md, "Known gaps").
-    if (j < 2) {
-      EXPECT_EQ(t->encoder_counts[j], board.quadrature_count(j)) << "joint " << j;
-    }
+    EXPECT_EQ(t->encoder_counts[j], board.quadrature_count(j)) << "joint " << j;
     EXPECT_NE(board.quadrature_count(j), 0);
     // Applied duty in telemetry = the bridge registers: sign from INA/INB, magnitude OCR + 1.
     const bool ina = pin(board, kIna[j]), inb = pin(board, kInb[j]);

@@ -21,6 +21,7 @@ extern "C" {
 #include <simavr/sim_avr.h>
 #include <simavr/sim_cycle_timers.h>
 #include <simavr/sim_elf.h>
+#include <simavr/sim_interrupts.h>
 #include <simavr/sim_io.h>
 #include <simavr/sim_irq.h>
 }
@@ -70,6 +71,96 @@ double wall_s() {
 
 void no_sleep(avr_t*, avr_cycle_count_t) {}
 
+// ---- Pin-change interrupt groups simavr does not deliver --------------------------------------
+//
+// simavr 1.6's ATmega2560 core (cores/sim_mega2560.c) gives only port B a pin-change vector
+// (PCINT0: PCICR.PCIE0, PCIFR.PCIF0, PCMSK0). Ports E, J and K are declared without one, so
+// PCINT1 (PE0, PJ0..PJ6) and PCINT2 (PK0..PK7) are never raised: no vector 10 or 11 exists in the
+// core's interrupt table, and PCIFR/PCICR have no register handlers at all (a firmware's
+// write-one-to-clear `PCIFR = _BV(PCIF1)` just stores the 1, which reads as a raised flag). Its
+// ioport model could not express PCINT1 anyway: it tests PCMSK bit n for pin n of the port,
+// while PCINT1's mask bit 0 is PE0 and bits 1..7 are PJ0..PJ6.
+//
+// SimBoard adds the missing groups itself, table-driven: a vector registered with the core
+// (avr_register_vector), a notify hook on each member pin's IRQ, and handlers on PCICR and PCIFR.
+// Behaviour follows the ATmega640/1280/2560 datasheet (2549Q, sections 15.2.4-15.2.8, "Pin
+// Change Interrupt"): any logical change of a pin whose PCMSKn bit is set sets PCIFR.PCIFn
+// (also while PCICR.PCIEn is clear, and also when the pin is an output); with PCIEn and SREG.I
+// set the CPU takes the vector and the flag clears as it does; writing a 1 to PCIFn clears the
+// flag and withdraws the request; setting PCIEn while PCIFn is set requests the interrupt. A
+// group is added only when the core has no vector of that number, so a simavr that provides it
+// keeps its own, and other ports and register bits (PCINT0, PCIF0) behave exactly as before.
+constexpr uint16_t kPcicr = 0x68;  // data-space addresses (datasheet register summary)
+constexpr uint16_t kPcifr = 0x3B;
+
+struct PcintPinSpec {
+  char port;
+  uint8_t bit;
+  uint8_t mask_bit;  // bit in PCMSKn
+};
+
+struct PcintGroupSpec {
+  uint8_t vector;  // vector number as avr-libc and simavr count (reset = 0): PCINT1_vect = 10
+  uint8_t index;   // n of PCIEn / PCIFn / PCMSKn
+  uint16_t pcmsk;  // data address of PCMSKn
+  std::array<PcintPinSpec, 8> pins;
+};
+
+// ATmega640/1280/2560 (100-pin): PCINT8 = PE0, PCINT15:9 = PJ6:0, PCINT23:16 = PK7:0.
+constexpr std::array<PcintGroupSpec, 2> kMega2560Pcint = {{
+    {10,
+     1,
+     0x6C,
+     {{{'E', 0, 0},
+       {'J', 0, 1},
+       {'J', 1, 2},
+       {'J', 2, 3},
+       {'J', 3, 4},
+       {'J', 4, 5},
+       {'J', 5, 6},
+       {'J', 6, 7}}}},
+    {11,
+     2,
+     0x6D,
+     {{{'K', 0, 0},
+       {'K', 1, 1},
+       {'K', 2, 2},
+       {'K', 3, 3},
+       {'K', 4, 4},
+       {'K', 5, 5},
+       {'K', 6, 6},
+       {'K', 7, 7}}}},
+}};
+
+const PcintGroupSpec* pcint_table(const std::string& mmcu, size_t* n) {
+  if (mmcu == "atmega2560" || mmcu == "atmega1280" || mmcu == "atmega640") {
+    *n = kMega2560Pcint.size();
+    return kMega2560Pcint.data();
+  }
+  *n = 0;
+  return nullptr;
+}
+
+avr_regbit_t regbit(uint16_t reg, uint8_t bit) {
+  avr_regbit_t r{};
+  r.reg = reg;
+  r.bit = bit;
+  r.mask = 1;
+  return r;
+}
+
+struct PcintGroup {
+  avr_t* avr = nullptr;
+  const PcintGroupSpec* spec = nullptr;
+  avr_int_vector_t vector{};  // registered with the core: must not move
+};
+
+struct PcintPinHook {
+  PcintGroup* group;
+  uint8_t mask_bit;
+  uint8_t level;  // last level raised on the pin's IRQ = its PINx bit
+};
+
 }  // namespace
 
 struct Quadrature {
@@ -104,6 +195,8 @@ struct SimBoard::Impl {
   bool profiling = false;
   std::vector<uint64_t> pc_cycles;  // per flash word
   uint64_t cycle_start = 0;
+  std::vector<std::unique_ptr<PcintGroup>> pcint_groups;
+  std::vector<std::unique_ptr<PcintPinHook>> pcint_hooks;
 
   static int pin_key(Pin p) { return (p.port << 8) | p.bit; }
 
@@ -200,6 +293,68 @@ struct SimBoard::Impl {
     const auto level = static_cast<uint8_t>(value ? 1 : 0);
     if (v.empty() || v.back().level != level) v.push_back({w->self->avr->cycle, level});
   }
+  // ---- pin-change groups simavr lacks (see kMega2560Pcint) ----
+  static void on_pcint_pin(avr_irq_t*, uint32_t value, void* param) {
+    auto* h = static_cast<PcintPinHook*>(param);
+    const auto level = static_cast<uint8_t>((value & 0xFFu) ? 1 : 0);
+    if (level == h->level) return;
+    h->level = level;
+    avr_t* avr = h->group->avr;
+    // Sets PCIFn always; requests the vector only while PCIEn is set (simavr checks `enable`).
+    if (avr->data[h->group->spec->pcmsk] & (1u << h->mask_bit)) {
+      avr_raise_interrupt(avr, &h->group->vector);
+    }
+  }
+  static void on_pcicr(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
+    auto* self = static_cast<Impl*>(param);
+    avr->data[addr] = v;
+    for (auto& g : self->pcint_groups) {
+      const uint8_t bit = static_cast<uint8_t>(1u << g->spec->index);
+      // A flag raised while the group was disabled is requested once it is enabled.
+      if ((v & bit) && (avr->data[kPcifr] & bit) && !g->vector.pending) {
+        avr_raise_interrupt(avr, &g->vector);
+      }
+    }
+  }
+  static void on_pcifr(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
+    auto* self = static_cast<Impl*>(param);
+    uint8_t ours = 0;
+    for (auto& g : self->pcint_groups) ours |= static_cast<uint8_t>(1u << g->spec->index);
+    // Bits of other groups keep simavr's plain store; ours are write-one-to-clear.
+    avr->data[addr] = static_cast<uint8_t>((v & ~ours) | (avr->data[addr] & ours & ~v));
+    for (auto& g : self->pcint_groups) {
+      if (v & (1u << g->spec->index)) avr_clear_interrupt(avr, &g->vector);
+    }
+  }
+  void install_missing_pcint_groups() {
+    size_t n = 0;
+    const PcintGroupSpec* table = pcint_table(opt.mmcu, &n);
+    for (size_t i = 0; i < n; ++i) {
+      const PcintGroupSpec& spec = table[i];
+      if (avr_get_interrupt_irq(avr, spec.vector)) continue;  // the core has it
+      auto g = std::make_unique<PcintGroup>();
+      g->avr = avr;
+      g->spec = &spec;
+      g->vector.vector = spec.vector;
+      g->vector.enable = regbit(kPcicr, spec.index);
+      g->vector.raised = regbit(kPcifr, spec.index);
+      avr_register_vector(avr, &g->vector);
+      for (const PcintPinSpec& p : spec.pins) {
+        auto h = std::make_unique<PcintPinHook>();
+        h->group = g.get();
+        h->mask_bit = p.mask_bit;
+        avr_irq_t* irq = pin_irq({p.port, p.bit});
+        h->level = static_cast<uint8_t>((irq->value & 0xFFu) ? 1 : 0);
+        avr_irq_register_notify(irq, &Impl::on_pcint_pin, h.get());
+        pcint_hooks.push_back(std::move(h));
+      }
+      pcint_groups.push_back(std::move(g));
+    }
+    if (!pcint_groups.empty()) {
+      avr_register_io_write(avr, kPcicr, &Impl::on_pcicr, this);
+      avr_register_io_write(avr, kPcifr, &Impl::on_pcifr, this);
+    }
+  }
   static avr_cycle_count_t quad_timer(avr_t* avr, avr_cycle_count_t when, void* param) {
     auto* q = static_cast<Quadrature*>(param);
     if (q->counts_per_s == 0.0) {
@@ -252,6 +407,7 @@ SimBoard::SimBoard(const SimBoardOptions& options) : impl_(std::make_unique<Impl
   avr_register_io_write(s.avr, kGpior0, &Impl::on_gpior0, &s);
   avr_register_io_write(s.avr, kGpior1, &Impl::on_gpior1, &s);
   for (auto& q : s.quad) q.board = &s;
+  s.install_missing_pcint_groups();
 
   s.master = posix_openpt(O_RDWR | O_NOCTTY);
   if (s.master < 0 || grantpt(s.master) != 0 || unlockpt(s.master) != 0) {
