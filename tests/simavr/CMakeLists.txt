@@ -41,14 +41,25 @@ add_custom_command(OUTPUT ${_bench_elf}
 add_custom_target(stride_cycle_bench_elf ALL DEPENDS ${_bench_elf})
 list(APPEND _fw_elves stride_cycle_bench_elf)
 
+# Pin-change probe ELF: SimBoard's PCINT groups against the datasheet (PcintGroups test).
+set(_pcint_elf ${CMAKE_CURRENT_BINARY_DIR}/pcint_probe.elf)
+add_custom_command(OUTPUT ${_pcint_elf}
+  COMMAND ${STRIDE_AVR_GXX} -mmcu=atmega2560 -std=gnu++11 -O2 -DF_CPU=16000000UL
+          -fno-exceptions -fno-rtti -Wall -Wextra -Werror
+          ${CMAKE_CURRENT_SOURCE_DIR}/avr_probe/pcint_probe.cpp -o ${_pcint_elf}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avr_probe/pcint_probe.cpp
+  COMMENT "pcint_probe.elf (avr-g++)")
+add_custom_target(stride_pcint_probe_elf ALL DEPENDS ${_pcint_elf})
+list(APPEND _fw_elves stride_pcint_probe_elf)
+
 stride_add_test(firmware_sim_test
   SOURCES motor_controller_sim_test.cpp disturbance_sim_test.cpp simavr_host_cli_test.cpp
-          cycle_bench_test.cpp
+          cycle_bench_test.cpp pcint_test.cpp
   LIBS stride_protocol stride_simavr)
 target_compile_definitions(firmware_sim_test PRIVATE
   STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
   STRIDE_DIST_ELF="${CMAKE_BINARY_DIR}/firmware/disturbance/disturbance.elf"
   STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ} STRIDE_FW_LINK_HZ=${STRIDE_FW_LINK_HZ}
   STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"
-  STRIDE_CYCLE_BENCH_ELF="${_bench_elf}")
+  STRIDE_CYCLE_BENCH_ELF="${_bench_elf}" STRIDE_PCINT_PROBE_ELF="${_pcint_elf}")
 add_dependencies(firmware_sim_test ${_fw_elves} stride_simavr_host)
