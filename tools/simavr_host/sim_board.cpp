@@ -83,10 +83,10 @@ void no_sleep(avr_t*, avr_cycle_count_t) {}
 //
 // SimBoard adds the missing groups itself, table-driven: a vector registered with the core
 // (avr_register_vector), a notify hook on each member pin's IRQ, and handlers on PCICR and PCIFR.
-// Behaviour follows the ATmega640/1280/2560 datasheet (2549Q, sections 15.2.4-15.2.8, "Pin
-// Change Interrupt"): any logical change of a pin whose PCMSKn bit is set sets PCIFR.PCIFn
+// Behaviour follows the ATmega640/1280/2560 datasheet (Atmel 2549, "External Interrupts":
+// PCICR, PCIFR, PCMSK0..2): any logical change of a pin whose PCMSKn bit is set sets PCIFR.PCIFn
 // (also while PCICR.PCIEn is clear, and also when the pin is an output); with PCIEn and SREG.I
-// set the CPU takes the vector and the flag clears as it does; writing a 1 to PCIFn clears the
+// set the CPU takes the vector, which clears the flag; writing a 1 to PCIFn clears the
 // flag and withdraws the request; setting PCIEn while PCIFn is set requests the interrupt. A
 // group is added only when the core has no vector of that number, so a simavr that provides it
 // keeps its own, and other ports and register bits (PCINT0, PCIF0) behave exactly as before.
@@ -133,7 +133,7 @@ constexpr std::array<PcintGroupSpec, 2> kMega2560Pcint = {{
 }};
 
 const PcintGroupSpec* pcint_table(const std::string& mmcu, size_t* n) {
-  if (mmcu == "atmega2560" || mmcu == "atmega1280" || mmcu == "atmega640") {
+  if (mmcu == "atmega2560" || mmcu == "atmega1280") {  // simavr 1.6: both lack them
     *n = kMega2560Pcint.size();
     return kMega2560Pcint.data();
   }
