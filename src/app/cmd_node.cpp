@@ -156,9 +156,10 @@ ServeResult serve_backend(Backend& backend, const runtime::Scenario& scenario, c
         res.link_lost = !res.cancelled;
         if (res.link_lost) {
           std::fprintf(stderr,
-                       "stride node %s: no joint command and walking state for t = %.4f s within "
-                       "%.2f s (bus.command_timeout_s): motors to damping, run ends\n",
-                       setup.node, obs.time_s, timeout);
+                       "stride node %s: no %sjoint command and walking state for t = %.4f s "
+                       "within %.2f s (%s): motors to damping, run ends\n",
+                       setup.node, cycles == 0 ? "first " : "", obs.time_s, timeout,
+                       cycles == 0 ? "bus.discovery_timeout_s" : "bus.command_timeout_s");
         }
         break;
       }
@@ -262,8 +263,8 @@ int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_ru
   }
   hw::HardwareRobot robot(hwp, scenario.robot, {dry_run, scenario.controller.rate_hz},
                           hw::open_sensors(hwp, hw::DeviceFactory::linux_devices()));
-  // The handshake (and arming) waits for the controller: an armed firmware without commands
-  // would trip its watchdog during discovery.
+  // The handshake waits for the controller; arming waits for its first command (the robot's
+  // first write()): an armed firmware without commands would trip its 50 ms watchdog.
   ServeSetup setup{"hardware",
                    "stride_hardware",
                    kHardwareTopics,
@@ -273,7 +274,8 @@ int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_ru
                        std::fprintf(stderr, "stride node hardware: %s\n", n.c_str());
                      }
                      std::fprintf(stderr, "stride node hardware: %s on %s, %.0f Hz; Ctrl-C stops\n",
-                                  dry_run ? "DRY RUN (motors never enabled)" : "ARMED",
+                                  dry_run ? "DRY RUN (motors never enabled)"
+                                          : "READY (arms at the controller's first command)",
                                   hwp.serial.device.c_str(), scenario.controller.rate_hz);
                    },
                    {}};
@@ -295,7 +297,10 @@ int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_ru
   std::printf("link: %s\n", s.summary().c_str());
   std::printf("round trip: %s\n", s.rtt.summary().c_str());
   std::printf("stop: %ld stop commands sent%s\n", robot.stop_commands_sent(),
-              dry_run ? " (mode disabled)" : " (damping), then disarmed");
+              dry_run             ? " (mode disabled)"
+              : robot.was_armed() ? " (damping), then disarmed"
+                                  : " (damping); the firmware was never armed (it arms at the "
+                                    "controller's first command)");
   if (!robot.fault().empty()) std::printf("FAULT: %s\n", robot.fault().c_str());
   if (r.link_lost) return kExitLinkLost;
   if (!robot.fault().empty() && !r.cancelled) return 1;

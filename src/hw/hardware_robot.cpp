@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "protocol/convert.h"
+#include "protocol/host_convert.hpp"
 
 namespace stride::hw {
 
@@ -19,6 +20,12 @@ void sleep_s(double s) {
 }
 
 int us(double s) { return static_cast<int>(s * 1e6); }
+
+// Whether the command would go on the wire (no NaN, negative gain or unknown mode).
+bool command_encodes(const JointCommand& c) noexcept {
+  std::array<std::uint8_t, protocol::kMaxFrameBytes> scratch{};
+  return protocol::encode_joint_command(c, 0, scratch.data(), scratch.size()) != 0;
+}
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -212,13 +219,6 @@ std::array<std::int32_t, 4> zero_encoders(const HwParams& hw, const model::Robot
 void HardwareRobot::start(const Calibration& calibration) {
   using namespace protocol;
   handshake(hw_, robot_, port_, client_);
-  const int ack_us = us(hw_.ack_timeout_s);
-  auto acked = [&](const char* what) {
-    if (!client_.wait_ack(client_.last_sent_seq(), ack_us)) {
-      throw DeviceError(hw_.serial.device + ": the firmware did not acknowledge " + what +
-                        " within " + fmt("%.3f s", hw_.ack_timeout_s));
-    }
-  };
   const std::uint16_t st = client_.telemetry().status;
   // Encoder zero: the firmware's own (from the last SetZero) and the host's copy of its offsets.
   const bool zeroed = (st & kStatusZeroed) != 0;
@@ -274,17 +274,9 @@ void HardwareRobot::start(const Calibration& calibration) {
             calibration.pelvis_gyro_bias_radps);
   calibrate(sensors_.boom_imu.get(), calibration.has_boom_gyro_bias,
             calibration.boom_gyro_bias_radps);
-  if (!options_.dry_run) {
-    client_.send_arm();
-    acked("Arm");
-    if (!(client_.telemetry().status & kStatusArmed)) {
-      throw DeviceError(hw_.serial.device + ": the firmware refused to arm; status: " +
-                        describe_status(client_.telemetry().status));
-    }
-    armed_ = true;
-    // The watchdog runs from here: the first command must follow within its timeout.
-    client_.send_joint_command(stop_command());
-  }
+  // Not armed here: the firmware's command watchdog runs from its Arm, and the first command may
+  // come much later (a controller node still starting). write() arms right before the first one.
+  arm_pending_ = !options_.dry_run;
   last_telemetry_count_ = client_.telemetry_count();
   client_.reset_stats();
   started_ = true;
@@ -463,10 +455,41 @@ Observation HardwareRobot::read() {
   return obs;
 }
 
+bool HardwareRobot::arm() noexcept {
+  arm_pending_ = false;
+  try {
+    client_.send_arm();
+    if (!client_.wait_ack(client_.last_sent_seq(), us(hw_.ack_timeout_s))) {
+      latch_fault("the firmware did not acknowledge Arm within " +
+                  fmt("%.3f s", hw_.ack_timeout_s) + " (never armed)");
+      return false;
+    }
+    if (!(client_.telemetry().status & protocol::kStatusArmed)) {
+      latch_fault("the firmware refused to arm; status: " +
+                  describe_status(client_.telemetry().status));
+      return false;
+    }
+    armed_ = was_armed_ = true;
+    return true;
+  } catch (...) {
+    latch_fault("arming failed");
+    return false;
+  }
+}
+
 void HardwareRobot::write(const JointCommand& command) {
+  if (!port_.is_open()) {
+    ++writes_;
+    return;
+  }
+  // The first command arms the firmware (its watchdog starts now, fed from this very command on);
+  // a run that faulted before it, or whose command is invalid, never arms.
+  if (arm_pending_ && fault_.empty() && command_encodes(command)) {
+    if (!arm()) return;
+    writes_ = 0;  // the first command goes out at once
+  }
   JointCommand c = fault_.empty() ? command : stop_command();
   if (options_.dry_run) c.mode = JointMode::kDisabled;
-  if (!port_.is_open()) return;
   // The firmware takes every n-th command (its control rate); more would overflow its RX ring.
   if (writes_++ % hw_.command_every_n_cycles != 0) return;
   const long invalid_before = client_.stats().commands_invalid;
@@ -479,6 +502,7 @@ void HardwareRobot::write(const JointCommand& command) {
 }
 
 void HardwareRobot::stop() noexcept {
+  arm_pending_ = false;  // a run that stopped before its first command is never armed
   try {
     if (!started_) return;
     const JointCommand c = stop_command();

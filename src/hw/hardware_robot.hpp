@@ -75,11 +75,15 @@ class HardwareRobot final : public Backend {
   ~HardwareRobot() override;
 
   /// Handshake before the loop: connect, Disarm, Config (checked), encoder zero (checked unless
-  /// dry-run), gyro-bias calibration, Arm (unless dry-run). Throws DeviceError / runtime_error
-  /// with the reason; the motors are never enabled when it throws.
+  /// dry-run), gyro-bias calibration. Throws DeviceError / runtime_error with the reason; the
+  /// motors are never enabled when it throws. It does not arm: the first write() does (unless
+  /// dry-run), so the firmware's command watchdog never runs before there is a command.
   void start(const Calibration& calibration);
 
   Observation read() override;
+  /// Sends the command (every hw.serial.command_every_n_cycles-th). The first valid one, without
+  /// a fault latched before it, first arms the firmware (Arm, acknowledged, status armed; one
+  /// ack round trip) and goes out right after the acknowledgement.
   void write(const JointCommand& command) override;
   void stop() noexcept override;
   const Diagnostics* diagnostics() const override { return &diag_; }
@@ -91,12 +95,15 @@ class HardwareRobot final : public Backend {
   LinkStats link_stats() const { return client_.stats(); }
   const RtPacer& pacer() const { return pacer_; }
   long stop_commands_sent() const { return stop_commands_sent_; }
+  /// Whether the firmware was armed during this run (false in dry-run, and when no command came).
+  bool was_armed() const { return was_armed_; }
   ProtocolClient& client() { return client_; }
   SerialPort& port() { return port_; }
   long imu_failed_reads() const { return imu_failed_reads_; }
 
  private:
   void latch_fault(const std::string& why) noexcept;
+  bool arm() noexcept;
   JointCommand stop_command() const;
   bool poll_link(double now_s) noexcept;
   void read_imus(Observation& obs, double dt_s) noexcept;
@@ -118,6 +125,8 @@ class HardwareRobot final : public Backend {
   bool started_ = false;
   bool first_read_ = true;
   bool armed_ = false;
+  bool arm_pending_ = false;
+  bool was_armed_ = false;
   std::string fault_;
   std::vector<std::string> notes_;
   Diagnostics diag_;

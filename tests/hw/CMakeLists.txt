@@ -46,7 +46,7 @@ endif()
 # `stride node hardware` + `stride node controller` over DDS against the fake Arduino; inside
 # tests/bus/isolated.sh like every DDS test (own network namespace, private /dev/shm).
 add_executable(hw_node_test hw_node_test.cpp)
-target_link_libraries(hw_node_test PRIVATE stride_hw_fakes nlohmann_json::nlohmann_json
+target_link_libraries(hw_node_test PRIVATE stride_hw_fakes stride_bus nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(hw_node_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
 add_test(NAME hw_node_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/bus/isolated.sh

@@ -163,13 +163,15 @@ TEST(HardwareRobot, ArmedRunNeedsZeroedEncodersThenArmsAndStopsToDamping) {
   Rig rig;
   HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
   hw.start(cal);
-  EXPECT_EQ(fake.arms_received(), 1);
+  EXPECT_EQ(fake.arms_received(), 0) << "arming waits for the first command";
   Observation obs;
   for (int k = 0; k < 100; ++k) {
     obs = hw.read();
     ASSERT_TRUE(obs.link_ok) << hw.fault();
     hw.write(ActiveCommand());
   }
+  EXPECT_EQ(fake.arms_received(), 1);
+  EXPECT_TRUE(hw.was_armed());
   EXPECT_NEAR(obs.joint_position_rad[0], 0.0, 1e-12);
   EXPECT_EQ(fake.last_mode(), protocol::kCommandActive);
   EXPECT_NE(fake.status() & protocol::kStatusArmed, 0);
@@ -218,6 +220,86 @@ TEST(HardwareRobot, FirmwareWatchdogFiresWhenCommandsStopAndTheHostSeesTheFault)
   EXPECT_EQ(fired - last, p.watchdog_timeout_ms) << "fired exactly at the configured timeout";
   std::printf("watchdog fired %ld ms after the last command (timeout %d ms)\n", fired - last,
               p.watchdog_timeout_ms);
+}
+
+TEST(HardwareRobot, LateFirstCommandDoesNotTripTheWatchdog) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  HwParams p = DefaultParams(fake.device());
+  p.watchdog_timeout_ms = 100;
+  const auto robot = Robot();
+  const Calibration cal = ZeroedCalibration(p, robot);
+  Rig rig;
+  HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  hw.start(cal);
+  // A controller node still starting: 4 watchdog timeouts of observations without a command.
+  Observation obs = hw.read();
+  const double t0 = obs.time_s;
+  while (obs.time_s < t0 + 4 * p.watchdog_timeout_ms * 1e-3) {
+    ASSERT_TRUE(obs.link_ok) << hw.fault();
+    obs = hw.read();
+  }
+  EXPECT_EQ(fake.arms_received(), 0);
+  EXPECT_EQ(fake.watchdog_fired_ms(), -1);
+  for (int k = 0; k < 100; ++k) {
+    hw.write(ActiveCommand());
+    obs = hw.read();
+    ASSERT_TRUE(obs.link_ok) << "cycle " << k << ": " << hw.fault();
+  }
+  EXPECT_EQ(fake.arms_received(), 1);
+  EXPECT_NE(fake.status() & protocol::kStatusArmed, 0);
+  EXPECT_EQ(fake.status() & protocol::kStatusFaultLatched, 0) << describe_status(fake.status());
+  EXPECT_EQ(fake.watchdog_fired_ms(), -1);
+  EXPECT_EQ(fake.last_mode(), protocol::kCommandActive);
+  hw.stop();
+  EXPECT_EQ(fake.status() & protocol::kStatusArmed, 0);
+  EXPECT_EQ(hw.fault(), "");
+}
+
+TEST(HardwareRobot, ControllerThatNeverSendsEndsDisarmedWithoutAFault) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  HwParams p = DefaultParams(fake.device());
+  p.watchdog_timeout_ms = 100;
+  const auto robot = Robot();
+  const Calibration cal = ZeroedCalibration(p, robot);
+  Rig rig;
+  HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  hw.start(cal);
+  Observation obs = hw.read();
+  const double t0 = obs.time_s;
+  while (obs.time_s < t0 + 3 * p.watchdog_timeout_ms * 1e-3) obs = hw.read();
+  EXPECT_TRUE(obs.link_ok) << hw.fault();
+  // The node gives up on the controller: stop() sends the stop commands to a disarmed firmware,
+  // and a write() after it does not arm.
+  hw.stop();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(fake.last_mode(), protocol::kCommandDamping);
+  hw.write(ActiveCommand());
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(hw.was_armed());
+  EXPECT_EQ(fake.arms_received(), 0);
+  EXPECT_EQ(fake.status() & protocol::kStatusArmed, 0);
+  EXPECT_EQ(fake.status() & protocol::kStatusFaultLatched, 0) << describe_status(fake.status());
+  EXPECT_GE(hw.stop_commands_sent(), 5);
+}
+
+TEST(HardwareRobot, InvalidFirstCommandNeverArms) {
+  FakeArduino fake(ScratchDir() / "ttyFAKE");
+  const HwParams p = DefaultParams(fake.device());
+  const auto robot = Robot();
+  const Calibration cal = ZeroedCalibration(p, robot);
+  Rig rig;
+  HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  hw.start(cal);
+  JointCommand bad = ActiveCommand();
+  bad.q_des_rad[2] = std::nan("");
+  hw.read();
+  hw.write(bad);
+  EXPECT_FALSE(hw.read().link_ok);
+  EXPECT_NE(hw.fault().find("invalid command"), std::string::npos) << hw.fault();
+  hw.write(ActiveCommand());
+  hw.stop();
+  EXPECT_EQ(fake.arms_received(), 0);
+  EXPECT_FALSE(hw.was_armed());
 }
 
 TEST(HardwareRobot, SilentFirmwareIsAFaultWithinTheTelemetryTimeout) {

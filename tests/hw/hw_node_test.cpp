@@ -6,6 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "../app/cli_support.hpp"
+#include "bus/bus_config.hpp"
+#include "bus/participant.hpp"
+#include "bus/topics.hpp"
 #include "fake_arduino.hpp"
 
 namespace stride::hw {
@@ -84,6 +87,31 @@ TEST(HwNode, ControllerLossStopsTheRobot) {
   EXPECT_NE(out.find("stop commands sent (mode disabled)"), std::string::npos) << out;
   EXPECT_EQ(fake.last_mode(), protocol::kCommandDisabled);
   EXPECT_LT(fake.commands_received(), 20000) << "stopped long before 30 s";
+}
+
+TEST(HwNode, ControllerThatNeverSendsEndsInASafeStop) {
+  const fs::path dir = FreshTestDir("hw_node");
+  FakeArduino fake(dir / "ttyFAKE");
+  // A "controller" that matches every lockstep topic but never answers an observation.
+  bus::Participant p(bus::load_bus_config(bus::default_bus_config_path(), {}), "silent_ctl");
+  bus::TopicReader obs(p, log::TopicId::kObservation);
+  bus::TopicWriter cmd(p, log::TopicId::kJointCommand);
+  bus::TopicWriter state(p, log::TopicId::kWalkingState);
+  const std::string exe = std::string("'") + STRIDE_EXE + "'";
+  const int code =
+      RunShell(dir, exe + " node hardware rigid_walk --dry-run --duration 30 --no-log " +
+                        Devices(fake) + " --set bus.discovery_timeout_s=1.5 > hw.out 2> hw.err");
+  const std::string out = ReadFile(dir / "hw.out"), err = ReadFile(dir / "hw.err");
+  EXPECT_EQ(code, 3) << out << err;
+  EXPECT_NE(err.find("no first joint command and walking state for t = 0.0000 s within 1.50 s "
+                     "(bus.discovery_timeout_s): motors to damping, run ends"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(out.find("LINK LOST"), std::string::npos) << out;
+  EXPECT_NE(out.find("stop commands sent (mode disabled)"), std::string::npos) << out;
+  EXPECT_EQ(fake.arms_received(), 0);
+  EXPECT_EQ(fake.status() & protocol::kStatusFaultLatched, 0);
+  EXPECT_EQ(fake.last_mode(), protocol::kCommandDisabled);
 }
 
 }  // namespace
