@@ -21,8 +21,8 @@ namespace stride::app {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr std::string_view kRequestTopic = "/stride/propeller_command";
-constexpr std::string_view kWrenchType = "geometry_msgs::msg::dds_::WrenchStamped_";
+constexpr std::string_view kRequestTopic =
+    log::kTopics[static_cast<int>(log::TopicId::kPropellerCommand)].name;
 constexpr int kExitLinkLost = 3;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -58,7 +58,8 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
 
   bus::Participant participant(bc, "stride_propellers");
   bus::Reader& requests =
-      participant.reader(kRequestTopic, kWrenchType, bus::Qos::kReliable, log::kMaxMessageBytes);
+      participant.reader(kRequestTopic, bus::dds_type(log::TopicId::kPropellerCommand),
+                         bus::default_qos(log::TopicId::kPropellerCommand), log::kMaxMessageBytes);
   bus::TopicWriter applied(participant, log::TopicId::kPushForce);
   hw::SerialPort port;
   hw::PropellerClient client(port);

@@ -7,6 +7,7 @@ Qos default_qos(log::TopicId topic) {
     case log::TopicId::kObservation:
     case log::TopicId::kJointCommand:
     case log::TopicId::kWalkingState:
+    case log::TopicId::kPropellerCommand:  // a request: the propeller node reads it reliably
       return Qos::kReliable;
     default:
       return Qos::kSensorData;

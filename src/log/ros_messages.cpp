@@ -212,6 +212,15 @@ std::size_t encode_push_force(const Diagnostics& d, double stamp_s, std::span<st
   return w.size();
 }
 
+std::size_t encode_propeller_command(const Diagnostics& d, double stamp_s,
+                                     std::span<std::uint8_t> out) {
+  CdrWriter w(out);
+  write_header(w, stamp_s, "");
+  w.f64_array(std::array<double, 3>{d.push_request_N[0], 0.0, d.push_request_N[1]});
+  w.f64_array(std::array<double, 3>{});
+  return w.size();
+}
+
 std::size_t encode_topic(TopicId topic, const Observation& obs, const JointCommand& cmd,
                          const ControllerState& st, const Diagnostics* diag,
                          std::span<std::uint8_t> out) {
@@ -235,6 +244,8 @@ std::size_t encode_topic(TopicId topic, const Observation& obs, const JointComma
       return diag != nullptr ? encode_sim_truth(*diag, t, out) : 0;
     case TopicId::kPushForce:
       return diag != nullptr ? encode_push_force(*diag, t, out) : 0;
+    case TopicId::kPropellerCommand:
+      return diag != nullptr ? encode_propeller_command(*diag, t, out) : 0;
   }
   return 0;
 }

@@ -47,17 +47,18 @@ const MessageTypeInfo* find_message_type(std::string_view name);
 
 /// Which cycle data a topic carries (the encoder to use).
 enum class TopicId : std::uint8_t {
-  kObservation = 0,  ///< /stride/observation
-  kJointCommand,     ///< /stride/joint_command
-  kJointStates,      ///< /joint_states: measured position/velocity, effort = motor torque
-  kJointTargets,     ///< /stride/joint_targets: q_des, qd_des, tau_ff of the command
-  kImu,              ///< /imu/pelvis
-  kContacts,         ///< /stride/contacts
-  kWalkingState,     ///< /stride/walking_state
-  kSimTruth,         ///< /stride/sim_truth (only with Diagnostics)
-  kPushForce,        ///< /stride/push_force (only with Diagnostics)
+  kObservation = 0,   ///< /stride/observation
+  kJointCommand,      ///< /stride/joint_command
+  kJointStates,       ///< /joint_states: measured position/velocity, effort = motor torque
+  kJointTargets,      ///< /stride/joint_targets: q_des, qd_des, tau_ff of the command
+  kImu,               ///< /imu/pelvis
+  kContacts,          ///< /stride/contacts
+  kWalkingState,      ///< /stride/walking_state
+  kSimTruth,          ///< /stride/sim_truth (only with Diagnostics)
+  kPushForce,         ///< /stride/push_force (only with Diagnostics)
+  kPropellerCommand,  ///< /stride/propeller_command: the requested force (only with Diagnostics)
 };
-inline constexpr int kNumTopics = 9;
+inline constexpr int kNumTopics = 10;
 
 struct TopicInfo {
   TopicId id;
@@ -77,6 +78,7 @@ inline constexpr std::array<TopicInfo, kNumTopics> kTopics = {{
     {TopicId::kWalkingState, "/stride/walking_state", MessageType::kWalkingState, false},
     {TopicId::kSimTruth, "/stride/sim_truth", MessageType::kSimTruth, true},
     {TopicId::kPushForce, "/stride/push_force", MessageType::kWrenchStamped, true},
+    {TopicId::kPropellerCommand, "/stride/propeller_command", MessageType::kWrenchStamped, true},
 }};
 inline constexpr std::string_view kImuFrameId = "pelvis";
 
@@ -129,6 +131,11 @@ std::size_t encode_walking_state(const ControllerState& st, double stamp_s,
 std::size_t encode_sim_truth(const Diagnostics& diag, double stamp_s, std::span<std::uint8_t> out);
 /// geometry_msgs/WrenchStamped: force = (push_force x, 0, push_force z), torque 0.
 std::size_t encode_push_force(const Diagnostics& diag, double stamp_s, std::span<std::uint8_t> out);
+/// /stride/propeller_command, geometry_msgs/WrenchStamped: force = (push_request x, 0,
+/// push_request z), torque 0 -- the force the disturbance rig is asked for (the message the
+/// propeller node takes on the bus).
+std::size_t encode_propeller_command(const Diagnostics& diag, double stamp_s,
+                                     std::span<std::uint8_t> out);
 
 /// Encodes the message of `topic` for one cycle; 0 if the topic needs diag and diag is null.
 std::size_t encode_topic(TopicId topic, const Observation& obs, const JointCommand& cmd,

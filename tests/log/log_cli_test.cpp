@@ -67,7 +67,8 @@ TEST_F(LogCli, InfoListsEveryTopicWithItsCount) {
   for (const char* line : {"/stride/observation      stride_msgs/msg/Observation",
                            "/joint_states            sensor_msgs/msg/JointState",
                            "/imu/pelvis              sensor_msgs/msg/Imu",
-                           "/stride/push_force       geometry_msgs/msg/WrenchStamped"}) {
+                           "/stride/push_force       geometry_msgs/msg/WrenchStamped",
+                           "/stride/propeller_command geometry_msgs/msg/WrenchStamped"}) {
     const auto at = r.out.find(line);
     ASSERT_NE(at, std::string::npos) << line << "\n" << r.out;
     EXPECT_EQ(std::stoi(r.out.substr(at + std::string(line).size())), cycles) << line;
@@ -110,7 +111,7 @@ TEST_F(LogCli, ExportCsvOfEveryTopicLabelsJointStateByName) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   int files = 0;
   for (const auto& e : fs::directory_iterator(*work_ / "run/csv")) files += e.is_regular_file();
-  EXPECT_EQ(files, 9);
+  EXPECT_EQ(files, 10);
   const auto js = ParseCsv(ReadFile(*work_ / "run/csv/joint_states.csv"));
   Column(js[0], "position_right_hip_rad");
   Column(js[0], "effort_left_knee_Nm");

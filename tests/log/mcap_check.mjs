@@ -10,7 +10,8 @@
 //   node mcap_check.mjs truncated <run_dir> [zstd|none]  log.mcap of a killed run (no footer)
 //                                                        against the rows cycles.csv has for the
 //                                                        same cycles
-// The optional last argument is the chunk compression every chunk must have.
+// The optional third argument is the chunk compression every chunk must have; a fourth, "push",
+// requires the run to have a non-zero propeller request (a scenario with a disturbance).
 // Exit code 0 = pass, 1 = a check failed (each failure printed), 2 = bad usage.
 import { open, readFile } from "node:fs/promises";
 import { createRequire } from "node:module";
@@ -52,7 +53,10 @@ const TOPICS = {
   "/stride/walking_state": "stride_msgs/msg/WalkingState",
   "/stride/sim_truth": "stride_msgs/msg/SimTruth",
   "/stride/push_force": "geometry_msgs/msg/WrenchStamped",
+  "/stride/propeller_command": "geometry_msgs/msg/WrenchStamped",
 };
+// Cycles whose /stride/propeller_command carries a non-zero request (checked against cycles.csv).
+let pushedMessages = 0;
 
 const failures = [];
 function fail(msg) {
@@ -139,6 +143,12 @@ function checkValues(topic, m, row, logTimeNs) {
       near("push_force.force.x", m.wrench.force.x, row.push_force_x_N, 1e-6);
       near("push_force.force.z", m.wrench.force.z, row.push_force_z_N, 1e-6);
       break;
+    case "/stride/propeller_command":
+      near("propeller_command.force.x", m.wrench.force.x, row.push_request_x_N, 1e-9);
+      near("propeller_command.force.y", m.wrench.force.y, 0, 0);
+      near("propeller_command.force.z", m.wrench.force.z, row.push_request_z_N, 1e-9);
+      if (m.wrench.force.x !== 0 || m.wrench.force.z !== 0) pushedMessages++;
+      break;
   }
 }
 
@@ -188,7 +198,9 @@ async function full(runDir) {
     if (msg.sequence !== n) fail(`${ch.topic}: sequence ${msg.sequence} at message ${n}`);
     const m = readers.get(msg.channelId).readMessage(msg.data);
     // Every 7th cycle in full detail keeps the check fast; counts and order are checked for all.
-    if (n < rows.length && (n % 7 === 0 || n === rows.length - 1)) checkValues(ch.topic, m, rows[n], msg.logTime);
+    // The propeller request in every cycle: a push is a short window.
+    const every = ch.topic === "/stride/propeller_command" || n % 7 === 0 || n === rows.length - 1;
+    if (n < rows.length && every) checkValues(ch.topic, m, rows[n], msg.logTime);
   }
   for (const topic of Object.keys(TOPICS)) {
     if ((counts.get(topic) ?? 0) !== rows.length) fail(`${topic}: ${counts.get(topic) ?? 0} messages, cycles.csv has ${rows.length} rows`);
@@ -205,7 +217,12 @@ async function full(runDir) {
   const expected = rows.filter((r) => BigInt(Math.round(r.time_s * 1e9)) >= mid).length;
   if (Math.abs(later - expected) > 1) fail(`indexed time-range read: ${later} messages, expected ${expected}`);
   await fh.close();
-  console.log(`full: ${total} messages on ${counts.size} topics, ${reader.chunkIndexes.length} chunks (${reader.chunkIndexes[0]?.compression || "uncompressed"}, ${records} bytes of records stored in ${stored}), ${rows.length} cycles`);
+  // The request column of cycles.csv and the channel agree cycle by cycle (checked above); a
+  // scenario with a push must show it in both.
+  const pushedRows = rows.filter((r) => r.push_request_x_N !== 0 || r.push_request_z_N !== 0).length;
+  if (pushedRows !== pushedMessages) fail(`propeller_command: ${pushedMessages} non-zero requests, cycles.csv has ${pushedRows}`);
+  if (expectPush && pushedRows === 0) fail("push expected: cycles.csv has no non-zero push_request");
+  console.log(`full: ${total} messages on ${counts.size} topics, ${reader.chunkIndexes.length} chunks (${reader.chunkIndexes[0]?.compression || "uncompressed"}, ${records} bytes of records stored in ${stored}), ${rows.length} cycles, ${pushedMessages} with a propeller request`);
 }
 
 async function truncated(runDir) {
@@ -248,10 +265,11 @@ async function truncated(runDir) {
   console.log(`truncated: ${obs} cycles in ${chunks} chunks readable from ${data.length} bytes (${stream.bytesRemaining()} bytes of an incomplete chunk left), cycles.csv has ${rows.length} rows`);
 }
 
-const [mode, dir, compression] = process.argv.slice(2);
+const [mode, dir, compression, pushArg] = process.argv.slice(2);
 expectCompression = compression;
-if (!dir || (mode !== "full" && mode !== "truncated") || ![undefined, "zstd", "none"].includes(compression)) {
-  console.error("usage: node mcap_check.mjs full|truncated <run_dir> [zstd|none]");
+const expectPush = pushArg === "push";
+if (!dir || (mode !== "full" && mode !== "truncated") || ![undefined, "zstd", "none"].includes(compression) || ![undefined, "push"].includes(pushArg)) {
+  console.error("usage: node mcap_check.mjs full|truncated <run_dir> [zstd|none [push]]");
   process.exit(2);
 }
 try {

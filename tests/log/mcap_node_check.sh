@@ -2,7 +2,8 @@
 # Runs `stride sim` and checks its log.mcap with the independent Node reader (mcap_check.mjs).
 #   mcap_node_check.sh full <stride> <scenario>   finished 3 s run (zstd chunks, the default),
 #                                                 indexed read vs cycles.csv; then a 1 s run with
-#                                                 log.mcap.compression=none, the same check
+#                                                 log.mcap.compression=none and a propeller push,
+#                                                 the same check plus non-zero requests
 #   mcap_node_check.sh kill <stride> <scenario>   kill -9 mid-run after the first flushes,
 #                                                 streaming read of the cut (zstd) file
 # Exit 77 (skipped) only when node is not installed.
@@ -16,9 +17,13 @@ trap 'rm -rf "$dir"' EXIT
 if [ "$mode" = full ]; then
   "$stride" sim "$scenario" --duration 3 --out "$dir/run" >/dev/null || exit 1
   node "$here/mcap_check.mjs" full "$dir/run" zstd || exit 1
-  "$stride" sim "$scenario" --duration 1 --set log.mcap.compression=none --out "$dir/plain" \
-    >/dev/null || exit 1
-  node "$here/mcap_check.mjs" full "$dir/plain" none
+  # With a propeller push from 0.4 s (the scenario plus a disturbance), so that
+  # /stride/propeller_command carries non-zero requests to compare with cycles.csv.
+  printf 'include: %s\nsim:\n  disturbances:\n    - {propeller: horizontal, type: step, start_s: 0.4, magnitude_N: 2.0}\n' \
+    "$scenario" >"$dir/pushed.yaml"
+  "$stride" sim "$dir/pushed.yaml" --duration 1 --set log.mcap.compression=none \
+    --out "$dir/plain" >/dev/null || exit 1
+  node "$here/mcap_check.mjs" full "$dir/plain" none push
   exit $?
 fi
 

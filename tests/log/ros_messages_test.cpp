@@ -364,6 +364,15 @@ TEST(Messages, SimTruthAndPushForceRoundTrip) {
   ASSERT_TRUE(decode_wrench_stamped(w, wd));
   EXPECT_EQ(wd.force, (std::array<double, 3>{3.0, 0.0, -1.0}));
   EXPECT_EQ(wd.torque, (std::array<double, 3>{}));
+
+  // The request, not the applied force.
+  d.push_request_N = {2.5, 0.5};
+  const Bytes pc = encoded(encode_propeller_command(d, 4.0, buf), buf);
+  ASSERT_EQ(pc.size(), 4u + 16u + 48u);
+  ASSERT_TRUE(decode_wrench_stamped(pc, wd));
+  EXPECT_EQ(wd.force, (std::array<double, 3>{2.5, 0.0, 0.5}));
+  EXPECT_EQ(wd.torque, (std::array<double, 3>{}));
+  EXPECT_EQ(wd.header.stamp.sec, 4);
 }
 
 TEST(Messages, EncodeTopicSkipsDiagnosticsTopicsWithoutDiagnostics) {
