@@ -1,5 +1,6 @@
 // stride launch <file.yaml>: starts a set of stride commands as child processes, forwards Ctrl-C
-// and SIGTERM to them, stops the rest when one fails, and fails if any child failed.
+// and SIGTERM to them, stops the rest when one fails or a `required` one ends, and fails if any
+// child failed.
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -24,6 +25,7 @@ namespace {
 struct Child {
   std::string name;
   std::vector<std::string> args;
+  bool required = false;  ///< its exit (any code) stops the whole launch
   pid_t pid = -1;
   bool running = false;
   int exit_code = 0;  ///< exit status, or 128 + signal
@@ -84,6 +86,11 @@ int cmd_launch(const std::vector<std::string>& args) {
       Child c;
       c.name = n.string("name");
       c.args = n.strings("args");
+      // Additions for one run without editing the file: --set launch.nodes.N.extra_args=[...].
+      if (n.has("extra_args")) {
+        for (auto& a : n.strings("extra_args")) c.args.push_back(std::move(a));
+      }
+      c.required = n.has("required") && n.boolean("required");
       if (c.args.empty())
         n.fail("args", "needs at least the command (e.g. [node, sim, <scenario>])");
       if (c.args[0] == "launch") n.fail("args", "a launch file cannot start another launch");
@@ -145,7 +152,11 @@ int cmd_launch(const std::vector<std::string>& args) {
         std::fprintf(stderr, "[launch] %s: exited with %d%s\n", c.name.c_str(), c.exit_code,
                      stopped_early ? " (stopped before it was up)" : "");
         if (stopped_early) c.exit_code = 0;
-        if (c.exit_code != 0) stop_all((c.name + " failed").c_str());
+        if (c.exit_code != 0) {
+          stop_all((c.name + " failed").c_str());
+        } else if (c.required) {
+          stop_all((c.name + " finished (required)").c_str());
+        }
       } else {
         any = true;
       }

@@ -42,4 +42,13 @@ cat bad.log
 [ $CODE -eq 2 ] || { echo "bad launch file: exit $CODE, expected 2"; exit 1; }
 grep -q "bad.yaml" bad.log
 grep -q "launch.nodes.0.args" bad.log
+# The optional per-node keys are type-checked too (the hardware launch files use both).
+set +e
+"$STRIDE" launch "$(dirname "$STRIDE")/../../config/launch/hardware_dry_run.yaml" \
+  --set launch.nodes.0.required=maybe > req.log 2>&1
+CODE=$?
+set -e
+cat req.log
+[ $CODE -eq 2 ] || { echo "required=maybe: exit $CODE, expected 2"; exit 1; }
+grep -q "launch.nodes.0.required" req.log
 echo "launch failure handling ok"

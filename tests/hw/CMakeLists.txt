@@ -31,8 +31,11 @@ if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
   add_dependencies(hw_simavr_test stride stride_simavr_host stride_fw_motor_controller)
   # `stride node propellers` against the propeller firmware ELF in simavr, over DDS (isolated).
   add_executable(hw_propeller_node_test hw_propeller_node_test.cpp)
-  target_link_libraries(hw_propeller_node_test PRIVATE stride_hw stride_bus GTest::gtest_main)
+  # Also the dry-run launch file (config/launch/hardware_dry_run.yaml) with the fake Arduino.
+  target_link_libraries(hw_propeller_node_test PRIVATE stride_hw stride_hw_fakes stride_bus
+                        GTest::gtest_main)
   target_compile_definitions(hw_propeller_node_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>"
+    STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}"
     STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"
     STRIDE_DIST_ELF="${CMAKE_BINARY_DIR}/firmware/disturbance/disturbance.elf")
   add_test(NAME hw_propeller_node_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/bus/isolated.sh

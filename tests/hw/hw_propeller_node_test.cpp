@@ -17,6 +17,7 @@
 #include "bus/bus_config.hpp"
 #include "bus/participant.hpp"
 #include "bus/topics.hpp"
+#include "fake_arduino.hpp"
 #include "hw/propeller_client.hpp"
 #include "log/ros_messages.hpp"
 
@@ -191,6 +192,73 @@ TEST(HwPropellerNode, KilledNodeTripsTheFirmwareFailsafe) {
   EXPECT_EQ(client.telemetry().throttle[1], 0);
   kill(avr, SIGTERM);
   Wait(avr);
+}
+
+// YAML flow list of double-quoted strings, for --set launch.nodes.N.extra_args=[...].
+std::string YamlList(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (const auto& i : items) out += (out.size() > 1 ? ", \"" : "\"") + i + "\"";
+  return out + "]";
+}
+
+// The shipped dry-run launch file (hardware --dry-run + propellers + controller) against the fake
+// Arduino and the propeller firmware in simavr: the run ends after its duration, the launch then
+// stops the propeller node (required hardware node), everything exits 0, nothing was armed on the
+// robot and the rig ends disarmed at throttle 0.
+TEST(HwLaunch, DryRunLaunchFileRunsHardwarePropellersAndController) {
+  const fs::path dir = FreshTestDir("hw_launch");
+  const fs::path tty = dir / "ttyUNO";
+  const pid_t avr = Spawn(dir,
+                          {STRIDE_SIMAVR_HOST, STRIDE_DIST_ELF, "--mcu", "atmega328p", "--baud",
+                           "250000", "--realtime", "--link", tty.string()},
+                          "avr.out", "avr.err");
+  ASSERT_TRUE(WaitFor(dir / "avr.out", "ready", 10.0)) << ReadFile(dir / "avr.err");
+  testing::FakeArduino mega(dir / "ttyFAKE");
+  const std::string hw_args = YamlList({"--duration", "1.5",
+                                        "--out",      "run",
+                                        "--set",      "hw.serial.device=" + mega.device(),
+                                        "--set",      "hw.i2c.bus=/dev/i2c-97",
+                                        "--set",      "hw.gpio.chip=gpiochip97",
+                                        "--set",      "hw.serial.first_telemetry_timeout_s=3",
+                                        "--set",      "hw.serial.ack_timeout_s=2",
+                                        "--set",      "hw.calibration.file=calibration.yaml",
+                                        "--set",      "hw.serial.command_every_n_cycles=1",
+                                        "--set",      "hw.serial.telemetry_timeout_s=3",
+                                        "--set",      "hw.gyro_calibration.duration_s=0"});
+  const std::string prop_args =
+      YamlList({"--set", "hw.propellers.device=" + tty.string(), "--set",
+                "hw.propellers.first_telemetry_timeout_s=5", "--set",
+                "hw.propellers.ack_timeout_s=1", "--set", "hw.propellers.telemetry_timeout_s=1"});
+  const pid_t launch =
+      Spawn(dir,
+            {STRIDE_EXE, "launch", std::string(STRIDE_CONFIG_DIR) + "/launch/hardware_dry_run.yaml",
+             "--set", "launch.nodes.0.extra_args=" + hw_args, "--set",
+             "launch.nodes.1.extra_args=" + prop_args, "--set",
+             "launch.nodes.2.extra_args=[--duration, \"1.5\"]"},
+            "launch.out", "launch.err");
+  const int code = Wait(launch);
+  const std::string out = ReadFile(dir / "launch.out"), err = ReadFile(dir / "launch.err");
+  kill(avr, SIGTERM);
+  Wait(avr);
+  ASSERT_EQ(code, 0) << out << err;
+  EXPECT_NE(err.find("DRY RUN (motors never enabled)"), std::string::npos) << err;
+  EXPECT_NE(err.find("stride node propellers: ARMED on"), std::string::npos) << err;
+  EXPECT_NE(err.find("hardware finished (required): stopping all nodes"), std::string::npos) << err;
+  for (const char* n : {"hardware", "propellers", "controller"}) {
+    EXPECT_NE(err.find(std::string("[launch] ") + n + ": exited with 0"), std::string::npos)
+        << n << "\n"
+        << err;
+  }
+  EXPECT_NE(err.find("all nodes finished cleanly"), std::string::npos) << err;
+  EXPECT_EQ(err.find("killing"), std::string::npos) << "every node stopped by itself\n" << err;
+  EXPECT_NE(out.find("rigid_walk (node hardware): walked"), std::string::npos) << out;
+  EXPECT_NE(out.find("rigid_walk (node controller): done"), std::string::npos) << out;
+  EXPECT_NE(out.find("after stop: throttle 0 0"), std::string::npos) << out;
+  EXPECT_EQ(mega.arms_received(), 0);
+  EXPECT_EQ(mega.last_mode(), protocol::kCommandDisabled);
+  for (const char* f : {"summary.json", "cycles.csv", "log.mcap", "hw.json"}) {
+    EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
+  }
 }
 
 TEST(HwPropellerNode, BadConfigurationIsNamed) {
