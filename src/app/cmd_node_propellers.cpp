@@ -5,15 +5,18 @@
 // its propellers' force. No request for propellers.request_timeout_s -> zero thrust; link loss,
 // Ctrl-C or any error -> zero thrust and Disarm (the firmware's own failsafe is the backstop).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "app/hw_support.hpp"
 #include "app/node_support.hpp"
 #include "bus/participant.hpp"
 #include "bus/topics.hpp"
 #include "hw/propeller_client.hpp"
+#include "log/mcap_log.hpp"
 #include "log/ros_messages.hpp"
 #include "sim/propellers.hpp"
 
@@ -31,8 +34,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
-  if (!a.out_dir.empty() || a.real_time || !a.log) {
-    throw config::ConfigError("--out, --no-log and --real-time do not apply to the propeller node");
+  if (a.real_time || !a.log) {
+    throw config::ConfigError("--no-log and --real-time do not apply to the propeller node");
   }
   // The rig's link from the hw file; the thrust curve and directions from the sim config (one
   // curve for the simulated and the real rig).
@@ -71,6 +74,18 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
                static_cast<double>(pcfg.thrust_N[pcfg.points - 1]),
                std::string(kRequestTopic).c_str());
 
+  // --out DIR: DIR/log.mcap with every request as received and every applied force as
+  // published, log time = the message's header.stamp (as in every stride log).
+  std::unique_ptr<log::McapLog> mcap;
+  if (!a.out_dir.empty()) {
+    fs::create_directories(a.out_dir);
+    constexpr std::array kLogged = {log::TopicId::kPropellerCommand, log::TopicId::kPushForce};
+    mcap = std::make_unique<log::McapLog>((fs::path(a.out_dir) / "log.mcap").string(),
+                                          log::McapWriterOptions{}, kLogged);
+  }
+  std::array<std::uint8_t, log::kMaxMessageBytes> encoded{};
+  long logged = 0;
+
   bus::CdrSample sample(log::kMaxMessageBytes);
   const auto t0 = std::chrono::steady_clock::now();
   double last_request_s = -1e9, last_telemetry_s = 0.0, next_send_s = 0.0;
@@ -87,6 +102,11 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
         ++requests_taken;
         last_request_s = seconds_since(t0);
         stamp = w.header.stamp;
+        if (mcap) {
+          mcap->write_message(log::TopicId::kPropellerCommand, log::to_seconds(stamp),
+                              {sample.bytes.data(), sample.size});
+          ++logged;
+        }
         // The ESCs do not reverse: a push against a propeller's direction is not possible.
         want_h = std::clamp(w.force[0] * dir_h, 0.0,
                             static_cast<double>(pcfg.thrust_N[pcfg.points - 1]));
@@ -125,6 +145,11 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
         if (applied.publish(o, JointCommand{}, ControllerState{}, &d)) {
           ++published;
         }
+        if (mcap) {
+          const std::size_t n = log::encode_push_force(d, ts, encoded);
+          mcap->write_message(log::TopicId::kPushForce, ts, {encoded.data(), n});
+          ++logged;
+        }
       } else if (seconds_since(t0) - last_telemetry_s > link.telemetry_timeout_s) {
         why = link.serial.device + ": no propeller telemetry for " +
               std::to_string(link.telemetry_timeout_s) + " s";
@@ -144,6 +169,11 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
               code ? ("LINK LOST: " + why).c_str() : "stopped", requests_taken, published,
               seconds_since(t0));
   std::printf("link: %s\n", client.stats().summary().c_str());
+  if (mcap) {
+    mcap->close();
+    std::printf("log: %ld messages -> %s\n", logged,
+                (fs::path(a.out_dir) / "log.mcap").string().c_str());
+  }
   std::printf("last telemetry: throttle %u %u, thrust %.3f %.3f N, status %s\n", t.throttle[0],
               t.throttle[1], t.thrust_mN[0] * 1e-3, t.thrust_mN[1] * 1e-3,
               hw::describe_propeller_status(t.status).c_str());

@@ -1,5 +1,6 @@
 #include "log/mcap_log.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace stride::log {
@@ -19,6 +20,20 @@ McapLog::McapLog(const std::string& path, const McapWriterOptions& options)
     if (!t.needs_diagnostics) channel(t.id);
   }
   writer_.flush();  // header, schemas and channels on disk before the first cycle
+}
+
+McapLog::McapLog(const std::string& path, const McapWriterOptions& options,
+                 std::span<const TopicId> topics)
+    : writer_(path, options) {
+  for (TopicId t : topics) channel(t);
+  writer_.flush();
+}
+
+void McapLog::write_message(TopicId topic, double time_s, std::span<const std::uint8_t> cdr) {
+  if (cdr.empty() || cdr.size() > kMaxMessageBytes) return;
+  const auto time_ns = static_cast<std::uint64_t>(std::llround(std::max(0.0, time_s) * 1e9));
+  const int i = static_cast<int>(topic);
+  writer_.write(channel(topic), sequence_[i]++, time_ns, time_ns, cdr);
 }
 
 std::uint16_t McapLog::channel(TopicId topic) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "core/interfaces.hpp"
@@ -20,10 +21,17 @@ class McapLog final : public CycleLog {
  public:
   /// Creates `path`; throws std::runtime_error naming it on failure.
   McapLog(const std::string& path, const McapWriterOptions& options);
+  /// Only `topics` get their channel up front; any other appears on its first message (a node
+  /// that logs a few topics, e.g. the propeller node).
+  McapLog(const std::string& path, const McapWriterOptions& options,
+          std::span<const TopicId> topics);
   /// Writes one message per topic, log time = publish time = header.stamp = obs.time_s. Topics
   /// that need Diagnostics get their channel on the first cycle that has them.
   void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
              const Diagnostics* diag) override;
+  /// One already-encoded message of `topic` (a complete CDR message as on the bus, e.g. as
+  /// received), log time = publish time = time_s (clamped at 0). Empty or oversized -> ignored.
+  void write_message(TopicId topic, double time_s, std::span<const std::uint8_t> cdr);
   /// Finishes the file (summary, footer); throws on a write error. Also done by the destructor.
   void close() { writer_.close(); }
   const McapWriter& writer() const { return writer_; }

@@ -33,7 +33,7 @@ if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
   add_executable(hw_propeller_node_test hw_propeller_node_test.cpp)
   # Also the dry-run launch file (config/launch/hardware_dry_run.yaml) with the fake Arduino.
   target_link_libraries(hw_propeller_node_test PRIVATE stride_hw stride_hw_fakes stride_bus
-                        GTest::gtest_main)
+                        stride_log GTest::gtest_main)
   target_compile_definitions(hw_propeller_node_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>"
     STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}"
     STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <thread>
 
 #include "../app/cli_support.hpp"
@@ -19,6 +20,7 @@
 #include "bus/topics.hpp"
 #include "fake_arduino.hpp"
 #include "hw/propeller_client.hpp"
+#include "log/mcap_reader.hpp"
 #include "log/ros_messages.hpp"
 
 namespace stride::hw {
@@ -81,7 +83,7 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
        "hw.propellers.first_telemetry_timeout_s=5", "--set", "hw.propellers.ack_timeout_s=1",
        // simavr keeps real time only roughly on a shared CI machine
        "--set", "hw.propellers.telemetry_timeout_s=1", "--set",
-       "hw.propellers.request_timeout_s=0.2"},
+       "hw.propellers.request_timeout_s=0.2", "--out", "log"},
       "node.out", "node.err");
   const bool armed = WaitFor(dir / "node.err", "ARMED on", 10.0);
 
@@ -141,6 +143,41 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
                 ExpectedThrottle(fx), ExpectedThrottle(fz));
   EXPECT_NE(out.find(line), std::string::npos) << "want: " << line << "\n" << out;
   EXPECT_NE(out.find("after stop: throttle 0 0, status configured"), std::string::npos) << out;
+
+  // --out log: every request as received and every applied force as published, log time =
+  // header.stamp; the counts are the node's own.
+  long requests = -1, applied_msgs = -1;
+  if (const auto at = out.find("propellers: stopped; "); at != std::string::npos) {
+    std::sscanf(out.c_str() + at, "propellers: stopped; %ld requests, %ld applied-force", &requests,
+                &applied_msgs);
+  }
+  std::map<std::string, long> count;
+  long bad = 0, pushed = 0;
+  const log::McapScan scan = log::scan_mcap(
+      (dir / "log" / "log.mcap").string(),
+      [&](const log::McapChannelInfo& ch, const log::McapMessageView& m) {
+        ++count[ch.topic];
+        log::WrenchData w;
+        if (!log::decode_wrench_stamped(m.data, w) ||
+            m.log_time_ns !=
+                static_cast<std::uint64_t>(std::llround(log::to_seconds(w.header.stamp) * 1e9))) {
+          ++bad;
+        } else if (ch.topic == "/stride/propeller_command" &&
+                   (w.force[0] != fx || w.force[1] != 0.0 || w.force[2] != fz)) {
+          ++bad;
+        } else if (ch.topic == "/stride/push_force" && std::abs(w.force[0] - fx) < 0.01 &&
+                   std::abs(w.force[2] - fz) < 0.01) {
+          ++pushed;
+        }
+      });
+  EXPECT_TRUE(scan.complete);
+  EXPECT_TRUE(scan.problems.empty());
+  EXPECT_EQ(scan.channels.size(), 2u);
+  EXPECT_GT(requests, 40);
+  EXPECT_EQ(count["/stride/propeller_command"], requests) << out;
+  EXPECT_EQ(count["/stride/push_force"], applied_msgs) << out;
+  EXPECT_EQ(bad, 0);
+  EXPECT_GT(pushed, 0) << "the applied force reached the request in the log too";
 
   // The firmware itself, read after the node exited: disarmed, both ESCs at DShot 0.
   {
