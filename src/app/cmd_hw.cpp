@@ -318,8 +318,8 @@ int cmd_run(const HwArgs& a) {
   robot.start(hw::load_calibration(hwp.calibration_file));
   for (const auto& n : robot.notes()) std::fprintf(stderr, "stride hw: %s\n", n.c_str());
   std::printf("%s: %s on %s, %.0f Hz, %.1f s; Ctrl-C stops\n", scenario.name.c_str(),
-              a.dry_run ? "DRY RUN (motors never enabled)" : "ARMED", hwp.serial.device.c_str(),
-              scenario.controller.rate_hz, scenario.duration_s);
+              a.dry_run ? "DRY RUN (motors never enabled)" : "ARMING at the first command",
+              hwp.serial.device.c_str(), scenario.controller.rate_hz, scenario.duration_s);
   std::fflush(stdout);
 
   const std::string out_dir =
@@ -366,7 +366,9 @@ int cmd_run(const HwArgs& a) {
   std::printf("link: %s\n", s.summary().c_str());
   std::printf("round trip: %s\n", s.rtt.summary().c_str());
   std::printf("stop: %ld stop commands sent%s\n", robot.stop_commands_sent(),
-              a.dry_run ? " (mode disabled)" : " (damping), then disarmed");
+              a.dry_run           ? " (mode disabled)"
+              : robot.was_armed() ? " (damping), then disarmed"
+                                  : " (damping); the firmware was never armed");
   if (!robot.fault().empty()) {
     std::printf("%s: %s\n", interrupted ? "stopped" : "FAULT", robot.fault().c_str());
   }
