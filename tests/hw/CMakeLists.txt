@@ -31,8 +31,11 @@ if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
   add_dependencies(hw_simavr_test stride stride_simavr_host stride_fw_motor_controller)
   # `stride node propellers` against the propeller firmware ELF in simavr, over DDS (isolated).
   add_executable(hw_propeller_node_test hw_propeller_node_test.cpp)
-  target_link_libraries(hw_propeller_node_test PRIVATE stride_hw stride_bus GTest::gtest_main)
+  # Also the dry-run launch file (config/launch/hardware_dry_run.yaml) with the fake Arduino.
+  target_link_libraries(hw_propeller_node_test PRIVATE stride_hw stride_hw_fakes stride_bus
+                        stride_log GTest::gtest_main)
   target_compile_definitions(hw_propeller_node_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>"
+    STRIDE_CONFIG_DIR="${STRIDE_CONFIG_DIR}"
     STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"
     STRIDE_DIST_ELF="${CMAKE_BINARY_DIR}/firmware/disturbance/disturbance.elf")
   add_test(NAME hw_propeller_node_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/bus/isolated.sh
@@ -46,7 +49,7 @@ endif()
 # `stride node hardware` + `stride node controller` over DDS against the fake Arduino; inside
 # tests/bus/isolated.sh like every DDS test (own network namespace, private /dev/shm).
 add_executable(hw_node_test hw_node_test.cpp)
-target_link_libraries(hw_node_test PRIVATE stride_hw_fakes nlohmann_json::nlohmann_json
+target_link_libraries(hw_node_test PRIVATE stride_hw_fakes stride_bus nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(hw_node_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
 add_test(NAME hw_node_test COMMAND sh ${CMAKE_SOURCE_DIR}/tests/bus/isolated.sh
