@@ -144,12 +144,12 @@ void FakeArduino::run() {
         firmware::controller_handle(controller_, msg, tick_ms_, counts_.data());
       }
     }
-    firmware::controller_cycle(controller_, counts_.data(), tick_ms_,
-                               static_cast<float>(options_.period_us) * 1e-6f, protocol::nan_f());
+    firmware::controller_cycle(controller_, counts_.data(), tick_ms_, 1, protocol::nan_f());
     if ((controller_.safety.fault & firmware::kFaultWatchdog) && watchdog_ms_ < 0) {
       watchdog_ms_ = tick_ms_;
     }
     if (silent_) continue;
+    if (options_.telemetry_every > 1 && ++cycles_ % options_.telemetry_every != 0) continue;
     protocol::TelemetryMsg t{};
     firmware::controller_telemetry(
         controller_, 50, static_cast<std::uint16_t>(protocol::rejected_total(decoder_.stats)), 0,

@@ -21,9 +21,10 @@
 namespace stride::hw::testing {
 
 struct FakeArduinoOptions {
-  int period_us = 1000;   ///< control cycle = telemetry period
-  int corrupt_every = 0;  ///< flip one byte of every n-th telemetry frame (0: never)
-  int drop_every = 0;     ///< do not send every n-th telemetry frame; its seq is used up
+  int period_us = 1000;     ///< control cycle (the firmware logic assumes its 1 ms period)
+  int telemetry_every = 1;  ///< one telemetry frame every this many cycles (the link rate)
+  int corrupt_every = 0;    ///< flip one byte of every n-th telemetry frame (0: never)
+  int drop_every = 0;       ///< do not send every n-th telemetry frame; its seq is used up
 };
 
 class FakeArduino {
@@ -70,7 +71,7 @@ class FakeArduino {
   std::array<std::int32_t, 4> counts_{};
   std::uint16_t seq_ = 0;
   std::uint32_t tick_ms_ = 0;
-  long commands_ = 0, frames_ = 0, arms_ = 0, telemetry_sent_ = 0;
+  long commands_ = 0, frames_ = 0, arms_ = 0, telemetry_sent_ = 0, cycles_ = 0;
   long watchdog_ms_ = -1, last_command_ms_ = -1;
   std::uint8_t last_mode_ = 0;
   std::atomic<bool> silent_{false};

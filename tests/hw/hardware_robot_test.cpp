@@ -19,6 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::FakeArduino;
+using testing::FakeArduinoOptions;
 using testing::FakeI2cBus;
 using testing::FakeIcm20948;
 using testing::FakeLine;
@@ -132,6 +133,38 @@ TEST(HardwareRobot, DryRunCycleBuildsObservationsAndNeverArms) {
   EXPECT_TRUE(noted);
   hw.stop();
   EXPECT_GE(hw.stop_commands_sent(), 5);
+}
+
+// A link slower than the loop (the Mega's 250-500 Hz against 1 kHz): between two telemetry frames
+// the joint angles advance with the reported velocity (core/joint_report.hpp) instead of
+// repeating the last frame for several cycles.
+TEST(HardwareRobot, AnglesBetweenTelemetryFramesAreNotHeld) {
+  FakeArduinoOptions fo;
+  fo.telemetry_every = 4;  // the firmware's 1 kHz cycle, one telemetry frame per 4 of them
+  FakeArduino fake(ScratchDir() / "ttyFAKE4", fo);
+  HwParams p = DefaultParams(fake.device());
+  p.command_every_n_cycles = 4;
+  const auto robot = Robot();
+  Rig rig;
+  HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p));
+  hw.start({});
+  std::vector<double> q;
+  std::int32_t counts = 0;
+  for (int k = 0; k < 300; ++k) {
+    if (k % 4 == 0) fake.set_counts(0, ++counts);  // the joint turns steadily
+    const Observation obs = hw.read();
+    ASSERT_TRUE(obs.link_ok) << "cycle " << k << ": " << hw.fault();
+    q.push_back(obs.joint_position_rad[0]);
+    hw.write(ActiveCommand());
+  }
+  int repeated = 0;
+  for (size_t k = 100; k < q.size(); ++k) repeated += q[k] == q[k - 1];
+  // Held frames would repeat 3 of every 4 readings (150 of 200).
+  EXPECT_LT(repeated, 60) << "angles held between frames";
+  EXPECT_GT(q.back(), q[100]);
+  // And they follow the true angle (1 count per 4 ms) to within the velocity estimate's lag.
+  EXPECT_NEAR(q.back(), counts * 2.0 * std::numbers::pi / 1993.6, 0.01);
+  hw.stop();
 }
 
 TEST(HardwareRobot, ArmedRunNeedsZeroedEncodersThenArmsAndStopsToDamping) {
