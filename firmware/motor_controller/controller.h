@@ -292,10 +292,18 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
 
   int16_t duty[kJoints];
   uint16_t joint_flags = 0;
-  bool invalid = false;
+  uint8_t any_flags = 0;
+  // Loop invariants hoisted (the safety state changes only after the loop) and the masks walked
+  // bit by bit: a variable shift by j costs the AVR a loop per use.
+  const bool enabled = safety_enabled(c.safety);
+  const uint8_t age = c.command_age;
+  uint8_t enc_invert = c.config.encoder_invert_mask;
+  uint8_t mot_invert = c.config.motor_invert_mask;
   for (uint8_t j = 0; j < kJoints; ++j) {
-    c.raw_counts[j] = raw_counts[j];
-    const int32_t counts = signed_counts(c, j, raw_counts[j]) - c.offset_counts[j];
+    const int32_t raw = raw_counts[j];
+    c.raw_counts[j] = raw;
+    const int32_t counts = ((enc_invert & 1u) ? -raw : raw) - c.offset_counts[j];
+    enc_invert = static_cast<uint8_t>(enc_invert >> 1);
     const servo::FixedJointLimits& lim = c.config.fixed_limits[j];
     const int16_t q = servo::fixed_counts_to_angle_e4(counts, lim);
     if (c.estimator_reset[j]) {
@@ -309,27 +317,31 @@ inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], u
     const int16_t qd = servo::fixed_velocity_mradps(c.estimator[j]);
     c.velocity_mradps[j] = qd;
     // Disarmed, the servo still runs in disabled mode: its position-limit flag is reported.
-    const bool enabled = safety_enabled(c.safety);
     static const servo::FixedServoCommand kOff = {servo::kModeDisabled, 0, 0, 0, 0, 0};
     servo::FixedServoCommand cmd = enabled ? c.command[j] : kOff;
-    cmd.q_des_e4 = servo::fixed_extrapolate_q_des(cmd, c.command_age, c.config.fixed_velocity);
+    if (age != 0 && cmd.qd_des_mradps != 0) {
+      cmd.q_des_e4 = servo::fixed_extrapolate_q_des(cmd, age, c.config.fixed_velocity);
+    }
     STRIDE_FW_MARK_BEGIN(kMarkServo);
     const servo::FixedServoOutput out = servo::fixed_servo_update(cmd, q, qd, lim, c.drive);
     STRIDE_FW_MARK_END(kMarkServo);
-    joint_flags = static_cast<uint16_t>(joint_flags | ((out.flags & 0x0Fu) << (4u * j)));
-    if (out.flags & servo::kFlagPositionLimit) status |= protocol::kStatusPositionLimit;
-    if (out.flags & servo::kFlagInvalidInput) invalid = true;
-    const bool invert = (c.config.motor_invert_mask >> j) & 1u;
-    duty[j] = invert ? static_cast<int16_t>(-out.duty_e4) : out.duty_e4;
+    // Joint j's four flag bits end in bits 4j..4j+3 after the four iterations.
+    joint_flags = static_cast<uint16_t>((joint_flags >> 4) |
+                                        (static_cast<uint16_t>(out.flags & 0x0Fu) << 12));
+    any_flags = static_cast<uint8_t>(any_flags | out.flags);
+    duty[j] = (mot_invert & 1u) ? static_cast<int16_t>(-out.duty_e4) : out.duty_e4;
+    mot_invert = static_cast<uint8_t>(mot_invert >> 1);
   }
+  if (any_flags & servo::kFlagPositionLimit) status |= protocol::kStatusPositionLimit;
+  const bool invalid = (any_flags & servo::kFlagInvalidInput) != 0;
   if (invalid) safety_fault(c.safety, kFaultInvalidCommand);
   // Decided after all four joints: a fault in any joint stops all of them in this same cycle.
-  const bool enabled = safety_enabled(c.safety);
-  for (uint8_t j = 0; j < kJoints; ++j) c.bridge[j] = bridge_from_duty_e4(enabled ? duty[j] : 0);
+  const bool drive = safety_enabled(c.safety);
+  for (uint8_t j = 0; j < kJoints; ++j) c.bridge[j] = bridge_from_duty_e4(drive ? duty[j] : 0);
   c.joint_flags = joint_flags;
   c.cycle_status = status;
-  const uint16_t age = static_cast<uint16_t>(c.command_age + periods);
-  c.command_age = static_cast<uint8_t>(age > 255u ? 255u : age);
+  const uint16_t new_age = static_cast<uint16_t>(age + periods);
+  c.command_age = static_cast<uint8_t>(new_age > 255u ? 255u : new_age);
 }
 
 /// Telemetry of the last cycle; extra_status: bits only main.cpp knows (loop overrun, RX

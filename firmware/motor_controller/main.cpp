@@ -151,15 +151,20 @@ void tick_init() {
 // ---- UART0: 1 Mbaud 8N1, U2X, UBRR = F_CPU / (8 * 1e6) - 1 = 1 (exact at 16 MHz)
 // ------------------
 
-fw::ByteRing g_rx;
+// Both UART buffers start on a 256-byte boundary: the hand-written ISRs below then address a slot
+// by loading the index into ZL and the buffer's high byte into ZH, with no 16-bit add.
+fw::ByteRing g_rx __attribute__((aligned(256)));
 volatile uint8_t g_rx_overflow;  // ring full or hardware overrun since last telemetry
-uint8_t g_tx[proto::kMaxFrameBytes];
+uint8_t g_tx[proto::kMaxFrameBytes] __attribute__((aligned(256)));
 volatile uint8_t g_tx_len;  // bytes of the frame in g_tx; 0 = idle
 volatile uint8_t g_tx_pos;
 
 void uart_init() {
-  UBRR0 = static_cast<uint16_t>(F_CPU / 8UL / 1000000UL - 1UL);
+  // U2X before UBRR: the order does not matter to the hardware, but simavr derives its byte time
+  // when UBRR is written and ignores a later U2X (it then paced the line at 22 us per byte, half
+  // the real rate).
   UCSR0A = _BV(U2X0);
+  UBRR0 = static_cast<uint16_t>(F_CPU / 8UL / 1000000UL - 1UL);
   UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
   UCSR0B = _BV(RXCIE0) | _BV(RXEN0) | _BV(TXEN0);
 }
@@ -211,20 +216,122 @@ ISR(TIMER5_COMPA_vect) {
   g_tick = g_tick + 1u;
 }
 
-ISR(USART0_RX_vect) {
-  const uint8_t status = UCSR0A;  // read before UDR0 (reading UDR0 clears the flags)
-  const uint8_t byte = UDR0;
-  if ((status & _BV(DOR0)) || !fw::ring_push(g_rx, byte)) g_rx_overflow = 1;
+// The two UART ISRs run once per byte in each direction (at a 1 kHz link ~100 times per
+// millisecond), so they are written in assembly: avr-gcc's prologue for the C versions saves
+// r0, r1, SREG, RAMPZ and five more registers (69 and 76 CPU cycles per byte, measured); these
+// save SREG and three registers (48 and 44 cycles, tests/simavr). They use no C code, so r1 need
+// not be zero, and ld/st on the ATmega2560's 8 KiB do not involve RAMPZ.
+
+// RX: status before data (reading UDR0 clears the flags). A hardware overrun (DOR0) or a full ring
+// drops the byte and sets g_rx_overflow, exactly as ring_push() failing did (ring_buffer.h: full
+// when head + 1 == tail). The ring's data is 256-aligned, so Z = data + head is (hi8(data), head),
+// and `st Z+` leaves head + 1 (mod 256) in ZL.
+ISR(USART0_RX_vect, ISR_NAKED) {
+  asm volatile(
+      "push r24\n\t"
+      "in r24, __SREG__\n\t"
+      "push r24\n\t"
+      "push r30\n\t"
+      "push r31\n\t"
+      "lds r24, %[ucsra]\n\t"
+      "sbrc r24, %[dor]\n\t"
+      "rjmp 2f\n\t"
+      "lds r30, %[head]\n\t"
+      "lds r24, %[tail]\n\t"
+      "subi r24, 1\n\t"
+      "cp r30, r24\n\t"
+      "breq 2f\n\t"
+      "lds r24, %[udr]\n\t"
+      "ldi r31, hi8(%[data])\n\t"
+      "st Z+, r24\n\t"
+      "sts %[head], r30\n\t"
+      "1:\n\t"
+      "pop r31\n\t"
+      "pop r30\n\t"
+      "pop r24\n\t"
+      "out __SREG__, r24\n\t"
+      "pop r24\n\t"
+      "reti\n\t"
+      "2:\n\t"
+      "lds r24, %[udr]\n\t"
+      "ldi r24, 1\n\t"
+      "sts %[ovf], r24\n\t"
+      "rjmp 1b\n\t"
+      :
+      : [ucsra] "n"(_SFR_MEM_ADDR(UCSR0A)), [udr] "n"(_SFR_MEM_ADDR(UDR0)), [dor] "I"(DOR0),
+        [head] "i"(&g_rx.head), [tail] "i"(&g_rx.tail), [data] "i"(g_rx.data),
+        [ovf] "i"(&g_rx_overflow));
 }
 
-ISR(USART0_UDRE_vect) {
-  const uint8_t pos = g_tx_pos;
-  UDR0 = g_tx[pos];
-  if (pos + 1u >= g_tx_len) {
-    UCSR0B &= static_cast<uint8_t>(~_BV(UDRIE0));
-    g_tx_len = 0;
-  } else {
-    g_tx_pos = static_cast<uint8_t>(pos + 1u);
+// UDRE: sends g_tx[g_tx_pos]; after the frame's last byte (pos + 1 >= len) it masks itself and
+// marks the buffer free (g_tx_len = 0), as the C version did. g_tx is 256-aligned and a frame is
+// at most kMaxFrameBytes, so `ld Z+` leaves pos + 1 in ZL without a carry into ZH that matters.
+ISR(USART0_UDRE_vect, ISR_NAKED) {
+  asm volatile(
+      "push r24\n\t"
+      "in r24, __SREG__\n\t"
+      "push r24\n\t"
+      "push r30\n\t"
+      "push r31\n\t"
+      "lds r30, %[pos]\n\t"
+      "ldi r31, hi8(%[tx])\n\t"
+      "ld r24, Z+\n\t"
+      "sts %[udr], r24\n\t"
+      "lds r24, %[len]\n\t"
+      "cp r30, r24\n\t"
+      "brsh 2f\n\t"
+      "sts %[pos], r30\n\t"
+      "1:\n\t"
+      "pop r31\n\t"
+      "pop r30\n\t"
+      "pop r24\n\t"
+      "out __SREG__, r24\n\t"
+      "pop r24\n\t"
+      "reti\n\t"
+      "2:\n\t"
+      "lds r24, %[ucsrb]\n\t"
+      "andi r24, %[no_udrie]\n\t"
+      "sts %[ucsrb], r24\n\t"
+      "ldi r24, 0\n\t"
+      "sts %[len], r24\n\t"
+      "rjmp 1b\n\t"
+      :
+      : [ucsrb] "n"(_SFR_MEM_ADDR(UCSR0B)), [udr] "n"(_SFR_MEM_ADDR(UDR0)),
+        [no_udrie] "n"(0xFF & ~_BV(UDRIE0)), [pos] "i"(&g_tx_pos), [len] "i"(&g_tx_len),
+        [tx] "i"(g_tx));
+}
+
+// ---- Main-loop helpers --------------------------------------------------------------------------
+
+/// Low byte of the tick count: one load, so atomic without disabling interrupts. A control cycle
+/// is due once it moves kTicksPerCycle past the last cycle's.
+inline uint8_t tick_lo() { return *reinterpret_cast<volatile uint8_t*>(&g_tick); }
+
+/// Spins until a tick or a received byte arrives. Its own function (never inlined) so that the
+/// simavr profile counts the idle time, and with it the CPU load (tests/simavr).
+__attribute__((noinline)) void idle_wait(uint8_t last_tick_lo) {
+  while (tick_lo() == last_tick_lo && fw::ring_size(g_rx) == 0) {
+  }
+}
+
+/// Decodes the bytes in the RX ring in runs of up to kDecodeRun contiguous bytes
+/// (decoder_push_bytes), until the ring is empty, a frame was accepted (returns 1: g_decoder.msg
+/// holds it) or a tick came (checked between runs with one load, so a due cycle waits for at most
+/// one run, or one frame's CRC and parse at its delimiter).
+const uint8_t kDecodeRun = 16;
+__attribute__((noinline)) uint8_t decode_rx(uint8_t last_tick_lo) {
+  for (;;) {
+    const uint8_t tail = g_rx.tail;
+    const uint8_t head = g_rx.head;
+    if (tail == head) return 0;
+    // Contiguous up to the head, or to the end of the storage (the ring wraps there).
+    uint8_t n = head > tail ? static_cast<uint8_t>(head - tail) : static_cast<uint8_t>(0u - tail);
+    if (n > kDecodeRun) n = kDecodeRun;
+    uint8_t used = 0;
+    const uint8_t r = proto::decoder_push_bytes(g_decoder, &g_rx.data[tail], n, used);
+    g_rx.tail = static_cast<uint8_t>(tail + used);  // frees the slots for the ISR
+    if (r == proto::kDecodeAccepted) return 1;
+    if (tick_lo() != last_tick_lo) return 0;
   }
 }
 
@@ -246,6 +353,13 @@ int main() {
 #if STRIDE_FW_BUS_SENSE
   adc_init();
 #endif
+  // The UART ISRs rely on the 256-byte alignment of their buffers (a linker that ignored it would
+  // corrupt every frame): never start the link then; the watchdog keeps resetting, braked.
+  if ((reinterpret_cast<uintptr_t>(g_rx.data) | reinterpret_cast<uintptr_t>(g_tx)) & 0xFFu) {
+    wdt_enable(WDTO_15MS);
+    for (;;) {
+    }
+  }
   fw::controller_init(g_ctl);
   proto::decoder_reset(g_decoder);
   // Last resort against a hung loop or ISR storm: reset after ~15 ms without a completed cycle.
@@ -262,9 +376,10 @@ int main() {
   proto::TelemetryMsg telemetry;
   int32_t counts[fw::kJoints] = {0, 0, 0, 0};
   for (;;) {
-    uint32_t tick;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { tick = g_tick; }
-    if (tick - last_tick < fw::kTicksPerCycle) {
+    // Between ticks. Due work first: the control cycle (a tick came), the telemetry encode, the
+    // received bytes; otherwise wait (idle_wait() is a function of its own so that the profile
+    // shows the idle time: every other cycle is work, ISRs included).
+    if (static_cast<uint8_t>(tick_lo() - static_cast<uint8_t>(last_tick)) < fw::kTicksPerCycle) {
       if (telemetry_pending) {
         STRIDE_FW_MARK_BEGIN(fw::kMarkEncode);
         const uint16_t n = proto::encode_telemetry(telemetry, seq, g_tx, sizeof g_tx);
@@ -274,16 +389,19 @@ int main() {
         STRIDE_FW_MARK_END(fw::kMarkEncode);
         continue;
       }
-      // Between ticks: decode what has arrived, one byte at a time so a tick is noticed promptly.
-      uint8_t byte;
-      if (!fw::ring_pop(g_rx, byte)) continue;
+      if (fw::ring_size(g_rx) == 0) {
+        idle_wait(static_cast<uint8_t>(last_tick));
+        continue;
+      }
       STRIDE_FW_MARK_BEGIN(fw::kMarkDecodeByte);
-      const uint8_t result = proto::decoder_push(g_decoder, byte);
+      const uint8_t accepted = decode_rx(static_cast<uint8_t>(last_tick));
       STRIDE_FW_MARK_END(fw::kMarkDecodeByte);
-      if (result == proto::kDecodeAccepted) {
+      if (accepted) {
         STRIDE_FW_MARK_BEGIN(fw::kMarkHandle);
+        uint32_t tick;
         // Fresh counts (at most 1 ms old) for SetZero, rather than the last cycle's.
         ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+          tick = g_tick;
           for (uint8_t j = 0; j < fw::kJoints; ++j) counts[j] = g_sample[j];
         }
         fw::controller_handle(g_ctl, g_decoder.msg, tick, counts);
@@ -294,7 +412,9 @@ int main() {
 
     // ---- One control cycle ----
     STRIDE_FW_MARK_BEGIN(fw::kMarkCycle);
+    uint32_t tick;
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+      tick = g_tick;
       for (uint8_t j = 0; j < fw::kJoints; ++j) counts[j] = g_sample[j];
     }
     const uint32_t elapsed = tick - last_tick;  // > kTicksPerCycle: the previous cycle overran
@@ -308,8 +428,8 @@ int main() {
     for (uint8_t j = 0; j < fw::kJoints; ++j) apply_bridge(j, g_ctl.bridge[j]);
 
     // Telemetry every kCyclesPerTelemetry cycles, once the previous frame is out (0.53 ms). The
-    // message is filled here (this cycle's values); COBS + CRC (~3 000 CPU cycles) run between
-    // cycles, like decoding, so they never lengthen a control cycle.
+    // message is filled here (this cycle's values); COBS + CRC run between cycles, like
+    // decoding, so they never lengthen a control cycle.
     if (telemetry_phase < fw::kCyclesPerTelemetry) ++telemetry_phase;
     if (telemetry_phase == fw::kCyclesPerTelemetry && g_tx_len == 0 && !telemetry_pending) {
       telemetry_phase = 0;
@@ -326,20 +446,22 @@ int main() {
       STRIDE_FW_MARK_END(fw::kMarkTelemetry);
     }
 
-    // Cycle time: ticks since this cycle's tick plus the tick timer's count (0.5 us units).
-    uint32_t now_tick;
+    // Cycle time: ticks since this cycle's tick plus the tick timer's count (0.5 us units). Only
+    // the tick's low byte is needed (a cycle never lasts 255 ms: the watchdog resets first).
+    uint8_t now_lo;
     uint16_t tcnt;
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
       tcnt = TCNT5;
-      now_tick = g_tick;
+      now_lo = static_cast<uint8_t>(g_tick);
       if (TIFR5 & _BV(OCF5A)) {  // the tick ISR is pending: TCNT5 already wrapped
-        ++now_tick;
+        ++now_lo;
         tcnt = TCNT5;
       }
     }
-    const uint32_t us = (now_tick - tick) * 1000u + tcnt / 2u;
-    loop_time_us = us > 0xFFFFu ? 0xFFFFu : static_cast<uint16_t>(us);
-    if (us >= 1000u * fw::kTicksPerCycle) overrun = 1;
+    const uint8_t ticks = static_cast<uint8_t>(now_lo - static_cast<uint8_t>(tick));
+    // 16-bit arithmetic (an 8 x 16 multiply) up to 64 ticks; beyond, the field saturates.
+    loop_time_us = ticks > 64u ? 0xFFFFu : static_cast<uint16_t>(ticks * 1000u + tcnt / 2u);
+    if (loop_time_us >= 1000u * fw::kTicksPerCycle) overrun = 1;
     STRIDE_FW_MARK_END(fw::kMarkCycle);
     wdt_reset();  // only a completed cycle feeds the hardware watchdog
   }

@@ -4,7 +4,9 @@
 // the flashed firmware and the measured code is the shipped code. Host builds: no-ops.
 #pragma once
 
-#if defined(__AVR__)
+#if defined(STRIDE_FW_MARK_BEGIN)
+// Defined by the includer (tests/simavr/avr_bench measures whole functions with its own ids).
+#elif defined(__AVR__)
 #include <avr/io.h>
 #define STRIDE_FW_MARK_BEGIN(id) (GPIOR0 = (id))
 #define STRIDE_FW_MARK_END(id) (GPIOR0 = (0x80 | (id)))

@@ -1,6 +1,8 @@
 // Streaming frame decoder: one byte at a time, for the AVR main loop (fed from the UART ISR's ring
-// buffer) and for the host's read loop. Constant work per byte (one COBS step and one CRC step),
-// plus one payload parse when a frame completes; no heap, one 120-byte buffer.
+// buffer) and for the host's read loop. Constant work per byte (one COBS step: store the byte),
+// plus, when a frame completes, one CRC pass over it and one payload parse; no heap, one 120-byte
+// buffer. The CRC runs once per frame rather than per byte because a tight loop over the buffer
+// costs the AVR a third of the per-byte bookkeeping it replaces (tests/simavr CycleBench).
 //
 // Every 0x00 ends exactly one decode attempt, so the decoder resynchronises on the first
 // delimiter after any garbage: bytes before it are rejected as one frame (and counted once), the
@@ -69,7 +71,7 @@ struct Decoder {
   uint8_t block_left;         ///< data bytes left in the current COBS block; 0: next is a code
   uint8_t block_code;         ///< code of the current block; 0 before the frame's first code
   uint8_t overflow;           ///< 1 once the frame outgrew buf: drop bytes until the delimiter
-  uint16_t crc;               ///< CRC of buf[0 .. len - 2): lags the CRC field's two bytes
+  uint16_t crc;               ///< CRC of buf[0 .. len - 2) of the last frame long enough to judge
   uint8_t have_seq;           ///< 1 once a frame was accepted (last_seq is meaningful)
   uint16_t last_seq;          ///< seq of the last accepted frame
   Message msg;                ///< the last accepted message (valid once stats.accepted > 0)
@@ -85,15 +87,13 @@ inline uint16_t seq_delta(uint16_t prev, uint16_t seq) { return static_cast<uint
 namespace detail {
 
 inline void decoder_append(Decoder& d, uint8_t byte) {
-  if (d.len >= kMaxRawBytes) {
+  const uint8_t len = d.len;
+  if (len >= kMaxRawBytes) {
     d.overflow = 1;
     return;
   }
-  d.buf[d.len] = byte;
-  ++d.len;
-  // The last two bytes of a frame are its CRC, so the register runs two bytes behind: once a
-  // third byte arrives, the first one is certainly not part of the CRC field.
-  if (d.len >= 3) d.crc = crc16_update(d.len == 3 ? kCrcInit : d.crc, d.buf[d.len - 3]);
+  d.buf[len] = byte;
+  d.len = static_cast<uint8_t>(len + 1u);
 }
 
 /// Judges the completed frame in d.buf; on success parses it into d.msg.
@@ -101,6 +101,8 @@ inline DecodeResult decoder_finish(Decoder& d) {
   if (d.overflow) return kRejectTooLong;
   if (d.block_left != 0) return kRejectCobs;
   if (d.len < kHeaderBytes + kCrcBytes) return kRejectTooShort;
+  // The last two bytes are the CRC field; the CRC covers everything before them.
+  d.crc = crc16(d.buf, static_cast<uint16_t>(d.len - kCrcBytes));
   const uint16_t crc_rx = static_cast<uint16_t>(d.buf[d.len - 2] | (d.buf[d.len - 1] << 8));
   if (crc_rx != d.crc) return kRejectCrc;
   if (d.buf[0] != kProtocolVersion) return kRejectVersion;
@@ -191,14 +193,19 @@ inline void count(DecoderStats& s, DecodeResult r) {
 
 }  // namespace detail
 
-/// Feeds one received byte. Returns kDecodeAccepted when it completed a valid frame (then d.msg
-/// holds the message until the next accepted frame), a kReject* reason when it completed an
-/// invalid one (d.msg keeps the previous good message), else kDecodePending / kDecodeEmpty.
-inline DecodeResult decoder_push(Decoder& d, uint8_t byte) {
+namespace detail {
+
+/// decoder_push() for every byte: the delimiter, code bytes, overflow. Out of line so that the
+/// inline fast path below stays small where a firmware's receive loop calls it.
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+inline DecodeResult
+decoder_push_any(Decoder& d, uint8_t byte) {
   if (byte == 0x00) {
     const bool empty = d.block_code == 0 && !d.overflow;
-    const DecodeResult r = empty ? kDecodeEmpty : detail::decoder_finish(d);
-    detail::count(d.stats, r);
+    const DecodeResult r = empty ? kDecodeEmpty : decoder_finish(d);
+    count(d.stats, r);
     d.len = 0;
     d.block_left = 0;
     d.block_code = 0;
@@ -209,14 +216,99 @@ inline DecodeResult decoder_push(Decoder& d, uint8_t byte) {
   if (d.block_left == 0) {
     // A code byte. The previous block (if any, and shorter than 254 bytes) ended in a 0x00 that
     // COBS removed; the frame's last block does not, which is why the zero is added only now.
-    if (d.block_code != 0 && d.block_code != 0xFF) detail::decoder_append(d, 0x00);
+    if (d.block_code != 0 && d.block_code != 0xFF) decoder_append(d, 0x00);
     d.block_code = byte;
     d.block_left = static_cast<uint8_t>(byte - 1);
   } else {
-    detail::decoder_append(d, byte);
+    decoder_append(d, byte);
     --d.block_left;
   }
   return kDecodePending;
+}
+
+}  // namespace detail
+
+/// Feeds one received byte. Returns kDecodeAccepted when it completed a valid frame (then d.msg
+/// holds the message until the next accepted frame), a kReject* reason when it completed an
+/// invalid one (d.msg keeps the previous good message), else kDecodePending / kDecodeEmpty.
+inline DecodeResult decoder_push(Decoder& d, uint8_t byte) {
+  // The common cases inline, doing exactly what decoder_push_any would: a data byte (store it,
+  // count down the block) or a code byte (the implied 0x00 of the previous block, a new block),
+  // with room in buf. The delimiter, overflow and a full buf go out of line.
+  if (byte != 0x00 && !d.overflow) {
+    const uint8_t len = d.len;
+    const uint8_t left = d.block_left;
+    if (left != 0) {
+      if (len < kMaxRawBytes) {
+        d.buf[len] = byte;
+        d.len = static_cast<uint8_t>(len + 1u);
+        d.block_left = static_cast<uint8_t>(left - 1u);
+        return kDecodePending;
+      }
+    } else {
+      const uint8_t code = d.block_code;
+      if (code == 0 || code == 0xFF) {
+        d.block_code = byte;
+        d.block_left = static_cast<uint8_t>(byte - 1u);
+        return kDecodePending;
+      }
+      if (len < kMaxRawBytes) {
+        d.buf[len] = 0x00;
+        d.len = static_cast<uint8_t>(len + 1u);
+        d.block_code = byte;
+        d.block_left = static_cast<uint8_t>(byte - 1u);
+        return kDecodePending;
+      }
+    }
+  }
+  return detail::decoder_push_any(d, byte);
+}
+
+/// Feeds up to n bytes from p, stopping right after the first 0x00 (whatever it completed:
+/// accepted, rejected, or an empty delimiter); used = bytes consumed. Returns what that
+/// delimiter's decoder_push() returned, or kDecodePending if all n bytes were consumed without
+/// one. Exactly the state, counters and results of decoder_push() on the same bytes (tests/protocol
+/// compares both on random streams); it keeps the frame's position, block and code in locals,
+/// which on the AVR saves two thirds of the per-byte cost (tests/simavr CycleBench).
+inline DecodeResult decoder_push_bytes(Decoder& d, const uint8_t* p, uint8_t n, uint8_t& used) {
+  uint8_t i = 0;
+  DecodeResult r = kDecodePending;
+  while (i < n) {
+    if (!d.overflow) {
+      uint8_t len = d.len;
+      uint8_t left = d.block_left;
+      uint8_t code = d.block_code;
+      while (i < n) {
+        const uint8_t b = p[i];
+        if (b == 0x00) break;
+        if (left != 0) {  // a data byte
+          if (len >= kMaxRawBytes) break;
+          d.buf[len] = b;
+          ++len;
+          --left;
+        } else {  // a code byte, after the implied 0x00 of the previous block
+          if (code != 0 && code != 0xFF) {
+            if (len >= kMaxRawBytes) break;
+            d.buf[len] = 0x00;
+            ++len;
+          }
+          code = b;
+          left = static_cast<uint8_t>(b - 1u);
+        }
+        ++i;
+      }
+      d.len = len;
+      d.block_left = left;
+      d.block_code = code;
+      if (i == n) break;
+    }
+    // A delimiter, a byte that overflows buf, or a byte of an overflowed frame.
+    r = detail::decoder_push_any(d, p[i]);
+    ++i;
+    if (p[i - 1] == 0x00) break;
+  }
+  used = i;
+  return r;
 }
 
 }  // namespace protocol

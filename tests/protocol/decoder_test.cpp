@@ -412,3 +412,82 @@ TEST(Decoder, PropellerMessagesRoundTrip) {
 
 }  // namespace
 }  // namespace stride::protocol
+
+namespace stride::protocol {
+namespace {
+
+bool same_stats(const DecoderStats& a, const DecoderStats& b) {
+  return a.accepted == b.accepted && a.too_long == b.too_long && a.bad_cobs == b.bad_cobs &&
+         a.too_short == b.too_short && a.bad_crc == b.bad_crc && a.bad_version == b.bad_version &&
+         a.bad_type == b.bad_type && a.bad_length == b.bad_length && a.bad_value == b.bad_value &&
+         a.seq_lost == b.seq_lost && a.seq_jumps == b.seq_jumps;
+}
+
+// decoder_push_bytes (the firmware's bulk path) against decoder_push byte by byte: the same
+// results at every delimiter, the same counters, message and frame state, on streams of valid
+// frames, truncations, bit flips, runs of random garbage and over-long frames, cut into random
+// chunks.
+TEST(Decoder, BulkPushMatchesBytewisePush) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> byte(0, 255);
+  const auto samples = test::all_samples();
+  for (int trial = 0; trial < 300; ++trial) {
+    Bytes stream;
+    for (int k = 0; k < 12; ++k) {
+      Bytes f = frame_of(samples[static_cast<std::size_t>(byte(rng)) % samples.size()]);
+      switch (byte(rng) % 6) {
+        case 0:  // truncated
+          f.resize(1 + static_cast<std::size_t>(byte(rng)) % (f.size() - 1));
+          f.push_back(0x00);
+          break;
+        case 1:  // one flipped bit (may create or remove a 0x00)
+          f[static_cast<std::size_t>(byte(rng)) % f.size()] ^=
+              static_cast<std::uint8_t>(1u << (byte(rng) % 8));
+          break;
+        case 2: {  // random garbage, sometimes longer than any frame
+          const int n = byte(rng) % 2 ? byte(rng) % 16 : 130 + byte(rng) % 200;
+          for (int i = 0; i < n; ++i) stream.push_back(static_cast<std::uint8_t>(byte(rng)));
+          break;
+        }
+        default:
+          break;
+      }
+      stream.insert(stream.end(), f.begin(), f.end());
+    }
+    Decoder a{}, b{};
+    std::vector<int> ra, rb;
+    for (std::uint8_t x : stream) {
+      const DecodeResult r = decoder_push(a, x);
+      if (x == 0x00) ra.push_back(r);
+    }
+    std::size_t pos = 0;
+    while (pos < stream.size()) {
+      const std::size_t left = stream.size() - pos;
+      const auto n = static_cast<std::uint8_t>(std::min<std::size_t>(
+          left, 1 + static_cast<std::size_t>(byte(rng)) % 255));  // chunks of 1 .. 255 bytes
+      std::uint8_t used = 0;
+      const DecodeResult r = decoder_push_bytes(b, stream.data() + pos, n, used);
+      ASSERT_GE(used, 1u);
+      ASSERT_LE(used, n);
+      if (stream[pos + used - 1] == 0x00) {
+        rb.push_back(r);
+      } else {
+        ASSERT_EQ(used, n) << "stopped before a delimiter";
+        ASSERT_EQ(r, kDecodePending);
+      }
+      pos += used;
+    }
+    ASSERT_EQ(ra, rb) << "trial " << trial;
+    ASSERT_TRUE(same_stats(a.stats, b.stats)) << "trial " << trial;
+    ASSERT_EQ(a.len, b.len);
+    ASSERT_EQ(a.block_left, b.block_left);
+    ASSERT_EQ(a.block_code, b.block_code);
+    ASSERT_EQ(a.overflow, b.overflow);
+    ASSERT_EQ(a.crc, b.crc);
+    ASSERT_TRUE(std::equal(a.buf, a.buf + a.len, b.buf));
+    if (a.stats.accepted > 0) ASSERT_TRUE(same_message(a.msg, b.msg));
+  }
+}
+
+}  // namespace
+}  // namespace stride::protocol

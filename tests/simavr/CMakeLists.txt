@@ -30,11 +30,13 @@ foreach(fw motor_controller disturbance)
 endforeach()
 
 # Micro-benchmark ELF: the hot functions between markers (CycleBench test).
-file(GLOB _bench_headers ${STRIDE_SRC}/control/servo/*.h ${STRIDE_SRC}/protocol/*.h)
+file(GLOB _bench_headers ${STRIDE_SRC}/control/servo/*.h ${STRIDE_SRC}/protocol/*.h
+     ${CMAKE_SOURCE_DIR}/firmware/motor_controller/*.h)
 set(_bench_elf ${CMAKE_CURRENT_BINARY_DIR}/cycle_bench.elf)
 add_custom_command(OUTPUT ${_bench_elf}
   COMMAND ${STRIDE_AVR_GXX} -mmcu=atmega2560 -std=gnu++11 -O2 -DF_CPU=16000000UL
           -fno-exceptions -fno-rtti -Wall -Wextra -Wdouble-promotion -Werror -I${STRIDE_SRC}
+          -I${CMAKE_SOURCE_DIR}/firmware/motor_controller
           ${CMAKE_CURRENT_SOURCE_DIR}/avr_bench/cycle_bench.cpp -o ${_bench_elf} -lm
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avr_bench/cycle_bench.cpp ${_bench_headers}
   COMMENT "cycle_bench.elf (avr-g++)")

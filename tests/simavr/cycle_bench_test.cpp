@@ -13,7 +13,7 @@ TEST(CycleBench, HotFunctionsOnTheMega) {
   stride::simavr::SimBoardOptions o;
   o.elf_path = STRIDE_CYCLE_BENCH_ELF;
   stride::simavr::SimBoard board(o);
-  for (int i = 0; i < 200 && board.marker(16).count == 0; ++i) ASSERT_TRUE(board.run_ms(1));
+  for (int i = 0; i < 200 && board.marker(21).count == 0; ++i) ASSERT_TRUE(board.run_ms(1));
   const char* names[] = {nullptr,
                          "CRC-16, 51 bytes, table in flash",
                          "CRC-16, 51 bytes, shift/xor",
@@ -30,12 +30,21 @@ TEST(CycleBench, HotFunctionsOnTheMega) {
                          "int16*int16 -> int32",
                          "fixed_servo_update, active",
                          "fixed_velocity_update, W=10, steady",
-                         "fixed_counts_to_angle_e4"};
-  for (uint8_t id = 1; id <= 16; ++id) {
+                         "fixed_counts_to_angle_e4",
+                         "decode one JointCommand (50 bytes)",
+                         "controller_handle(JointCommand)",
+                         "controller_cycle, 4 joints, active",
+                         "controller_telemetry (fill)",
+                         "encode_telemetry (53 bytes)"};
+  for (uint8_t id = 1; id <= 21; ++id) {
     const auto& m = board.marker(id);
     ASSERT_EQ(m.count, 1u) << names[id];
     std::printf("  %-36s %6llu cycles\n", names[id], static_cast<unsigned long long>(m.min_cycles));
   }
+  // The firmware's own markers inside controller_cycle (their ids + 40 in this ELF), per joint.
+  std::printf(
+      "  inside controller_cycle: estimator %.0f, fixed_servo_update %.0f cycles per joint\n",
+      board.marker(46).mean(), board.marker(47).mean());
   std::printf("  CRC per byte: table %.1f, shift/xor %.1f cycles\n",
               board.marker(1).min_cycles / 51.0, board.marker(2).min_cycles / 51.0);
   EXPECT_LT(board.marker(1).min_cycles * 3, board.marker(2).min_cycles * 2);  // table >= 1.5x

@@ -112,7 +112,7 @@ void stream_commands(Host& h, double ms, const int16_t tau_ff_mNm[4]) {
 }
 
 const char* const kMarkerNames[] = {nullptr,          "control cycle", "4 x (estimator + servo)",
-                                    "telemetry fill", "decode byte",   "handle frame",
+                                    "telemetry fill", "decode run",    "handle frame",
                                     "estimator",      "servo_update",  "telemetry encode"};
 
 TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
@@ -132,12 +132,13 @@ TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
   for (const auto& e : prof) total += e.cycles;
   std::printf("where the CPU time goes (flat profile, 200 ms armed at %d Hz):\n",
               STRIDE_FW_CONTROL_HZ);
-  for (size_t i = 0; i < prof.size() && i < 12; ++i) {
+  for (size_t i = 0; i < prof.size() && i < 25; ++i) {
     std::printf("  %5.1f %%  %s\n", 100.0 * prof[i].cycles / total, prof[i].function.c_str());
   }
-  uint64_t soft_float = 0, isr = 0;
+  uint64_t soft_float = 0, isr = 0, idle = 0;
   for (const auto& e : prof) {
     const std::string& f = e.function;
+    if (f.find("idle_wait") != std::string::npos) idle += e.cycles;
     if (f.rfind("__vector_", 0) == 0) {
       isr += e.cycles;
     } else if (f.rfind("__fp_", 0) == 0 || f.find("sf") != std::string::npos) {
@@ -178,14 +179,23 @@ TEST(MotorControllerSim, CycleBudgetFitsTheControlPeriod) {
   // inside the markers.
   const auto& cycle = board.marker(1);
   const int cycles_per_link = STRIDE_FW_CONTROL_HZ / STRIDE_FW_LINK_HZ;
-  const double per_link = cycle.mean() * cycles_per_link + 50.0 * board.marker(4).mean() +
-                          board.marker(5).mean() + board.marker(8).mean();
+  const double link_periods = 0.2 * STRIDE_FW_LINK_HZ;
+  const double per_link =
+      cycle.mean() * cycles_per_link +
+      static_cast<double>(board.marker(4).sum_cycles + board.marker(5).sum_cycles +
+                          board.marker(8).sum_cycles) /
+          link_periods;
   const double link_budget = static_cast<double>(budget) * cycles_per_link;
   std::printf(
-      "  link period (%d Hz): %d cycles + one command decoded and handled: %.0f of %.0f cycles "
-      "(%.0f %%)\n",
+      "  link period (%d Hz): %d cycles + one command decoded and handled + one telemetry "
+      "encoded: %.0f of %.0f cycles (%.0f %%)\n",
       STRIDE_FW_LINK_HZ, cycles_per_link, per_link, link_budget, 100.0 * per_link / link_budget);
+  // The whole CPU load: everything but the idle loop (ISRs between the markers included).
+  const double load = 1.0 - static_cast<double>(idle) / static_cast<double>(total);
+  std::printf("  CPU load (profile: all but idle_wait, every ISR included): %.1f %%\n",
+              100.0 * load);
   EXPECT_LT(per_link, link_budget);
+  EXPECT_LT(load, 1.0);
   EXPECT_EQ(overruns, 0);
   EXPECT_LT(cycle.max_cycles, budget);
   EXPECT_LT(max_loop_us, 1000000 / STRIDE_FW_CONTROL_HZ);

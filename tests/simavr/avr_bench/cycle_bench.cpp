@@ -9,6 +9,10 @@
 #include "control/servo/joint_servo.h"
 #include "control/servo/velocity_estimator.h"
 #include "protocol/protocol.h"
+// The firmware's own markers stay silent here: the bench brackets whole functions with its ids.
+#define STRIDE_FW_MARK_BEGIN(id) (GPIOR0 = 40 + (id))
+#define STRIDE_FW_MARK_END(id) (GPIOR0 = 0x80 | (40 + (id)))
+#include "controller.h"
 
 namespace servo = stride::servo;
 namespace proto = stride::protocol;
@@ -20,6 +24,20 @@ volatile uint16_t g_sink16;
 
 #define MARK_BEGIN(id) (GPIOR0 = (id))
 #define MARK_END(id) (GPIOR0 = 0x80 | (id))
+
+// Byte loops in functions of their own, as the firmware's receive loop: inside the large main()
+// they would measure main's register spills instead.
+// As the firmware's decode_rx(): runs of up to 16 bytes through decoder_push_bytes.
+__attribute__((noinline)) uint8_t decode_bytes(proto::Decoder& d, const uint8_t* p, uint8_t n) {
+  uint8_t r = 0;
+  while (n > 0) {
+    uint8_t used = 0;
+    r = proto::decoder_push_bytes(d, p, n > 16 ? 16 : n, used);
+    p += used;
+    n = static_cast<uint8_t>(n - used);
+  }
+  return r;
+}
 
 int main() {
   for (uint8_t i = 0; i < 64; ++i) g_bytes[i] = static_cast<uint8_t>(i * 37u + 11u);
@@ -135,6 +153,69 @@ int main() {
   MARK_BEGIN(16);
   g_sink16 = static_cast<uint16_t>(servo::fixed_counts_to_angle_e4(fc, flim));
   MARK_END(16);
+
+  // 17..21: the firmware's link and cycle work, exact (controller.h, the decoder, the encoder):
+  // one JointCommand frame decoded byte by byte, handled, one armed 4-joint control cycle, the
+  // telemetry fill and its encode.
+  namespace fw = stride::firmware;
+  static fw::Controller ctl;
+  fw::controller_init(ctl);
+  static proto::Message cfg;
+  cfg.type = proto::kMsgConfig;
+  cfg.body.config.watchdog_timeout_ms = 50;
+  cfg.body.config.velocity_window_samples = 10;
+  cfg.body.config.velocity_cutoff_hz = 100.0f;
+  cfg.body.config.encoder_counts_per_rev = 1993.6f;
+  cfg.body.config.motor = {1.3043f, 0.99772f / 71.2f, 1.3271f / 71.2f, 71.2f, 12.0f};
+  for (uint8_t j = 0; j < 4; ++j) cfg.body.config.joint[j] = {-1.7f, 2.2f, 5.0f, 1.0f, 0.2f};
+  int32_t counts[4] = {0, 0, 0, 0};
+  fw::controller_handle(ctl, cfg, 0, counts);
+  proto::Message zero = {};
+  zero.type = proto::kMsgSetZero;
+  zero.body.set_zero.joint_mask = 0x0F;
+  fw::controller_handle(ctl, zero, 0, counts);
+  proto::Message arm = {};
+  arm.type = proto::kMsgArm;
+  fw::controller_handle(ctl, arm, 0, counts);
+  static proto::Message jc;
+  jc.type = proto::kMsgJointCommand;
+  jc.seq = 7;
+  jc.body.joint_command.mode = proto::kCommandActive;
+  for (uint8_t j = 0; j < 4; ++j) {
+    jc.body.joint_command.joint[j] = {static_cast<int16_t>(100 * j + g_bytes[13]), 50, 2000, 100,
+                                      static_cast<int16_t>(300 - 200 * j)};
+  }
+  static uint8_t frame[proto::kMaxFrameBytes];
+  const uint16_t flen = proto::encode_message(jc, frame, sizeof frame);
+  static proto::Decoder dec;
+  proto::decoder_reset(dec);
+  uint8_t result = 0;
+  for (uint8_t k = 0; k < 30; ++k) {  // warm-up cycles (estimator history), then one command
+    for (uint8_t j = 0; j < 4; ++j) counts[j] += static_cast<int32_t>(j + 1);
+    fw::controller_handle(ctl, jc, k + 1u, counts);  // a command per cycle, as at a 1 kHz link
+    fw::controller_cycle(ctl, counts, k + 1u, 1, proto::nan_f());
+  }
+  MARK_BEGIN(17);
+  result = decode_bytes(dec, frame, static_cast<uint8_t>(flen));
+  MARK_END(17);
+
+  g_sink16 = result;
+  MARK_BEGIN(18);
+  fw::controller_handle(ctl, dec.msg, 31, counts);
+  MARK_END(18);
+  for (uint8_t j = 0; j < 4; ++j) counts[j] += static_cast<int32_t>(j + 1);
+  MARK_BEGIN(19);
+  fw::controller_cycle(ctl, counts, 32, 1, proto::nan_f());
+  MARK_END(19);
+  static proto::TelemetryMsg tm;
+  MARK_BEGIN(20);
+  fw::controller_telemetry(ctl, 400, 0, 0, tm);
+  MARK_END(20);
+  static uint8_t tx[proto::kMaxFrameBytes];
+  MARK_BEGIN(21);
+  g_sink16 = proto::encode_telemetry(tm, 9, tx, sizeof tx);
+  MARK_END(21);
+  g_sink16 = static_cast<uint16_t>(ctl.bridge[0].high_clocks + ctl.safety.fault);
   GPIOR0 = 0x7F;  // done
   for (;;) {
   }
