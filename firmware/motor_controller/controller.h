@@ -269,8 +269,10 @@ inline void controller_handle(Controller& c, const protocol::Message& msg, uint3
 /// One control cycle at tick now_ms: raw encoder counts sampled periods control periods after the
 /// previous cycle's (1 unless a cycle overran), bus voltage (NaN if not measured). Leaves the
 /// bridge commands in c.bridge.
-inline void controller_cycle(Controller& c, const int32_t raw_counts[kJoints], uint32_t now_ms,
-                             uint8_t periods, float bus_voltage_V) {
+__attribute__((noinline)) inline void controller_cycle(Controller& c,
+                                                       const int32_t raw_counts[kJoints],
+                                                       uint32_t now_ms, uint8_t periods,
+                                                       float bus_voltage_V) {
   c.bus_voltage_V = bus_voltage_V;
   uint16_t status = 0;
   float bus = kNominalBusVoltageV;

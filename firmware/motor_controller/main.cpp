@@ -17,7 +17,11 @@
 #include <stdint.h>
 #include <util/atomic.h>
 
+// clang-format off
+// First: it supplies the decoder's CRC (STRIDE_PROTOCOL_CRC16_BLOCK) before protocol/decoder.h.
+#include "crc16_avr.h"
 #include "controller.h"
+// clang-format on
 #include "quadrature.h"
 #include "ring_buffer.h"
 
@@ -195,6 +199,8 @@ fw::Controller g_ctl;
 
 }  // namespace
 
+uint8_t stride::firmware::g_crc16_split[512] __attribute__((aligned(256)));
+
 // ---- ISRs (kept short: at 1 Mbaud a byte arrives every 10 us, 160 CPU cycles) -------------------
 
 ISR(INT4_vect) { fw::quadrature_update(g_enc[0], enc0_state()); }
@@ -307,10 +313,20 @@ ISR(USART0_UDRE_vect, ISR_NAKED) {
 /// is due once it moves kTicksPerCycle past the last cycle's.
 inline uint8_t tick_lo() { return *reinterpret_cast<volatile uint8_t*>(&g_tick); }
 
-/// Spins until a tick or a received byte arrives. Its own function (never inlined) so that the
-/// simavr profile counts the idle time, and with it the CPU load (tests/simavr).
+const uint8_t kDecodeRun = 16;
+
+/// True once the RX ring holds a run worth decoding: kDecodeRun bytes, or a frame's end (its last
+/// byte a 0x00). Decoding byte by byte as they trickle in costs several times more per byte.
+inline bool rx_ready() {
+  const uint8_t head = g_rx.head;
+  const uint8_t n = static_cast<uint8_t>(head - g_rx.tail);
+  return n >= kDecodeRun || (n != 0 && g_rx.data[static_cast<uint8_t>(head - 1u)] == 0x00);
+}
+
+/// Spins until a tick or a run of received bytes arrives. Its own function (never inlined) so
+/// that the simavr profile counts the idle time, and with it the CPU load (tests/simavr).
 __attribute__((noinline)) void idle_wait(uint8_t last_tick_lo) {
-  while (tick_lo() == last_tick_lo && fw::ring_size(g_rx) == 0) {
+  while (tick_lo() == last_tick_lo && !rx_ready()) {
   }
 }
 
@@ -318,7 +334,6 @@ __attribute__((noinline)) void idle_wait(uint8_t last_tick_lo) {
 /// (decoder_push_bytes), until the ring is empty, a frame was accepted (returns 1: g_decoder.msg
 /// holds it) or a tick came (checked between runs with one load, so a due cycle waits for at most
 /// one run, or one frame's CRC and parse at its delimiter).
-const uint8_t kDecodeRun = 16;
 __attribute__((noinline)) uint8_t decode_rx(uint8_t last_tick_lo) {
   for (;;) {
     const uint8_t tail = g_rx.tail;
@@ -353,13 +368,17 @@ int main() {
 #if STRIDE_FW_BUS_SENSE
   adc_init();
 #endif
-  // The UART ISRs rely on the 256-byte alignment of their buffers (a linker that ignored it would
-  // corrupt every frame): never start the link then; the watchdog keeps resetting, braked.
-  if ((reinterpret_cast<uintptr_t>(g_rx.data) | reinterpret_cast<uintptr_t>(g_tx)) & 0xFFu) {
+  // The UART ISRs and crc16_fast rely on the 256-byte alignment of their buffers (a linker that
+  // ignored it would corrupt every frame): never start the link then; the watchdog keeps resetting,
+  // braked.
+  if ((reinterpret_cast<uintptr_t>(g_rx.data) | reinterpret_cast<uintptr_t>(g_tx) |
+       reinterpret_cast<uintptr_t>(fw::g_crc16_split)) &
+      0xFFu) {
     wdt_enable(WDTO_15MS);
     for (;;) {
     }
   }
+  fw::crc16_fast_init();
   fw::controller_init(g_ctl);
   proto::decoder_reset(g_decoder);
   // Last resort against a hung loop or ISR storm: reset after ~15 ms without a completed cycle.
@@ -382,14 +401,14 @@ int main() {
     if (static_cast<uint8_t>(tick_lo() - static_cast<uint8_t>(last_tick)) < fw::kTicksPerCycle) {
       if (telemetry_pending) {
         STRIDE_FW_MARK_BEGIN(fw::kMarkEncode);
-        const uint16_t n = proto::encode_telemetry(telemetry, seq, g_tx, sizeof g_tx);
+        const uint16_t n = fw::encode_telemetry_fast(telemetry, seq, g_tx);
         ++seq;
         uart_start_tx(static_cast<uint8_t>(n));
         telemetry_pending = 0;
         STRIDE_FW_MARK_END(fw::kMarkEncode);
         continue;
       }
-      if (fw::ring_size(g_rx) == 0) {
+      if (!rx_ready()) {
         idle_wait(static_cast<uint8_t>(last_tick));
         continue;
       }

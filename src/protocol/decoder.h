@@ -22,6 +22,13 @@
 #include "protocol/crc16.h"
 #include "protocol/messages.h"
 
+// A platform may supply its own CRC over a buffer, with crc16()'s result, by defining this before
+// the first include (the motor-controller firmware's AVR assembly loop, firmware/motor_controller/
+// crc16_avr.h).
+#ifndef STRIDE_PROTOCOL_CRC16_BLOCK
+#define STRIDE_PROTOCOL_CRC16_BLOCK(data, len) ::stride::protocol::crc16(data, len)
+#endif
+
 namespace stride {
 namespace protocol {
 
@@ -102,7 +109,7 @@ inline DecodeResult decoder_finish(Decoder& d) {
   if (d.block_left != 0) return kRejectCobs;
   if (d.len < kHeaderBytes + kCrcBytes) return kRejectTooShort;
   // The last two bytes are the CRC field; the CRC covers everything before them.
-  d.crc = crc16(d.buf, static_cast<uint16_t>(d.len - kCrcBytes));
+  d.crc = STRIDE_PROTOCOL_CRC16_BLOCK(d.buf, static_cast<uint16_t>(d.len - kCrcBytes));
   const uint16_t crc_rx = static_cast<uint16_t>(d.buf[d.len - 2] | (d.buf[d.len - 1] << 8));
   if (crc_rx != d.crc) return kRejectCrc;
   if (d.buf[0] != kProtocolVersion) return kRejectVersion;

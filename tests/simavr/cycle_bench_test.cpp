@@ -13,7 +13,7 @@ TEST(CycleBench, HotFunctionsOnTheMega) {
   stride::simavr::SimBoardOptions o;
   o.elf_path = STRIDE_CYCLE_BENCH_ELF;
   stride::simavr::SimBoard board(o);
-  for (int i = 0; i < 200 && board.marker(21).count == 0; ++i) ASSERT_TRUE(board.run_ms(1));
+  for (int i = 0; i < 200 && board.marker(23).count == 0; ++i) ASSERT_TRUE(board.run_ms(1));
   const char* names[] = {nullptr,
                          "CRC-16, 51 bytes, table in flash",
                          "CRC-16, 51 bytes, shift/xor",
@@ -35,8 +35,10 @@ TEST(CycleBench, HotFunctionsOnTheMega) {
                          "controller_handle(JointCommand)",
                          "controller_cycle, 4 joints, active",
                          "controller_telemetry (fill)",
-                         "encode_telemetry (53 bytes)"};
-  for (uint8_t id = 1; id <= 21; ++id) {
+                         "encode_telemetry (53 bytes)",
+                         "encode_telemetry_fast (firmware)",
+                         "crc16_fast, 51 bytes (firmware)"};
+  for (uint8_t id = 1; id <= 23; ++id) {
     const auto& m = board.marker(id);
     ASSERT_EQ(m.count, 1u) << names[id];
     std::printf("  %-36s %6llu cycles\n", names[id], static_cast<unsigned long long>(m.min_cycles));
@@ -49,6 +51,10 @@ TEST(CycleBench, HotFunctionsOnTheMega) {
               board.marker(1).min_cycles / 51.0, board.marker(2).min_cycles / 51.0);
   EXPECT_LT(board.marker(1).min_cycles * 3, board.marker(2).min_cycles * 2);  // table >= 1.5x
   EXPECT_LT(board.marker(3).min_cycles, board.marker(4).min_cycles);          // derived once pays
+  // The firmware's CRC and telemetry encoder give the protocol's bytes, and are faster.
+  EXPECT_EQ(board.marker(24).count, 1u) << "crc16_fast / encode_telemetry_fast differ";
+  EXPECT_LT(board.marker(23).min_cycles, board.marker(1).min_cycles);
+  EXPECT_LT(board.marker(22).min_cycles, board.marker(21).min_cycles);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "control/servo/fixed_servo.h"
 #include "control/servo/joint_servo.h"
 #include "control/servo/velocity_estimator.h"
+#include "crc16_avr.h"  // before protocol.h: the decoder takes its CRC (as the firmware does)
 #include "protocol/protocol.h"
 // The firmware's own markers stay silent here: the bench brackets whole functions with its ids.
 #define STRIDE_FW_MARK_BEGIN(id) (GPIOR0 = 40 + (id))
@@ -38,6 +39,8 @@ __attribute__((noinline)) uint8_t decode_bytes(proto::Decoder& d, const uint8_t*
   }
   return r;
 }
+
+uint8_t stride::firmware::g_crc16_split[512] __attribute__((aligned(256)));
 
 int main() {
   for (uint8_t i = 0; i < 64; ++i) g_bytes[i] = static_cast<uint8_t>(i * 37u + 11u);
@@ -159,6 +162,7 @@ int main() {
   // telemetry fill and its encode.
   namespace fw = stride::firmware;
   static fw::Controller ctl;
+  fw::crc16_fast_init();  // as main.cpp: before any frame is decoded
   fw::controller_init(ctl);
   static proto::Message cfg;
   cfg.type = proto::kMsgConfig;
@@ -213,8 +217,25 @@ int main() {
   MARK_END(20);
   static uint8_t tx[proto::kMaxFrameBytes];
   MARK_BEGIN(21);
-  g_sink16 = proto::encode_telemetry(tm, 9, tx, sizeof tx);
+  const uint16_t tlen = proto::encode_telemetry(tm, 9, tx, sizeof tx);
   MARK_END(21);
+  // 22: the firmware's encoder (crc16_avr.h), 23: its CRC alone over the same 51 bytes as id 1;
+  // 24 marks that both equal the protocol's (the frame byte for byte, the CRC value) and that the
+  // command decoded through the firmware's CRC (id 17) was accepted.
+  static uint8_t tx2[proto::kMaxFrameBytes];
+  MARK_BEGIN(22);
+  const uint16_t tlen2 = fw::encode_telemetry_fast(tm, 9, tx2);
+  MARK_END(22);
+  uint16_t fcrc;
+  MARK_BEGIN(23);
+  fcrc = fw::crc16_fast(buf, 51);
+  MARK_END(23);
+  bool same = tlen == tlen2 && fcrc == proto::crc16(buf, 51) && result == proto::kDecodeAccepted;
+  for (uint16_t i = 0; i < tlen; ++i) same = same && tx[i] == tx2[i];
+  if (same) {
+    MARK_BEGIN(24);
+    MARK_END(24);
+  }
   g_sink16 = static_cast<uint16_t>(ctl.bridge[0].high_clocks + ctl.safety.fault);
   GPIOR0 = 0x7F;  // done
   for (;;) {
