@@ -22,7 +22,7 @@ enum Marker {
   kMarkCycle = 1,       ///< one control cycle: tick seen -> telemetry queued
   kMarkServoAll = 2,    ///< controller_cycle(): 4 x (estimator + servo_update)
   kMarkTelemetry = 3,   ///< telemetry fill (in the cycle)
-  kMarkDecodeByte = 4,  ///< ring pop + decoder_push of one byte
+  kMarkDecodeByte = 4,  ///< one decode run: up to the ring's end, an accepted frame or a tick
   kMarkHandle = 5,      ///< controller_handle() of one accepted frame
   kMarkEstimator = 6,   ///< one joint's velocity estimator
   kMarkServo = 7,       ///< one joint's servo_update

@@ -32,7 +32,7 @@ const Pin kIna[4] = {{'A', 6}, {'C', 6}, {'C', 4}, {'C', 3}};
 const Pin kInb[4] = {{'A', 7}, {'C', 7}, {'C', 5}, {'C', 2}};
 // Marker ids written to GPIOR0 by the firmware (firmware/motor_controller/markers.h).
 const char* const kMarkerNames[] = {nullptr,          "control cycle", "servo+estimator x4",
-                                    "telemetry fill", "decode byte",   "handle frame",
+                                    "telemetry fill", "decode run",    "handle frame",
                                     "estimator",      "servo_update",  "telemetry encode",
                                     nullptr,          "dshot frame",   "propeller cycle"};
 
