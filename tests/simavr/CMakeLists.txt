@@ -43,14 +43,28 @@ add_custom_command(OUTPUT ${_bench_elf}
 add_custom_target(stride_cycle_bench_elf ALL DEPENDS ${_bench_elf})
 list(APPEND _fw_elves stride_cycle_bench_elf)
 
+# The motor controller's assembly UART ISRs alone (UartIsr test): ring full, overflow, wrap, TX.
+set(_uart_isr_elf ${CMAKE_CURRENT_BINARY_DIR}/uart_isr_bench.elf)
+add_custom_command(OUTPUT ${_uart_isr_elf}
+  COMMAND ${STRIDE_AVR_GXX} -mmcu=atmega2560 -std=gnu++11 -O2 -DF_CPU=16000000UL
+          -fno-exceptions -fno-rtti -Wall -Wextra -Werror -I${STRIDE_SRC}
+          -I${CMAKE_SOURCE_DIR}/firmware/motor_controller
+          ${CMAKE_CURRENT_SOURCE_DIR}/avr_bench/uart_isr_bench.cpp -o ${_uart_isr_elf}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avr_bench/uart_isr_bench.cpp
+          ${CMAKE_SOURCE_DIR}/firmware/motor_controller/uart_isr.h
+          ${CMAKE_SOURCE_DIR}/firmware/motor_controller/ring_buffer.h
+  COMMENT "uart_isr_bench.elf (avr-g++)")
+add_custom_target(stride_uart_isr_elf ALL DEPENDS ${_uart_isr_elf})
+list(APPEND _fw_elves stride_uart_isr_elf)
+
 stride_add_test(firmware_sim_test
   SOURCES motor_controller_sim_test.cpp disturbance_sim_test.cpp simavr_host_cli_test.cpp
-          cycle_bench_test.cpp
+          cycle_bench_test.cpp uart_isr_test.cpp
   LIBS stride_protocol stride_simavr)
 target_compile_definitions(firmware_sim_test PRIVATE
   STRIDE_MC_ELF="${CMAKE_BINARY_DIR}/firmware/motor_controller/motor_controller.elf"
   STRIDE_DIST_ELF="${CMAKE_BINARY_DIR}/firmware/disturbance/disturbance.elf"
   STRIDE_FW_CONTROL_HZ=${STRIDE_FW_CONTROL_HZ} STRIDE_FW_LINK_HZ=${STRIDE_FW_LINK_HZ}
   STRIDE_SIMAVR_HOST="$<TARGET_FILE:stride_simavr_host>"
-  STRIDE_CYCLE_BENCH_ELF="${_bench_elf}")
+  STRIDE_CYCLE_BENCH_ELF="${_bench_elf}" STRIDE_UART_ISR_ELF="${_uart_isr_elf}")
 add_dependencies(firmware_sim_test ${_fw_elves} stride_simavr_host)
