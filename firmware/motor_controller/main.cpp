@@ -234,7 +234,9 @@ inline uint8_t tick_lo() { return *reinterpret_cast<volatile uint8_t*>(&g_tick);
 const uint8_t kDecodeRun = 16;
 
 /// True once the RX ring holds a run worth decoding: kDecodeRun bytes, or a frame's end (its last
-/// byte a 0x00). Decoding byte by byte as they trickle in costs several times more per byte.
+/// byte a 0x00). Decoding byte by byte as they trickle in costs several times more per byte. A
+/// frame whose delimiter is already followed by the next frame's first bytes waits for at most
+/// kDecodeRun byte times (~180 us) more; a command decoded later only brings the watchdog closer.
 inline bool rx_ready() {
   const uint8_t head = g_rx.head;
   const uint8_t n = static_cast<uint8_t>(head - g_rx.tail);
