@@ -31,12 +31,11 @@ const uint8_t kTicksPerCycle = static_cast<uint8_t>(1000 / STRIDE_FW_CONTROL_HZ)
 const float kControlPeriodS = 1.0f / static_cast<float>(kControlHz);
 /// Telemetry rate (build option STRIDE_FW_LINK_HZ, a divisor of the control rate): one frame
 /// every kCyclesPerTelemetry cycles. The host sends its commands at this rate too; between two,
-/// the servo extrapolates q_des with qd_des (fixed_extrapolate_q_des). 500 Hz: with the
-/// assembly UART ISRs, the bulk decoder and the assembly CRC a command + telemetry pair costs
-/// ~9 000 CPU cycles, so two 1 kHz servo cycles and one pair take 86 % of 2 ms (91 % with every
-/// idle-time ISR); 1 kHz measured 96 % and overran (docs/firmware.md, "CPU budget").
+/// the servo extrapolates q_des with qd_des (fixed_extrapolate_q_des). 250 Hz by default (72 % of
+/// 4 ms measured in simavr); 500 Hz runs without overruns but at 88 % of 2 ms, above the margin
+/// the project keeps; 1 kHz overruns (docs/firmware.md, "CPU budget").
 #ifndef STRIDE_FW_LINK_HZ
-#define STRIDE_FW_LINK_HZ 500
+#define STRIDE_FW_LINK_HZ 250
 #endif
 static_assert(STRIDE_FW_CONTROL_HZ % STRIDE_FW_LINK_HZ == 0, "link rate must divide control rate");
 const uint8_t kCyclesPerTelemetry = static_cast<uint8_t>(STRIDE_FW_CONTROL_HZ / STRIDE_FW_LINK_HZ);
