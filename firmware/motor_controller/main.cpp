@@ -17,7 +17,11 @@
 #include <stdint.h>
 #include <util/atomic.h>
 
+// clang-format off
+// First: it supplies the decoder's CRC (STRIDE_PROTOCOL_CRC16_BLOCK) before protocol/decoder.h.
+#include "crc16_avr.h"
 #include "controller.h"
+// clang-format on
 #include "quadrature.h"
 #include "ring_buffer.h"
 
@@ -151,15 +155,20 @@ void tick_init() {
 // ---- UART0: 1 Mbaud 8N1, U2X, UBRR = F_CPU / (8 * 1e6) - 1 = 1 (exact at 16 MHz)
 // ------------------
 
-fw::ByteRing g_rx;
+// Both UART buffers start on a 256-byte boundary: the hand-written ISRs below then address a slot
+// by loading the index into ZL and the buffer's high byte into ZH, with no 16-bit add.
+fw::ByteRing g_rx __attribute__((aligned(256)));
 volatile uint8_t g_rx_overflow;  // ring full or hardware overrun since last telemetry
-uint8_t g_tx[proto::kMaxFrameBytes];
+uint8_t g_tx[proto::kMaxFrameBytes] __attribute__((aligned(256)));
 volatile uint8_t g_tx_len;  // bytes of the frame in g_tx; 0 = idle
 volatile uint8_t g_tx_pos;
 
 void uart_init() {
-  UBRR0 = static_cast<uint16_t>(F_CPU / 8UL / 1000000UL - 1UL);
+  // U2X before UBRR: the order does not matter to the hardware, but simavr derives its byte time
+  // when UBRR is written and ignores a later U2X (it then paced the line at 22 us per byte, half
+  // the real rate).
   UCSR0A = _BV(U2X0);
+  UBRR0 = static_cast<uint16_t>(F_CPU / 8UL / 1000000UL - 1UL);
   UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
   UCSR0B = _BV(RXCIE0) | _BV(RXEN0) | _BV(TXEN0);
 }
@@ -190,6 +199,8 @@ fw::Controller g_ctl;
 
 }  // namespace
 
+uint8_t stride::firmware::g_crc16_split[512] __attribute__((aligned(256)));
+
 // ---- ISRs (kept short: at 1 Mbaud a byte arrives every 10 us, 160 CPU cycles) -------------------
 
 ISR(INT4_vect) { fw::quadrature_update(g_enc[0], enc0_state()); }
@@ -211,20 +222,51 @@ ISR(TIMER5_COMPA_vect) {
   g_tick = g_tick + 1u;
 }
 
-ISR(USART0_RX_vect) {
-  const uint8_t status = UCSR0A;  // read before UDR0 (reading UDR0 clears the flags)
-  const uint8_t byte = UDR0;
-  if ((status & _BV(DOR0)) || !fw::ring_push(g_rx, byte)) g_rx_overflow = 1;
+// The UART ISRs, in assembly (uart_isr.h; tests/simavr UartIsr runs the same header alone).
+#include "uart_isr.h"
+
+// ---- Main-loop helpers --------------------------------------------------------------------------
+
+/// Low byte of the tick count: one load, so atomic without disabling interrupts. A control cycle
+/// is due once it moves kTicksPerCycle past the last cycle's.
+inline uint8_t tick_lo() { return *reinterpret_cast<volatile uint8_t*>(&g_tick); }
+
+const uint8_t kDecodeRun = 16;
+
+/// True once the RX ring holds a run worth decoding: kDecodeRun bytes, or a frame's end (its last
+/// byte a 0x00). Decoding byte by byte as they trickle in costs several times more per byte. A
+/// frame whose delimiter is already followed by the next frame's first bytes waits for at most
+/// kDecodeRun byte times (~180 us) more; a command decoded later only brings the watchdog closer.
+inline bool rx_ready() {
+  const uint8_t head = g_rx.head;
+  const uint8_t n = static_cast<uint8_t>(head - g_rx.tail);
+  return n >= kDecodeRun || (n != 0 && g_rx.data[static_cast<uint8_t>(head - 1u)] == 0x00);
 }
 
-ISR(USART0_UDRE_vect) {
-  const uint8_t pos = g_tx_pos;
-  UDR0 = g_tx[pos];
-  if (pos + 1u >= g_tx_len) {
-    UCSR0B &= static_cast<uint8_t>(~_BV(UDRIE0));
-    g_tx_len = 0;
-  } else {
-    g_tx_pos = static_cast<uint8_t>(pos + 1u);
+/// Spins until a tick or a run of received bytes arrives. Its own function (never inlined) so
+/// that the simavr profile counts the idle time, and with it the CPU load (tests/simavr).
+__attribute__((noinline)) void idle_wait(uint8_t last_tick_lo) {
+  while (tick_lo() == last_tick_lo && !rx_ready()) {
+  }
+}
+
+/// Decodes the bytes in the RX ring in runs of up to kDecodeRun contiguous bytes
+/// (decoder_push_bytes), until the ring is empty, a frame was accepted (returns 1: g_decoder.msg
+/// holds it) or a tick came (checked between runs with one load, so a due cycle waits for at most
+/// one run, or one frame's CRC and parse at its delimiter).
+__attribute__((noinline)) uint8_t decode_rx(uint8_t last_tick_lo) {
+  for (;;) {
+    const uint8_t tail = g_rx.tail;
+    const uint8_t head = g_rx.head;
+    if (tail == head) return 0;
+    // Contiguous up to the head, or to the end of the storage (the ring wraps there).
+    uint8_t n = head > tail ? static_cast<uint8_t>(head - tail) : static_cast<uint8_t>(0u - tail);
+    if (n > kDecodeRun) n = kDecodeRun;
+    uint8_t used = 0;
+    const uint8_t r = proto::decoder_push_bytes(g_decoder, &g_rx.data[tail], n, used);
+    g_rx.tail = static_cast<uint8_t>(tail + used);  // frees the slots for the ISR
+    if (r == proto::kDecodeAccepted) return 1;
+    if (tick_lo() != last_tick_lo) return 0;
   }
 }
 
@@ -246,6 +288,17 @@ int main() {
 #if STRIDE_FW_BUS_SENSE
   adc_init();
 #endif
+  // The UART ISRs and crc16_fast rely on the 256-byte alignment of their buffers (a linker that
+  // ignored it would corrupt every frame): never start the link then; the watchdog keeps resetting,
+  // braked.
+  if ((reinterpret_cast<uintptr_t>(g_rx.data) | reinterpret_cast<uintptr_t>(g_tx) |
+       reinterpret_cast<uintptr_t>(fw::g_crc16_split)) &
+      0xFFu) {
+    wdt_enable(WDTO_15MS);
+    for (;;) {
+    }
+  }
+  fw::crc16_fast_init();
   fw::controller_init(g_ctl);
   proto::decoder_reset(g_decoder);
   // Last resort against a hung loop or ISR storm: reset after ~15 ms without a completed cycle.
@@ -262,28 +315,32 @@ int main() {
   proto::TelemetryMsg telemetry;
   int32_t counts[fw::kJoints] = {0, 0, 0, 0};
   for (;;) {
-    uint32_t tick;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { tick = g_tick; }
-    if (tick - last_tick < fw::kTicksPerCycle) {
+    // Between ticks. Due work first: the control cycle (a tick came), the telemetry encode, the
+    // received bytes; otherwise wait (idle_wait() is a function of its own so that the profile
+    // shows the idle time: every other cycle is work, ISRs included).
+    if (static_cast<uint8_t>(tick_lo() - static_cast<uint8_t>(last_tick)) < fw::kTicksPerCycle) {
       if (telemetry_pending) {
         STRIDE_FW_MARK_BEGIN(fw::kMarkEncode);
-        const uint16_t n = proto::encode_telemetry(telemetry, seq, g_tx, sizeof g_tx);
+        const uint16_t n = fw::encode_telemetry_fast(telemetry, seq, g_tx);
         ++seq;
         uart_start_tx(static_cast<uint8_t>(n));
         telemetry_pending = 0;
         STRIDE_FW_MARK_END(fw::kMarkEncode);
         continue;
       }
-      // Between ticks: decode what has arrived, one byte at a time so a tick is noticed promptly.
-      uint8_t byte;
-      if (!fw::ring_pop(g_rx, byte)) continue;
+      if (!rx_ready()) {
+        idle_wait(static_cast<uint8_t>(last_tick));
+        continue;
+      }
       STRIDE_FW_MARK_BEGIN(fw::kMarkDecodeByte);
-      const uint8_t result = proto::decoder_push(g_decoder, byte);
+      const uint8_t accepted = decode_rx(static_cast<uint8_t>(last_tick));
       STRIDE_FW_MARK_END(fw::kMarkDecodeByte);
-      if (result == proto::kDecodeAccepted) {
+      if (accepted) {
         STRIDE_FW_MARK_BEGIN(fw::kMarkHandle);
+        uint32_t tick;
         // Fresh counts (at most 1 ms old) for SetZero, rather than the last cycle's.
         ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+          tick = g_tick;
           for (uint8_t j = 0; j < fw::kJoints; ++j) counts[j] = g_sample[j];
         }
         fw::controller_handle(g_ctl, g_decoder.msg, tick, counts);
@@ -294,7 +351,9 @@ int main() {
 
     // ---- One control cycle ----
     STRIDE_FW_MARK_BEGIN(fw::kMarkCycle);
+    uint32_t tick;
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+      tick = g_tick;
       for (uint8_t j = 0; j < fw::kJoints; ++j) counts[j] = g_sample[j];
     }
     const uint32_t elapsed = tick - last_tick;  // > kTicksPerCycle: the previous cycle overran
@@ -308,8 +367,8 @@ int main() {
     for (uint8_t j = 0; j < fw::kJoints; ++j) apply_bridge(j, g_ctl.bridge[j]);
 
     // Telemetry every kCyclesPerTelemetry cycles, once the previous frame is out (0.53 ms). The
-    // message is filled here (this cycle's values); COBS + CRC (~3 000 CPU cycles) run between
-    // cycles, like decoding, so they never lengthen a control cycle.
+    // message is filled here (this cycle's values); COBS + CRC run between cycles, like
+    // decoding, so they never lengthen a control cycle.
     if (telemetry_phase < fw::kCyclesPerTelemetry) ++telemetry_phase;
     if (telemetry_phase == fw::kCyclesPerTelemetry && g_tx_len == 0 && !telemetry_pending) {
       telemetry_phase = 0;
@@ -326,20 +385,22 @@ int main() {
       STRIDE_FW_MARK_END(fw::kMarkTelemetry);
     }
 
-    // Cycle time: ticks since this cycle's tick plus the tick timer's count (0.5 us units).
-    uint32_t now_tick;
+    // Cycle time: ticks since this cycle's tick plus the tick timer's count (0.5 us units). Only
+    // the tick's low byte is needed (a cycle never lasts 255 ms: the watchdog resets first).
+    uint8_t now_lo;
     uint16_t tcnt;
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
       tcnt = TCNT5;
-      now_tick = g_tick;
+      now_lo = static_cast<uint8_t>(g_tick);
       if (TIFR5 & _BV(OCF5A)) {  // the tick ISR is pending: TCNT5 already wrapped
-        ++now_tick;
+        ++now_lo;
         tcnt = TCNT5;
       }
     }
-    const uint32_t us = (now_tick - tick) * 1000u + tcnt / 2u;
-    loop_time_us = us > 0xFFFFu ? 0xFFFFu : static_cast<uint16_t>(us);
-    if (us >= 1000u * fw::kTicksPerCycle) overrun = 1;
+    const uint8_t ticks = static_cast<uint8_t>(now_lo - static_cast<uint8_t>(tick));
+    // 16-bit arithmetic (an 8 x 16 multiply) up to 64 ticks; beyond, the field saturates.
+    loop_time_us = ticks > 64u ? 0xFFFFu : static_cast<uint16_t>(ticks * 1000u + tcnt / 2u);
+    if (loop_time_us >= 1000u * fw::kTicksPerCycle) overrun = 1;
     STRIDE_FW_MARK_END(fw::kMarkCycle);
     wdt_reset();  // only a completed cycle feeds the hardware watchdog
   }

@@ -4,7 +4,9 @@
 // the flashed firmware and the measured code is the shipped code. Host builds: no-ops.
 #pragma once
 
-#if defined(__AVR__)
+#if defined(STRIDE_FW_MARK_BEGIN)
+// Defined by the includer (tests/simavr/avr_bench measures whole functions with its own ids).
+#elif defined(__AVR__)
 #include <avr/io.h>
 #define STRIDE_FW_MARK_BEGIN(id) (GPIOR0 = (id))
 #define STRIDE_FW_MARK_END(id) (GPIOR0 = (0x80 | (id)))
@@ -20,7 +22,7 @@ enum Marker {
   kMarkCycle = 1,       ///< one control cycle: tick seen -> telemetry queued
   kMarkServoAll = 2,    ///< controller_cycle(): 4 x (estimator + servo_update)
   kMarkTelemetry = 3,   ///< telemetry fill (in the cycle)
-  kMarkDecodeByte = 4,  ///< ring pop + decoder_push of one byte
+  kMarkDecodeByte = 4,  ///< one decode run: up to the ring's end, an accepted frame or a tick
   kMarkHandle = 5,      ///< controller_handle() of one accepted frame
   kMarkEstimator = 6,   ///< one joint's velocity estimator
   kMarkServo = 7,       ///< one joint's servo_update
