@@ -11,7 +11,9 @@ raibert:
   velocity_desired_mps: 0.2
   velocity_ramp_mps2: 0.5      # the desired speed ramps up from 0 at the first step
   speed_gain_s: 0.1            # k_v in u = p_td + v T / 2 + k_v (v - v_des)
-  estimator_accel_noise_mps2: 5.0   # LIP Kalman filter of the COM state (control/lip_estimator)
+  estimator_accel_noise_mps2: 1.0   # LIP Kalman filter of the COM state (control/lip_estimator):
+                                    # ~20 Hz, as the H-LIP walker; at 5.0 (45 Hz) the 500 Hz joint
+                                    # reports of the link make the walk jitter (COM-speed std 0.19)
   estimator_position_noise_m: 0.002
   speed_integral_gain: 0.3     # per step: this fraction of the step's speed error is added
   speed_integral_limit_mps: 0.15

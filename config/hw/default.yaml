@@ -9,8 +9,8 @@ serial:
   ack_timeout_s: 0.2         # Config / Arm / SetZero must be acknowledged within this
   telemetry_timeout_s: 0.02  # no telemetry for this long -> link_ok false (fault)
   reconnect_interval_s: 0.2  # while the port is gone, try to re-open it this often
-  command_every_n_cycles: 4  # send a JointCommand every n-th control cycle (1 kHz): 4 for the
-                             # firmware's 250 Hz link (STRIDE_FW_LINK_HZ; its servo runs at 1 kHz and
+  command_every_n_cycles: 2  # send a JointCommand every n-th control cycle (1 kHz): 2 for the
+                             # firmware's 500 Hz link (STRIDE_FW_LINK_HZ; its servo runs at 1 kHz and
                              # extrapolates q_des between commands); sending faster than it consumes
                              # overflows its RX buffer (docs/firmware.md, CPU budget)
 # Sent to the firmware once per connection as its Config message.

@@ -25,7 +25,7 @@ motors:
   # The host <-> motor-controller link (the firmware's STRIDE_FW_LINK_HZ, docs/firmware.md): a
   # command is taken and the joints are reported once per link period; in between the servo
   # extrapolates q_des with qd_des. Must divide the control rate.
-  link_rate_hz: 1000
+  link_rate_hz: 500
   safe_damping_kd_Nms_per_rad: 1.0
 fall_height_m: 0.15               # pitch axis below this height: collapsed
 start:                            # the operator's hands

@@ -15,7 +15,7 @@ set(STRIDE_FW_F_CPU 16000000UL CACHE STRING "CPU clock (Hz)")
 option(STRIDE_FW_BUS_SENSE "Measure the bus voltage on ADC0 (divider, docs/wiring.md)" OFF)
 set(STRIDE_FW_BUS_DIVIDER 4.0f CACHE STRING "bus voltage / ADC0 pin voltage")
 set(STRIDE_FW_CONTROL_HZ 1000 CACHE STRING "servo rate (Hz), a divisor of 1000")
-set(STRIDE_FW_LINK_HZ 250 CACHE STRING "telemetry/command rate (Hz), a divisor of the servo rate")
+set(STRIDE_FW_LINK_HZ 500 CACHE STRING "telemetry/command rate (Hz), a divisor of the servo rate")
 set(AVRDUDE_PORT /dev/ttyACM0 CACHE STRING "serial port of the Mega's bootloader")
 
 # The shared freestanding sources: src/protocol and src/control/servo, unchanged.

@@ -31,11 +31,12 @@ const uint8_t kTicksPerCycle = static_cast<uint8_t>(1000 / STRIDE_FW_CONTROL_HZ)
 const float kControlPeriodS = 1.0f / static_cast<float>(kControlHz);
 /// Telemetry rate (build option STRIDE_FW_LINK_HZ, a divisor of the control rate): one frame
 /// every kCyclesPerTelemetry cycles. The host sends its commands at this rate too; between two,
-/// the servo extrapolates q_des with qd_des (fixed_extrapolate_q_des). 250 Hz by default (72 % of
-/// 4 ms measured in simavr); 500 Hz runs without overruns but at 88 % of 2 ms, above the margin
-/// the project keeps; 1 kHz overruns (docs/firmware.md, "CPU budget").
+/// the servo extrapolates q_des with qd_des (fixed_extrapolate_q_des). 500 Hz by default: 88 % of
+/// 2 ms measured in simavr with twice the walk's mean encoder rate, no overrun; the walk needs it
+/// (at 250 Hz the simulated walk draws 44 % more power); 1 kHz overruns (docs/firmware.md, "CPU
+/// budget").
 #ifndef STRIDE_FW_LINK_HZ
-#define STRIDE_FW_LINK_HZ 250
+#define STRIDE_FW_LINK_HZ 500
 #endif
 static_assert(STRIDE_FW_CONTROL_HZ % STRIDE_FW_LINK_HZ == 0, "link rate must divide control rate");
 const uint8_t kCyclesPerTelemetry = static_cast<uint8_t>(STRIDE_FW_CONTROL_HZ / STRIDE_FW_LINK_HZ);

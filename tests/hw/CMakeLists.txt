@@ -19,7 +19,7 @@ find_program(STRIDE_AVR_GXX avr-g++)
 if(STRIDE_HAVE_SIMAVR AND STRIDE_AVR_GXX)
   # The same cache entry as tests/simavr's (whichever is configured first defines it).
   set(STRIDE_FW_CONTROL_HZ 1000 CACHE STRING "motor-controller servo rate of the FIL build")
-  set(STRIDE_FW_LINK_HZ 250 CACHE STRING "motor-controller telemetry/command rate of the FIL build")
+  set(STRIDE_FW_LINK_HZ 500 CACHE STRING "motor-controller telemetry/command rate of the FIL build")
   # One ctest entry (not gtest-discovered) so that it can carry its label and timeout.
   add_executable(hw_simavr_test hw_simavr_test.cpp)
   target_link_libraries(hw_simavr_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -11,7 +11,7 @@ endif()
 # as firmware/*/CMakeLists.txt documents); rebuilt whenever the main build runs (a no-op when
 # nothing changed).
 set(STRIDE_FW_CONTROL_HZ 1000 CACHE STRING "motor-controller servo rate of the FIL build")
-set(STRIDE_FW_LINK_HZ 250 CACHE STRING "motor-controller telemetry/command rate of the FIL build")
+set(STRIDE_FW_LINK_HZ 500 CACHE STRING "motor-controller telemetry/command rate of the FIL build")
 set(_fw_elves)
 foreach(fw motor_controller disturbance)
   if(NOT EXISTS ${CMAKE_SOURCE_DIR}/firmware/${fw}/CMakeLists.txt)
