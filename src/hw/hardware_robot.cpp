@@ -7,7 +7,6 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "core/joint_report.hpp"
 #include "protocol/convert.h"
 #include "protocol/host_convert.hpp"
 
@@ -422,8 +421,7 @@ Observation HardwareRobot::read() {
     for (int j = 0; j < kNumJoints; ++j) {
       const bool inv = (hw_.encoder_invert_mask >> j) & 1u;
       const std::int32_t c = (inv ? -si.encoder_counts[j] : si.encoder_counts[j]) - offsets_[j];
-      reported_q_rad_[j] = static_cast<double>(c) / counts_per_rad_;
-      reported_qd_radps_[j] = si.velocity_radps[j];
+      obs.joint_position_rad[j] = static_cast<double>(c) / counts_per_rad_;
       obs.joint_velocity_radps[j] = si.velocity_radps[j];
       diag_.voltage_V[j] = std::isfinite(si.duty[j])
                                ? si.duty[j] * (std::isfinite(si.bus_voltage_V)
@@ -433,20 +431,14 @@ Observation HardwareRobot::read() {
     }
     obs.bus_voltage_V = std::isfinite(si.bus_voltage_V) ? si.bus_voltage_V
                                                         : robot_.motor_datasheet.voltage_nominal_V;
-    reported_at_s_ = last_telemetry_s_;  // when the latest frame arrived (poll_link)
     if (t.status & protocol::kStatusFaultLatched) {
       latch_fault("firmware fault latched: " + describe_status(t.status));
     } else if (armed_ && !(t.status & protocol::kStatusArmed)) {
       latch_fault("the firmware is no longer armed: " + describe_status(t.status));
     }
   }
-  // Between two frames (one per command_every_n_cycles cycles), the reported angle advanced by
-  // the reported velocity (core/joint_report.hpp; the simulation's link model does the same).
-  const double link_period_s = dt * hw_.command_every_n_cycles;
-  for (int j = 0; j < kNumJoints; ++j) {
-    obs.joint_position_rad[j] = predicted_joint_angle(reported_q_rad_[j], reported_qd_radps_[j],
-                                                      now - reported_at_s_, link_period_s);
-  }
+  // Between two frames (one per command_every_n_cycles cycles) the joints hold the last report,
+  // as the simulation's link model does (docs/simulation.md, "The link to the motor controller").
   if (now - last_telemetry_s_ > hw_.telemetry_timeout_s) {
     latch_fault("no telemetry for " + fmt("%.1f ms", (now - last_telemetry_s_) * 1e3) + " (limit " +
                 fmt("%.1f ms", hw_.telemetry_timeout_s * 1e3) + ")");

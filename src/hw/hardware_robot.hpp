@@ -131,9 +131,6 @@ class HardwareRobot final : public Backend {
   std::vector<std::string> notes_;
   Diagnostics diag_;
   Observation last_{};
-  // The joints as the last telemetry frame reported them, and when it arrived (pacer time).
-  std::array<double, kNumJoints> reported_q_rad_{}, reported_qd_radps_{};
-  double reported_at_s_ = 0.0;
   long last_telemetry_count_ = 0;
   double last_telemetry_s_ = 0.0;
   double last_reconnect_try_s_ = -1e9;

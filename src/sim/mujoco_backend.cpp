@@ -5,7 +5,6 @@
 #include <string>
 
 #include "control/servo/fixed_servo.h"
-#include "core/joint_report.hpp"
 #include "protocol/host_convert.hpp"
 
 namespace stride::sim {
@@ -330,13 +329,8 @@ Observation MujocoBackend::read() {
           params_.ideal_joint_sensing ? d->qvel[dof] : encoders_[j].velocity_radps();
     }
   }
-  // Between two reports, what the hardware back-end makes of them (core/joint_report.hpp).
-  const double age_s =
-      static_cast<double>((reads_ - 1) % params_.link_period_cycles) * params_.control_period_s;
-  const double link_period_s = params_.link_period_cycles * params_.control_period_s;
   for (int j = 0; j < kNumJoints; ++j) {
-    o.joint_position_rad[j] =
-        predicted_joint_angle(reported_q_rad_[j], reported_qd_radps_[j], age_s, link_period_s);
+    o.joint_position_rad[j] = reported_q_rad_[j];
     o.joint_velocity_radps[j] = reported_qd_radps_[j];
   }
   ImuTruth truth;

@@ -135,10 +135,9 @@ TEST(HardwareRobot, DryRunCycleBuildsObservationsAndNeverArms) {
   EXPECT_GE(hw.stop_commands_sent(), 5);
 }
 
-// A link slower than the loop (the Mega's 250-500 Hz against 1 kHz): between two telemetry frames
-// the joint angles advance with the reported velocity (core/joint_report.hpp) instead of
-// repeating the last frame for several cycles.
-TEST(HardwareRobot, AnglesBetweenTelemetryFramesAreNotHeld) {
+// A link slower than the loop (the Mega's 500 Hz against 1 kHz): the joints hold the last
+// telemetry frame between two (as the simulation's link model does) and follow the frames.
+TEST(HardwareRobot, AnglesHoldBetweenTelemetryFramesAndFollowThem) {
   FakeArduinoOptions fo;
   fo.telemetry_every = 4;  // the firmware's 1 kHz cycle, one telemetry frame per 4 of them
   FakeArduino fake(ScratchDir() / "ttyFAKE4", fo);
@@ -148,22 +147,25 @@ TEST(HardwareRobot, AnglesBetweenTelemetryFramesAreNotHeld) {
   Rig rig;
   HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p));
   hw.start({});
-  std::vector<double> q;
+  std::vector<Observation> obs;
   std::int32_t counts = 0;
   for (int k = 0; k < 300; ++k) {
-    if (k % 4 == 0) fake.set_counts(0, ++counts);  // the joint turns steadily
-    const Observation obs = hw.read();
-    ASSERT_TRUE(obs.link_ok) << "cycle " << k << ": " << hw.fault();
-    q.push_back(obs.joint_position_rad[0]);
+    if (k % 4 == 0) fake.set_counts(0, ++counts);  // the joint turns steadily: 0.79 rad/s
+    obs.push_back(hw.read());
+    ASSERT_TRUE(obs.back().link_ok) << "cycle " << k << ": " << hw.fault();
     hw.write(ActiveCommand());
   }
-  int repeated = 0;
-  for (size_t k = 100; k < q.size(); ++k) repeated += q[k] == q[k - 1];
-  // Held frames would repeat 3 of every 4 readings (150 of 200).
-  EXPECT_LT(repeated, 60) << "angles held between frames";
-  EXPECT_GT(q.back(), q[100]);
-  // And they follow the true angle (1 count per 4 ms) to within the velocity estimate's lag.
-  EXPECT_NEAR(q.back(), counts * 2.0 * std::numbers::pi / 1993.6, 0.01);
+  int changed = 0;
+  for (size_t k = 100; k < obs.size(); ++k) {
+    changed += obs[k].joint_position_rad[0] != obs[k - 1].joint_position_rad[0];
+  }
+  // A new angle with each frame (~50 of 200 cycles; the pty's timing moves a few), none between.
+  EXPECT_GT(changed, 35);
+  EXPECT_LT(changed, 65);
+  const double rad_per_count = 2.0 * std::numbers::pi / 1993.6;
+  EXPECT_NEAR(obs.back().joint_position_rad[0], counts * rad_per_count, 2.5 * rad_per_count);
+  // The firmware's velocity estimate of that motion (1 count per 4 ms), as reported.
+  EXPECT_NEAR(obs.back().joint_velocity_radps[0], rad_per_count / 0.004, 0.05);
   hw.stop();
 }
 

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "core/joint_report.hpp"
 #include "core/types.hpp"
 #include "sim/mujoco_backend.hpp"
 #include "world.hpp"
@@ -31,7 +30,7 @@ JointCommand Hold(double q0_rad) {
   return c;
 }
 
-TEST(ServoLink, JointsAreReportedOncePerLinkPeriodAndPredictedInBetween) {
+TEST(ServoLink, JointsAreReportedOncePerLinkPeriod) {
   const World w = LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "250"}});
   ASSERT_EQ(w.sim.link_period_cycles, 4);  // 1 kHz controller, 250 Hz link
   MujocoBackend backend(w.robot, w.sim, w.seed);
@@ -41,24 +40,18 @@ TEST(ServoLink, JointsAreReportedOncePerLinkPeriodAndPredictedInBetween) {
     backend.write(Hold(0.4));
   }
   int reports = 0;
-  for (int i = 4; i < static_cast<int>(obs.size()); ++i) {
-    const Observation& report = obs[i - i % 4];  // the last report
-    const double age_s = (i % 4) * 1e-3;
-    // Velocities are held; angles advance by the held velocity (core/joint_report.hpp).
-    ASSERT_EQ(obs[i].joint_velocity_radps[0], report.joint_velocity_radps[0]) << "read " << i;
-    ASSERT_DOUBLE_EQ(obs[i].joint_position_rad[0],
-                     report.joint_position_rad[0] + report.joint_velocity_radps[0] * age_s)
-        << "read " << i;
-    if (i % 4 == 0) reports += obs[i].joint_position_rad[0] != obs[i - 4].joint_position_rad[0];
+  for (int i = 1; i < static_cast<int>(obs.size()); ++i) {
+    const auto& a = obs[i].joint_position_rad;
+    const auto& b = obs[i - 1].joint_position_rad;
+    if (i % 4 != 0) {  // between two reports the joints hold the last one, as HardwareRobot does
+      ASSERT_EQ(a[0], b[0]) << "read " << i;
+      ASSERT_EQ(obs[i].joint_velocity_radps[0], obs[i - 1].joint_velocity_radps[0]) << i;
+    } else {
+      reports += a[0] != b[0];
+    }
   }
   EXPECT_GT(reports, 20);
   EXPECT_GT(obs.back().joint_position_rad[0], 0.2);
-}
-
-TEST(ServoLink, PredictionIsBoundedByOneLinkPeriod) {
-  EXPECT_DOUBLE_EQ(predicted_joint_angle(0.1, 2.0, 0.001, 0.004), 0.102);
-  EXPECT_DOUBLE_EQ(predicted_joint_angle(0.1, 2.0, 0.5, 0.004), 0.108);  // a stale report
-  EXPECT_DOUBLE_EQ(predicted_joint_angle(0.1, 2.0, -1.0, 0.004), 0.1);
 }
 
 TEST(ServoLink, CommandsBetweenLinkSlotsNeverReachTheServo) {
