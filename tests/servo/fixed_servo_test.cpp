@@ -158,6 +158,11 @@ TEST(FixedServo, DampingDisabledAndPositionLimit) {
   ASSERT_TRUE(fw.valid);
   o = fixed_servo_update({kModeActive, 0, 0, 5000, 300, 0}, kFixedMax16, 0, fw, fd);
   EXPECT_TRUE(o.flags & kFlagPositionLimit);
+  // So does a margin far wider than the range (a Config with 1e10 rad must not overflow).
+  const FixedJointLimits huge = fixed_limits(JointLimits{-1.0f, 1.0f, 9.0f, 1.0f, 1e10f});
+  ASSERT_TRUE(huge.valid);
+  EXPECT_EQ(huge.trip_lo_e4, -(kFixedMax16 - 1));
+  EXPECT_EQ(huge.trip_hi_e4, kFixedMax16 - 1);
 }
 
 TEST(FixedServo, InvalidModeOrConfigurationIsZeroDutyAndFlagged) {

@@ -151,8 +151,11 @@ inline FixedJointLimits fixed_joint_limits_derive(const JointLimits& lim,
   f.q_max_e4 = angle_e4_from_rad(lim.q_max_rad);
   // Trip points at most one unit inside the saturation: an encoder reading beyond the angle
   // range (saturated at +-32767) always trips.
-  const int32_t lo = static_cast<int32_t>(f.q_min_e4) - round_to_i32(lim.limit_margin_rad * 1e4f);
-  const int32_t hi = static_cast<int32_t>(f.q_max_e4) + round_to_i32(lim.limit_margin_rad * 1e4f);
+  // A margin wider than the whole angle range changes nothing more (and must not overflow).
+  const float margin_rad = lim.limit_margin_rad < 6.5534f ? lim.limit_margin_rad : 6.5534f;
+  const int32_t margin_e4 = round_to_i32(margin_rad * 1e4f);
+  const int32_t lo = static_cast<int32_t>(f.q_min_e4) - margin_e4;
+  const int32_t hi = static_cast<int32_t>(f.q_max_e4) + margin_e4;
   f.trip_lo_e4 = static_cast<int16_t>(lo < -(kFixedMax16 - 1) ? -(kFixedMax16 - 1) : lo);
   f.trip_hi_e4 = static_cast<int16_t>(hi > kFixedMax16 - 1 ? kFixedMax16 - 1 : hi);
   f.tau_max_uNm = round_to_i32(lim.tau_max_Nm * 1e6f);
