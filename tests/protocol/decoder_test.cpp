@@ -485,7 +485,9 @@ TEST(Decoder, BulkPushMatchesBytewisePush) {
     ASSERT_EQ(a.overflow, b.overflow);
     ASSERT_EQ(a.crc, b.crc);
     ASSERT_TRUE(std::equal(a.buf, a.buf + a.len, b.buf));
-    if (a.stats.accepted > 0) ASSERT_TRUE(same_message(a.msg, b.msg));
+    if (a.stats.accepted > 0) {
+      ASSERT_TRUE(same_message(a.msg, b.msg));
+    }
   }
 }
 
