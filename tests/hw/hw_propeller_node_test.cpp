@@ -265,7 +265,11 @@ TEST(HwLaunch, DryRunLaunchFileRunsHardwarePropellersAndController) {
   const std::string prop_args =
       YamlList({"--set", "hw.propellers.device=" + tty.string(), "--set",
                 "hw.propellers.first_telemetry_timeout_s=5", "--set",
-                "hw.propellers.ack_timeout_s=1", "--set", "hw.propellers.telemetry_timeout_s=1"});
+                "hw.propellers.ack_timeout_s=1", "--set", "hw.propellers.telemetry_timeout_s=1",
+                // The firmware's failsafe at its 100 ms maximum: simavr in real time shares this
+                // machine, and a stalled node is not what this test is about (1 run in ~6 failed
+                // at 50 ms while CI built in parallel).
+                "--set", "hw.propellers.failsafe_ms=100"});
   const pid_t launch =
       Spawn(dir,
             {STRIDE_EXE, "launch", std::string(STRIDE_CONFIG_DIR) + "/launch/hardware_dry_run.yaml",
@@ -300,23 +304,19 @@ TEST(HwLaunch, DryRunLaunchFileRunsHardwarePropellersAndController) {
 
 TEST(HwPropellerNode, BadConfigurationIsNamed) {
   const fs::path dir = FreshTestDir("hw_propeller_node");
-  const pid_t typo = Spawn(dir, {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.bad=1"},
-                           "typo.out", "typo.err");
-  EXPECT_EQ(Wait(typo), 2);
-  EXPECT_NE(ReadFile(dir / "typo.err").find("hw.propellers.bad"), std::string::npos)
-      << ReadFile(dir / "typo.err");
-  const pid_t slow =
-      Spawn(dir, {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.command_period_s=0.04"},
-            "slow.out", "slow.err");
-  EXPECT_EQ(Wait(slow), 2);
-  EXPECT_NE(ReadFile(dir / "slow.err").find("hw.propellers.command_period_s"), std::string::npos)
-      << ReadFile(dir / "slow.err");
-  const pid_t none =
-      Spawn(dir, {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.device=/dev/ttyNONE97"},
-            "none.out", "none.err");
-  EXPECT_EQ(Wait(none), 2);
-  EXPECT_NE(ReadFile(dir / "none.err").find("/dev/ttyNONE97"), std::string::npos)
-      << ReadFile(dir / "none.err");
+  // Each bad setting: exit 2 and its name (or the device) in the error.
+  const auto expect_named = [&](const std::string& name, const std::string& set,
+                                const std::string& named) {
+    const std::string out = name + ".out", err = name + ".err";
+    const pid_t pid =
+        Spawn(dir, {STRIDE_EXE, "node", "propellers", "--set", set}, out.c_str(), err.c_str());
+    EXPECT_EQ(Wait(pid), 2) << set;
+    EXPECT_NE(ReadFile(dir / (name + ".err")).find(named), std::string::npos)
+        << ReadFile(dir / (name + ".err"));
+  };
+  expect_named("typo", "hw.propellers.bad=1", "hw.propellers.bad");
+  expect_named("slow", "hw.propellers.command_period_s=0.04", "hw.propellers.command_period_s");
+  expect_named("none", "hw.propellers.device=/dev/ttyNONE97", "/dev/ttyNONE97");
 }
 
 }  // namespace
