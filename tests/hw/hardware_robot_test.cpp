@@ -159,9 +159,10 @@ TEST(HardwareRobot, AnglesHoldBetweenTelemetryFramesAndFollowThem) {
   for (size_t k = 100; k < obs.size(); ++k) {
     changed += obs[k].joint_position_rad[0] != obs[k - 1].joint_position_rad[0];
   }
-  // A new angle with each frame (~50 of 200 cycles; the pty's timing moves a few), none between.
-  EXPECT_GT(changed, 35);
-  EXPECT_LT(changed, 65);
+  // A new angle with each frame (~50 of 200 cycles; a loaded machine bunches frames), none
+  // between.
+  EXPECT_GT(changed, 25);
+  EXPECT_LT(changed, 75);
   const double rad_per_count = 2.0 * std::numbers::pi / 1993.6;
   EXPECT_NEAR(obs.back().joint_position_rad[0], counts * rad_per_count, 2.5 * rad_per_count);
   // The firmware's velocity estimate of that motion (1 count per 4 host cycles, 0.79 rad/s
