@@ -14,8 +14,8 @@
 #include <thread>
 #include <vector>
 
-#include "app/bench_measure.hpp"
 #include "app/commands.hpp"
+#include "bench/bench_measure.hpp"
 #include "config/config.hpp"
 #include "runtime/scenario.hpp"
 
@@ -28,7 +28,7 @@ constexpr const char* kUsage =
 struct BenchArgs {
   bool json = false;
   std::string scenario = "rigid_walk";
-  BenchSettings settings;
+  bench::BenchSettings settings;
 };
 
 // A bad argument: reported as one line, exit code 2.
@@ -142,7 +142,7 @@ struct Line {
   int decimals = 0;  // plain output only
 };
 
-std::vector<Line> result_lines(const BenchArgs& args, const BenchResult& r, double wall_s) {
+std::vector<Line> result_lines(const BenchArgs& args, const bench::BenchResult& r, double wall_s) {
   auto num = [](double v) -> nlohmann::json {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
   };
@@ -205,7 +205,7 @@ void print_plain(const std::vector<Line>& lines) {
   }
 }
 
-void print_json(const std::vector<Line>& lines, const BenchResult& r) {
+void print_json(const std::vector<Line>& lines, const bench::BenchResult& r) {
   nlohmann::json j;
   for (const auto& l : lines) j[l.name] = l.value;
   // The individual repetitions, to judge how noisy the medians are.
@@ -227,14 +227,14 @@ int cmd_bench(const std::vector<std::string>& argv) {
     return 2;
   }
   try {
-    const runtime::Scenario scenario =
-        runtime::load_scenario(resolve_scenario(args.scenario), std::vector<runtime::Override>{});
+    const runtime::Scenario scenario = runtime::load_scenario(
+        runtime::resolve_scenario(args.scenario), std::vector<runtime::Override>{});
     if (scenario.controller_type != "hlip") {
       throw config::ConfigError(args.scenario + ": controller.type " + scenario.controller_type +
                                 ": stride bench times the H-LIP walking controller only");
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const BenchResult r = run_bench(scenario, args.settings);
+    const bench::BenchResult r = bench::run_bench(scenario, args.settings);
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto lines = result_lines(args, r, wall_s);
@@ -247,7 +247,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "stride bench: %s\n", e.what());
     return 2;
-  } catch (const BenchWalkError& e) {
+  } catch (const bench::BenchWalkError& e) {
     std::fprintf(stderr, "stride bench: %s\n", e.what());
     return 1;
   } catch (const std::exception& e) {

@@ -25,7 +25,7 @@
 #include "app/node_support.hpp"
 #include "bus/topics.hpp"
 #include "config/config.hpp"
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
 namespace stride::app {
 namespace {
@@ -90,7 +90,7 @@ BenchArgs parse(const std::vector<std::string>& args) {
 
 int run_sender(const BenchArgs& b, const bus::BusConfig& bc) {
   bus::Participant p(bc, "stride_bench_sender");
-  bus::TopicWriter w(p, log::TopicId::kObservation);
+  bus::TopicWriter w(p, msg::TopicId::kObservation);
   if (!w.writer().wait_for_match(bc.discovery_timeout_s, 1, &stop_requested())) return 3;
   const long n = static_cast<long>(b.seconds * b.rate_hz);
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -107,7 +107,7 @@ int run_sender(const BenchArgs& b, const bus::BusConfig& bc) {
     next += period;
     obs.time_s = i < 0 ? -1.0 : monotonic_s();
     s.size =
-        static_cast<std::uint32_t>(log::encode_observation(obs, {s.bytes.data(), s.bytes.size()}));
+        static_cast<std::uint32_t>(msg::encode_observation(obs, {s.bytes.data(), s.bytes.size()}));
     w.publish_sample();
   }
   w.writer().wait_for_acknowledgments(2.0);
@@ -142,8 +142,8 @@ pid_t spawn_role(const std::string& role, const BenchArgs& b) {
 // stamped with its time, until none came for a second.
 int run_echo(const bus::BusConfig& bc) {
   bus::Participant p(bc, "stride_bench_echo");
-  bus::TopicReader obs_r(p, log::TopicId::kObservation);
-  bus::TopicWriter cmd_w(p, log::TopicId::kJointCommand);
+  bus::TopicReader obs_r(p, msg::TopicId::kObservation);
+  bus::TopicWriter cmd_w(p, msg::TopicId::kJointCommand);
   if (!obs_r.reader().wait_for_match(bc.discovery_timeout_s, 1, &stop_requested()) ||
       !cmd_w.writer().wait_for_match(bc.discovery_timeout_s, 1, &stop_requested())) {
     return 3;
@@ -155,10 +155,10 @@ int run_echo(const bus::BusConfig& bc) {
     if (!obs_r.reader().wait(started ? 1.0 : bc.discovery_timeout_s, &stop_requested())) break;
     started = true;
     while (obs_r.take()) {
-      if (!log::decode_observation(obs_r.bytes(), obs)) continue;
+      if (!msg::decode_observation(obs_r.bytes(), obs)) continue;
       bus::CdrSample& s = cmd_w.sample();
       s.size = static_cast<std::uint32_t>(
-          log::encode_joint_command(cmd, obs.time_s, {s.bytes.data(), s.bytes.size()}));
+          msg::encode_joint_command(cmd, obs.time_s, {s.bytes.data(), s.bytes.size()}));
       cmd_w.publish_sample();
     }
   }
@@ -195,8 +195,8 @@ Stats stats(std::vector<double> v) {
 // of physics and control.
 bool run_lockstep(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long& timeouts) {
   bus::Participant p(bc, "stride_bench_robot");
-  bus::TopicWriter obs_w(p, log::TopicId::kObservation);
-  bus::TopicReader cmd_r(p, log::TopicId::kJointCommand);
+  bus::TopicWriter obs_w(p, msg::TopicId::kObservation);
+  bus::TopicReader cmd_r(p, msg::TopicId::kJointCommand);
   const pid_t child = spawn_role("echo", b);
   bool ok = obs_w.writer().wait_for_match(bc.discovery_timeout_s, 1, &stop_requested()) &&
             cmd_r.reader().wait_for_match(bc.discovery_timeout_s, 1, &stop_requested());
@@ -213,7 +213,7 @@ bool run_lockstep(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long
     std::this_thread::sleep_until(next);
     next += period;
     obs.time_s = 0.001 * static_cast<double>(i + 1);
-    const log::Stamp want = log::to_stamp(obs.time_s);
+    const msg::Stamp want = msg::to_stamp(obs.time_s);
     const double t0 = monotonic_s();
     obs_w.publish(obs, cmd, {}, nullptr);
     bool answered = false;
@@ -222,8 +222,8 @@ bool run_lockstep(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long
     while (!answered && monotonic_s() - t0 < limit &&
            cmd_r.reader().wait(limit, &stop_requested())) {
       while (cmd_r.take()) {
-        log::HeaderData h;
-        if (log::decode_joint_command(cmd_r.bytes(), cmd, &h) && h.stamp.sec == want.sec &&
+        msg::HeaderData h;
+        if (msg::decode_joint_command(cmd_r.bytes(), cmd, &h) && h.stamp.sec == want.sec &&
             h.stamp.nanosec == want.nanosec) {
           answered = true;
         }
@@ -247,9 +247,9 @@ bool run_one_hop(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long&
   bus::Participant p(bc, "stride_bench_receiver");
   // The observation's own QoS, except a deep local queue: a receiver descheduled for more than
   // lockstep_depth periods would otherwise count as loss what is only late.
-  bus::Reader& r = p.reader(log::kTopics[0].name, bus::dds_type(log::TopicId::kObservation),
-                            bus::Qos::kReliable, log::kMaxMessageBytes, 10000);
-  bus::CdrSample sample(log::kMaxMessageBytes);
+  bus::Reader& r = p.reader(msg::kTopics[0].name, bus::dds_type(msg::TopicId::kObservation),
+                            bus::Qos::kReliable, msg::kMaxMessageBytes, 10000);
+  bus::CdrSample sample(msg::kMaxMessageBytes);
   const pid_t child = spawn_role("sender", b);
   const long expected = static_cast<long>(b.seconds * b.rate_hz);
   std::vector<double> lat_us;
@@ -261,7 +261,7 @@ bool run_one_hop(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long&
   while (static_cast<long>(lat_us.size()) < expected && !stop_requested().load()) {
     if (r.wait(0.1, &stop_requested())) {
       while (r.take(sample)) {
-        if (!log::decode_observation({sample.bytes.data(), sample.size}, obs) || obs.time_s < 0.0) {
+        if (!msg::decode_observation({sample.bytes.data(), sample.size}, obs) || obs.time_s < 0.0) {
           continue;
         }
         lat_us.push_back(1e6 * (monotonic_s() - obs.time_s));

@@ -73,13 +73,7 @@ HwArgs parse_args(const std::vector<std::string>& args) {
 
 }  // namespace
 
-fs::path default_hw_file() {
-  for (const fs::path& p : {fs::path("config") / "hw" / "default.yaml",
-                            fs::path(STRIDE_CONFIG_DIR) / "hw" / "default.yaml"}) {
-    if (fs::exists(p)) return p;
-  }
-  throw config::ConfigError("config/hw/default.yaml: not found");
-}
+fs::path default_hw_file() { return config::find_config_file("hw/default.yaml"); }
 
 namespace {
 
@@ -102,9 +96,7 @@ struct DeviceSetup {
   hw::HwParams hw;
 };
 DeviceSetup load_device_setup(const HwArgs& a) {
-  const fs::path robot_file = fs::exists(fs::path("config") / "robot" / "stride.yaml")
-                                  ? fs::path("config") / "robot" / "stride.yaml"
-                                  : fs::path(STRIDE_CONFIG_DIR) / "robot" / "stride.yaml";
+  const fs::path robot_file = config::find_config_file("robot/stride.yaml");
   DeviceSetup d{load_tree("robot:\n  include: " + fs::absolute(robot_file).string() + "\n",
                           "stride hw " + a.target, a.hw_file, a.sets),
                 {},
@@ -290,7 +282,7 @@ std::string hw_run_json(const hw::HardwareRobot& r, bool dry_run, bool interrupt
 
 config::Config load_hw_run_config(const std::string& scenario_arg, const std::string& hw_file,
                                   const std::vector<runtime::Override>& sets) {
-  const fs::path scenario_path = resolve_scenario(scenario_arg);
+  const fs::path scenario_path = runtime::resolve_scenario(scenario_arg);
   // A run folder's config.yaml already has its hw section: rerun it as it was.
   const config::Config probe = config::Config::load_file(scenario_path);
   if (probe.has("hw")) {

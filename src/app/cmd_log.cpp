@@ -10,7 +10,7 @@
 
 #include "app/commands.hpp"
 #include "log/mcap_reader.hpp"
-#include "log/msg_flatten.hpp"
+#include "msg/msg_flatten.hpp"
 
 namespace stride::app {
 namespace {
@@ -103,7 +103,7 @@ int log_export_csv(const std::vector<std::string>& args) {
   // first message. Unknown --topic names are reported at the end.
   struct Out {
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> file{nullptr, &std::fclose};
-    std::unique_ptr<log::MessageFlattener> flattener;
+    std::unique_ptr<msg::MessageFlattener> flattener;
     std::vector<std::string> header;
     std::uint64_t rows = 0, bad = 0;
     std::string error;
@@ -155,7 +155,7 @@ int log_export_csv(const std::vector<std::string>& args) {
           return;
         }
         try {
-          o.flattener = std::make_unique<log::MessageFlattener>(schema->name, schema->data);
+          o.flattener = std::make_unique<msg::MessageFlattener>(schema->name, schema->data);
         } catch (const std::exception& e) {
           o.error = e.what();
         }

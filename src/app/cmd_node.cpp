@@ -22,14 +22,14 @@
 #include "config/config.hpp"
 #include "hw/hardware_robot.hpp"
 #include "log/mcap_log.hpp"
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 #include "runtime/csv_log.hpp"
 #include "runtime/loop.hpp"
 #include "runtime/scenario.hpp"
 
 namespace stride::app {
 namespace fs = std::filesystem;
-using log::TopicId;
+using msg::TopicId;
 
 namespace {
 
@@ -46,11 +46,11 @@ enum class WaitResult { kOk, kTimeout, kCancelled };
 // Takes messages until one stamped `stamp` decodes; older ones (answers to a previous cycle, e.g.
 // a late damping command) are dropped.
 template <typename Decode>
-WaitResult wait_stamped(bus::TopicReader& r, log::Stamp stamp, double timeout_s, Decode decode) {
+WaitResult wait_stamped(bus::TopicReader& r, msg::Stamp stamp, double timeout_s, Decode decode) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   for (;;) {
     while (r.take()) {
-      log::HeaderData h;
+      msg::HeaderData h;
       if (decode(r.bytes(), &h) && h.stamp.sec == stamp.sec && h.stamp.nanosec == stamp.nanosec) {
         return WaitResult::kOk;
       }
@@ -140,14 +140,14 @@ ServeResult serve_backend(Backend& backend, const runtime::Scenario& scenario, c
     Observation obs = backend.read();
     obs_writer.publish(obs, cmd, st, nullptr);
     while (obs.time_s < scenario.duration_s - 1e-9) {
-      const log::Stamp stamp = log::to_stamp(obs.time_s);
+      const msg::Stamp stamp = msg::to_stamp(obs.time_s);
       const double timeout = cycles == 0 ? dt : bc.command_timeout_s;
       WaitResult w = wait_stamped(cmd_reader, stamp, timeout, [&](auto bytes, auto* h) {
-        return log::decode_joint_command(bytes, cmd, h);
+        return msg::decode_joint_command(bytes, cmd, h);
       });
       if (w == WaitResult::kOk) {
         w = wait_stamped(state_reader, stamp, timeout, [&](auto bytes, auto* h) {
-          return log::decode_walking_state(bytes, st, h);
+          return msg::decode_walking_state(bytes, st, h);
         });
       }
       if (w != WaitResult::kOk) {
@@ -222,7 +222,8 @@ void print_result(const char* node, const runtime::Scenario& scenario, const Ser
 }
 
 int run_sim_node(const NodeArgs& a) {
-  const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(a.scenario), a.sets);
+  const runtime::Scenario scenario =
+      runtime::load_scenario(runtime::resolve_scenario(a.scenario), a.sets);
   const bus::BusConfig bc = node_bus_config(a);
   const fs::path out_dir =
       !a.log ? fs::path()
@@ -313,7 +314,8 @@ int run_controller_node(const NodeArgs& a) {
         "--out, --no-log and --real-time belong to the sim node (it writes the run folder and "
         "sets the pace)");
   }
-  const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(a.scenario), a.sets);
+  const runtime::Scenario scenario =
+      runtime::load_scenario(runtime::resolve_scenario(a.scenario), a.sets);
   const bus::BusConfig bc = node_bus_config(a);
   const std::unique_ptr<Controller> controller_ptr = runtime::make_controller(scenario);
   Controller& controller = *controller_ptr;

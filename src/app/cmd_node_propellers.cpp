@@ -17,7 +17,7 @@
 #include "bus/topics.hpp"
 #include "hw/propeller_client.hpp"
 #include "log/mcap_log.hpp"
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 #include "sim/propellers.hpp"
 
 namespace stride::app {
@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr std::string_view kRequestTopic =
-    log::kTopics[static_cast<int>(log::TopicId::kPropellerCommand)].name;
+    msg::kTopics[static_cast<int>(msg::TopicId::kPropellerCommand)].name;
 constexpr int kExitLinkLost = 3;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -61,9 +61,9 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
 
   bus::Participant participant(bc, "stride_propellers");
   bus::Reader& requests =
-      participant.reader(kRequestTopic, bus::dds_type(log::TopicId::kPropellerCommand),
-                         bus::default_qos(log::TopicId::kPropellerCommand), log::kMaxMessageBytes);
-  bus::TopicWriter applied(participant, log::TopicId::kPushForce);
+      participant.reader(kRequestTopic, bus::dds_type(msg::TopicId::kPropellerCommand),
+                         bus::default_qos(msg::TopicId::kPropellerCommand), msg::kMaxMessageBytes);
+  bus::TopicWriter applied(participant, msg::TopicId::kPushForce);
   hw::SerialPort port;
   hw::PropellerClient client(port);
   hw::propeller_handshake(link, pcfg, port, client);
@@ -79,31 +79,31 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
   std::unique_ptr<log::McapLog> mcap;
   if (!a.out_dir.empty()) {
     fs::create_directories(a.out_dir);
-    constexpr std::array kLogged = {log::TopicId::kPropellerCommand, log::TopicId::kPushForce};
+    constexpr std::array kLogged = {msg::TopicId::kPropellerCommand, msg::TopicId::kPushForce};
     mcap = std::make_unique<log::McapLog>((fs::path(a.out_dir) / "log.mcap").string(),
                                           log::McapWriterOptions{}, kLogged);
   }
-  std::array<std::uint8_t, log::kMaxMessageBytes> encoded{};
+  std::array<std::uint8_t, msg::kMaxMessageBytes> encoded{};
   long logged = 0;
 
-  bus::CdrSample sample(log::kMaxMessageBytes);
+  bus::CdrSample sample(msg::kMaxMessageBytes);
   const auto t0 = std::chrono::steady_clock::now();
   double last_request_s = -1e9, last_telemetry_s = 0.0, next_send_s = 0.0;
   double want_h = 0.0, want_v = 0.0;
   long requests_taken = 0, published = 0, last_published_count = 0;
-  log::Stamp stamp;
+  msg::Stamp stamp;
   std::string why;
   int code = 0;
   try {
     while (!stop_requested().load()) {
       while (requests.take(sample)) {
-        log::WrenchData w;
-        if (!log::decode_wrench_stamped({sample.bytes.data(), sample.size}, w)) continue;
+        msg::WrenchData w;
+        if (!msg::decode_wrench_stamped({sample.bytes.data(), sample.size}, w)) continue;
         ++requests_taken;
         last_request_s = seconds_since(t0);
         stamp = w.header.stamp;
         if (mcap) {
-          mcap->write_message(log::TopicId::kPropellerCommand, log::to_seconds(stamp),
+          mcap->write_message(msg::TopicId::kPropellerCommand, msg::to_seconds(stamp),
                               {sample.bytes.data(), sample.size});
           ++logged;
         }
@@ -139,15 +139,15 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
         }
         Diagnostics d{};
         d.push_force_N = {dir_h * t.thrust_mN[0] * 1e-3, dir_v * t.thrust_mN[1] * 1e-3};
-        const double ts = requests_taken > 0 ? log::to_seconds(stamp) : last_telemetry_s;
+        const double ts = requests_taken > 0 ? msg::to_seconds(stamp) : last_telemetry_s;
         Observation o{};
         o.time_s = ts;
         if (applied.publish(o, JointCommand{}, ControllerState{}, &d)) {
           ++published;
         }
         if (mcap) {
-          const std::size_t n = log::encode_push_force(d, ts, encoded);
-          mcap->write_message(log::TopicId::kPushForce, ts, {encoded.data(), n});
+          const std::size_t n = msg::encode_push_force(d, ts, encoded);
+          mcap->write_message(msg::TopicId::kPushForce, ts, {encoded.data(), n});
           ++logged;
         }
       } else if (seconds_since(t0) - last_telemetry_s > link.telemetry_timeout_s) {

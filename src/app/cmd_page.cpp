@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/http_server.hpp"
-#include "app/run_page.hpp"
 #include "config/config.hpp"
+#include "web/http_server.hpp"
+#include "web/run_page.hpp"
 
 namespace stride::app {
 namespace {
@@ -39,7 +39,7 @@ int cmd_page(const std::vector<std::string>& args) {
   constexpr const char* kUsage = "usage: stride page <run-dir> [--out FILE] [--rate HZ]";
   try {
     std::string dir, out;
-    RunPageOptions opt;
+    web::RunPageOptions opt;
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
       auto value = [&]() -> std::string {
@@ -61,7 +61,7 @@ int cmd_page(const std::vector<std::string>& args) {
     if (dir.empty()) throw config::ConfigError(std::string("missing <run-dir> (") + kUsage + ")");
     if (!fs::is_directory(dir)) throw config::ConfigError(dir + ": no such directory");
     const fs::path out_file = out.empty() ? fs::path(dir) / "report" / "run.html" : fs::path(out);
-    const std::size_t bytes = write_run_page(dir, out_file, opt);
+    const std::size_t bytes = web::write_run_page(dir, out_file, opt);
     std::printf("run page: %s (%.0f kB)\n", out_file.c_str(), static_cast<double>(bytes) / 1e3);
     return 0;
   } catch (const config::ConfigError& e) {
@@ -100,7 +100,7 @@ int cmd_serve(const std::vector<std::string>& args) {
     }
     if (dir.empty()) throw config::ConfigError(std::string("missing <dir> (") + kUsage + ")");
     if (!fs::is_directory(dir)) throw config::ConfigError(dir + ": no such directory");
-    StaticServer server(dir, host, port);
+    web::StaticServer server(dir, host, port);
     struct sigaction sa {};
     sa.sa_handler = on_serve_signal;
     sigemptyset(&sa.sa_mask);

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/run_page.hpp"
+#include "web/run_page.hpp"
 
 namespace stride::app {
 namespace {
@@ -144,7 +144,7 @@ int cmd_report(const std::vector<std::string>& args) {
         if (a.passthrough[i] == "--out") out = a.passthrough[i + 1];
       }
       try {
-        write_run_page(a.dir, out / "run.html", RunPageOptions{});
+        web::write_run_page(a.dir, out / "run.html", web::RunPageOptions{});
       } catch (const std::exception& e) {
         std::fprintf(stderr, "stride report: no run page: %s\n", e.what());
       }

@@ -10,29 +10,6 @@
 namespace stride::app {
 namespace fs = std::filesystem;
 
-fs::path resolve_scenario(const std::string& arg) {
-  if (fs::exists(arg)) return arg;
-  const bool looks_like_path = arg.find('/') != std::string::npos || arg.ends_with(".yaml");
-  std::vector<fs::path> dirs = {fs::path("config") / "scenarios",
-                                fs::path(STRIDE_CONFIG_DIR) / "scenarios"};
-  if (!looks_like_path) {
-    for (const auto& d : dirs) {
-      if (fs::exists(d / (arg + ".yaml"))) return d / (arg + ".yaml");
-    }
-  }
-  std::string known;
-  for (const auto& d : dirs) {
-    if (!fs::is_directory(d)) continue;
-    for (const auto& e : fs::directory_iterator(d)) {
-      if (e.path().extension() == ".yaml")
-        known += (known.empty() ? "" : ", ") + e.path().stem().string();
-    }
-    if (!known.empty()) break;
-  }
-  throw config::ConfigError(arg + ": no such scenario file or name (known scenarios: " + known +
-                            ")");
-}
-
 int cmd_sim(const std::vector<std::string>& args) {
   std::string scenario_arg, out_dir;
   std::vector<runtime::Override> sets;
@@ -84,7 +61,8 @@ int cmd_sim(const std::vector<std::string>& args) {
     }
     render::PictureSettings pics;
     if (!pictures.video.empty()) pics = load_pictures(pictures);  // bad keys fail before the run
-    const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(scenario_arg), sets);
+    const runtime::Scenario scenario =
+        runtime::load_scenario(runtime::resolve_scenario(scenario_arg), sets);
     if (out_dir.empty()) out_dir = (fs::path("runs") / scenario.name).string();
     const fs::path run_dir = log ? fs::path(out_dir) : fs::path();
     const runtime::RunOutput out =

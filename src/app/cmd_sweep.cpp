@@ -9,12 +9,11 @@
 #include <thread>
 
 #include "app/commands.hpp"
-#include "app/sweep_command.hpp"
-#include "app/sweep_runner.hpp"
-#include "app/sweep_spec.hpp"
-#include "app/sweep_table.hpp"
 #include "config/config.hpp"
 #include "runtime/scenario.hpp"
+#include "sweep/sweep_runner.hpp"
+#include "sweep/sweep_spec.hpp"
+#include "sweep/sweep_table.hpp"
 
 namespace stride::app {
 namespace {

@@ -15,12 +15,12 @@
 #include "app/node_support.hpp"
 #include "bus/topics.hpp"
 #include "config/config.hpp"
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
 namespace stride::app {
 namespace {
 
-using log::MessageType;
+using msg::MessageType;
 
 // "sensor_msgs::msg::dds_::JointState_" -> "sensor_msgs/msg/JointState"; other names unchanged.
 std::string ros_type_name(const std::string& dds) {
@@ -69,18 +69,18 @@ std::string list(const std::array<double, N>& a, int n = N) {
   return s + "]";
 }
 
-void print_header(const log::HeaderData& h) {
+void print_header(const msg::HeaderData& h) {
   std::printf("header:\n  stamp: {sec: %d, nanosec: %u}\n  frame_id: '%.*s'\n", h.stamp.sec,
               h.stamp.nanosec, static_cast<int>(h.frame_id.size()), h.frame_id.data());
 }
 
 // Prints one message as ros2 topic echo would (YAML); false if it does not decode.
 bool print_message(MessageType type, std::span<const std::uint8_t> b) {
-  log::HeaderData h;
+  msg::HeaderData h;
   switch (type) {
     case MessageType::kObservation: {
       Observation o;
-      if (!log::decode_observation(b, o, &h)) return false;
+      if (!msg::decode_observation(b, o, &h)) return false;
       print_header(h);
       std::printf(
           "time: %.6f\njoint_position: %s\njoint_velocity: %s\npelvis_pitch: %.6g\n"
@@ -94,7 +94,7 @@ bool print_message(MessageType type, std::span<const std::uint8_t> b) {
     }
     case MessageType::kJointCommand: {
       JointCommand c;
-      if (!log::decode_joint_command(b, c, &h)) return false;
+      if (!msg::decode_joint_command(b, c, &h)) return false;
       print_header(h);
       std::printf("mode: %d\nposition: %s\nvelocity: %s\nkp: %s\nkd: %s\neffort: %s\n",
                   static_cast<int>(c.mode), list(c.q_des_rad).c_str(), list(c.qd_des_radps).c_str(),
@@ -103,8 +103,8 @@ bool print_message(MessageType type, std::span<const std::uint8_t> b) {
       return true;
     }
     case MessageType::kJointState: {
-      log::JointStateData j;
-      if (!log::decode_joint_state(b, j)) return false;
+      msg::JointStateData j;
+      if (!msg::decode_joint_state(b, j)) return false;
       print_header(j.header);
       std::printf("name:\n");
       for (int i = 0; i < j.name_count; ++i) {
@@ -116,8 +116,8 @@ bool print_message(MessageType type, std::span<const std::uint8_t> b) {
       return true;
     }
     case MessageType::kImu: {
-      log::ImuData m;
-      if (!log::decode_imu(b, m)) return false;
+      msg::ImuData m;
+      if (!msg::decode_imu(b, m)) return false;
       print_header(m.header);
       std::printf(
           "orientation: {x: %.6g, y: %.6g, z: %.6g, w: %.6g}\n"
@@ -128,15 +128,15 @@ bool print_message(MessageType type, std::span<const std::uint8_t> b) {
       return true;
     }
     case MessageType::kContactState: {
-      log::ContactData c;
-      if (!log::decode_contacts(b, c)) return false;
+      msg::ContactData c;
+      if (!msg::decode_contacts(b, c)) return false;
       print_header(c.header);
       std::printf("right: %s\nleft: %s\n", c.right ? "true" : "false", c.left ? "true" : "false");
       return true;
     }
     case MessageType::kWalkingState: {
       ControllerState s;
-      if (!log::decode_walking_state(b, s, &h)) return false;
+      if (!msg::decode_walking_state(b, s, &h)) return false;
       print_header(h);
       std::printf(
           "walk_state: %d  # %s\nstance: %d\nsteps: %d\nphase_time: %.4f\n"
@@ -152,7 +152,7 @@ bool print_message(MessageType type, std::span<const std::uint8_t> b) {
     }
     case MessageType::kSimTruth: {
       Diagnostics d;
-      if (!log::decode_sim_truth(b, d, &h)) return false;
+      if (!msg::decode_sim_truth(b, d, &h)) return false;
       print_header(h);
       std::printf(
           "base_x: %.6g\nbase_z: %.6g\nbase_xd: %.6g\npitch: %.6g\ncom_x: %.6g\ncom_xd: %.6g\n"
@@ -164,8 +164,8 @@ bool print_message(MessageType type, std::span<const std::uint8_t> b) {
       return true;
     }
     case MessageType::kWrenchStamped: {
-      log::WrenchData w;
-      if (!log::decode_wrench_stamped(b, w)) return false;
+      msg::WrenchData w;
+      if (!msg::decode_wrench_stamped(b, w)) return false;
       print_header(w.header);
       std::printf("wrench:\n  force: %s\n  torque: %s\n", list(w.force).c_str(),
                   list(w.torque).c_str());
@@ -234,8 +234,8 @@ TopicArgs parse_topic_args(const std::vector<std::string>& args) {
 
 // The DDS type of a topic: stride's own from the registry, any other from discovery.
 std::string topic_type(const std::string& ros_topic, Discovery& disc, double timeout_s) {
-  for (const auto& t : log::kTopics) {
-    if (t.name == ros_topic) return std::string(log::message_type(t.type).dds_name);
+  for (const auto& t : msg::kTopics) {
+    if (t.name == ros_topic) return std::string(msg::message_type(t.type).dds_name);
   }
   const std::string dds = bus::dds_topic_name(ros_topic);
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -279,14 +279,14 @@ int cmd_topic(const std::vector<std::string>& args) {
       return 0;
     }
     const std::string type = topic_type(t.topic, disc, bc.discovery_timeout_s);
-    const log::MessageTypeInfo* info = log::find_message_type(type);
+    const msg::MessageTypeInfo* info = msg::find_message_type(type);
     // Best effort matches both reliable and best-effort writers.
     // A deep local queue: a busy terminal must not turn into "lost" messages in hz.
     constexpr int kToolDepth = 1000;
     bus::Reader& r =
         participant.reader(t.topic, type, bus::Qos::kSensorData,
-                           static_cast<std::uint32_t>(log::kMaxMessageBytes), kToolDepth);
-    bus::CdrSample sample(log::kMaxMessageBytes);
+                           static_cast<std::uint32_t>(msg::kMaxMessageBytes), kToolDepth);
+    bus::CdrSample sample(msg::kMaxMessageBytes);
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

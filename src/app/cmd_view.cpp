@@ -64,7 +64,8 @@ int cmd_view(const std::vector<std::string>& args) {
       throw config::ConfigError("missing <scenario.yaml|name> (see: stride help)");
     }
     const render::PictureSettings pics = load_pictures(pictures);
-    const runtime::Scenario scenario = runtime::load_scenario(resolve_scenario(scenario_arg), sets);
+    const runtime::Scenario scenario =
+        runtime::load_scenario(runtime::resolve_scenario(scenario_arg), sets);
     if (scenario.controller_type != "hlip") {
       // The viewer's speed keys drive WalkingController::set_velocity_desired().
       throw config::ConfigError(scenario_arg + ": controller.type " + scenario.controller_type +

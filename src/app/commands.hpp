@@ -21,9 +21,9 @@ int cmd_render(const std::vector<std::string>& args);
 int cmd_page(const std::vector<std::string>& args);   ///< the animated run page
 int cmd_serve(const std::vector<std::string>& args);  ///< static file server (127.0.0.1)
 int cmd_hw(const std::vector<std::string>& args);
-
-/// A scenario argument: an existing file, or a name under config/scenarios/ (the working
-/// directory's, then the source tree's). Throws config::ConfigError listing the known names.
-std::filesystem::path resolve_scenario(const std::string& arg);
+/// `stride sweep <sweep.yaml> [--out DIR] [--jobs N] [--shard I/N] [--no-log] [--dry-run]
+/// [--collect]`; exit code 0 all cells have a result, 1 some cell's child failed, 2 bad input,
+/// 130 interrupted. See docs/sweep.md.
+int cmd_sweep(const std::vector<std::string>& args);
 
 }  // namespace stride::app

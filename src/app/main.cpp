@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/sweep_command.hpp"
 
 namespace {
 

@@ -32,8 +32,7 @@ bool parse_picture_option(const std::vector<std::string>& args, std::size_t& i, 
 render::PictureSettings load_pictures(const PictureOptions& o) {
   fs::path file = o.render_config;
   if (file.empty()) {
-    const fs::path local = fs::path("config") / "render" / "default.yaml";
-    file = fs::exists(local) ? local : fs::path(STRIDE_CONFIG_DIR) / "render" / "default.yaml";
+    file = config::find_config_file("render/default.yaml");
   }
   auto sets = o.sets;
   if (!o.size.empty()) {

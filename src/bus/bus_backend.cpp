@@ -10,8 +10,8 @@ BusBackend::BusBackend(Participant& participant, double safe_kd_Nms_per_rad,
     : participant_(participant),
       safe_kd_(safe_kd_Nms_per_rad),
       cancel_(cancel),
-      obs_reader_(participant, log::TopicId::kObservation),
-      cmd_writer_(participant, log::TopicId::kJointCommand) {}
+      obs_reader_(participant, msg::TopicId::kObservation),
+      cmd_writer_(participant, msg::TopicId::kJointCommand) {}
 
 void BusBackend::connect(std::span<Writer* const> extra_writers) {
   const double t = participant_.config().discovery_timeout_s;
@@ -46,7 +46,7 @@ Observation BusBackend::read() {
                        std::to_string(last_time_s_) + " s");
     }
     if (!obs_reader_.take()) continue;
-    if (log::decode_observation(obs_reader_.bytes(), obs)) break;
+    if (msg::decode_observation(obs_reader_.bytes(), obs)) break;
     std::fprintf(stderr, "bus: dropped a malformed %s message (%u bytes)\n",
                  obs_reader_.reader().topic().c_str(), obs_reader_.sample().size);
   }
@@ -58,7 +58,7 @@ Observation BusBackend::read() {
 void BusBackend::write(const JointCommand& command) {
   CdrSample& s = cmd_writer_.sample();
   s.size = static_cast<std::uint32_t>(
-      log::encode_joint_command(command, last_time_s_, {s.bytes.data(), s.bytes.size()}));
+      msg::encode_joint_command(command, last_time_s_, {s.bytes.data(), s.bytes.size()}));
   if (s.size == 0 || !cmd_writer_.publish_sample()) {
     throw BusError(cmd_writer_.writer().topic() + ": could not send the joint command");
   }
@@ -71,7 +71,7 @@ void BusBackend::stop() noexcept {
     cmd.kd_Nms_per_rad.fill(safe_kd_);
     CdrSample& s = cmd_writer_.sample();
     s.size = static_cast<std::uint32_t>(
-        log::encode_joint_command(cmd, last_time_s_, {s.bytes.data(), s.bytes.size()}));
+        msg::encode_joint_command(cmd, last_time_s_, {s.bytes.data(), s.bytes.size()}));
     if (s.size > 0) cmd_writer_.publish_sample();
   } catch (...) {
     // stop() runs on error paths; the robot side times out into damping on its own.

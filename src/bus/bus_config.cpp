@@ -107,9 +107,7 @@ BusConfig load_bus_config(const std::filesystem::path& path,
 }
 
 std::filesystem::path default_bus_config_path() {
-  const std::filesystem::path local = std::filesystem::path("config") / "bus" / "default.yaml";
-  if (std::filesystem::exists(local)) return local;
-  return std::filesystem::path(STRIDE_CONFIG_DIR) / "bus" / "default.yaml";
+  return config::find_config_file("bus/default.yaml");
 }
 
 std::vector<std::pair<std::string, std::string>> take_bus_sets(

@@ -2,44 +2,44 @@
 
 namespace stride::bus {
 
-Qos default_qos(log::TopicId topic) {
+Qos default_qos(msg::TopicId topic) {
   switch (topic) {
-    case log::TopicId::kObservation:
-    case log::TopicId::kJointCommand:
-    case log::TopicId::kWalkingState:
-    case log::TopicId::kPropellerCommand:  // a request: the propeller node reads it reliably
+    case msg::TopicId::kObservation:
+    case msg::TopicId::kJointCommand:
+    case msg::TopicId::kWalkingState:
+    case msg::TopicId::kPropellerCommand:  // a request: the propeller node reads it reliably
       return Qos::kReliable;
     default:
       return Qos::kSensorData;
   }
 }
 
-std::string_view dds_type(log::TopicId topic) {
-  return log::message_type(log::kTopics[static_cast<int>(topic)].type).dds_name;
+std::string_view dds_type(msg::TopicId topic) {
+  return msg::message_type(msg::kTopics[static_cast<int>(topic)].type).dds_name;
 }
 
-TopicWriter::TopicWriter(Participant& participant, log::TopicId topic)
+TopicWriter::TopicWriter(Participant& participant, msg::TopicId topic)
     : topic_(topic),
-      writer_(&participant.writer(log::kTopics[static_cast<int>(topic)].name, dds_type(topic),
-                                  default_qos(topic), log::kMaxMessageBytes)),
-      sample_(log::kMaxMessageBytes) {}
+      writer_(&participant.writer(msg::kTopics[static_cast<int>(topic)].name, dds_type(topic),
+                                  default_qos(topic), msg::kMaxMessageBytes)),
+      sample_(msg::kMaxMessageBytes) {}
 
 bool TopicWriter::publish(const Observation& obs, const JointCommand& cmd,
                           const ControllerState& st, const Diagnostics* diag) {
   sample_.size = static_cast<std::uint32_t>(
-      log::encode_topic(topic_, obs, cmd, st, diag, {sample_.bytes.data(), sample_.bytes.size()}));
+      msg::encode_topic(topic_, obs, cmd, st, diag, {sample_.bytes.data(), sample_.bytes.size()}));
   if (sample_.size == 0) return false;
   return writer_->publish(sample_);
 }
 
-TopicReader::TopicReader(Participant& participant, log::TopicId topic)
-    : reader_(&participant.reader(log::kTopics[static_cast<int>(topic)].name, dds_type(topic),
-                                  default_qos(topic), log::kMaxMessageBytes)),
-      sample_(log::kMaxMessageBytes) {}
+TopicReader::TopicReader(Participant& participant, msg::TopicId topic)
+    : reader_(&participant.reader(msg::kTopics[static_cast<int>(topic)].name, dds_type(topic),
+                                  default_qos(topic), msg::kMaxMessageBytes)),
+      sample_(msg::kMaxMessageBytes) {}
 
-BusCycleLog::BusCycleLog(Participant& participant, std::span<const log::TopicId> topics) {
+BusCycleLog::BusCycleLog(Participant& participant, std::span<const msg::TopicId> topics) {
   writers_.reserve(topics.size());
-  for (log::TopicId t : topics) writers_.emplace_back(participant, t);
+  for (msg::TopicId t : topics) writers_.emplace_back(participant, t);
 }
 
 void BusCycleLog::write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,

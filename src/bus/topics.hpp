@@ -1,4 +1,4 @@
-// stride's topics on DDS: one writer/reader per log::TopicId, encoding with the same functions as
+// stride's topics on DDS: one writer/reader per msg::TopicId, encoding with the same functions as
 // log.mcap (src/log/ros_messages.hpp), so a message on the wire is byte-for-byte the one logged.
 #pragma once
 
@@ -7,21 +7,21 @@
 
 #include "bus/participant.hpp"
 #include "core/interfaces.hpp"
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
 namespace stride::bus {
 
 /// The lockstep topics (observation, joint command, walking state) are reliable: the sim waits for
 /// each cycle's command and state. Everything else is ROS 2 sensor data (best effort, keep last).
-Qos default_qos(log::TopicId topic);
+Qos default_qos(msg::TopicId topic);
 
 /// DDS type name of a topic's message.
-std::string_view dds_type(log::TopicId topic);
+std::string_view dds_type(msg::TopicId topic);
 
 /// A topic's writer with its encode buffer (nothing allocates per message).
 class TopicWriter {
  public:
-  TopicWriter(Participant& participant, log::TopicId topic);
+  TopicWriter(Participant& participant, msg::TopicId topic);
   /// Encodes the topic's message for one cycle and sends it; false if not sent (the topic needs
   /// Diagnostics and there are none, or DDS refused it).
   bool publish(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
@@ -30,10 +30,10 @@ class TopicWriter {
   bool publish_sample() { return writer_->publish(sample_); }
   CdrSample& sample() { return sample_; }
   Writer& writer() { return *writer_; }
-  log::TopicId topic() const { return topic_; }
+  msg::TopicId topic() const { return topic_; }
 
  private:
-  log::TopicId topic_;
+  msg::TopicId topic_;
   Writer* writer_;
   CdrSample sample_;
 };
@@ -41,7 +41,7 @@ class TopicWriter {
 /// A topic's reader with its receive buffer.
 class TopicReader {
  public:
-  TopicReader(Participant& participant, log::TopicId topic);
+  TopicReader(Participant& participant, msg::TopicId topic);
   /// Takes the next message; its bytes are in bytes() until the next take().
   bool take() { return reader_->take(sample_); }
   std::span<const std::uint8_t> bytes() const { return {sample_.bytes.data(), sample_.size}; }
@@ -57,7 +57,7 @@ class TopicReader {
 /// controller node's walking state, a live view of an in-process run).
 class BusCycleLog final : public CycleLog {
  public:
-  BusCycleLog(Participant& participant, std::span<const log::TopicId> topics);
+  BusCycleLog(Participant& participant, std::span<const msg::TopicId> topics);
   void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
              const Diagnostics* diag) override;
   std::vector<TopicWriter>& writers() { return writers_; }

@@ -424,4 +424,17 @@ Section Section::child(std::string_view key) const {
   return Section(state_, v, key_path(key));
 }
 
+std::vector<std::filesystem::path> config_dirs() {
+  return {fs::path("config"), fs::path(STRIDE_CONFIG_DIR)};
+}
+
+std::filesystem::path find_config_file(const std::filesystem::path& relative) {
+  const std::vector<fs::path> dirs = config_dirs();
+  for (const fs::path& d : dirs) {
+    if (fs::is_regular_file(d / relative)) return d / relative;
+  }
+  throw ConfigError((dirs[0] / relative).string() + ": not found (nor in " +
+                    (dirs[1] / relative).string() + ")");
+}
+
 }  // namespace stride::config

@@ -21,6 +21,13 @@
 
 namespace stride::config {
 
+/// A file of the shipped configuration tree, by its path under config/ ("hw/default.yaml"):
+/// the working directory's config/ first (a user's edited copy), then the source tree's. Throws
+/// ConfigError naming both places when neither has it.
+std::filesystem::path find_config_file(const std::filesystem::path& relative);
+/// The folders find_config_file() searches, in order.
+std::vector<std::filesystem::path> config_dirs();
+
 /// A bad configuration: the message is one line naming file, key and what is allowed.
 class ConfigError : public std::runtime_error {
  public:

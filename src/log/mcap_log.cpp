@@ -16,33 +16,33 @@ std::string sensor_data_qos_yaml() {
 
 McapLog::McapLog(const std::string& path, const McapWriterOptions& options)
     : writer_(path, options) {
-  for (const TopicInfo& t : kTopics) {
+  for (const msg::TopicInfo& t : msg::kTopics) {
     if (!t.needs_diagnostics) channel(t.id);
   }
   writer_.flush();  // header, schemas and channels on disk before the first cycle
 }
 
 McapLog::McapLog(const std::string& path, const McapWriterOptions& options,
-                 std::span<const TopicId> topics)
+                 std::span<const msg::TopicId> topics)
     : writer_(path, options) {
-  for (TopicId t : topics) channel(t);
+  for (msg::TopicId t : topics) channel(t);
   writer_.flush();
 }
 
-void McapLog::write_message(TopicId topic, double time_s, std::span<const std::uint8_t> cdr) {
-  if (cdr.empty() || cdr.size() > kMaxMessageBytes) return;
+void McapLog::write_message(msg::TopicId topic, double time_s, std::span<const std::uint8_t> cdr) {
+  if (cdr.empty() || cdr.size() > msg::kMaxMessageBytes) return;
   const auto time_ns = static_cast<std::uint64_t>(std::llround(std::max(0.0, time_s) * 1e9));
   const int i = static_cast<int>(topic);
   writer_.write(channel(topic), sequence_[i]++, time_ns, time_ns, cdr);
 }
 
-std::uint16_t McapLog::channel(TopicId topic) {
-  const TopicInfo& t = kTopics[static_cast<int>(topic)];
+std::uint16_t McapLog::channel(msg::TopicId topic) {
+  const msg::TopicInfo& t = msg::kTopics[static_cast<int>(topic)];
   std::uint16_t& id = channel_ids_[static_cast<int>(topic)];
   if (id != 0) return id;
   std::uint16_t& schema = schema_ids_[static_cast<int>(t.type)];
   if (schema == 0) {
-    const MessageTypeInfo& info = message_type(t.type);
+    const msg::MessageTypeInfo& info = msg::message_type(t.type);
     schema = writer_.add_schema(info.ros_name, "ros2msg", info.schema);
   }
   id = writer_.add_channel(schema, t.name, "cdr",
@@ -54,9 +54,9 @@ void McapLog::write(const Observation& obs, const JointCommand& cmd, const Contr
                     const Diagnostics* diag) {
   const double t = std::max(0.0, obs.time_s);
   const auto time_ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
-  for (const TopicInfo& topic : kTopics) {
+  for (const msg::TopicInfo& topic : msg::kTopics) {
     if (topic.needs_diagnostics && diag == nullptr) continue;
-    const std::size_t n = encode_topic(topic.id, obs, cmd, st, diag, buffer_);
+    const std::size_t n = msg::encode_topic(topic.id, obs, cmd, st, diag, buffer_);
     if (n == 0) continue;
     const int i = static_cast<int>(topic.id);
     writer_.write(channel(topic.id), sequence_[i]++, time_ns, time_ns,

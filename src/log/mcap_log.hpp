@@ -1,5 +1,5 @@
-// McapLog: the per-cycle sink that writes every stride topic (see kTopics) into an MCAP file with
-// ROS 2 conventions (profile "ros2", ros2msg schemas, CDR messages), for any back-end.
+// McapLog: the per-cycle sink that writes every stride topic (see msg::kTopics) into an MCAP file
+// with ROS 2 conventions (profile "ros2", ros2msg schemas, CDR messages), for any back-end.
 #pragma once
 
 #include <array>
@@ -9,7 +9,7 @@
 
 #include "core/interfaces.hpp"
 #include "log/mcap_writer.hpp"
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
 namespace stride::log {
 
@@ -24,26 +24,26 @@ class McapLog final : public CycleLog {
   /// Only `topics` get their channel up front; any other appears on its first message (a node
   /// that logs a few topics, e.g. the propeller node).
   McapLog(const std::string& path, const McapWriterOptions& options,
-          std::span<const TopicId> topics);
+          std::span<const msg::TopicId> topics);
   /// Writes one message per topic, log time = publish time = header.stamp = obs.time_s. Topics
   /// that need Diagnostics get their channel on the first cycle that has them.
   void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
              const Diagnostics* diag) override;
   /// One already-encoded message of `topic` (a complete CDR message as on the bus, e.g. as
   /// received), log time = publish time = time_s (clamped at 0). Empty or oversized -> ignored.
-  void write_message(TopicId topic, double time_s, std::span<const std::uint8_t> cdr);
+  void write_message(msg::TopicId topic, double time_s, std::span<const std::uint8_t> cdr);
   /// Finishes the file (summary, footer); throws on a write error. Also done by the destructor.
   void close() { writer_.close(); }
   const McapWriter& writer() const { return writer_; }
 
  private:
-  std::uint16_t channel(TopicId topic);
+  std::uint16_t channel(msg::TopicId topic);
 
   McapWriter writer_;
-  std::array<std::uint16_t, kNumMessageTypes> schema_ids_{};
-  std::array<std::uint16_t, kNumTopics> channel_ids_{};
-  std::array<std::uint32_t, kNumTopics> sequence_{};
-  std::array<std::uint8_t, kMaxMessageBytes> buffer_{};
+  std::array<std::uint16_t, msg::kNumMessageTypes> schema_ids_{};
+  std::array<std::uint16_t, msg::kNumTopics> channel_ids_{};
+  std::array<std::uint32_t, msg::kNumTopics> sequence_{};
+  std::array<std::uint8_t, msg::kMaxMessageBytes> buffer_{};
 };
 
 }  // namespace stride::log

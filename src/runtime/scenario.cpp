@@ -45,6 +45,30 @@ Scenario scenario_from_config(config::Config config) {
   return s;
 }
 
+std::filesystem::path resolve_scenario(const std::string& arg) {
+  namespace fs = std::filesystem;
+  if (fs::exists(arg)) return arg;
+  const bool looks_like_path = arg.find('/') != std::string::npos || arg.ends_with(".yaml");
+  std::vector<fs::path> dirs;
+  for (const fs::path& d : config::config_dirs()) dirs.push_back(d / "scenarios");
+  if (!looks_like_path) {
+    for (const auto& d : dirs) {
+      if (fs::exists(d / (arg + ".yaml"))) return d / (arg + ".yaml");
+    }
+  }
+  std::string known;
+  for (const auto& d : dirs) {
+    if (!fs::is_directory(d)) continue;
+    for (const auto& e : fs::directory_iterator(d)) {
+      if (e.path().extension() == ".yaml")
+        known += (known.empty() ? "" : ", ") + e.path().stem().string();
+    }
+    if (!known.empty()) break;
+  }
+  throw config::ConfigError(arg + ": no such scenario file or name (known scenarios: " + known +
+                            ")");
+}
+
 Scenario load_scenario(const std::filesystem::path& path, const std::vector<Override>& overrides) {
   config::Config cfg = config::Config::load_file(path);
   for (const auto& o : overrides) cfg.set(o.key, o.value, o.source);

@@ -44,6 +44,10 @@ struct Override {
   std::string source = "--set";
 };
 
+/// A scenario argument: an existing file, or a name under config/scenarios/ (the working
+/// directory's, then the source tree's). Throws config::ConfigError listing the known names.
+std::filesystem::path resolve_scenario(const std::string& arg);
+
 /// Loads `path`, applies the overrides in order, validates everything and rejects unknown keys.
 /// Throws config::ConfigError with file (or option), key and allowed range.
 Scenario load_scenario(const std::filesystem::path& path, const std::vector<Override>& overrides);

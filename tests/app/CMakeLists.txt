@@ -28,8 +28,7 @@ set_tests_properties(report_browser_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 
 stride_add_test(page_test SOURCES page_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(page_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
 add_dependencies(page_test stride)
-stride_add_test(serve_test SOURCES serve_test.cpp ${CMAKE_SOURCE_DIR}/src/app/http_server.cpp)
-target_include_directories(serve_test PRIVATE ${CMAKE_SOURCE_DIR}/src)
+stride_add_test(serve_test SOURCES serve_test.cpp LIBS stride_web)
 # Skipped (exit 77) only without /usr/bin/chromium; without node or tools/web/node_modules it
 # fails (both are installed by scripts/install-deps.sh).
 find_program(STRIDE_NODE_FOR_TESTS node)

@@ -13,9 +13,9 @@
 #include <string>
 #include <thread>
 
-#include "app/http_server.hpp"
+#include "web/http_server.hpp"
 
-namespace stride::app {
+namespace stride::web {
 namespace {
 
 namespace fs = std::filesystem;
@@ -165,4 +165,4 @@ TEST(StaticServer, RejectsBadHostAndFolder) {
 }
 
 }  // namespace
-}  // namespace stride::app
+}  // namespace stride::web

@@ -12,7 +12,7 @@
 #include "bus/participant.hpp"
 #include "bus/topics.hpp"
 #include "config/config.hpp"
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
 namespace stride::bus {
 namespace {
@@ -125,14 +125,14 @@ TEST(BusConfig, TakeBusSetsSplitsTheOverrides) {
 TEST(Topics, NamesAndTypesAreRos2s) {
   EXPECT_EQ(dds_topic_name("/joint_states"), "rt/joint_states");
   EXPECT_EQ(dds_topic_name("stride/observation"), "rt/stride/observation");
-  EXPECT_EQ(dds_type(log::TopicId::kJointStates), "sensor_msgs::msg::dds_::JointState_");
-  EXPECT_EQ(dds_type(log::TopicId::kImu), "sensor_msgs::msg::dds_::Imu_");
-  EXPECT_EQ(dds_type(log::TopicId::kPushForce), "geometry_msgs::msg::dds_::WrenchStamped_");
-  EXPECT_EQ(dds_type(log::TopicId::kJointCommand), "stride_msgs::msg::dds_::JointCommand_");
-  EXPECT_EQ(default_qos(log::TopicId::kObservation), Qos::kReliable);
-  EXPECT_EQ(default_qos(log::TopicId::kJointCommand), Qos::kReliable);
-  EXPECT_EQ(default_qos(log::TopicId::kJointStates), Qos::kSensorData);
-  EXPECT_EQ(default_qos(log::TopicId::kImu), Qos::kSensorData);
+  EXPECT_EQ(dds_type(msg::TopicId::kJointStates), "sensor_msgs::msg::dds_::JointState_");
+  EXPECT_EQ(dds_type(msg::TopicId::kImu), "sensor_msgs::msg::dds_::Imu_");
+  EXPECT_EQ(dds_type(msg::TopicId::kPushForce), "geometry_msgs::msg::dds_::WrenchStamped_");
+  EXPECT_EQ(dds_type(msg::TopicId::kJointCommand), "stride_msgs::msg::dds_::JointCommand_");
+  EXPECT_EQ(default_qos(msg::TopicId::kObservation), Qos::kReliable);
+  EXPECT_EQ(default_qos(msg::TopicId::kJointCommand), Qos::kReliable);
+  EXPECT_EQ(default_qos(msg::TopicId::kJointStates), Qos::kSensorData);
+  EXPECT_EQ(default_qos(msg::TopicId::kImu), Qos::kSensorData);
 }
 
 BusConfig test_config(Transport t) {
@@ -149,8 +149,8 @@ class Transports : public ::testing::TestWithParam<Transport> {};
 TEST_P(Transports, JointStatesArriveByteForByte) {
   const BusConfig c = test_config(GetParam());
   Participant a(c, "test_writer"), b(c, "test_reader");
-  TopicWriter w(a, log::TopicId::kJointStates);
-  TopicReader r(b, log::TopicId::kJointStates);
+  TopicWriter w(a, msg::TopicId::kJointStates);
+  TopicReader r(b, msg::TopicId::kJointStates);
   ASSERT_TRUE(w.writer().wait_for_match(10.0));
   ASSERT_TRUE(r.reader().wait_for_match(10.0));
   Observation obs;
@@ -166,8 +166,8 @@ TEST_P(Transports, JointStatesArriveByteForByte) {
       ++received;
       ASSERT_EQ(r.sample().size, w.sample().size);
       EXPECT_EQ(0, std::memcmp(r.sample().bytes.data(), w.sample().bytes.data(), w.sample().size));
-      log::JointStateData js;
-      ASSERT_TRUE(log::decode_joint_state(r.bytes(), js));
+      msg::JointStateData js;
+      ASSERT_TRUE(msg::decode_joint_state(r.bytes(), js));
       EXPECT_EQ(js.name_count, 4);
       EXPECT_EQ(js.name[1], "right_knee");
       EXPECT_DOUBLE_EQ(js.position[0], 0.1 * i);
@@ -243,8 +243,8 @@ TEST(BusBackend, ConnectAndReadTimeOutWithClearErrors) {
 TEST(BusBackend, LockstepWithAFakeRobot) {
   const BusConfig c = test_config(Transport::kLoopbackShm);
   Participant robot(c, "fake_robot"), ctl(c, "controller");
-  TopicWriter obs_w(robot, log::TopicId::kObservation);
-  TopicReader cmd_r(robot, log::TopicId::kJointCommand);
+  TopicWriter obs_w(robot, msg::TopicId::kObservation);
+  TopicReader cmd_r(robot, msg::TopicId::kJointCommand);
   BusBackend backend(ctl, 2.5);
   ASSERT_TRUE(obs_w.writer().wait_for_match(10.0));
   ASSERT_TRUE(cmd_r.reader().wait_for_match(10.0));
@@ -266,10 +266,10 @@ TEST(BusBackend, LockstepWithAFakeRobot) {
     ASSERT_TRUE(cmd_r.reader().wait(5.0));
     ASSERT_TRUE(cmd_r.take());
     JointCommand back;
-    log::HeaderData h;
-    ASSERT_TRUE(log::decode_joint_command(cmd_r.bytes(), back, &h));
-    EXPECT_EQ(h.stamp.sec, log::to_stamp(obs.time_s).sec);
-    EXPECT_EQ(h.stamp.nanosec, log::to_stamp(obs.time_s).nanosec);  // answers this observation
+    msg::HeaderData h;
+    ASSERT_TRUE(msg::decode_joint_command(cmd_r.bytes(), back, &h));
+    EXPECT_EQ(h.stamp.sec, msg::to_stamp(obs.time_s).sec);
+    EXPECT_EQ(h.stamp.nanosec, msg::to_stamp(obs.time_s).nanosec);  // answers this observation
     EXPECT_EQ(back.q_des_rad[3], -0.5 * k);
   }
   EXPECT_EQ(backend.observations(), 50);
@@ -277,7 +277,7 @@ TEST(BusBackend, LockstepWithAFakeRobot) {
   ASSERT_TRUE(cmd_r.reader().wait(5.0));
   ASSERT_TRUE(cmd_r.take());
   JointCommand damping;
-  ASSERT_TRUE(log::decode_joint_command(cmd_r.bytes(), damping));
+  ASSERT_TRUE(msg::decode_joint_command(cmd_r.bytes(), damping));
   EXPECT_EQ(damping.mode, JointMode::kDamping);
   EXPECT_EQ(damping.kd_Nms_per_rad[2], 2.5);
 }

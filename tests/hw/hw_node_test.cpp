@@ -94,9 +94,9 @@ TEST(HwNode, ControllerThatNeverSendsEndsInASafeStop) {
   FakeArduino fake(dir / "ttyFAKE");
   // A "controller" that matches every lockstep topic but never answers an observation.
   bus::Participant p(bus::load_bus_config(bus::default_bus_config_path(), {}), "silent_ctl");
-  bus::TopicReader obs(p, log::TopicId::kObservation);
-  bus::TopicWriter cmd(p, log::TopicId::kJointCommand);
-  bus::TopicWriter state(p, log::TopicId::kWalkingState);
+  bus::TopicReader obs(p, msg::TopicId::kObservation);
+  bus::TopicWriter cmd(p, msg::TopicId::kJointCommand);
+  bus::TopicWriter state(p, msg::TopicId::kWalkingState);
   const std::string exe = std::string("'") + STRIDE_EXE + "'";
   const int code =
       RunShell(dir, exe + " node hardware rigid_walk --dry-run --duration 30 --no-log " +

@@ -21,7 +21,7 @@
 #include "fake_arduino.hpp"
 #include "hw/propeller_client.hpp"
 #include "log/mcap_reader.hpp"
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
 namespace stride::hw {
 namespace {
@@ -90,22 +90,22 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
   bus::Participant p(bus::load_bus_config(bus::default_bus_config_path(), {}), "test_requester");
   bus::Writer& req =
       p.writer("/stride/propeller_command", "geometry_msgs::msg::dds_::WrenchStamped_",
-               bus::Qos::kReliable, log::kMaxMessageBytes);
-  bus::TopicReader applied(p, log::TopicId::kPushForce);
+               bus::Qos::kReliable, msg::kMaxMessageBytes);
+  bus::TopicReader applied(p, msg::TopicId::kPushForce);
   const double fx = 1.5, fz = 3.0;
   Diagnostics want{};
   want.push_force_N = {fx, fz};
-  bus::CdrSample s(log::kMaxMessageBytes);
-  log::WrenchData got;
+  bus::CdrSample s(msg::kMaxMessageBytes);
+  msg::WrenchData got;
   bool reached = false;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; armed && i < 800 && !reached; ++i) {  // 8 s at most
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    s.size = static_cast<std::uint32_t>(log::encode_push_force(want, t, s.bytes));
+    s.size = static_cast<std::uint32_t>(msg::encode_push_force(want, t, s.bytes));
     req.publish(s);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     while (applied.take()) {
-      if (log::decode_wrench_stamped(applied.bytes(), got) && std::abs(got.force[0] - fx) < 0.01 &&
+      if (msg::decode_wrench_stamped(applied.bytes(), got) && std::abs(got.force[0] - fx) < 0.01 &&
           std::abs(got.force[2] - fz) < 0.01) {
         reached = true;
       }
@@ -116,7 +116,7 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
   for (int i = 0; armed && i < 300 && !zeroed; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     while (applied.take()) {
-      if (log::decode_wrench_stamped(applied.bytes(), got) && got.force[0] == 0.0 &&
+      if (msg::decode_wrench_stamped(applied.bytes(), got) && got.force[0] == 0.0 &&
           got.force[2] == 0.0) {
         zeroed = true;
       }
@@ -127,7 +127,7 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
   EXPECT_TRUE(zeroed) << "thrust stayed on without requests";
   // Request again for a little while (steady state), then Ctrl-C.
   for (int i = 0; i < 40; ++i) {
-    s.size = static_cast<std::uint32_t>(log::encode_push_force(want, zeroed_after_s, s.bytes));
+    s.size = static_cast<std::uint32_t>(msg::encode_push_force(want, zeroed_after_s, s.bytes));
     req.publish(s);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -157,10 +157,10 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
       (dir / "log" / "log.mcap").string(),
       [&](const log::McapChannelInfo& ch, const log::McapMessageView& m) {
         ++count[ch.topic];
-        log::WrenchData w;
-        if (!log::decode_wrench_stamped(m.data, w) ||
+        msg::WrenchData w;
+        if (!msg::decode_wrench_stamped(m.data, w) ||
             m.log_time_ns !=
-                static_cast<std::uint64_t>(std::llround(log::to_seconds(w.header.stamp) * 1e9))) {
+                static_cast<std::uint64_t>(std::llround(msg::to_seconds(w.header.stamp) * 1e9))) {
           ++bad;
         } else if (ch.topic == "/stride/propeller_command" &&
                    (w.force[0] != fx || w.force[1] != 0.0 || w.force[2] != fz)) {

@@ -1,5 +1,5 @@
-# Log layer: CDR layouts of stride's ROS 2 messages, schema text, MCAP writer/reader, McapLog.
-stride_add_test(log_test SOURCES ros_messages_test.cpp mcap_test.cpp msg_flatten_test.cpp
+# Log layer: MCAP writer/reader, McapLog.
+stride_add_test(log_test SOURCES mcap_test.cpp
   LIBS stride_log)
 # `stride log info|export-csv` and the run folder's log.mcap, through the built tool.
 stride_add_test(log_cli_test SOURCES log_cli_test.cpp)

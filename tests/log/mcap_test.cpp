@@ -18,12 +18,13 @@
 #include "log/mcap_log.hpp"
 #include "log/mcap_reader.hpp"
 #include "log/mcap_writer.hpp"
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
 namespace stride::log {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace stride::msg;  // the messages McapLog writes
 
 // A scratch folder per test process, removed when the process exits.
 struct ScratchDir {

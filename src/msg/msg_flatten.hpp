@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-namespace stride::log {
+namespace stride::msg {
 
 class MessageFlattener {
  public:
@@ -45,4 +45,4 @@ class MessageFlattener {
   std::unique_ptr<Definitions> defs_;
 };
 
-}  // namespace stride::log
+}  // namespace stride::msg

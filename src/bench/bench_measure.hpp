@@ -10,7 +10,7 @@
 
 #include "runtime/scenario.hpp"
 
-namespace stride::app {
+namespace stride::bench {
 
 struct BenchSettings {
   double seconds = 10.0;  ///< simulated walking time of each timed window
@@ -76,4 +76,4 @@ struct BenchResult {
 /// used). Throws BenchWalkError if the robot does not walk, std::runtime_error on model errors.
 BenchResult run_bench(const runtime::Scenario& scenario, const BenchSettings& settings);
 
-}  // namespace stride::app
+}  // namespace stride::bench

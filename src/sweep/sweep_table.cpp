@@ -1,4 +1,4 @@
-#include "app/sweep_table.hpp"
+#include "sweep/sweep_table.hpp"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace stride::app::sweep {
+namespace stride::sweep {
 namespace {
 
 namespace fs = std::filesystem;
@@ -185,4 +185,4 @@ TableCounts write_table(const Spec& spec, const std::vector<Cell>& cells, const 
   return counts;
 }
 
-}  // namespace stride::app::sweep
+}  // namespace stride::sweep

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace stride::app::sweep {
+namespace stride::sweep {
 
 /// One child to run: `/proc/self/exe <args...>` with stdout/stderr captured into `dir`.
 struct Job {
@@ -45,4 +45,4 @@ struct RunOptions {
 RunReport run_jobs(const std::vector<Job>& jobs, const RunOptions& options,
                    const std::function<void(const Job&, const JobResult&)>& on_finished);
 
-}  // namespace stride::app::sweep
+}  // namespace stride::sweep

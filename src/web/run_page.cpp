@@ -1,4 +1,4 @@
-#include "app/run_page.hpp"
+#include "web/run_page.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -17,7 +17,7 @@
 #include "sim/mujoco_backend.hpp"
 #include "sim/terrain.hpp"
 
-namespace stride::app {
+namespace stride::web {
 namespace {
 
 namespace fs = std::filesystem;
@@ -295,4 +295,4 @@ std::size_t write_run_page(const fs::path& run_dir, const fs::path& out_file,
   return html.size();
 }
 
-}  // namespace stride::app
+}  // namespace stride::web

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "app/sweep_spec.hpp"
+#include "sweep/sweep_spec.hpp"
 
-namespace stride::app::sweep {
+namespace stride::sweep {
 
 enum class CellState {
   kMissing,  ///< no folder
@@ -46,4 +46,4 @@ struct TableCounts {
 TableCounts write_table(const Spec& spec, const std::vector<Cell>& cells,
                         const std::filesystem::path& sweep_dir);
 
-}  // namespace stride::app::sweep
+}  // namespace stride::sweep

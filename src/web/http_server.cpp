@@ -1,4 +1,4 @@
-#include "app/http_server.hpp"
+#include "web/http_server.hpp"
 
 #include <arpa/inet.h>
 #include <netdb.h>
@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-namespace stride::app {
+namespace stride::web {
 namespace {
 
 namespace fs = std::filesystem;
@@ -308,4 +308,4 @@ void StaticServer::handle(int client) {
   }
 }
 
-}  // namespace stride::app
+}  // namespace stride::web

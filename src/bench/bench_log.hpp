@@ -5,7 +5,7 @@
 
 #include "runtime/scenario.hpp"
 
-namespace stride::app {
+namespace stride::bench {
 
 struct LogCost {
   double csv_ns_per_cycle = 0.0;   ///< median over repetitions
@@ -19,4 +19,4 @@ struct LogCost {
 /// times (the first is warm-up) through runtime::CsvLog and log::McapLog.
 LogCost measure_log_cost(const runtime::Scenario& s, double seconds, int repetitions);
 
-}  // namespace stride::app
+}  // namespace stride::bench

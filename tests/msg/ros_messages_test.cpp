@@ -1,7 +1,7 @@
 // CDR layouts of stride's messages against byte offsets computed by hand from the XCDR1 rules
 // (alignment counted from the byte after the 4-byte encapsulation header), round trips, and the
 // generated ros2msg schema text.
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <cstring>
 #include <vector>
 
-#include "log/cdr.hpp"
+#include "msg/cdr.hpp"
 
-namespace stride::log {
+namespace stride::msg {
 namespace {
 
 using Bytes = std::vector<std::uint8_t>;
@@ -432,4 +432,4 @@ TEST(Registry, NamesAndSchemas) {
 }
 
 }  // namespace
-}  // namespace stride::log
+}  // namespace stride::msg

@@ -1,16 +1,16 @@
-#include "app/bench_measure.hpp"
+#include "bench/bench_measure.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 
-#include "app/bench_log.hpp"
+#include "bench/bench_log.hpp"
 #include "control/walking_controller.hpp"
 #include "sim/mujoco_backend.hpp"
 #include "sim/mujoco_loader.hpp"
 
-namespace stride::app {
+namespace stride::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -385,4 +385,4 @@ BenchResult run_bench(const runtime::Scenario& s, const BenchSettings& settings)
   return r;
 }
 
-}  // namespace stride::app
+}  // namespace stride::bench

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace stride::app {
+namespace stride::web {
 
 /// The file (or folder) a request target names below `root` (a canonical folder): percent-decoded,
 /// query and fragment dropped. nullopt when the target is malformed (not absolute, bad escape,
@@ -44,4 +44,4 @@ class StaticServer {
   int port_ = 0;
 };
 
-}  // namespace stride::app
+}  // namespace stride::web

@@ -1,16 +1,16 @@
 // The schema-driven decoder of `stride log export-csv`, fed stride's own encodings: every type's
 // schema text (generated from msg/) decodes the encoder's bytes field for field, last field
 // included, which also cross-checks schema text against encoder order and alignment.
-#include "log/msg_flatten.hpp"
+#include "msg/msg_flatten.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
-namespace stride::log {
+namespace stride::msg {
 namespace {
 
 struct Flat {
@@ -115,4 +115,4 @@ TEST(MessageFlattener, RejectsShortMessagesAndBrokenSchemas) {
 }
 
 }  // namespace
-}  // namespace stride::log
+}  // namespace stride::msg

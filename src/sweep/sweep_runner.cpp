@@ -1,4 +1,4 @@
-#include "app/sweep_runner.hpp"
+#include "sweep/sweep_runner.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -16,7 +16,7 @@
 
 extern char** environ;
 
-namespace stride::app::sweep {
+namespace stride::sweep {
 namespace {
 
 // The only global of the sweep: a signal handler may do nothing but store to a volatile
@@ -250,4 +250,4 @@ RunReport run_jobs(const std::vector<Job>& jobs, const RunOptions& options,
   return report;
 }
 
-}  // namespace stride::app::sweep
+}  // namespace stride::sweep

@@ -1,4 +1,4 @@
-#include "log/msg_flatten.hpp"
+#include "msg/msg_flatten.hpp"
 
 #include <array>
 #include <cstdio>
@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "core/types.hpp"
-#include "log/cdr.hpp"
+#include "msg/cdr.hpp"
 
-namespace stride::log {
+namespace stride::msg {
 namespace {
 
 std::string normalize(std::string_view type) {
@@ -266,4 +266,4 @@ bool MessageFlattener::flatten(std::span<const std::uint8_t> cdr, std::vector<st
   return r.ok();
 }
 
-}  // namespace stride::log
+}  // namespace stride::msg

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-namespace stride::app {
+namespace stride::web {
 
 struct RunPageOptions {
   double rate_hz = 50.0;  ///< samples per second of the page's data
@@ -28,4 +28,4 @@ std::string load_run_page_template();
 std::size_t write_run_page(const std::filesystem::path& run_dir,
                            const std::filesystem::path& out_file, const RunPageOptions& options);
 
-}  // namespace stride::app
+}  // namespace stride::web

@@ -1,11 +1,11 @@
-#include "log/ros_messages.hpp"
+#include "msg/ros_messages.hpp"
 
 #include <cmath>
 
-#include "log/cdr.hpp"
-#include "log/msg_schemas.hpp"  // generated from msg/ by msg_schemas.cmake
+#include "msg/cdr.hpp"
+#include "msg/msg_schemas.hpp"  // generated from msg/ by msg_schemas.cmake
 
-namespace stride::log {
+namespace stride::msg {
 namespace {
 
 constexpr std::array<MessageTypeInfo, kNumMessageTypes> kTypes = {{
@@ -382,4 +382,4 @@ bool decode_wrench_stamped(std::span<const std::uint8_t> in, WrenchData& out) {
   return r.ok();
 }
 
-}  // namespace stride::log
+}  // namespace stride::msg

@@ -12,7 +12,7 @@
 
 #include "runtime/scenario.hpp"
 
-namespace stride::app::sweep {
+namespace stride::sweep {
 
 /// One swept key of the resolved scenario tree and its values (YAML text, as `--set` takes it).
 struct Parameter {
@@ -59,4 +59,4 @@ std::vector<Cell> expand_cells(const Spec& spec);
 /// `--set key=value`, `--seed N`, `--duration S` arguments reproducing `cell.overrides`.
 std::vector<std::string> override_args(const Cell& cell);
 
-}  // namespace stride::app::sweep
+}  // namespace stride::sweep

@@ -16,7 +16,7 @@
 #include <span>
 #include <string_view>
 
-namespace stride::log {
+namespace stride::msg {
 
 static_assert(std::endian::native == std::endian::little,
               "stride's CDR writer copies little-endian host values directly");
@@ -186,4 +186,4 @@ class CdrReader {
   bool ok_ = true;
 };
 
-}  // namespace stride::log
+}  // namespace stride::msg

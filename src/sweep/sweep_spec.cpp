@@ -1,4 +1,4 @@
-#include "app/sweep_spec.hpp"
+#include "sweep/sweep_spec.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <set>
 
-#include "app/commands.hpp"
 #include "config/config.hpp"
+#include "runtime/scenario.hpp"
 
-namespace stride::app::sweep {
+namespace stride::sweep {
 namespace {
 
 namespace fs = std::filesystem;
@@ -116,7 +116,7 @@ ScenarioRef resolve_ref(const Section& sweep, const fs::path& sweep_file, const 
     }
   } else {
     try {
-      path = resolve_scenario(arg);
+      path = runtime::resolve_scenario(arg);
     } catch (const ConfigError& e) {
       sweep.fail("scenarios", e.what());
     }
@@ -275,4 +275,4 @@ std::vector<std::string> override_args(const Cell& cell) {
   return args;
 }
 
-}  // namespace stride::app::sweep
+}  // namespace stride::sweep

@@ -17,7 +17,7 @@
 #include "core/interfaces.hpp"
 #include "core/types.hpp"
 
-namespace stride::log {
+namespace stride::msg {
 
 /// The message types stride publishes and logs.
 enum class MessageType : std::uint8_t {
@@ -193,4 +193,4 @@ struct WrenchData {
 };
 bool decode_wrench_stamped(std::span<const std::uint8_t> in, WrenchData& out);
 
-}  // namespace stride::log
+}  // namespace stride::msg

@@ -1,4 +1,4 @@
-#include "app/bench_log.hpp"
+#include "bench/bench_log.hpp"
 
 #include <unistd.h>
 
@@ -13,7 +13,7 @@
 #include "runtime/loop.hpp"
 #include "sim/mujoco_backend.hpp"
 
-namespace stride::app {
+namespace stride::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -100,4 +100,4 @@ LogCost measure_log_cost(const runtime::Scenario& s, double seconds, int repetit
   return cost;
 }
 
-}  // namespace stride::app
+}  // namespace stride::bench
