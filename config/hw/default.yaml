@@ -9,10 +9,11 @@ serial:
   ack_timeout_s: 0.2         # Config / Arm / SetZero must be acknowledged within this
   telemetry_timeout_s: 0.02  # no telemetry for this long -> link_ok false (fault)
   reconnect_interval_s: 0.2  # while the port is gone, try to re-open it this often
-  command_every_n_cycles: 2  # send a JointCommand every n-th control cycle (1 kHz): 2 for the
-                             # firmware's 500 Hz link (STRIDE_FW_LINK_HZ; its servo runs at 1 kHz and
-                             # extrapolates q_des between commands); sending faster than it consumes
-                             # overflows its RX buffer (docs/firmware.md, CPU budget)
+  link_rate_hz: 500          # the firmware's link (STRIDE_FW_LINK_HZ): one JointCommand sent and
+                             # one telemetry frame per 1/500 s; its servo runs at 1 kHz and
+                             # extrapolates q_des between commands. It must divide the control
+                             # rate; sending faster than the firmware consumes overflows its RX
+                             # buffer (docs/firmware.md, CPU budget). Same as sim.motors.link_rate_hz.
 # Sent to the firmware once per connection as its Config message.
 firmware:
   watchdog_timeout_ms: 50          # no valid JointCommand this long -> motors off, fault latched

@@ -7,6 +7,8 @@ scenario:
   seed: 1
 robot:
   include: ../robot/stride.yaml
+world:
+  include: ../world/default.yaml
 controller:
   include: ../controller/hlip_walk.yaml
   hlip:

@@ -3,8 +3,7 @@ physics:
   timestep_s: 0.0005          # 2 kHz physics; the joint servo runs every 2nd step (motors.servo_rate_hz)
   integrator: Euler           # implicit in joint damping, which carries the motors' back-EMF
   solver: PGS
-  iterations: 50
-  gravity_mps2: 9.81
+  iterations: 50                # gravity: the world's (world.gravity_mps2)
 floor:
   friction_overrides_foot: false  # false: the foot's friction (robot description) applies
   friction: 1.0

@@ -99,12 +99,10 @@ JointCommand RaibertWalker::track(const control::Output5& y_des, const control::
                                                  have_seed_ ? ik_seed_ : q_, params_.ik, work_);
   have_seed_ = ik.ok;
   if (ik.ok) ik_seed_ = ik.q;
-  state_.ik_ok = ik.ok;
-  state_.ik_error = ik.error;
-  state_.ik_iterations = ik.iterations;
+  telemetry_.set_ik(ik);
   const model::Vector7 q_des = ik.q.allFinite() ? ik.q : q_;
   control::Output5 y;
-  Eigen::Matrix<double, kNumOutputs, model::kNq> J;
+  Eigen::Matrix<double, control::kNumOutputs, model::kNq> J;
   control::walking_outputs(data_, state_.stance, y, J);
   const control::GravityCompensation gc =
       control::gravity_compensation(model_, q_des, right_contact, left_contact, work_);
@@ -118,13 +116,7 @@ JointCommand RaibertWalker::track(const control::Output5& y_des, const control::
     cmd.qd_des_radps[j] = ik.qd[model::dof_of_joint(j)];
     cmd.tau_ff_Nm[j] = gc.tau_Nm[j];
   }
-  for (int i = 0; i < kNumOutputs; ++i) {
-    state_.output_desired[i] = y_des[i];
-    state_.output_actual[i] = y[i];
-  }
-  state_.q_des_rad = cmd.q_des_rad;
-  state_.qd_des_radps = cmd.qd_des_radps;
-  state_.tau_ff_Nm = cmd.tau_ff_Nm;
+  telemetry_.set_outputs(y_des, y);
   return cmd;
 }
 
@@ -148,8 +140,8 @@ JointCommand RaibertWalker::update(const Observation& obs) {
   const bool walking = state_.walk_state == WalkState::kWalking;
   if (!walking) estimator_.reset(x_kin);
   const Eigen::Vector2d x = walking ? estimator_.update(x_kin) : x_kin;
-  state_.hlip_p_m = x[0];
-  state_.hlip_v_mps = x[1];
+  telemetry_.values[control::kTelHlipP] = x[0];
+  telemetry_.values[control::kTelHlipV] = x[1];
   const double z0 = params_.com_height_m;
   const double p = x_kin[0];
   control::Output5 y_des, yd_des;
@@ -211,9 +203,9 @@ JointCommand RaibertWalker::update(const Observation& obs) {
   state_.velocity_command_mps = v_target;
   const double u = std::clamp(p_td + 0.5 * v_td * T + params_.speed_gain_s * (v_td - v_target),
                               -params_.step_length_max_m, params_.step_length_max_m);
-  state_.hlip_p_pred_m = p_td;
-  state_.hlip_v_pred_mps = v_td;
-  state_.step_length_m = u;
+  telemetry_.values[control::kTelHlipPPred] = p_td;
+  telemetry_.values[control::kTelHlipVPred] = v_td;
+  telemetry_.values[control::kTelStepLength] = u;
 
   const control::OutputTargets g =
       control::gait_outputs(params_.gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_, u, 0.0);

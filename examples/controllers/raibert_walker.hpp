@@ -16,6 +16,7 @@
 #include "control/bezier.hpp"
 #include "control/ik.hpp"
 #include "control/lip_estimator.hpp"
+#include "control/walker_telemetry.hpp"
 #include "core/interfaces.hpp"
 #include "model/planar_model.hpp"
 #include "model/robot_description.hpp"
@@ -58,6 +59,19 @@ class RaibertWalker final : public Controller {
   JointCommand update(const Observation& obs) override;
   void request_stop() override { stop_requested_ = true; }
   const ControllerState& state() const override { return state_; }
+  std::span<const std::string_view> telemetry_names() const override {
+    return control::kWalkerTelemetryNames;
+  }
+  std::span<const double> telemetry() const override { return telemetry_.span(); }
+  void set_velocity_desired(double v_mps) override { params_.velocity_desired_mps = v_mps; }
+  double velocity_desired_mps() const override { return params_.velocity_desired_mps; }
+  /// Damping with the safe state's kd (what fall() commands).
+  JointCommand safe_command() const override {
+    JointCommand c;
+    c.mode = JointMode::kDamping;
+    c.kd_Nms_per_rad.fill(params_.damping_kd_Nms_per_rad);
+    return c;
+  }
 
  private:
   void begin_step(Side stance);
@@ -74,6 +88,7 @@ class RaibertWalker final : public Controller {
   model::Vector7 ik_seed_ = model::Vector7::Zero();
   bool have_seed_ = false;
   ControllerState state_;
+  control::WalkerTelemetry telemetry_;
   bool stop_requested_ = false;
   double t_ = 0.0, t_state_start_ = 0.0, t_step_start_ = 0.0;
   control::LipStateEstimator estimator_;

@@ -17,6 +17,7 @@
 #include "app/commands.hpp"
 #include "bench/bench_measure.hpp"
 #include "config/config.hpp"
+#include "builtin/builtin.hpp"
 #include "runtime/scenario.hpp"
 
 namespace stride::app {
@@ -229,10 +230,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   try {
     const runtime::Scenario scenario = runtime::load_scenario(
         runtime::resolve_scenario(args.scenario), std::vector<runtime::Override>{});
-    if (scenario.controller_type != "hlip") {
-      throw config::ConfigError(args.scenario + ": controller.type " + scenario.controller_type +
-                                ": stride bench times the H-LIP walking controller only");
-    }
+    builtin::validate(builtin::make_registry(), scenario);
     const auto t0 = std::chrono::steady_clock::now();
     const bench::BenchResult r = bench::run_bench(scenario, args.settings);
     const double wall_s =

@@ -206,8 +206,8 @@ bool run_lockstep(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / b.rate_hz));
   auto next = std::chrono::steady_clock::now();
-  Observation obs;
-  JointCommand cmd;
+  CycleRecord record;  // the observation as the robot node publishes it
+  Observation& obs = record.obs;
   timeouts = 0;
   for (long i = 0; ok && i < n && !stop_requested().load(); ++i) {
     std::this_thread::sleep_until(next);
@@ -215,7 +215,7 @@ bool run_lockstep(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long
     obs.time_s = 0.001 * static_cast<double>(i + 1);
     const msg::Stamp want = msg::to_stamp(obs.time_s);
     const double t0 = monotonic_s();
-    obs_w.publish(obs, cmd, {}, nullptr);
+    obs_w.publish(record);
     bool answered = false;
     // The first answer may wait for the echo's own discovery; later ones are one hop back.
     const double limit = i == 0 ? bc.discovery_timeout_s : bc.command_timeout_s;
@@ -223,7 +223,7 @@ bool run_lockstep(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long
            cmd_r.reader().wait(limit, &stop_requested())) {
       while (cmd_r.take()) {
         msg::HeaderData h;
-        if (msg::decode_joint_command(cmd_r.bytes(), cmd, &h) && h.stamp.sec == want.sec &&
+        if (msg::decode_joint_command(cmd_r.bytes(), record.cmd, &h) && h.stamp.sec == want.sec &&
             h.stamp.nanosec == want.nanosec) {
           answered = true;
         }

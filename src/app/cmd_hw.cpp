@@ -10,13 +10,14 @@
 #include "app/commands.hpp"
 #include "app/hw_support.hpp"
 #include "config/config.hpp"
-#include "control/walking_controller.hpp"
 #include "hw/hardware_robot.hpp"
 #include "hw/hw_params.hpp"
-#include "log/mcap_log.hpp"
-#include "runtime/csv_log.hpp"
 #include "runtime/loop.hpp"
 #include "runtime/scenario.hpp"
+#include "builtin/builtin.hpp"
+#include "hw/register_backend.hpp"
+#include "runtime/pacer.hpp"
+#include "runtime/run_folder.hpp"
 
 namespace stride::app {
 namespace fs = std::filesystem;
@@ -243,16 +244,18 @@ int cmd_calibrate(const HwArgs& a) {
 
 }  // namespace
 
-std::string hw_run_json(const hw::HardwareRobot& r, bool dry_run, bool interrupted) {
+std::string hw_run_json(const hw::HardwareRobot& r, const PacerStats& pacing, bool dry_run,
+                        bool interrupted) {
   const hw::LinkStats s = r.link_stats();
   nlohmann::json j;
   j["dry_run"] = dry_run;
   j["fault"] = r.fault();
   j["interrupted"] = interrupted;
   j["notes"] = r.notes();
-  j["cycles"] = r.pacer().cycles();
-  j["overruns"] = r.pacer().overruns();
-  j["max_wake_latency_us"] = r.pacer().max_wake_latency_s() * 1e6;
+  j["state"] = std::string(hw::name(r.state()));
+  j["cycles"] = pacing.cycles;
+  j["overruns"] = pacing.overruns;
+  j["max_wake_latency_us"] = pacing.max_wake_latency_s * 1e6;
   j["stop_commands_sent"] = r.stop_commands_sent();
   j["imu_failed_reads"] = r.imu_failed_reads();
   nlohmann::json l;
@@ -296,75 +299,74 @@ config::Config load_hw_run_config(const std::string& scenario_arg, const std::st
 
 namespace {
 
+// Ctrl-C / SIGTERM, as the loop polls it.
+class InterruptStop final : public StopSource {
+ public:
+  bool stop_requested() const noexcept override { return hw::interrupt_requested(); }
+};
+
 int cmd_run(const HwArgs& a) {
   config::Config cfg = load_hw_run_config(a.target, a.hw_file, a.sets);
-  const hw::HwParams hwp = hw::parse_hw_params(cfg.section("hw"));
-  const runtime::Scenario scenario = runtime::scenario_from_config(cfg);
+  const runtime::Scenario scenario = runtime::scenario_from_config(std::move(cfg));
+  const registry::Registry registry = builtin::make_registry();
+  builtin::validate(registry, scenario);
+  const registry::BackendContext context = builtin::backend_context(scenario, a.dry_run);
+  const hw::HwParams hwp = hw::hw_params_of(context);
 
   hw::install_interrupt_handler();
   for (const auto& w : hw::apply_realtime(hwp.realtime)) {
     std::fprintf(stderr, "stride hw: warning: %s\n", w.c_str());
   }
-  hw::HardwareRobot robot(hwp, scenario.robot, {a.dry_run, scenario.controller.rate_hz},
-                          hw::open_sensors(hwp, hw::DeviceFactory::linux_devices()));
-  robot.start(hw::load_calibration(hwp.calibration_file));
-  for (const auto& n : robot.notes()) std::fprintf(stderr, "stride hw: %s\n", n.c_str());
+  const std::unique_ptr<hw::HardwareRobot> robot = hw::make_hardware_robot(context);
+  robot->start();
+  for (const auto& n : robot->notes()) std::fprintf(stderr, "stride hw: %s\n", n.c_str());
   std::printf("%s: %s on %s, %.0f Hz, %.1f s; Ctrl-C stops\n", scenario.name.c_str(),
               a.dry_run ? "DRY RUN (motors never enabled)" : "ARMING at the first command",
-              hwp.serial.device.c_str(), scenario.controller.rate_hz, scenario.duration_s);
+              hwp.serial.device.c_str(), scenario.control_rate_hz, scenario.duration_s);
   std::fflush(stdout);
 
   const std::string out_dir =
       a.out_dir.empty() ? (fs::path("runs") / (scenario.name + "_hw")).string() : a.out_dir;
-  std::unique_ptr<runtime::CsvLog> log;
-  std::unique_ptr<stride::log::McapLog> mcap;
+  std::unique_ptr<runtime::RunFolder> folder;
   if (a.log) {
-    fs::create_directories(out_dir);
-    std::ofstream(fs::path(out_dir) / "config.yaml") << scenario.config.to_yaml();
-    log = std::make_unique<runtime::CsvLog>((fs::path(out_dir) / "cycles.csv").string());
-    mcap = std::make_unique<stride::log::McapLog>((fs::path(out_dir) / "log.mcap").string(),
-                                                  scenario.mcap);
+    folder = std::make_unique<runtime::RunFolder>(
+        out_dir, scenario, runtime::RunFolderOptions{true, /*drop_when_full=*/true});
   }
-  const std::unique_ptr<Controller> controller_ptr = runtime::make_controller(scenario);
-  Controller& controller = *controller_ptr;
-  runtime::MetricsAccumulator metrics(
-      scenario.robot.total_mass_kg(), scenario.robot.motor.voltage_limit_V,
-      1.0 / scenario.controller.rate_hz, scenario.sim.mjcf.gravity_mps2);
-  runtime::LoopOptions opt;
-  opt.duration_s = scenario.duration_s;
-  opt.stop_at_s = scenario.stop_at_s;
-  std::vector<CycleLog*> logs;
-  if (log) logs.push_back(log.get());
-  if (mcap) logs.push_back(mcap.get());
-  const auto t0 = std::chrono::steady_clock::now();
-  const runtime::LoopResult r = runtime::run_lockstep(robot, controller, opt, metrics, logs);
-  robot.stop();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const bool interrupted = hw::interrupt_requested();
-  const runtime::Summary summary = metrics.finish(r.sim_time_s, wall);
-  if (log) {
-    log.reset();
-    mcap->close();
-    std::ofstream(fs::path(out_dir) / "summary.json") << runtime::summary_json(scenario, summary);
-    std::ofstream(fs::path(out_dir) / "report.md") << runtime::summary_markdown(scenario, summary);
-    std::ofstream(fs::path(out_dir) / "hw.json") << hw_run_json(robot, a.dry_run, interrupted);
-    std::ofstream(fs::path(out_dir) / "rtt.csv") << robot.link_stats().rtt.csv();
+  const std::unique_ptr<Controller> controller = builtin::make_controller(registry, scenario);
+  runtime::RealTimePacer pacer;  // every late cycle re-bases the schedule (no bursts)
+  const InterruptStop interrupt;
+  const StopSource* stops[] = {&interrupt};
+  runtime::RunOptions run;
+  run.folder = folder.get();
+  run.pacer = &pacer;
+  run.stop_sources = stops;
+  const runtime::RunOutput out = runtime::run(scenario, *robot, *controller, run);
+  const bool interrupted = out.loop.end == runtime::LoopEnd::kStopRequested;
+  const PacerStats pacing{pacer.cycles(), pacer.overruns(), pacer.max_wake_latency_s()};
+  if (folder) {
+    folder->write_file("hw.json", hw_run_json(*robot, pacing, a.dry_run, interrupted));
+    folder->write_file("rtt.csv", robot->link_stats().rtt.csv());
+    folder->finish(out.summary);
   }
-  const hw::LinkStats s = robot.link_stats();
+  const hw::LinkStats s = robot->link_stats();
   std::printf("%s: %ld cycles in %.2f s, %ld overruns (max wake-up latency %.0f us)%s%s\n",
-              scenario.name.c_str(), r.cycles, r.sim_time_s, robot.pacer().overruns(),
-              robot.pacer().max_wake_latency_s() * 1e6, a.log ? " -> " : "",
-              a.log ? out_dir.c_str() : "");
+              scenario.name.c_str(), out.loop.cycles, out.loop.time_s, pacer.overruns(),
+              pacer.max_wake_latency_s() * 1e6, a.log ? " -> " : "", a.log ? out_dir.c_str() : "");
+  if (out.summary.log_records_dropped > 0) {
+    std::printf("log: %ld cycle records dropped (the writer fell behind; the summary counts them)\n",
+                out.summary.log_records_dropped);
+  }
   std::printf("link: %s\n", s.summary().c_str());
   std::printf("round trip: %s\n", s.rtt.summary().c_str());
-  std::printf("stop: %ld stop commands sent%s\n", robot.stop_commands_sent(),
-              a.dry_run           ? " (mode disabled)"
-              : robot.was_armed() ? " (damping), then disarmed"
-                                  : " (damping); the firmware was never armed");
-  if (!robot.fault().empty()) {
-    std::printf("%s: %s\n", interrupted ? "stopped" : "FAULT", robot.fault().c_str());
+  std::printf("stop: %ld stop commands sent%s\n", robot->stop_commands_sent(),
+              a.dry_run            ? " (mode disabled)"
+              : robot->was_armed() ? " (damping), then disarmed"
+                                   : " (damping); the firmware was never armed");
+  if (interrupted) std::printf("stopped: interrupted by the operator (Ctrl-C)\n");
+  if (!robot->fault().empty()) {
+    std::printf("%s: %s\n", interrupted ? "stopped" : "FAULT", robot->fault().c_str());
   }
-  return robot.fault().empty() || interrupted ? 0 : 1;
+  return robot->fault().empty() || interrupted ? 0 : 1;
 }
 
 }  // namespace

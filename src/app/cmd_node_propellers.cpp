@@ -64,6 +64,7 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
       participant.reader(kRequestTopic, bus::dds_type(msg::TopicId::kPropellerCommand),
                          bus::default_qos(msg::TopicId::kPropellerCommand), msg::kMaxMessageBytes);
   bus::TopicWriter applied(participant, msg::TopicId::kPushForce);
+  CycleRecord record;  // what the applied-force message is encoded from (reused, no allocation)
   hw::SerialPort port;
   hw::PropellerClient client(port);
   hw::propeller_handshake(link, pcfg, port, client);
@@ -137,12 +138,12 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
           code = kExitLinkLost;
           break;
         }
-        Diagnostics d{};
+        record.has_diag = true;
+        Diagnostics& d = record.diag;
         d.push_force_N = {dir_h * t.thrust_mN[0] * 1e-3, dir_v * t.thrust_mN[1] * 1e-3};
         const double ts = requests_taken > 0 ? msg::to_seconds(stamp) : last_telemetry_s;
-        Observation o{};
-        o.time_s = ts;
-        if (applied.publish(o, JointCommand{}, ControllerState{}, &d)) {
+        record.obs.time_s = ts;
+        if (applied.publish(record)) {
           ++published;
         }
         if (mcap) {

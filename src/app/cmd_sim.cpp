@@ -4,6 +4,7 @@
 
 #include "app/commands.hpp"
 #include "app/video_command.hpp"
+#include "builtin/builtin.hpp"
 #include "config/config.hpp"
 #include "runtime/scenario.hpp"
 
@@ -66,7 +67,7 @@ int cmd_sim(const std::vector<std::string>& args) {
     if (out_dir.empty()) out_dir = (fs::path("runs") / scenario.name).string();
     const fs::path run_dir = log ? fs::path(out_dir) : fs::path();
     const runtime::RunOutput out =
-        pictures.video.empty() ? runtime::run_simulation(scenario, run_dir)
+        pictures.video.empty() ? builtin::run_simulation(scenario, run_dir)
                                : run_with_video(scenario, run_dir, pics.render, pictures.video);
     const auto& s = out.summary;
     std::printf(

@@ -10,6 +10,8 @@
 
 #include "app/commands.hpp"
 #include "config/config.hpp"
+#include "builtin/builtin.hpp"
+#include "runtime/run_folder.hpp"
 #include "runtime/scenario.hpp"
 #include "sweep/sweep_runner.hpp"
 #include "sweep/sweep_spec.hpp"
@@ -109,13 +111,14 @@ int run_cell(const std::vector<std::string>& args) {
       throw ConfigError("usage: stride sweep --run-cell <scenario.yaml> [--set k=v]... --out DIR");
     }
     const runtime::Scenario scenario = runtime::load_scenario(scenario_path, sets);
-    fs::create_directories(out_dir);
-    std::ofstream(fs::path(out_dir) / "config.yaml") << scenario.config.to_yaml();
-    const runtime::RunOutput out = runtime::run_simulation(scenario, "");
+    const registry::Registry registry = builtin::make_registry();
+    const builtin::Built run = builtin::build(registry, scenario, "sim");
+    runtime::RunFolder folder(out_dir, scenario, runtime::RunFolderOptions{false});
+    runtime::RunOptions options;
+    options.folder = &folder;
+    const runtime::RunOutput out = runtime::run(scenario, *run.backend, *run.controller, options);
     const auto& s = out.summary;
-    std::ofstream(fs::path(out_dir) / "report.md") << runtime::summary_markdown(scenario, s);
-    // Last, as in run_simulation: a summary.json means the run finished.
-    std::ofstream(fs::path(out_dir) / "summary.json") << runtime::summary_json(scenario, s);
+    folder.finish(s);  // a summary.json means the run finished
     std::printf("%s: %s after %.1f s, %d steps, v = %.3f m/s (desired %.3f) -> %s\n",
                 scenario.name.c_str(), s.fell ? "FELL" : "walked", s.duration_s, s.steps,
                 s.mean_velocity_mps, s.velocity_desired_mps, out_dir.c_str());

@@ -140,15 +140,26 @@ bool print_message(MessageType type, std::span<const std::uint8_t> b) {
       print_header(h);
       std::printf(
           "walk_state: %d  # %s\nstance: %d\nsteps: %d\nphase_time: %.4f\n"
-          "velocity_desired: %.4g\nvelocity_command: %.4g\noutput_desired: %s\n"
-          "output_actual: %s\nhlip_p: %.5g\nhlip_v: %.5g\nstep_length: %.5g\n"
-          "ik_error: %.3g\nik_ok: %s\nq_des: %s\ntau_ff: %s\nfault_flags: %u\n",
+          "velocity_desired: %.4g\nvelocity_command: %.4g\nlast_step_length: %.5g\n"
+          "fault_flags: %u\n",
           static_cast<int>(s.walk_state), std::string(name(s.walk_state)).c_str(),
           static_cast<int>(s.stance), s.steps, s.phase_time_s, s.velocity_desired_mps,
-          s.velocity_command_mps, list(s.output_desired).c_str(), list(s.output_actual).c_str(),
-          s.hlip_p_m, s.hlip_v_mps, s.step_length_m, s.ik_error, s.ik_ok ? "true" : "false",
-          list(s.q_des_rad).c_str(), list(s.tau_ff_Nm).c_str(), s.fault_flags);
+          s.velocity_command_mps, s.last_step_length_m, s.fault_flags);
       return true;
+    }
+    case MessageType::kControllerTelemetry:
+    case MessageType::kBackendTelemetry: {
+      // The field names are the run's (log.mcap has them as the schema); here: the values.
+      std::array<double, kMaxTelemetry> values{};
+      for (std::size_t n = 0; n <= values.size(); ++n) {
+        if (msg::decode_telemetry(b, {values.data(), n}, &h)) {
+          print_header(h);
+          std::printf("values: %s  # in the order of the run's telemetry names\n",
+                      list(values, static_cast<int>(n)).c_str());
+          return true;
+        }
+      }
+      return false;
     }
     case MessageType::kSimTruth: {
       Diagnostics d;

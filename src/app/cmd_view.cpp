@@ -4,6 +4,8 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "builtin/builtin.hpp"
+#include "sim/register_backend.hpp"
 #include "app/video_command.hpp"
 #include "config/config.hpp"
 #include "render/viewer.hpp"
@@ -66,37 +68,29 @@ int cmd_view(const std::vector<std::string>& args) {
     const render::PictureSettings pics = load_pictures(pictures);
     const runtime::Scenario scenario =
         runtime::load_scenario(runtime::resolve_scenario(scenario_arg), sets);
-    if (scenario.controller_type != "hlip") {
-      // The viewer's speed keys drive WalkingController::set_velocity_desired().
-      throw config::ConfigError(scenario_arg + ": controller.type " + scenario.controller_type +
-                                ": stride view runs the H-LIP controller only (use stride sim)");
-    }
+    const registry::Registry registry = builtin::make_registry();
+    builtin::validate(registry, scenario);
     options.title = "stride view: " + scenario.name;
     render::ViewerWindow window(pics, options);
-    const double period_s = 1.0 / scenario.controller.rate_hz;
+    const double period_s = 1.0 / scenario.control_rate_hz;
     int resets = 0;
     for (;;) {
-      sim::MujocoBackend backend(scenario.robot, scenario.sim, scenario.seed);
-      control::WalkingController controller(scenario.robot, scenario.controller);
-      runtime::MetricsAccumulator metrics(scenario.robot.total_mass_kg(),
-                                          scenario.robot.motor.voltage_limit_V, period_s,
-                                          scenario.sim.mjcf.gravity_mps2);
-      runtime::LoopOptions loop;
-      loop.duration_s = scenario.duration_s;
-      loop.stop_at_s = scenario.stop_at_s;
-      CycleLog* logs[] = {&window};
-      window.attach(backend, controller, period_s);
-      try {
-        runtime::run_lockstep(backend, controller, loop, metrics, logs);
-        window.idle();
-      } catch (const render::ViewerReset&) {
-        window.detach();
-        ++resets;
-        continue;
-      } catch (const render::ViewerQuit&) {
-        window.detach();
-        break;
-      }
+      const std::unique_ptr<sim::MujocoBackend> backend =
+          sim::make_mujoco_backend(builtin::backend_context(scenario));
+      const std::unique_ptr<Controller> controller = builtin::make_controller(registry, scenario);
+      window.attach(*backend, *controller, period_s);
+      CycleSink* sinks[] = {&window};
+      const StopSource* stops[] = {&window};
+      runtime::RunOptions run;
+      run.pacer = &window;
+      run.stop_sources = stops;
+      run.sinks = sinks;
+      runtime::run(scenario, *backend, *controller, run);
+      // Stopped by a request, or ended: then the window waits for one.
+      const render::ViewerRequest request = window.idle();
+      window.detach();
+      if (request == render::ViewerRequest::kQuit) break;
+      ++resets;
     }
     std::printf("stride view: quit at t = %.3f s simulated (%d resets), v desired %.3f m/s\n",
                 window.sim_time_s(), resets, window.velocity_desired_mps());

@@ -24,7 +24,16 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file);
 config::Config load_hw_run_config(const std::string& scenario_arg, const std::string& hw_file,
                                   const std::vector<runtime::Override>& sets);
 
-/// The run folder's hw.json: fault, notes, pacer, link statistics, round-trip quantiles.
-std::string hw_run_json(const hw::HardwareRobot& robot, bool dry_run, bool interrupted);
+/// What the loop's real-time pacer counted.
+struct PacerStats {
+  long cycles = 0;
+  long overruns = 0;
+  double max_wake_latency_s = 0.0;
+};
+
+/// The run folder's hw.json: fault, notes, lifecycle state, pacing, link statistics, round-trip
+/// quantiles.
+std::string hw_run_json(const hw::HardwareRobot& robot, const PacerStats& pacing, bool dry_run,
+                        bool interrupted);
 
 }  // namespace stride::app

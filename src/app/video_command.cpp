@@ -4,7 +4,9 @@
 #include <memory>
 
 #include "config/config.hpp"
+#include "builtin/builtin.hpp"
 #include "render/video_recorder.hpp"
+#include "sim/register_backend.hpp"
 
 namespace stride::app {
 namespace fs = std::filesystem;
@@ -46,16 +48,25 @@ render::PictureSettings load_pictures(const PictureOptions& o) {
 
 runtime::RunOutput run_with_video(const runtime::Scenario& scenario, const fs::path& out_dir,
                                   const render::RenderParams& params, const fs::path& video) {
+  const registry::Registry registry = builtin::make_registry();
+  builtin::validate(registry, scenario);
+  const std::unique_ptr<sim::MujocoBackend> backend =
+      sim::make_mujoco_backend(builtin::backend_context(scenario));
+  const std::unique_ptr<Controller> controller = builtin::make_controller(registry, scenario);
   if (video.has_parent_path()) fs::create_directories(video.parent_path());
-  std::unique_ptr<render::VideoRecorder> recorder;
-  const runtime::RunOutput out =
-      runtime::run_simulation(scenario, out_dir, [&](sim::MujocoBackend& backend) {
-        recorder = std::make_unique<render::VideoRecorder>(backend, params, video,
-                                                           1.0 / scenario.controller.rate_hz);
-        return recorder.get();
-      });
-  recorder->finish();
-  const render::RecorderStats& s = recorder->stats();
+  // Before the run folder is touched: a recorder that cannot start (no ffmpeg, no EGL) leaves it
+  // as it was.
+  render::VideoRecorder recorder(*backend, params, video, 1.0 / scenario.control_rate_hz);
+  std::unique_ptr<runtime::RunFolder> folder;
+  if (!out_dir.empty()) folder = std::make_unique<runtime::RunFolder>(out_dir, scenario);
+  CycleSink* sinks[] = {&recorder};
+  runtime::RunOptions options;
+  options.folder = folder.get();
+  options.sinks = sinks;
+  const runtime::RunOutput out = runtime::run(scenario, *backend, *controller, options);
+  recorder.finish();
+  if (folder) folder->finish(out.summary);
+  const render::RecorderStats& s = recorder.stats();
   std::printf("video: %ld frames %dx%d at %g fps -> %s (render %.0f fps, encode %.0f fps)\n",
               s.frames, params.width_px, params.height_px, params.fps, video.c_str(),
               s.render_s > 0.0 ? s.frames / s.render_s : 0.0,

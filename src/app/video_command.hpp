@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "render/render_params.hpp"
+#include "runtime/run_folder.hpp"
 #include "runtime/scenario.hpp"
 
 namespace stride::app {

@@ -7,34 +7,28 @@
 #include <filesystem>
 #include <vector>
 
-#include "control/walking_controller.hpp"
+#include "builtin/builtin.hpp"
 #include "log/mcap_log.hpp"
 #include "runtime/csv_log.hpp"
 #include "runtime/loop.hpp"
-#include "sim/mujoco_backend.hpp"
 
 namespace stride::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Cycle {
-  Observation obs;
-  JointCommand cmd;
-  ControllerState st;
-  Diagnostics diag;
-  bool has_diag = false;
-};
-
-// A sink that keeps every cycle (reserved up front).
-class Recorder final : public CycleLog {
+// A sink that keeps every cycle (reserved up front) and the run's telemetry names.
+class Recorder final : public CycleSink {
  public:
   explicit Recorder(std::size_t n) { cycles.reserve(n); }
-  void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
-             const Diagnostics* diag) override {
-    cycles.push_back({obs, cmd, st, diag != nullptr ? *diag : Diagnostics{}, diag != nullptr});
+  void begin(const TelemetryNames& n) override {
+    controller.assign(n.controller.begin(), n.controller.end());
+    backend.assign(n.backend.begin(), n.backend.end());
   }
-  std::vector<Cycle> cycles;
+  void write(const CycleRecord& record) override { cycles.push_back(record); }
+  TelemetryNames names() const { return {controller, backend}; }
+  std::vector<CycleRecord> cycles;
+  std::vector<std::string_view> controller, backend;  // views of the controller's own names
 };
 
 double median(std::vector<double> v) {
@@ -44,24 +38,22 @@ double median(std::vector<double> v) {
 }
 
 // Seconds to write all cycles through `log`.
-double replay(CycleLog& log, const std::vector<Cycle>& cycles) {
+double replay(CycleSink& log, const std::vector<CycleRecord>& cycles) {
   const auto t0 = Clock::now();
-  for (const Cycle& c : cycles) log.write(c.obs, c.cmd, c.st, c.has_diag ? &c.diag : nullptr);
+  for (const CycleRecord& c : cycles) log.write(c);
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 }  // namespace
 
 LogCost measure_log_cost(const runtime::Scenario& s, double seconds, int repetitions) {
-  sim::MujocoBackend backend(s.robot, s.sim, s.seed);
-  control::WalkingController controller(s.robot, s.controller);
-  runtime::MetricsAccumulator metrics(s.robot.total_mass_kg(), s.robot.motor.voltage_limit_V,
-                                      1.0 / s.controller.rate_hz, s.sim.mjcf.gravity_mps2);
-  Recorder rec(static_cast<std::size_t>(seconds * s.controller.rate_hz) + 16);
+  const registry::Registry registry = builtin::make_registry();
+  builtin::Built run = builtin::build(registry, s, "sim");
+  Recorder rec(static_cast<std::size_t>(seconds * s.control_rate_hz) + 16);
   runtime::LoopOptions opt;
   opt.duration_s = seconds;
-  CycleLog* sinks[] = {&rec};
-  runtime::run_lockstep(backend, controller, opt, metrics, sinks);
+  CycleSink* sinks[] = {&rec};
+  runtime::run_lockstep(*run.backend, *run.controller, opt, sinks);
 
   LogCost cost;
   cost.cycles = static_cast<long>(rec.cycles.size());
@@ -78,10 +70,12 @@ LogCost measure_log_cost(const runtime::Scenario& s, double seconds, int repetit
     double mcap_s = 0.0;
     {
       runtime::CsvLog csv(csv_path);
+      csv.begin(rec.names());
       csv_s = replay(csv, rec.cycles);
     }
     {
       log::McapLog mcap(mcap_path, s.mcap);
+      mcap.begin(rec.names());
       mcap_s = replay(mcap, rec.cycles);
       // close() writes the summary once per file: counted, spread over the cycles.
       const auto t0 = Clock::now();

@@ -6,9 +6,10 @@
 #include <cstdint>
 
 #include "bench/bench_log.hpp"
-#include "control/walking_controller.hpp"
+#include "builtin/builtin.hpp"
 #include "sim/mujoco_backend.hpp"
 #include "sim/mujoco_loader.hpp"
+#include "sim/register_backend.hpp"
 
 namespace stride::bench {
 namespace {
@@ -64,15 +65,30 @@ bool same_command(const JointCommand& a, const JointCommand& b) {
          a.tau_ff_Nm == b.tau_ff_Nm;
 }
 
-bool is_walking(const control::WalkingController& c) {
-  return c.state().walk_state == WalkState::kWalking;
+bool is_walking(const Controller& c) { return c.state().walk_state == WalkState::kWalking; }
+
+// The scenario's controller, as `stride sim` builds it (any registered type).
+std::unique_ptr<Controller> make_controller(const runtime::Scenario& s) {
+  return builtin::make_controller(builtin::make_registry(), s);
+}
+
+// Index of a telemetry value by name (-1: the controller has none).
+int telemetry_index(const Controller& c, std::string_view name) {
+  const auto names = c.telemetry_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<int>(i);
+  }
+  return -1;
 }
 
 // One closed-loop run of the scenario: backend and controller built exactly as `stride sim`
 // builds them, so every run with the same seed is the same run.
 struct LiveRun {
   explicit LiveRun(const runtime::Scenario& s)
-      : backend(s.robot, s.sim, s.seed), controller(s.robot, s.controller) {
+      : backend_ptr(sim::make_mujoco_backend(builtin::backend_context(s))),
+        controller_ptr(make_controller(s)),
+        backend(*backend_ptr),
+        controller(*controller_ptr) {
     obs = backend.read();
     controller.reset(obs);
   }
@@ -107,8 +123,10 @@ struct LiveRun {
     }
   }
 
-  sim::MujocoBackend backend;
-  control::WalkingController controller;
+  std::unique_ptr<sim::MujocoBackend> backend_ptr;
+  std::unique_ptr<Controller> controller_ptr;
+  sim::MujocoBackend& backend;
+  Controller& controller;
   Observation obs;
 };
 
@@ -172,7 +190,7 @@ Recording record_walk(const runtime::Scenario& s, long timed_cycles) {
   Recording rec;
   // Pre-reserved so that no reallocation happens inside the timed window.
   const auto capacity =
-      static_cast<std::size_t>((kMaxStartS + kSettleWalkingS) * s.controller.rate_hz +
+      static_cast<std::size_t>((kMaxStartS + kSettleWalkingS) * s.control_rate_hz +
                                static_cast<double>(timed_cycles) + 16);
   rec.observations.reserve(capacity);
   rec.commands.reserve(capacity);
@@ -211,7 +229,9 @@ struct ReplayRep {
 // A fresh controller replays the recorded walk: the cycles before the window untimed (to bring
 // it into the live run's state), then update() alone timed on each walking observation.
 ReplayRep replay(const runtime::Scenario& s, const Recording& rec, std::vector<std::int64_t>& ns) {
-  control::WalkingController c(s.robot, s.controller);
+  const std::unique_ptr<Controller> controller = make_controller(s);
+  Controller& c = *controller;
+  const int ik_iterations = telemetry_index(c, "ik_iterations");
   c.reset(rec.observations.front());
   for (std::size_t i = 0; i < rec.first_timed; ++i) c.update(rec.observations[i]);
   ns.clear();
@@ -224,12 +244,14 @@ ReplayRep replay(const runtime::Scenario& s, const Recording& rec, std::vector<s
     const auto t1 = Clock::now();
     ns.push_back(elapsed_ns(t0, t1));
     out.matches = out.matches && same_command(cmd, rec.commands[i]);
-    ik_sum += c.state().ik_iterations;
+    if (ik_iterations >= 0) ik_sum += std::lround(c.telemetry()[ik_iterations]);
     if (!is_walking(c)) ++not_walking;
   }
   require_walked(not_walking, "replay");
   out.times = call_times(ns);
-  out.ik_iterations_mean = static_cast<double>(ik_sum) / static_cast<double>(ns.size());
+  out.ik_iterations_mean = ik_iterations >= 0
+                               ? static_cast<double>(ik_sum) / static_cast<double>(ns.size())
+                               : std::nan("");
   return out;
 }
 
@@ -328,8 +350,8 @@ double timer_overhead_ns() {
 
 BenchResult run_bench(const runtime::Scenario& s, const BenchSettings& settings) {
   BenchResult r;
-  r.control_rate_hz = s.controller.rate_hz;
-  r.timed_cycles = std::max(1L, std::lround(settings.seconds * s.controller.rate_hz));
+  r.control_rate_hz = s.control_rate_hz;
+  r.timed_cycles = std::max(1L, std::lround(settings.seconds * s.control_rate_hz));
   r.timer_overhead_ns = timer_overhead_ns();
 
   // Controller tick: one recorded walk, replayed repetitions + 1 times (the first is warm-up).

@@ -7,6 +7,7 @@ Qos default_qos(msg::TopicId topic) {
     case msg::TopicId::kObservation:
     case msg::TopicId::kJointCommand:
     case msg::TopicId::kWalkingState:
+    case msg::TopicId::kControllerTelemetry:  // the robot node waits for it like the state
     case msg::TopicId::kPropellerCommand:  // a request: the propeller node reads it reliably
       return Qos::kReliable;
     default:
@@ -24,10 +25,9 @@ TopicWriter::TopicWriter(Participant& participant, msg::TopicId topic)
                                   default_qos(topic), msg::kMaxMessageBytes)),
       sample_(msg::kMaxMessageBytes) {}
 
-bool TopicWriter::publish(const Observation& obs, const JointCommand& cmd,
-                          const ControllerState& st, const Diagnostics* diag) {
+bool TopicWriter::publish(const CycleRecord& record) {
   sample_.size = static_cast<std::uint32_t>(
-      msg::encode_topic(topic_, obs, cmd, st, diag, {sample_.bytes.data(), sample_.bytes.size()}));
+      msg::encode_topic(topic_, record, {sample_.bytes.data(), sample_.bytes.size()}));
   if (sample_.size == 0) return false;
   return writer_->publish(sample_);
 }
@@ -37,14 +37,13 @@ TopicReader::TopicReader(Participant& participant, msg::TopicId topic)
                                   default_qos(topic), msg::kMaxMessageBytes)),
       sample_(msg::kMaxMessageBytes) {}
 
-BusCycleLog::BusCycleLog(Participant& participant, std::span<const msg::TopicId> topics) {
+BusPublisher::BusPublisher(Participant& participant, std::span<const msg::TopicId> topics) {
   writers_.reserve(topics.size());
   for (msg::TopicId t : topics) writers_.emplace_back(participant, t);
 }
 
-void BusCycleLog::write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
-                        const Diagnostics* diag) {
-  for (TopicWriter& w : writers_) w.publish(obs, cmd, st, diag);
+void BusPublisher::write(const CycleRecord& record) {
+  for (TopicWriter& w : writers_) w.publish(record);
 }
 
 }  // namespace stride::bus

@@ -11,8 +11,8 @@
 
 namespace stride::bus {
 
-/// The lockstep topics (observation, joint command, walking state) are reliable: the sim waits for
-/// each cycle's command and state. Everything else is ROS 2 sensor data (best effort, keep last).
+/// The lockstep topics (observation, joint command, walking state, controller telemetry) are
+/// reliable: the robot node waits for each cycle's command, state and telemetry. Everything else is ROS 2 sensor data (best effort, keep last).
 Qos default_qos(msg::TopicId topic);
 
 /// DDS type name of a topic's message.
@@ -23,9 +23,8 @@ class TopicWriter {
  public:
   TopicWriter(Participant& participant, msg::TopicId topic);
   /// Encodes the topic's message for one cycle and sends it; false if not sent (the topic needs
-  /// Diagnostics and there are none, or DDS refused it).
-  bool publish(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
-               const Diagnostics* diag);
+  /// Diagnostics or telemetry the record lacks, or DDS refused it).
+  bool publish(const CycleRecord& record);
   /// Sends an already-encoded sample.
   bool publish_sample() { return writer_->publish(sample_); }
   CdrSample& sample() { return sample_; }
@@ -53,13 +52,12 @@ class TopicReader {
   CdrSample sample_;
 };
 
-/// A CycleLog that publishes a set of topics every cycle (the sim node's standard topics, the
-/// controller node's walking state, a live view of an in-process run).
-class BusCycleLog final : public CycleLog {
+/// A sink that publishes a set of topics every cycle (the robot node's standard topics, the
+/// controller node's walking state and telemetry, a live view of an in-process run).
+class BusPublisher final : public CycleSink {
  public:
-  BusCycleLog(Participant& participant, std::span<const msg::TopicId> topics);
-  void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
-             const Diagnostics* diag) override;
+  BusPublisher(Participant& participant, std::span<const msg::TopicId> topics);
+  void write(const CycleRecord& record) override;
   std::vector<TopicWriter>& writers() { return writers_; }
 
  private:

@@ -16,8 +16,10 @@ add_library(stride_control STATIC
   walking_controller.cpp
   walking_params.cpp
   lip_estimator.cpp
+  register_controllers.cpp
 )
-target_link_libraries(stride_control PUBLIC stride_control_s2s stride_model stride_config)
+target_link_libraries(stride_control PUBLIC stride_control_s2s stride_model stride_config
+                      stride_registry)
 # ---- end stride_control -------------------------------------------------------------------------
 
 add_subdirectory(servo)

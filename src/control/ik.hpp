@@ -7,11 +7,19 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <string_view>
 
 #include "core/interfaces.hpp"
 #include "model/planar_model.hpp"
 
 namespace stride::control {
+
+/// The walking outputs in the order of the paper's output vector (eq. 4) plus the IK's COM x.
+enum OutputIndex : int { kComX = 0, kComZ = 1, kSwingX = 2, kSwingZ = 3, kPitch = 4 };
+inline constexpr int kNumOutputs = 5;
+inline constexpr std::array<std::string_view, kNumOutputs> kOutputNames = {
+    "com_x", "com_z", "swing_x", "swing_z", "pitch"};
 
 using Output5 = Eigen::Matrix<double, kNumOutputs, 1>;
 

@@ -153,9 +153,7 @@ JointCommand WalkingController::track(const Output5& y_des, const Output5& yd_de
                                       bool right_contact, bool left_contact) {
   const IkResult ik = solve_ik(model_, robot_, state_.stance, y_des, yd_des,
                                have_ik_seed_ ? ik_seed_ : q_, params_.ik, ik_work_);
-  state_.ik_ok = ik.ok;
-  state_.ik_error = ik.error;
-  state_.ik_iterations = ik.iterations;
+  telemetry_.set_ik(ik);
   model::Vector7 q_des = ik.q;
   if (ik.ok) {
     ik_failures_ = 0;
@@ -169,10 +167,7 @@ JointCommand WalkingController::track(const Output5& y_des, const Output5& yd_de
   Output5 y_act;
   Eigen::Matrix<double, kNumOutputs, model::kNq> J;
   walking_outputs(data_, state_.stance, y_act, J);
-  for (int i = 0; i < kNumOutputs; ++i) {
-    state_.output_desired[i] = y_des[i];
-    state_.output_actual[i] = y_act[i];
-  }
+  telemetry_.set_outputs(y_des, y_act);
   JointCommand cmd;
   cmd.mode = JointMode::kActive;
   cmd.kp_Nm_per_rad = params_.kp;
@@ -187,9 +182,6 @@ JointCommand WalkingController::track(const Output5& y_des, const Output5& yd_de
     cmd.qd_des_radps[j] = ik.qd[model::dof_of_joint(j)];
     cmd.tau_ff_Nm[j] = params_.gravity_compensation ? gc.tau_Nm[j] : 0.0;
   }
-  state_.q_des_rad = cmd.q_des_rad;
-  state_.qd_des_radps = cmd.qd_des_radps;
-  state_.tau_ff_Nm = cmd.tau_ff_Nm;
   if (ik_failures_ > params_.ik_failures_max) return fall(kFaultIk);
   return cmd;
 }
@@ -204,8 +196,8 @@ JointCommand WalkingController::update(const Observation& obs) {
   const bool walking = state_.walk_state == WalkState::kWalking;
   if (!walking || !params_.lip_estimator) estimator_.reset(x_kin);
   const Eigen::Vector2d x = walking && params_.lip_estimator ? estimator_.update(x_kin) : x_kin;
-  state_.hlip_p_m = x[0];
-  state_.hlip_v_mps = x[1];
+  telemetry_.values[kTelHlipP] = x[0];
+  telemetry_.values[kTelHlipV] = x[1];
 
   const double z0 = params_.hlip.z0_m;
   const double pitch = params_.pitch_desired_rad;
@@ -298,9 +290,9 @@ JointCommand WalkingController::update(const Observation& obs) {
   const double u = stop_step_
                        ? params_.hold_foot_spacing_m
                        : std::clamp(step_length(gain_, x_pred, x_star_, u_star_), -u_max, u_max);
-  state_.hlip_p_pred_m = x_pred[0];
-  state_.hlip_v_pred_mps = x_pred[1];
-  state_.step_length_m = u;
+  telemetry_.values[kTelHlipPPred] = x_pred[0];
+  telemetry_.values[kTelHlipVPred] = x_pred[1];
+  telemetry_.values[kTelStepLength] = u;
 
   const OutputTargets g =
       gait_outputs(params_.gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_, u, pitch);

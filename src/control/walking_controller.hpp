@@ -13,6 +13,7 @@
 #include "control/hlip.hpp"
 #include "control/ik.hpp"
 #include "control/lip_estimator.hpp"
+#include "control/walker_telemetry.hpp"
 #include "core/interfaces.hpp"
 #include "model/planar_model.hpp"
 #include "model/robot_description.hpp"
@@ -83,9 +84,22 @@ class WalkingController final : public Controller {
   JointCommand update(const Observation& obs) override;
   void request_stop() override { stop_requested_ = true; }
   const ControllerState& state() const override { return state_; }
+  std::span<const std::string_view> telemetry_names() const override {
+    return kWalkerTelemetryNames;
+  }
+  std::span<const double> telemetry() const override { return telemetry_.span(); }
+  const WalkerTelemetry& walker_telemetry() const { return telemetry_; }
 
   /// Changes the desired speed (takes effect at the next step, through the ramp).
-  void set_velocity_desired(double v_mps) { params_.velocity_desired_mps = v_mps; }
+  void set_velocity_desired(double v_mps) override { params_.velocity_desired_mps = v_mps; }
+  double velocity_desired_mps() const override { return params_.velocity_desired_mps; }
+  /// Damping with the safe state's kd (what fall() commands).
+  JointCommand safe_command() const override {
+    JointCommand c;
+    c.mode = JointMode::kDamping;
+    c.kd_Nms_per_rad.fill(params_.damping_kd_Nms_per_rad);
+    return c;
+  }
   const WalkingParams& params() const { return params_; }
   const AdaptiveS2S& adaptive_estimator() const { return *adaptive_; }
   double velocity_correction_mps() const { return v_correction_; }
@@ -117,6 +131,7 @@ class WalkingController final : public Controller {
   int ik_failures_ = 0;
 
   ControllerState state_;
+  WalkerTelemetry telemetry_;
   bool stop_requested_ = false;
   double t_ = 0.0;
   double t_state_start_ = 0.0;  // when the current walk state began

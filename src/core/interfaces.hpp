@@ -1,17 +1,22 @@
-// The two seams of stride: a robot back-end (simulation, hardware, remote) and a controller.
-// The runtime loop is: obs = backend.read(); cmd = controller.update(obs); backend.write(cmd).
+// The seams of stride: a robot back-end (simulation, hardware, remote), a controller, and the
+// sinks that receive every cycle. One loop (runtime::run_lockstep) drives them:
+//   obs = backend.read(); cmd = controller.update(obs); sinks <- record; backend.write(cmd).
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 #include "core/types.hpp"
 
 namespace stride {
 
-/// What a back-end knows beyond the Observation: ground truth in simulation, motor electrical
-/// state where the hardware reports it. Used for metrics and logs, never by a controller.
+/// What a back-end knows beyond the Observation about the robot and the world it is in: ground
+/// truth in simulation, motor electrical state where the hardware reports it. Used for metrics
+/// and logs, never by a controller. Back-end-specific extras (the simulated terrain, the
+/// propellers' DShot values) are that back-end's telemetry, not fields here.
 struct Diagnostics {
   double base_x_m = 0.0;  ///< boom pitch-axis position along the track
   double base_z_m = 0.0;
@@ -29,34 +34,50 @@ struct Diagnostics {
   std::array<double, 2> foot_x_m{};      ///< foot contact point x per foot
   std::array<double, 2>
       foot_xd_mps{};  ///< velocity of the foot's material point at the contact (slip)
-  std::array<int, 2> terrain_under_foot{-1, -1};  ///< terrain material index (-1 rigid floor)
-  std::array<double, 2> push_request_N{};         ///< scheduled disturbance force (x, z)
-  std::array<double, 2> push_force_N{};           ///< propeller force applied to the robot (x, z)
-  std::array<int, 2> push_throttle{};             ///< DShot throttle sent to each propeller (x, z)
-  std::uint32_t servo_flags = 0;                  ///< OR of the joint servos' flags this cycle
-  bool collapsed = false;                         ///< ground truth says the robot is down
+  std::array<double, 2> push_request_N{};  ///< scheduled disturbance force (x, z)
+  std::array<double, 2> push_force_N{};    ///< disturbance force applied to the robot (x, z)
+  double push_start_s = NAN;               ///< start of the first scheduled push (NaN: none)
+  std::uint32_t servo_flags = 0;           ///< OR of the joint servos' flags this cycle
+  bool collapsed = false;                  ///< ground truth says the robot is down
+};
+
+/// The most values one component (a controller, a back-end) may report as telemetry.
+inline constexpr int kMaxTelemetry = 48;
+
+/// A component's own per-cycle values beyond the core structs (the H-LIP state of one controller,
+/// the terrain under the feet of the simulation): names fixed for the component's lifetime, in
+/// snake_case with a unit suffix ("hlip_p_m"), values refreshed every cycle in the same order.
+/// Logs and metrics discover them; core knows no component's fields. At most kMaxTelemetry.
+class TelemetrySource {
+ public:
+  virtual ~TelemetrySource() = default;
+  virtual std::span<const std::string_view> telemetry_names() const { return {}; }
+  /// This cycle's values, one per name.
+  virtual std::span<const double> telemetry() const { return {}; }
 };
 
 /// A robot the loop can drive. In simulation write() advances physics by one control period
-/// (lockstep); on hardware it sends the command and the loop's clock paces the cycle.
-class Backend {
+/// (lockstep); on hardware it sends the command and the loop's pacer holds the cycle.
+class Backend : public TelemetrySource {
  public:
-  virtual ~Backend() = default;
+  /// Gets ready before the first read() (connects, handshakes); throws with the reason. The
+  /// motors are never enabled by start().
+  virtual void start() {}
   /// The latest measurements, as the hardware reports them.
   virtual Observation read() = 0;
   /// Hands a command to the joint servos (which run below the controller, at their own rate).
   virtual void write(const JointCommand& command) = 0;
-  /// Puts the motors into their safe state (damping); must never throw.
+  /// Puts the motors into their safe state (damping); must never throw. Every run ends with it.
   virtual void stop() noexcept = 0;
   /// Ground truth / electrical state for metrics, or nullptr if the back-end has none.
   virtual const Diagnostics* diagnostics() const { return nullptr; }
 };
 
-/// Named states of the walking state machine (logged as integers, see name()).
+/// Named states of a walking controller's state machine (logged as integers, see name()).
 enum class WalkState : std::uint8_t {
   kHold = 0,       ///< held in the air (boom hand or operator): posture only
   kTouchdown = 1,  ///< feet on the ground, standing in double support before the first step
-  kWalking = 2,    ///< stepping under the H-LIP stepping controller
+  kWalking = 2,    ///< stepping
   kStopped = 3,    ///< stop requested: standing, no more steps
   kFallen = 4,     ///< a safety check tripped: motors in damping (safe state), latched
 };
@@ -66,41 +87,23 @@ constexpr std::string_view name(WalkState s) {
   return kNames[static_cast<int>(s)];
 }
 
-/// Controller outputs in the order of the paper's output vector (eq. 4) plus the IK's COM x.
-enum OutputIndex : int { kComX = 0, kComZ = 1, kSwingX = 2, kSwingZ = 3, kPitch = 4 };
-inline constexpr int kNumOutputs = 5;
-inline constexpr std::array<std::string_view, kNumOutputs> kOutputNames = {
-    "com_x", "com_z", "swing_x", "swing_z", "pitch"};
-
-/// Everything a controller wants logged each cycle. Plain data, fixed size.
+/// What every walking controller reports each cycle. Plain data, fixed size. Anything a
+/// particular controller knows beyond this (its model's state, its outputs, its solver's
+/// residual) is its telemetry.
 struct ControllerState {
   WalkState walk_state = WalkState::kHold;
   Side stance = Side::kRight;
   int steps = 0;              ///< completed steps (stance switches while walking)
   double phase_time_s = 0.0;  ///< time since the current step began
   double velocity_desired_mps = 0.0;
-  double velocity_command_mps = 0.0;  ///< speed the step planner uses: ramp + speed integrator
-  std::array<double, kNumOutputs> output_desired{};  ///< stance-foot-relative, m / rad
-  std::array<double, kNumOutputs> output_actual{};
-  double hlip_p_m = 0.0;       ///< COM x relative to the stance foot (measured)
-  double hlip_v_mps = 0.0;     ///< COM x velocity relative to the stance foot (measured)
-  double hlip_p_pred_m = 0.0;  ///< predicted pre-impact p of the step in progress
-  double hlip_v_pred_mps = 0.0;
-  double step_length_m = 0.0;       ///< step length commanded for the step in progress
-  double last_step_length_m = 0.0;  ///< step length realised at the last touchdown
-  double ik_error = 0.0;            ///< residual norm of the last IK solve (m / rad)
-  int ik_iterations = 0;
-  bool ik_ok = true;
-  JointArray q_des_rad{};
-  JointArray qd_des_radps{};
-  JointArray tau_ff_Nm{};
-  std::uint32_t fault_flags = 0;  ///< why kFallen was entered (controller-specific bits)
+  double velocity_command_mps = 0.0;  ///< speed the step planner uses (after ramps, corrections)
+  double last_step_length_m = 0.0;    ///< step length at the last touchdown, as measured
+  std::uint32_t fault_flags = 0;      ///< why kFallen was entered (controller-specific bits)
 };
 
 /// A controller: pure function of observations and its own state; owns no clock or thread.
-class Controller {
+class Controller : public TelemetrySource {
  public:
-  virtual ~Controller() = default;
   /// Called once before the first update with the first observation.
   virtual void reset(const Observation& first) = 0;
   /// One control tick. Must not allocate or throw.
@@ -108,16 +111,71 @@ class Controller {
   /// Asks the controller to stop walking at the next safe point.
   virtual void request_stop() = 0;
   virtual const ControllerState& state() const = 0;
+  /// The operator's desired forward speed (the viewer's keys, a joystick), for controllers that
+  /// take one; it takes effect when the controller sees fit (the next step, through its ramp).
+  virtual double velocity_desired_mps() const { return 0.0; }
+  virtual void set_velocity_desired(double /*v_mps*/) {}
+  /// The command of the controller's safe state, for whoever must stop a run at once on its
+  /// behalf (a controller node whose robot went silent). Default: motors disabled (coasting).
+  virtual JointCommand safe_command() const { return {}; }
 };
 
-/// A per-cycle record sink (CSV, MCAP, a live bus publisher). The loop calls write() once per
-/// control cycle with what that cycle saw and did; it must not allocate or throw in steady state.
-class CycleLog {
+/// Everything one control cycle saw and did, by value (a writer thread may hold it later).
+struct CycleRecord {
+  Observation obs;
+  JointCommand cmd;
+  ControllerState state;
+  Diagnostics diag;
+  bool has_diag = false;  ///< the back-end has Diagnostics (diag is all-default otherwise)
+  int controller_count = 0;
+  int backend_count = 0;
+  std::array<double, kMaxTelemetry> controller_telemetry{};
+  std::array<double, kMaxTelemetry> backend_telemetry{};
+
+  const Diagnostics* diagnostics() const { return has_diag ? &diag : nullptr; }
+  std::span<const double> controller_values() const {
+    return {controller_telemetry.data(), static_cast<std::size_t>(controller_count)};
+  }
+  std::span<const double> backend_values() const {
+    return {backend_telemetry.data(), static_cast<std::size_t>(backend_count)};
+  }
+};
+
+/// The names of a run's telemetry values, fixed before its first cycle.
+struct TelemetryNames {
+  std::span<const std::string_view> controller;
+  std::span<const std::string_view> backend;
+};
+
+/// A per-cycle sink (metrics, CSV, MCAP, a live bus publisher, a video recorder, a window).
+class CycleSink {
  public:
-  virtual ~CycleLog() = default;
-  /// `diag` is null on back-ends without ground truth.
-  virtual void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
-                     const Diagnostics* diag) = 0;
+  virtual ~CycleSink() = default;
+  /// Once before the first cycle.
+  virtual void begin(const TelemetryNames& /*names*/) {}
+  /// Once per control cycle. Must not allocate or throw in steady state.
+  virtual void write(const CycleRecord& record) = 0;
+  /// Once after the last cycle (files are finished here; may throw on a write error).
+  virtual void end() {}
+};
+
+/// Something the loop asks, once per cycle, whether the run should end now (Ctrl-C, a window
+/// closed, a peer gone silent). The loop then stops the back-end: a request, not an exception.
+class StopSource {
+ public:
+  virtual ~StopSource() = default;
+  virtual bool stop_requested() const noexcept = 0;
+};
+
+/// Holds each cycle until it is due: nothing in lockstep simulation, a real-time clock on
+/// hardware, a window's pause and slow motion in the viewer.
+class Pacer {
+ public:
+  virtual ~Pacer() = default;
+  /// The loop starts now (before its first read()).
+  virtual void start() noexcept = 0;
+  /// Blocks until the cycle that begins `due_s` after start() may begin.
+  virtual void wait(double due_s) noexcept = 0;
 };
 
 }  // namespace stride

@@ -14,11 +14,6 @@ namespace stride::hw {
 
 namespace {
 
-void sleep_s(double s) {
-  timespec ts{static_cast<time_t>(s), static_cast<long>((s - std::floor(s)) * 1e9)};
-  nanosleep(&ts, nullptr);
-}
-
 int us(double s) { return static_cast<int>(s * 1e6); }
 
 // Whether the command would go on the wire (no NaN, negative gain or unknown mode).
@@ -128,16 +123,37 @@ HardwareRobot::HardwareRobot(const HwParams& hw, const model::RobotDescription& 
       options_(options),
       sensors_(std::move(sensors)),
       client_(port_),
-      pacer_(1.0 / options.rate_hz),
       pitch_filter_(hw.pitch_filter),
       boom_speed_(robot.boom.radius_m, hw.boom_speed_sign, hw.boom_speed_lowpass_hz),
       right_debounce_(robot.sensors.contact_debounce_s),
       left_debounce_(robot.sensors.contact_debounce_s) {
   counts_per_rad_ = robot.sensors.encoder_counts_per_rev / (2.0 * std::numbers::pi);
+  period_s_ = 1.0 / options.rate_hz;
+  const double ratio = options.rate_hz / hw.link_rate_hz;
+  if (ratio < 1.0 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6) {
+    throw std::invalid_argument("hw.serial.link_rate_hz " + fmt("%g", hw.link_rate_hz) +
+                                " must divide the control rate (" + fmt("%g", options.rate_hz) +
+                                " Hz) into whole cycles");
+  }
+  link_period_cycles_ = static_cast<int>(std::lround(ratio));
 }
 
 HardwareRobot::~HardwareRobot() {
-  if (armed_) stop();
+  if (state_ == HwState::kArmed) stop();
+}
+
+std::string_view name(HwState s) {
+  switch (s) {
+    case HwState::kIdle:
+      return "idle";
+    case HwState::kStarted:
+      return "started";
+    case HwState::kArmed:
+      return "armed";
+    case HwState::kStopped:
+      return "stopped";
+  }
+  return "?";
 }
 
 void HardwareRobot::latch_fault(const std::string& why) noexcept {
@@ -216,8 +232,11 @@ std::array<std::int32_t, 4> zero_encoders(const HwParams& hw, const model::Robot
       "the encoders kept moving while zeroing: hold the robot still in the calibration pose");
 }
 
+void HardwareRobot::start() { start(load_calibration(hw_.calibration_file)); }
+
 void HardwareRobot::start(const Calibration& calibration) {
   using namespace protocol;
+  if (state_ != HwState::kIdle) throw std::logic_error("HardwareRobot::start() called twice");
   handshake(hw_, robot_, port_, client_);
   const std::uint16_t st = client_.telemetry().status;
   // Encoder zero: the firmware's own (from the last SetZero) and the host's copy of its offsets.
@@ -276,10 +295,9 @@ void HardwareRobot::start(const Calibration& calibration) {
             calibration.boom_gyro_bias_radps);
   // Not armed here: the firmware's command watchdog runs from its Arm, and the first command may
   // come much later (a controller node still starting). write() arms right before the first one.
-  arm_pending_ = !options_.dry_run;
   last_telemetry_count_ = client_.telemetry_count();
   client_.reset_stats();
-  started_ = true;
+  state_ = HwState::kStarted;
 }
 
 bool HardwareRobot::poll_link(double now_s) noexcept {
@@ -402,16 +420,13 @@ bool HardwareRobot::plausible(const Observation& obs, std::string& why) const no
 }
 
 Observation HardwareRobot::read() {
-  if (!started_) throw std::logic_error("HardwareRobot::read() before start()");
-  if (first_read_) {
-    pacer_.start();
-    first_read_ = false;
+  if (state_ == HwState::kIdle) throw std::logic_error("HardwareRobot::read() before start()");
+  if (reads_++ == 0) {
+    start_ns_ = monotonic_ns();
     last_telemetry_s_ = 0.0;
-  } else {
-    pacer_.wait();
   }
-  const double now = pacer_.elapsed_s();
-  const double dt = pacer_.period_s();
+  const double now = static_cast<double>(monotonic_ns() - start_ns_) * 1e-9;
+  const double dt = period_s_;
   Observation obs = last_;
   obs.time_s = now;
   if (poll_link(now)) {
@@ -433,11 +448,11 @@ Observation HardwareRobot::read() {
                                                         : robot_.motor_datasheet.voltage_nominal_V;
     if (t.status & protocol::kStatusFaultLatched) {
       latch_fault("firmware fault latched: " + describe_status(t.status));
-    } else if (armed_ && !(t.status & protocol::kStatusArmed)) {
+    } else if (state_ == HwState::kArmed && !(t.status & protocol::kStatusArmed)) {
       latch_fault("the firmware is no longer armed: " + describe_status(t.status));
     }
   }
-  // Between two frames (one per command_every_n_cycles cycles) the joints hold the last report,
+  // Between two frames (one per link period) the joints hold the last report,
   // as the simulation's link model does (docs/simulation.md, "The link to the motor controller").
   if (now - last_telemetry_s_ > hw_.telemetry_timeout_s) {
     latch_fault("no telemetry for " + fmt("%.1f ms", (now - last_telemetry_s_) * 1e3) + " (limit " +
@@ -446,7 +461,6 @@ Observation HardwareRobot::read() {
   read_imus(obs, dt);
   read_switches(obs, now);
   if (std::string why; !plausible(obs, why)) latch_fault("implausible sensor: " + why);
-  if (interrupt_requested()) latch_fault("interrupted by the operator (Ctrl-C)");
   obs.link_ok = fault_.empty();
   diag_.q_rad = obs.joint_position_rad;
   diag_.qd_radps = obs.joint_velocity_radps;
@@ -458,7 +472,6 @@ Observation HardwareRobot::read() {
 }
 
 bool HardwareRobot::arm() noexcept {
-  arm_pending_ = false;
   try {
     client_.send_arm();
     if (!client_.wait_ack(client_.last_sent_seq(), us(hw_.ack_timeout_s))) {
@@ -471,7 +484,8 @@ bool HardwareRobot::arm() noexcept {
                   describe_status(client_.telemetry().status));
       return false;
     }
-    armed_ = was_armed_ = true;
+    state_ = HwState::kArmed;
+    was_armed_ = true;
     return true;
   } catch (...) {
     latch_fault("arming failed");
@@ -480,20 +494,22 @@ bool HardwareRobot::arm() noexcept {
 }
 
 void HardwareRobot::write(const JointCommand& command) {
+  if (state_ == HwState::kIdle || state_ == HwState::kStopped) return;
   if (!port_.is_open()) {
     ++writes_;
     return;
   }
   // The first command arms the firmware (its watchdog starts now, fed from this very command on);
   // a run that faulted before it, or whose command is invalid, never arms.
-  if (arm_pending_ && fault_.empty() && command_encodes(command)) {
+  const bool arm_pending = state_ == HwState::kStarted && !options_.dry_run && !was_armed_;
+  if (arm_pending && fault_.empty() && command_encodes(command)) {
     if (!arm()) return;
     writes_ = 0;  // the first command goes out at once
   }
   JointCommand c = fault_.empty() ? command : stop_command();
   if (options_.dry_run) c.mode = JointMode::kDisabled;
   // The firmware takes every n-th command (its control rate); more would overflow its RX ring.
-  if (writes_++ % hw_.command_every_n_cycles != 0) return;
+  if (writes_++ % link_period_cycles_ != 0) return;
   const long invalid_before = client_.stats().commands_invalid;
   if (!client_.send_joint_command(c) && client_.stats().commands_invalid != invalid_before) {
     latch_fault(
@@ -504,30 +520,31 @@ void HardwareRobot::write(const JointCommand& command) {
 }
 
 void HardwareRobot::stop() noexcept {
-  arm_pending_ = false;  // a run that stopped before its first command is never armed
+  if (state_ != HwState::kStarted && state_ != HwState::kArmed) return;
   try {
-    if (!started_) return;
     const JointCommand c = stop_command();
-    // stop_cycles commands at the firmware's command rate (every n-th host cycle).
-    for (int i = 0; i < hw_.stop_cycles * hw_.command_every_n_cycles; ++i) {
+    // stop_cycles commands at the firmware's command rate (once per link period), on absolute
+    // deadlines of the control period.
+    std::int64_t next = monotonic_ns();
+    const auto period_ns = static_cast<std::int64_t>(period_s_ * 1e9);
+    for (int i = 0; i < hw_.stop_cycles * link_period_cycles_; ++i) {
       if (!port_.is_open() && port_.reconnect()) client_.on_reconnect();
-      if (i % hw_.command_every_n_cycles == 0 && port_.is_open() && client_.send_joint_command(c)) {
+      if (i % link_period_cycles_ == 0 && port_.is_open() && client_.send_joint_command(c)) {
         ++stop_commands_sent_;
       }
-      if (first_read_) {
-        sleep_s(pacer_.period_s());
-      } else {
-        pacer_.wait();
+      next += period_ns;
+      timespec ts{static_cast<time_t>(next / 1000000000LL), static_cast<long>(next % 1000000000LL)};
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
       }
       client_.poll(0);
     }
-    if (armed_) {
+    if (state_ == HwState::kArmed) {
       client_.send_disarm();
       client_.wait_ack(client_.last_sent_seq(), us(hw_.ack_timeout_s));
-      armed_ = false;
     }
   } catch (...) {
   }
+  state_ = HwState::kStopped;
 }
 
 }  // namespace stride::hw

@@ -1,6 +1,6 @@
-// The real robot as a stride::Backend: one synchronous cycle per control period -- read()
-// sleeps to the period's deadline, drains the firmware's telemetry, reads both IMUs and the foot
-// switches and builds the Observation; write() sends the JointCommand. Anything missing, stale,
+// The real robot as a stride::Backend: one synchronous cycle per control period (the loop's
+// real-time pacer holds it) -- read() drains the firmware's telemetry, reads both IMUs and the
+// foot switches and builds the Observation; write() sends the JointCommand. Anything missing, stale,
 // NaN or implausible latches a fault: link_ok goes false (the controller falls to its safe state)
 // and every later command is replaced by the stop command (damping; disabled in dry-run).
 //
@@ -68,6 +68,17 @@ struct HardwareOptions {
   double rate_hz = 1000.0;
 };
 
+/// The robot's lifecycle. Transitions happen only in start(), write() (the first command arms)
+/// and stop(); all but start() are noexcept. A fault is a latch on top of it: from then on every
+/// command is replaced by the stop command.
+enum class HwState : std::uint8_t {
+  kIdle,     ///< constructed: the firmware has not been spoken to
+  kStarted,  ///< handshake, zero and calibration done; the firmware is disarmed
+  kArmed,    ///< armed at the first command (never in dry-run)
+  kStopped,  ///< stop() ran: stop commands sent, firmware disarmed; nothing more is sent
+};
+std::string_view name(HwState state);
+
 class HardwareRobot final : public Backend {
  public:
   HardwareRobot(const HwParams& hw, const model::RobotDescription& robot,
@@ -79,12 +90,15 @@ class HardwareRobot final : public Backend {
   /// motors are never enabled when it throws. It does not arm: the first write() does (unless
   /// dry-run), so the firmware's command watchdog never runs before there is a command.
   void start(const Calibration& calibration);
+  /// start() with the calibration file of hw.calibration_file.
+  void start() override;
 
   Observation read() override;
-  /// Sends the command (every hw.serial.command_every_n_cycles-th). The first valid one, without
+  /// Sends the command (once per link period: hw.serial.link_rate_hz). The first valid one, without
   /// a fault latched before it, first arms the firmware (Arm, acknowledged, status armed; one
   /// ack round trip) and goes out right after the acknowledgement.
   void write(const JointCommand& command) override;
+  /// stop_cycles stop commands at the link rate, then Disarm; idempotent.
   void stop() noexcept override;
   const Diagnostics* diagnostics() const override { return &diag_; }
 
@@ -93,10 +107,12 @@ class HardwareRobot final : public Backend {
   /// Stand-ins used (dry-run) and other notes for the operator, one per line.
   const std::vector<std::string>& notes() const { return notes_; }
   LinkStats link_stats() const { return client_.stats(); }
-  const RtPacer& pacer() const { return pacer_; }
+  HwState state() const { return state_; }
   long stop_commands_sent() const { return stop_commands_sent_; }
   /// Whether the firmware was armed during this run (false in dry-run, and when no command came).
   bool was_armed() const { return was_armed_; }
+  /// Control cycles per link period (control rate / hw.serial.link_rate_hz).
+  int link_period_cycles() const { return link_period_cycles_; }
   ProtocolClient& client() { return client_; }
   SerialPort& port() { return port_; }
   long imu_failed_reads() const { return imu_failed_reads_; }
@@ -116,17 +132,17 @@ class HardwareRobot final : public Backend {
   Sensors sensors_;
   SerialPort port_;
   ProtocolClient client_;
-  RtPacer pacer_;
   PitchFilter pitch_filter_;
   BoomSpeed boom_speed_;
   Debouncer right_debounce_, left_debounce_;
   std::array<std::int32_t, 4> offsets_{};
   double counts_per_rad_ = 0.0;
-  bool started_ = false;
-  bool first_read_ = true;
-  bool armed_ = false;
-  bool arm_pending_ = false;
-  bool was_armed_ = false;
+  HwState state_ = HwState::kIdle;
+  bool was_armed_ = false;  // for the report: state_ ends in kStopped either way
+  int link_period_cycles_ = 1;
+  double period_s_ = 1e-3;
+  std::int64_t start_ns_ = 0;  // monotonic time of the first read(): the observation clock
+  long reads_ = 0;
   std::string fault_;
   std::vector<std::string> notes_;
   Diagnostics diag_;

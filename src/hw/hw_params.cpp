@@ -66,7 +66,7 @@ HwParams parse_hw_params(const config::Section& hw) {
   p.ack_timeout_s = se.number("ack_timeout_s", 0.001, 5.0);
   p.telemetry_timeout_s = se.number("telemetry_timeout_s", 0.001, 10.0);
   p.reconnect_interval_s = se.number("reconnect_interval_s", 0.001, 10.0);
-  p.command_every_n_cycles = se.integer("command_every_n_cycles", 1, 100);
+  p.link_rate_hz = se.number("link_rate_hz", 1.0, 10000.0);
 
   const auto fw = hw.child("firmware");
   p.watchdog_timeout_ms = fw.integer("watchdog_timeout_ms", 1, 1000);

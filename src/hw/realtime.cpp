@@ -11,11 +11,6 @@
 namespace stride::hw {
 
 namespace {
-std::int64_t now_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
 volatile std::sig_atomic_t g_interrupted = 0;  // written only by the signal handler
 
 extern "C" void on_interrupt(int sig) {
@@ -59,37 +54,6 @@ std::vector<std::string> apply_realtime(const RealtimeOptions& o) noexcept {
   } catch (...) {
   }
   return warnings;
-}
-
-RtPacer::RtPacer(double period_s) : period_ns_(static_cast<std::int64_t>(period_s * 1e9 + 0.5)) {}
-
-void RtPacer::start() noexcept {
-  start_ns_ = now_ns();
-  next_ns_ = start_ns_;
-  overruns_ = 0;
-  cycles_ = 0;
-  max_latency_ns_ = 0;
-}
-
-void RtPacer::wait() noexcept {
-  next_ns_ += period_ns_;
-  ++cycles_;
-  const std::int64_t now = now_ns();
-  if (now > next_ns_) {
-    ++overruns_;
-    next_ns_ = now;
-    return;
-  }
-  timespec ts{static_cast<time_t>(next_ns_ / 1000000000LL),
-              static_cast<long>(next_ns_ % 1000000000LL)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-  const std::int64_t late = now_ns() - next_ns_;
-  if (late > max_latency_ns_) max_latency_ns_ = late;
-}
-
-double RtPacer::elapsed_s() const noexcept {
-  return static_cast<double>(now_ns() - start_ns_) * 1e-9;
 }
 
 }  // namespace stride::hw

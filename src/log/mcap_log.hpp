@@ -17,7 +17,7 @@ namespace stride::log {
 /// offered_qos_profiles YAML, which `ros2 bag play` uses to create its publishers.
 std::string sensor_data_qos_yaml();
 
-class McapLog final : public CycleLog {
+class McapLog final : public CycleSink {
  public:
   /// Creates `path`; throws std::runtime_error naming it on failure.
   McapLog(const std::string& path, const McapWriterOptions& options);
@@ -25,10 +25,14 @@ class McapLog final : public CycleLog {
   /// that logs a few topics, e.g. the propeller node).
   McapLog(const std::string& path, const McapWriterOptions& options,
           std::span<const msg::TopicId> topics);
+  /// The telemetry topics' schemas from the run's names (a component without telemetry has no
+  /// channel).
+  void begin(const TelemetryNames& names) override;
   /// Writes one message per topic, log time = publish time = header.stamp = obs.time_s. Topics
   /// that need Diagnostics get their channel on the first cycle that has them.
-  void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
-             const Diagnostics* diag) override;
+  void write(const CycleRecord& record) override;
+  /// Finishes the file (summary, footer).
+  void end() override { close(); }
   /// One already-encoded message of `topic` (a complete CDR message as on the bus, e.g. as
   /// received), log time = publish time = time_s (clamped at 0). Empty or oversized -> ignored.
   void write_message(msg::TopicId topic, double time_s, std::span<const std::uint8_t> cdr);

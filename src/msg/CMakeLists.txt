@@ -7,7 +7,7 @@ set(STRIDE_MSG_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
 stride_msg_schemas(${CMAKE_SOURCE_DIR}/msg ${STRIDE_MSG_GENERATED}/msg/msg_schemas.hpp
   stride_msgs/Observation stride_msgs/JointCommand sensor_msgs/JointState sensor_msgs/Imu
   stride_msgs/ContactState stride_msgs/WalkingState stride_msgs/SimTruth
-  geometry_msgs/WrenchStamped)
+  geometry_msgs/WrenchStamped std_msgs/Header)
 
 add_library(stride_msg STATIC ros_messages.cpp msg_flatten.cpp)
 target_link_libraries(stride_msg PUBLIC stride_core)

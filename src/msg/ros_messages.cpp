@@ -24,6 +24,10 @@ constexpr std::array<MessageTypeInfo, kNumMessageTypes> kTypes = {{
      schema::kSimTruth},
     {MessageType::kWrenchStamped, "geometry_msgs/msg/WrenchStamped",
      "geometry_msgs::msg::dds_::WrenchStamped_", schema::kWrenchStamped},
+    {MessageType::kControllerTelemetry, "stride_msgs/msg/ControllerTelemetry",
+     "stride_msgs::msg::dds_::ControllerTelemetry_", {}},
+    {MessageType::kBackendTelemetry, "stride_msgs/msg/BackendTelemetry",
+     "stride_msgs::msg::dds_::BackendTelemetry_", {}},
 }};
 
 void write_header(CdrWriter& w, double stamp_s, std::string_view frame_id) {
@@ -159,21 +163,16 @@ std::size_t encode_walking_state(const ControllerState& st, double stamp_s,
   w.f64(st.phase_time_s);
   w.f64(st.velocity_desired_mps);
   w.f64(st.velocity_command_mps);
-  w.f64_array(st.output_desired);
-  w.f64_array(st.output_actual);
-  w.f64(st.hlip_p_m);
-  w.f64(st.hlip_v_mps);
-  w.f64(st.hlip_p_pred_m);
-  w.f64(st.hlip_v_pred_mps);
-  w.f64(st.step_length_m);
   w.f64(st.last_step_length_m);
-  w.f64(st.ik_error);
-  w.i32(st.ik_iterations);
-  w.boolean(st.ik_ok);
-  w.f64_array(st.q_des_rad);
-  w.f64_array(st.qd_des_radps);
-  w.f64_array(st.tau_ff_Nm);
   w.u32(st.fault_flags);
+  return w.size();
+}
+
+std::size_t encode_telemetry(std::span<const double> values, double stamp_s,
+                             std::span<std::uint8_t> out) {
+  CdrWriter w(out);
+  write_header(w, stamp_s, "");
+  for (double v : values) w.f64(v);
   return w.size();
 }
 
@@ -195,10 +194,8 @@ std::size_t encode_sim_truth(const Diagnostics& d, double stamp_s, std::span<std
   w.f64_array(d.foot_force_N);
   w.f64_array(d.foot_x_m);
   w.f64_array(d.foot_xd_mps);
-  w.i32_array(d.terrain_under_foot);
   w.f64_array(d.push_request_N);
   w.f64_array(d.push_force_N);
-  w.i32_array(d.push_throttle);
   w.u32(d.servo_flags);
   w.boolean(d.collapsed);
   return w.size();
@@ -221,31 +218,35 @@ std::size_t encode_propeller_command(const Diagnostics& d, double stamp_s,
   return w.size();
 }
 
-std::size_t encode_topic(TopicId topic, const Observation& obs, const JointCommand& cmd,
-                         const ControllerState& st, const Diagnostics* diag,
-                         std::span<std::uint8_t> out) {
+std::size_t encode_topic(TopicId topic, const CycleRecord& rec, std::span<std::uint8_t> out) {
+  const Observation& obs = rec.obs;
+  const Diagnostics* diag = rec.diagnostics();
   const double t = obs.time_s;
   switch (topic) {
     case TopicId::kObservation:
       return encode_observation(obs, out);
     case TopicId::kJointCommand:
-      return encode_joint_command(cmd, t, out);
+      return encode_joint_command(rec.cmd, t, out);
     case TopicId::kJointStates:
       return encode_joint_states(obs, diag, out);
     case TopicId::kJointTargets:
-      return encode_joint_targets(cmd, t, out);
+      return encode_joint_targets(rec.cmd, t, out);
     case TopicId::kImu:
       return encode_imu(obs, out);
     case TopicId::kContacts:
       return encode_contacts(obs, out);
     case TopicId::kWalkingState:
-      return encode_walking_state(st, t, out);
+      return encode_walking_state(rec.state, t, out);
     case TopicId::kSimTruth:
       return diag != nullptr ? encode_sim_truth(*diag, t, out) : 0;
     case TopicId::kPushForce:
       return diag != nullptr ? encode_push_force(*diag, t, out) : 0;
     case TopicId::kPropellerCommand:
       return diag != nullptr ? encode_propeller_command(*diag, t, out) : 0;
+    case TopicId::kControllerTelemetry:
+      return rec.controller_count > 0 ? encode_telemetry(rec.controller_values(), t, out) : 0;
+    case TopicId::kBackendTelemetry:
+      return rec.backend_count > 0 ? encode_telemetry(rec.backend_values(), t, out) : 0;
   }
   return 0;
 }
@@ -329,22 +330,30 @@ bool decode_walking_state(std::span<const std::uint8_t> in, ControllerState& st,
   st.phase_time_s = r.f64();
   st.velocity_desired_mps = r.f64();
   st.velocity_command_mps = r.f64();
-  r.f64_array(st.output_desired);
-  r.f64_array(st.output_actual);
-  st.hlip_p_m = r.f64();
-  st.hlip_v_mps = r.f64();
-  st.hlip_p_pred_m = r.f64();
-  st.hlip_v_pred_mps = r.f64();
-  st.step_length_m = r.f64();
   st.last_step_length_m = r.f64();
-  st.ik_error = r.f64();
-  st.ik_iterations = r.i32();
-  st.ik_ok = r.boolean();
-  r.f64_array(st.q_des_rad);
-  r.f64_array(st.qd_des_radps);
-  r.f64_array(st.tau_ff_Nm);
   st.fault_flags = r.u32();
   return r.ok();
+}
+
+bool decode_telemetry(std::span<const std::uint8_t> in, std::span<double> values,
+                      HeaderData* header) {
+  CdrReader r(in);
+  read_header(r, header);
+  for (double& v : values) v = r.f64();
+  return r.ok() && r.remaining() == 0;
+}
+
+std::string telemetry_schema(std::span<const std::string_view> names) {
+  std::string text = "std_msgs/Header header\n";
+  for (std::string_view n : names) {
+    text += "float64 ";
+    text += n;
+    text += '\n';
+  }
+  // The dependency, as msg_schemas.cmake writes them for the fixed messages.
+  text += "\n" + std::string(80, '=') + "\nMSG: std_msgs/Header\n";
+  text += schema::kHeader;
+  return text;
 }
 
 bool decode_sim_truth(std::span<const std::uint8_t> in, Diagnostics& d, HeaderData* header) {
@@ -365,10 +374,8 @@ bool decode_sim_truth(std::span<const std::uint8_t> in, Diagnostics& d, HeaderDa
   r.f64_array(d.foot_force_N);
   r.f64_array(d.foot_x_m);
   r.f64_array(d.foot_xd_mps);
-  r.i32_array(d.terrain_under_foot);
   r.f64_array(d.push_request_N);
   r.f64_array(d.push_force_N);
-  r.i32_array(d.push_throttle);
   d.servo_flags = r.u32();
   d.collapsed = r.boolean();
   return r.ok();

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "core/interfaces.hpp"
@@ -29,14 +30,19 @@ enum class MessageType : std::uint8_t {
   kWalkingState,     ///< stride_msgs/msg/WalkingState
   kSimTruth,         ///< stride_msgs/msg/SimTruth
   kWrenchStamped,    ///< geometry_msgs/msg/WrenchStamped
+  /// stride_msgs/msg/ControllerTelemetry and BackendTelemetry: a header, then one float64 per
+  /// telemetry name of the run (their schema text comes from telemetry_schema()).
+  kControllerTelemetry,
+  kBackendTelemetry,
 };
-inline constexpr int kNumMessageTypes = 8;
+inline constexpr int kNumMessageTypes = 10;
 
 struct MessageTypeInfo {
   MessageType type;
   std::string_view ros_name;  ///< "sensor_msgs/msg/JointState" (MCAP schema name, ROS 2 tools)
   std::string_view dds_name;  ///< "sensor_msgs::msg::dds_::JointState_" (DDS type name on the wire)
   std::string_view schema;    ///< ros2msg text: own definition + dependencies, as rosbag2 writes
+                              ///< (empty for the telemetry types: see telemetry_schema())
 };
 
 /// All types, indexed by MessageType.
@@ -57,32 +63,41 @@ enum class TopicId : std::uint8_t {
   kSimTruth,          ///< /stride/sim_truth (only with Diagnostics)
   kPushForce,         ///< /stride/push_force (only with Diagnostics)
   kPropellerCommand,  ///< /stride/propeller_command: the requested force (only with Diagnostics)
+  kControllerTelemetry,  ///< /stride/controller_telemetry (only if the controller reports any)
+  kBackendTelemetry,     ///< /stride/backend_telemetry (only if the back-end reports any)
 };
-inline constexpr int kNumTopics = 10;
+inline constexpr int kNumTopics = 12;
 
 struct TopicInfo {
   TopicId id;
   std::string_view name;  ///< ROS 2 topic name; on DDS it is "rt" + name
   MessageType type;
   bool needs_diagnostics;  ///< published only when the back-end has Diagnostics
+  bool telemetry;          ///< fields named by the run's telemetry (empty: not published)
 };
 
 /// The topics, indexed by TopicId (same names and types on the bus and in log.mcap).
 inline constexpr std::array<TopicInfo, kNumTopics> kTopics = {{
-    {TopicId::kObservation, "/stride/observation", MessageType::kObservation, false},
-    {TopicId::kJointCommand, "/stride/joint_command", MessageType::kJointCommand, false},
-    {TopicId::kJointStates, "/joint_states", MessageType::kJointState, false},
-    {TopicId::kJointTargets, "/stride/joint_targets", MessageType::kJointState, false},
-    {TopicId::kImu, "/imu/pelvis", MessageType::kImu, false},
-    {TopicId::kContacts, "/stride/contacts", MessageType::kContactState, false},
-    {TopicId::kWalkingState, "/stride/walking_state", MessageType::kWalkingState, false},
-    {TopicId::kSimTruth, "/stride/sim_truth", MessageType::kSimTruth, true},
-    {TopicId::kPushForce, "/stride/push_force", MessageType::kWrenchStamped, true},
-    {TopicId::kPropellerCommand, "/stride/propeller_command", MessageType::kWrenchStamped, true},
+    {TopicId::kObservation, "/stride/observation", MessageType::kObservation, false, false},
+    {TopicId::kJointCommand, "/stride/joint_command", MessageType::kJointCommand, false, false},
+    {TopicId::kJointStates, "/joint_states", MessageType::kJointState, false, false},
+    {TopicId::kJointTargets, "/stride/joint_targets", MessageType::kJointState, false, false},
+    {TopicId::kImu, "/imu/pelvis", MessageType::kImu, false, false},
+    {TopicId::kContacts, "/stride/contacts", MessageType::kContactState, false, false},
+    {TopicId::kWalkingState, "/stride/walking_state", MessageType::kWalkingState, false, false},
+    {TopicId::kSimTruth, "/stride/sim_truth", MessageType::kSimTruth, true, false},
+    {TopicId::kPushForce, "/stride/push_force", MessageType::kWrenchStamped, true, false},
+    {TopicId::kPropellerCommand, "/stride/propeller_command", MessageType::kWrenchStamped, true,
+     false},
+    {TopicId::kControllerTelemetry, "/stride/controller_telemetry",
+     MessageType::kControllerTelemetry, false, true},
+    {TopicId::kBackendTelemetry, "/stride/backend_telemetry", MessageType::kBackendTelemetry, false,
+     true},
 }};
 inline constexpr std::string_view kImuFrameId = "pelvis";
 
-/// Large enough for any stride message (the largest, WalkingState / SimTruth, are < 400 bytes).
+/// Large enough for any stride message (the largest, SimTruth and a full telemetry message, are
+/// < 450 bytes).
 inline constexpr std::size_t kMaxMessageBytes = 1024;
 
 /// builtin_interfaces/Time.
@@ -137,10 +152,13 @@ std::size_t encode_push_force(const Diagnostics& diag, double stamp_s, std::span
 std::size_t encode_propeller_command(const Diagnostics& diag, double stamp_s,
                                      std::span<std::uint8_t> out);
 
-/// Encodes the message of `topic` for one cycle; 0 if the topic needs diag and diag is null.
-std::size_t encode_topic(TopicId topic, const Observation& obs, const JointCommand& cmd,
-                         const ControllerState& st, const Diagnostics* diag,
-                         std::span<std::uint8_t> out);
+/// ControllerTelemetry / BackendTelemetry: the header, then each value as float64.
+std::size_t encode_telemetry(std::span<const double> values, double stamp_s,
+                             std::span<std::uint8_t> out);
+
+/// Encodes the message of `topic` for one cycle; 0 if the topic needs Diagnostics the record
+/// lacks, or is a telemetry topic without values.
+std::size_t encode_topic(TopicId topic, const CycleRecord& record, std::span<std::uint8_t> out);
 
 // ---- decoders: false on a short, malformed or over-long (more than kNumJoints) message -------
 
@@ -185,6 +203,12 @@ bool decode_walking_state(std::span<const std::uint8_t> in, ControllerState& st,
                           HeaderData* header = nullptr);
 bool decode_sim_truth(std::span<const std::uint8_t> in, Diagnostics& diag,
                       HeaderData* header = nullptr);
+/// Exactly values.size() float64 after the header (false on any other length).
+bool decode_telemetry(std::span<const std::uint8_t> in, std::span<double> values,
+                      HeaderData* header = nullptr);
+/// The ros2msg schema text of a telemetry message with these field names (std_msgs/Header and
+/// its dependency appended, as rosbag2 writes a schema).
+std::string telemetry_schema(std::span<const std::string_view> names);
 
 struct WrenchData {
   HeaderData header;

@@ -25,8 +25,10 @@ VideoRecorder::VideoRecorder(const sim::MujocoBackend& backend, const RenderPara
 
 VideoRecorder::~VideoRecorder() = default;
 
-void VideoRecorder::write(const Observation& obs, const JointCommand&, const ControllerState& st,
-                          const Diagnostics* diag) {
+void VideoRecorder::write(const CycleRecord& record) {
+  const Observation& obs = record.obs;
+  const ControllerState& st = record.state;
+  const Diagnostics* diag = record.diagnostics();
   const double v = diag != nullptr ? diag->base_xd_mps : obs.boom_forward_speed_mps;
   const double v_shown = speed_.update(v, period_s_);
   const long cycle = cycle_++;

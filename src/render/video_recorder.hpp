@@ -1,4 +1,4 @@
-// A CycleLog sink that films a simulated run: every 1/fps of simulated time it renders the
+// A sink that films a simulated run: every 1/fps of simulated time it renders the
 // MuJoCo state offscreen (EGL, no display) and hands the frame to ffmpeg.
 #pragma once
 
@@ -22,7 +22,7 @@ struct RecorderStats {
   double encode_s = 0.0;  ///< writing frames into ffmpeg's pipe (includes waiting for it)
 };
 
-class VideoRecorder final : public CycleLog {
+class VideoRecorder final : public CycleSink {
  public:
   /// Starts ffmpeg and the offscreen renderer for `backend`'s model, which must outlive the
   /// recording (finish() may come later). Throws std::runtime_error (no ffmpeg, no EGL).
@@ -30,8 +30,7 @@ class VideoRecorder final : public CycleLog {
                 const std::filesystem::path& out, double control_period_s);
   ~VideoRecorder() override;
 
-  void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
-             const Diagnostics* diag) override;
+  void write(const CycleRecord& record) override;
   /// Ends the video and waits for ffmpeg; throws std::runtime_error if encoding failed.
   void finish();
   const RecorderStats& stats() const { return stats_; }

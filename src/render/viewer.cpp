@@ -78,7 +78,7 @@ ViewerWindow::~ViewerWindow() {
   std::signal(SIGINT, SIG_DFL);
 }
 
-void ViewerWindow::attach(sim::MujocoBackend& backend, control::WalkingController& controller,
+void ViewerWindow::attach(sim::MujocoBackend& backend, Controller& controller,
                           double control_period_s) {
   glfwMakeContextCurrent(window_);
   backend_ = &backend;
@@ -93,11 +93,12 @@ void ViewerWindow::attach(sim::MujocoBackend& backend, control::WalkingControlle
       backend.model(), settings_.render, RenderTarget::kWindow, settings_.viewer.width_px,
       settings_.viewer.height_px, &backend.terrain_track(), settings_.viewer.font_scale_percent);
   if (had_renderer) renderer_->camera() = camera;
-  velocity_desired_mps_ = controller.params().velocity_desired_mps;
+  velocity_desired_mps_ = controller.velocity_desired_mps();
   manual_push_N_ = {0.0, 0.0};
   speed_.reset();
   step_cycles_left_ = 0;
   reset_requested_ = false;
+  request_ = ViewerRequest::kNone;
   info_ = OverlayInfo{};
   sim_time_s_ = 0.0;
   info_.velocity_desired_mps = velocity_desired_mps_;
@@ -201,21 +202,23 @@ void ViewerWindow::apply_inputs() {
   // The rig has no manual override: pushes go on the pelvis at the pitch axis, where the boom
   // applies the propellers' thrust too.
   backend_->set_pelvis_force(manual_push_N_[0], manual_push_N_[1]);
-  if (controller_->params().velocity_desired_mps != velocity_desired_mps_) {
+  if (controller_->velocity_desired_mps() != velocity_desired_mps_) {
     controller_->set_velocity_desired(velocity_desired_mps_);
   }
 }
 
 void ViewerWindow::poll() {
   glfwPollEvents();
-  if (g_stop_signal != 0 || glfwWindowShouldClose(window_) || quit_requested_) throw ViewerQuit{};
-  if (options_.exit_after_s >= 0.0 &&
-      std::chrono::duration<double>(Clock::now() - opened_).count() >= options_.exit_after_s) {
-    throw ViewerQuit{};
+  if (g_stop_signal != 0 || glfwWindowShouldClose(window_) || quit_requested_ ||
+      (options_.exit_after_s >= 0.0 &&
+       std::chrono::duration<double>(Clock::now() - opened_).count() >= options_.exit_after_s)) {
+    request_ = ViewerRequest::kQuit;
+    return;
   }
   if (reset_requested_) {
     reset_requested_ = false;
-    throw ViewerReset{};
+    request_ = ViewerRequest::kReset;
+    return;
   }
   if (backend_ != nullptr) apply_inputs();
 }
@@ -238,8 +241,10 @@ void ViewerWindow::draw(const char* mode) {
   glfwSwapBuffers(window_);
 }
 
-void ViewerWindow::write(const Observation& obs, const JointCommand&, const ControllerState& st,
-                         const Diagnostics* diag) {
+void ViewerWindow::write(const CycleRecord& record) {
+  const Observation& obs = record.obs;
+  const ControllerState& st = record.state;
+  const Diagnostics* diag = record.diagnostics();
   sim_time_s_ = obs.time_s;
   info_.time_s = obs.time_s;
   info_.state = st.walk_state;
@@ -248,13 +253,17 @@ void ViewerWindow::write(const Observation& obs, const JointCommand&, const Cont
   info_.velocity_actual_mps =
       speed_.update(diag != nullptr ? diag->base_xd_mps : obs.boom_forward_speed_mps, period_s_);
   info_.last_step_length_m = st.last_step_length_m;
-
-  const double frame_s = 1.0 / settings_.viewer.frame_hz;
   if (step_cycles_left_ > 0) --step_cycles_left_;
+}
+
+void ViewerWindow::start() noexcept { reanchor(0.0); }
+
+void ViewerWindow::wait(double due_s) noexcept {
+  const double frame_s = 1.0 / settings_.viewer.frame_hz;
   // Paused: hold this cycle (drawing, answering keys) until unpaused or a step is asked for.
   // Nothing moves then, so it redraws only after input (orbit, keys, window exposed).
   dirty_ = true;
-  while (paused_ && step_cycles_left_ == 0) {
+  while (paused_ && step_cycles_left_ == 0 && request_ == ViewerRequest::kNone) {
     if (dirty_) {
       dirty_ = false;
       draw("paused");
@@ -263,6 +272,7 @@ void ViewerWindow::write(const Observation& obs, const JointCommand&, const Cont
     poll();
     next_draw_ = Clock::now();
   }
+  if (request_ != ViewerRequest::kNone) return;
   if (paused_) {
     draw_now("stepping");
     return;
@@ -270,7 +280,7 @@ void ViewerWindow::write(const Observation& obs, const JointCommand&, const Cont
   const double rate = slow_ ? settings_.viewer.slow_motion_factor : 1.0;
   const auto target =
       anchor_wall_ + std::chrono::duration_cast<Clock::duration>(
-                         std::chrono::duration<double>((obs.time_s - anchor_sim_s_) / rate));
+                         std::chrono::duration<double>((due_s - anchor_sim_s_) / rate));
   const auto now = Clock::now();
   const double lag_s = std::chrono::duration<double>(now - target).count();
   if (now >= next_draw_) {
@@ -278,7 +288,7 @@ void ViewerWindow::write(const Observation& obs, const JointCommand&, const Cont
     // machine cannot keep up at all (then show it slower than real time).
     if (lag_s > settings_.viewer.max_lag_s) {
       draw_now(mode_text(rate));
-      reanchor(obs.time_s);
+      reanchor(due_s);
       return;
     }
     if (lag_s <= frame_s) draw_now(mode_text(rate));
@@ -309,10 +319,10 @@ const char* ViewerWindow::mode_text(double rate) {
   return mode_;
 }
 
-void ViewerWindow::idle() {
+ViewerRequest ViewerWindow::idle() {
   const double frame_s = 1.0 / settings_.viewer.frame_hz;
   dirty_ = true;
-  for (;;) {
+  while (request_ == ViewerRequest::kNone) {
     if (dirty_) {
       dirty_ = false;
       draw(info_.state == WalkState::kFallen ? "fell: R to start over" : "ended: R to start over");
@@ -320,6 +330,9 @@ void ViewerWindow::idle() {
     glfwWaitEventsTimeout(frame_s);
     poll();
   }
+  const ViewerRequest r = request_;
+  request_ = ViewerRequest::kNone;
+  return r;
 }
 
 }  // namespace stride::render

@@ -1,7 +1,7 @@
-// The live viewer (stride view): a GLFW window that is a CycleLog sink of the ordinary lockstep
-// loop. Each cycle it applies the user's input (desired speed, pushes), paces the loop to real
-// time (or slow motion, or holds it while paused) and redraws the scene at frame_hz. Reset and
-// quit leave the loop by exceptions, which the loop answers with the back-end's stop().
+// The live viewer (stride view): a GLFW window that plays three parts of the ordinary loop -- a
+// sink (each cycle it takes the user's input: desired speed, pushes; it redraws the scene at
+// frame_hz), the pacer (real time, slow motion, or held while paused) and a stop source (reset
+// and quit are requests the loop polls; the loop then stops the back-end).
 #pragma once
 
 #include <chrono>
@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/walking_controller.hpp"
 #include "core/interfaces.hpp"
 #include "render/render_params.hpp"
 #include "render/scene_renderer.hpp"
@@ -24,17 +23,19 @@ class NoDisplayError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-/// Thrown out of the loop: the user asked to start the scenario over.
-struct ViewerReset {};
-/// Thrown out of the loop: window closed, Esc, SIGTERM/SIGINT or --exit-after.
-struct ViewerQuit {};
+/// What the user asked for when a run ended or was stopped.
+enum class ViewerRequest : std::uint8_t {
+  kNone,   ///< nothing yet
+  kReset,  ///< start the scenario over (R / Backspace)
+  kQuit,   ///< window closed, Esc, SIGTERM/SIGINT or --exit-after
+};
 
 struct ViewerOptions {
   std::string title = "stride";
   double exit_after_s = -1.0;  ///< quit after this much wall-clock time (< 0: never)
 };
 
-class ViewerWindow final : public CycleLog {
+class ViewerWindow final : public CycleSink, public Pacer, public StopSource {
  public:
   /// Opens the window. Throws NoDisplayError without a display (no DISPLAY, glfwInit or window
   /// creation failed).
@@ -44,16 +45,19 @@ class ViewerWindow final : public CycleLog {
   ViewerWindow& operator=(const ViewerWindow&) = delete;
 
   /// Shows this back-end and controller (both must outlive the attachment, until detach()).
-  void attach(sim::MujocoBackend& backend, control::WalkingController& controller,
-              double control_period_s);
+  void attach(sim::MujocoBackend& backend, Controller& controller, double control_period_s);
   void detach();
 
-  /// One loop cycle: input, pacing, drawing. Throws ViewerReset / ViewerQuit.
-  void write(const Observation& obs, const JointCommand& cmd, const ControllerState& st,
-             const Diagnostics* diag) override;
-  /// After the loop has ended (duration reached, or fallen): keeps drawing and answering keys
-  /// until the user resets or quits. Always ends by throwing ViewerReset or ViewerQuit.
-  [[noreturn]] void idle();
+  /// One loop cycle: input, drawing.
+  void write(const CycleRecord& record) override;
+  /// Pacing: real time, slow motion, or held while paused (drawing and answering keys).
+  void start() noexcept override;
+  void wait(double due_s) noexcept override;
+  /// The user asked to reset or quit.
+  bool stop_requested() const noexcept override { return request_ != ViewerRequest::kNone; }
+  /// After the loop has ended (duration reached, fallen, or stopped): keeps drawing and answering
+  /// keys until the user resets or quits, and says which (clearing the request).
+  ViewerRequest idle();
 
   /// Simulated time of the last cycle shown.
   double sim_time_s() const { return sim_time_s_; }
@@ -71,7 +75,7 @@ class ViewerWindow final : public CycleLog {
   void draw(const char* mode);
   void draw_now(const char* mode);  // draw + poll, at most frame_hz
   const char* mode_text(double rate);
-  void poll();  // events, quit/reset requests (throws)
+  void poll();  // events, quit/reset requests
   void apply_inputs();
   void reanchor(double sim_time_s);
 
@@ -81,7 +85,7 @@ class ViewerWindow final : public CycleLog {
   Clock::time_point opened_;
   std::unique_ptr<SceneRenderer> renderer_;
   sim::MujocoBackend* backend_ = nullptr;
-  control::WalkingController* controller_ = nullptr;
+  Controller* controller_ = nullptr;
   double period_s_ = 0.001;
   SpeedFilter speed_;
   OverlayInfo info_;
@@ -91,6 +95,7 @@ class ViewerWindow final : public CycleLog {
   long step_cycles_left_ = 0;
   bool reset_requested_ = false;
   bool quit_requested_ = false;
+  ViewerRequest request_ = ViewerRequest::kNone;
   double velocity_desired_mps_ = 0.0;
   std::array<double, 2> manual_push_N_{};
   double last_x_ = 0.0, last_y_ = 0.0;

@@ -1,30 +1,49 @@
-// The control loop: read -> update -> write -> log, once per control period.
-// In simulation the back-end advances physics inside write(), so the loop is lockstep and a run
-// is a pure function of its configuration and seed.
+// The control loop: read -> update -> write -> record, once per control period. It is the only
+// place a cycle happens: the in-process simulation, the real robot, the robot and controller
+// nodes, the viewer, sweeps and the benchmark all run it. In simulation the back-end advances
+// physics inside write(), so the loop is lockstep and a run is a pure function of its
+// configuration and seed; pacing (a real-time clock) and stopping (a polled request) are
+// options, not behaviour of a back-end or a sink.
 #pragma once
 
 #include <span>
 
 #include "core/interfaces.hpp"
-#include "runtime/metrics.hpp"
 
 namespace stride::runtime {
 
 struct LoopOptions {
-  double duration_s = 10.0;   ///< simulated time to run
-  double after_fall_s = 0.5;  ///< keep logging this long after the controller fell
-  double stop_at_s = -1.0;    ///< ask the controller to stop walking at this time (< 0: never)
+  double duration_s = 10.0;       ///< back-end time to run
+  double control_period_s = 1e-3; ///< the pacer's schedule: cycle k is due k periods after start
+  double after_fall_s = 0.5;      ///< keep recording this long after the controller fell
+  double stop_at_s = -1.0;        ///< ask the controller to stop walking at this time (< 0: never)
+  Pacer* pacer = nullptr;         ///< null: as fast as the back-end goes (lockstep simulation)
+  std::span<const StopSource* const> stop_sources = {};  ///< polled once per cycle
+};
+
+/// Why the loop ended.
+enum class LoopEnd : std::uint8_t {
+  kDuration,       ///< duration_s reached
+  kFell,           ///< after_fall_s past the controller's fall
+  kStopRequested,  ///< a stop source asked (Ctrl-C, window, peer lost)
 };
 
 struct LoopResult {
   long cycles = 0;
-  double sim_time_s = 0.0;  ///< time of the last observation
-  bool fell = false;
+  double time_s = 0.0;       ///< time of the last observation read
+  Observation last;          ///< the last observation read (not handed to the controller)
+  bool fell = false;         ///< the controller reported kFallen at some cycle
+  LoopEnd end = LoopEnd::kDuration;
 };
 
-/// Runs the loop until duration_s (or after_fall_s past a fall); every cycle goes to each log.
-/// Any exception puts the back-end into its safe state before it propagates.
+/// Runs the loop: sinks get begin(), one write() per cycle, end(). Every run ends with
+/// backend.stop() (the safe state), also when anything throws, before the exception propagates.
+/// Nothing allocates per cycle.
 LoopResult run_lockstep(Backend& backend, Controller& controller, const LoopOptions& options,
-                        MetricsAccumulator& metrics, std::span<CycleLog* const> logs = {});
+                        std::span<CycleSink* const> sinks = {});
+
+/// Copies one cycle into `record` (telemetry values included).
+void fill_record(const Observation& obs, const JointCommand& cmd, const Controller& controller,
+                 const Backend& backend, CycleRecord& record) noexcept;
 
 }  // namespace stride::runtime

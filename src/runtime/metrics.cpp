@@ -6,18 +6,42 @@
 
 namespace stride::runtime {
 
-MetricsAccumulator::MetricsAccumulator(double total_mass_kg, double voltage_limit_V,
-                                       double control_period_s, double gravity_mps2)
-    : mass_kg_(total_mass_kg),
-      v_limit_V_(voltage_limit_V),
-      dt_s_(control_period_s),
-      gravity_mps2_(gravity_mps2) {
+MetricsAccumulator::MetricsAccumulator(const MetricsSetup& setup)
+    : mass_kg_(setup.total_mass_kg),
+      v_limit_V_(setup.voltage_limit_V),
+      dt_s_(setup.control_period_s),
+      gravity_mps2_(setup.gravity_mps2) {
   base_x_.reserve(1 << 16);
   steps_.reserve(1 << 12);
 }
 
-void MetricsAccumulator::add(const Observation& obs, const ControllerState& st,
-                             const Diagnostics* diag) {
+void MetricsAccumulator::begin(const TelemetryNames& names) {
+  const auto find = [&](std::string_view n) {
+    for (std::size_t i = 0; i < names.controller.size(); ++i) {
+      if (names.controller[i] == n) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  constexpr std::string_view kDesired = "y_des_", kActual = "y_act_";
+  for (std::string_view n : names.controller) {
+    if (!n.starts_with(kDesired)) continue;
+    const std::string output(n.substr(kDesired.size()));
+    const int actual = find(std::string(kActual) + output);
+    if (actual < 0) continue;
+    output_names_.push_back(output);
+    output_index_.emplace_back(find(n), actual);
+  }
+  out_sq_.assign(output_names_.size(), 0.0);
+  ik_error_index_ = find("ik_error");
+  ik_ok_index_ = find("ik_ok");
+}
+
+void MetricsAccumulator::write(const CycleRecord& rec) {
+  const Observation& obs = rec.obs;
+  const ControllerState& st = rec.state;
+  const Diagnostics* diag = rec.diagnostics();
+  const std::span<const double> tel = rec.controller_values();
+  const auto value = [&](int i) { return i >= 0 && i < static_cast<int>(tel.size()) ? tel[i] : 0.0; };
   ++cycles_;
   final_state_ = static_cast<int>(st.walk_state);
   v_des_ = st.velocity_desired_mps;
@@ -31,21 +55,23 @@ void MetricsAccumulator::add(const Observation& obs, const ControllerState& st,
   }
   if (st.walk_state == WalkState::kWalking) {
     ++walking_cycles_;
-    for (int i = 0; i < kNumOutputs; ++i) {
-      const double e = st.output_desired[i] - st.output_actual[i];
+    for (std::size_t i = 0; i < output_index_.size(); ++i) {
+      const double e = value(output_index_[i].first) - value(output_index_[i].second);
       out_sq_[i] += e * e;
     }
     double jsq = 0.0;
     for (int j = 0; j < kNumJoints; ++j) {
-      const double e = st.q_des_rad[j] - obs.joint_position_rad[j];
+      const double e = rec.cmd.q_des_rad[j] - obs.joint_position_rad[j];
       jsq += e * e;
     }
     joint_sq_ += jsq / kNumJoints;
     ++ik_cycles_;
-    ik_sq_ += st.ik_error * st.ik_error;
-    if (!st.ik_ok) ++ik_failures_;
+    const double ik_error = value(ik_error_index_);
+    ik_sq_ += ik_error * ik_error;
+    if (ik_ok_index_ >= 0 && value(ik_ok_index_) == 0.0) ++ik_failures_;
   }
   if (diag != nullptr) {
+    push_start_s_ = diag->push_start_s;
     fell_ |= diag->collapsed;
     bool saturated = false;
     for (int j = 0; j < kNumJoints; ++j) {
@@ -69,8 +95,8 @@ void MetricsAccumulator::add(const Observation& obs, const ControllerState& st,
   }
 }
 
-Summary MetricsAccumulator::finish(double duration_s, double wall_time_s,
-                                   double push_start_s) const {
+Summary MetricsAccumulator::finish(double duration_s, double wall_time_s) const {
+  const double push_start_s = push_start_s_;
   Summary s;
   s.fell = fell_;
   s.fault_flags = faults_;
@@ -98,11 +124,12 @@ Summary MetricsAccumulator::finish(double duration_s, double wall_time_s,
     }
   }
   s.step_length_mean_m = n > 0 ? sum / n : 0.0;
-  for (int i = 0; i < kNumOutputs; ++i) {
-    s.output_rms[i] = walking_cycles_ > 0 ? std::sqrt(out_sq_[i] / walking_cycles_) : 0.0;
+  for (std::size_t i = 0; i < output_names_.size(); ++i) {
+    s.output_rms.emplace_back(output_names_[i],
+                              walking_cycles_ > 0 ? std::sqrt(out_sq_[i] / walking_cycles_) : 0.0);
   }
-  s.ik_error_rms = ik_cycles_ > 0 ? std::sqrt(ik_sq_ / ik_cycles_) : 0.0;
-  s.ik_failures = ik_failures_;
+  if (ik_error_index_ >= 0) s.ik_error_rms = ik_cycles_ > 0 ? std::sqrt(ik_sq_ / ik_cycles_) : 0.0;
+  s.ik_failures = ik_ok_index_ >= 0 ? ik_failures_ : -1;
   s.joint_error_rms_rad = walking_cycles_ > 0 ? std::sqrt(joint_sq_ / walking_cycles_) : 0.0;
   s.energy_J = energy_J_;
   s.distance_m = std::abs(x_last_ - x0_);

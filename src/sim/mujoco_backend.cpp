@@ -65,15 +65,16 @@ TerrainParams with_rigid_floor(TerrainParams t, const model::RobotDescription& r
 
 std::uint64_t terrain_seed(std::uint64_t run_seed) { return derive_seed(run_seed, 4); }
 
-SimParams parse_sim_params(const config::Section& s, double control_period_s) {
+SimParams parse_sim_params(const config::Section& s, double control_period_s,
+                           double gravity_mps2) {
   SimParams p;
   p.control_period_s = control_period_s;
+  p.mjcf.gravity_mps2 = gravity_mps2;
   const auto ph = s.child("physics");
   p.mjcf.timestep_s = ph.number("timestep_s", 1e-5, 0.01);
   p.mjcf.integrator = ph.choice("integrator", {"Euler", "RK4", "implicit"});
   p.mjcf.solver = ph.choice("solver", {"PGS", "CG", "Newton"});
   p.mjcf.iterations = ph.integer("iterations", 1, 1000);
-  p.mjcf.gravity_mps2 = ph.number("gravity_mps2", 0.0, 100.0);
   const auto fl = s.child("floor");
   p.mjcf.floor_friction_overrides = fl.boolean("friction_overrides_foot");
   p.mjcf.floor_friction = fl.number("friction", 0.0, 5.0);
@@ -193,6 +194,7 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const SimPara
   track_.update(model_.get(), 0.0);
   mj_forward(model_.get(), data_.get());
   for (int j = 0; j < kNumJoints; ++j) encoders_[j].reset(0.0, 0.0);
+  diag_.push_start_s = rig_.active() ? rig_.first_start_s() : NAN;
   update_truth();
 }
 
@@ -295,13 +297,13 @@ void MujocoBackend::update_truth() {
     const double shin_rate = qd[kDofPitch] + qd[hip] + qd[hip + 1];
     diag_.foot_xd_mps[s] =
         (planar_data_.foot_jacobian[s].row(0) * qd)(0) - planar_.foot_radius_m * shin_rate;
-    diag_.terrain_under_foot[s] = material_at(params_.terrain, diag_.foot_x_m[s]);
+    telemetry_[kTelTerrainRight + s] = material_at(params_.terrain, diag_.foot_x_m[s]);
   }
   for (int a = 0; a < 2; ++a) {
     const PropellerState& ps = rig_.state(static_cast<PropellerAxis>(a));
     diag_.push_request_N[a] = ps.request_N;
     diag_.push_force_N[a] = ps.force_N;
-    diag_.push_throttle[a] = ps.throttle;
+    telemetry_[kTelThrottleX + a] = ps.throttle;
   }
   for (int j = 0; j < kNumJoints; ++j) {
     const int dof = model::dof_of_joint(j);

@@ -58,12 +58,25 @@ struct SimParams {
   DisturbanceParams disturbances;
 };
 
-/// Reads `sim` (physics, sensors, start) given the controller's period.
-SimParams parse_sim_params(const config::Section& sim, double control_period_s);
+/// Reads `sim` (physics, sensors, start) given the controller's period and the world's gravity.
+SimParams parse_sim_params(const config::Section& sim, double control_period_s,
+                           double gravity_mps2);
 
 /// The seed of the terrain track's grain layout for a run seed (what the back-end uses), so a
 /// viewer can rebuild the exact track of a run.
 std::uint64_t terrain_seed(std::uint64_t run_seed);
+
+/// The simulation's telemetry (beyond Diagnostics): the terrain material under each foot (index
+/// into sim.terrain.materials, -1 the rigid floor) and the DShot throttle each propeller is sent.
+enum SimTelemetryIndex : int {
+  kTelTerrainRight = 0,
+  kTelTerrainLeft,
+  kTelThrottleX,
+  kTelThrottleZ,
+  kNumSimTelemetry,
+};
+inline constexpr std::array<std::string_view, kNumSimTelemetry> kSimTelemetryNames = {
+    "terrain_right", "terrain_left", "push_throttle_x", "push_throttle_z"};
 
 class MujocoBackend final : public Backend {
  public:
@@ -74,6 +87,10 @@ class MujocoBackend final : public Backend {
   void write(const JointCommand& command) override;
   void stop() noexcept override;
   const Diagnostics* diagnostics() const override { return &diag_; }
+  std::span<const std::string_view> telemetry_names() const override {
+    return kSimTelemetryNames;
+  }
+  std::span<const double> telemetry() const override { return telemetry_; }
 
   const mjModel* model() const { return model_.get(); }
   const mjData* data() const { return data_.get(); }
@@ -88,6 +105,8 @@ class MujocoBackend final : public Backend {
   bool released() const { return released_; }
   /// Physics steps per control period.
   int substeps() const { return substeps_; }
+  /// kd of stop()'s damping command (sim.motors.safe_damping_kd_Nms_per_rad).
+  double safe_damping_kd() const { return params_.safe_damping_kd_Nms_per_rad; }
 
  private:
   void physics_step();
@@ -122,6 +141,7 @@ class MujocoBackend final : public Backend {
   long reads_ = 0;                // read() calls: the joints are reported at the same cadence
   std::array<double, kNumJoints> reported_q_rad_{}, reported_qd_radps_{};
   Diagnostics diag_;
+  std::array<double, kNumSimTelemetry> telemetry_{-1.0, -1.0, 0.0, 0.0};
   std::array<double, 2> pelvis_force_{};
   // Start sequence state.
   double hold_z_m_ = 0.0;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "config/config.hpp"
+#include "builtin/builtin.hpp"
 #include "runtime/scenario.hpp"
 
 namespace stride::sweep {
@@ -210,6 +211,7 @@ Spec load_spec(const fs::path& file) {
 std::vector<Cell> expand_cells(const Spec& spec) {
   std::vector<Cell> cells;
   // Odometer over the parameter values; the last parameter varies fastest.
+  const registry::Registry registry = builtin::make_registry();
   std::size_t combos = 1;
   for (const auto& p : spec.parameters) combos *= p.values.size();
   for (const auto& scenario : spec.scenarios) {
@@ -243,6 +245,7 @@ std::vector<Cell> expand_cells(const Spec& spec) {
           c.overrides.push_back({"scenario.duration_s", *spec.duration_s, source("duration_s")});
         }
         const runtime::Scenario loaded = runtime::load_scenario(scenario.path, c.overrides);
+        builtin::validate(registry, loaded);
         c.seed = loaded.seed;
         c.config_yaml = loaded.config.to_yaml();
 

@@ -101,8 +101,9 @@ std::string run_page_json(const fs::path& run_dir, const RunPageOptions& options
   }
   const runtime::Scenario scenario =
       runtime::scenario_from_config(config::Config::load_file(config_file));
-  const model::PlanarModel model =
-      model::make_planar_model(scenario.robot, scenario.sim.mjcf.gravity_mps2);
+  const sim::SimParams sim_params = sim::parse_sim_params(
+      scenario.config.section("sim"), 1.0 / scenario.control_rate_hz, scenario.gravity_mps2);
+  const model::PlanarModel model = model::make_planar_model(scenario.robot, scenario.gravity_mps2);
   const CycleTable table = read_cycles(cycles_file);
   const std::size_t rows = table.rows();
   if (rows == 0) throw config::ConfigError(cycles_file.string() + ": no cycles");
@@ -128,7 +129,7 @@ std::string run_page_json(const fs::path& run_dir, const RunPageOptions& options
   const auto& q_draw = have_truth ? q_true : q_meas;
 
   const double cycle_s = rows > 1 ? (time.back() - time.front()) / static_cast<double>(rows - 1)
-                                  : 1.0 / scenario.controller.rate_hz;
+                                  : 1.0 / scenario.control_rate_hz;
   const std::size_t stride_rows = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::lround(1.0 / (options.rate_hz * cycle_s))));
 
@@ -200,14 +201,14 @@ std::string run_page_json(const fs::path& run_dir, const RunPageOptions& options
   }
 
   json terrain;
-  terrain["depth_m"] = scenario.sim.terrain.depth_m;
+  terrain["depth_m"] = sim_params.terrain.depth_m;
   json materials = json::array();
-  for (const auto& m : scenario.sim.terrain.materials) materials.push_back(m.name);
+  for (const auto& m : sim_params.terrain.materials) materials.push_back(m.name);
   terrain["materials"] = materials;
   json boxes = json::array(), grains = json::array();
-  if (!scenario.sim.terrain.empty()) {
+  if (!sim_params.terrain.empty()) {
     // The same track the simulation built: same parameters, same seed stream.
-    const sim::TerrainTrack track(scenario.sim.terrain, sim::terrain_seed(scenario.seed));
+    const sim::TerrainTrack track(sim_params.terrain, sim::terrain_seed(scenario.seed));
     for (const auto& b : track.boxes()) {
       boxes.push_back({rounded(b.x_m, 1e5), rounded(b.z_m, 1e5), rounded(b.half_x_m, 1e5),
                        rounded(b.half_z_m, 1e5), b.material});

@@ -44,7 +44,7 @@ HwParams DefaultParams(const std::string& device) {
   // 50 ms; the watchdog test measures against whatever timeout is configured.
   p.watchdog_timeout_ms = 300;
   p.gyro_calibration_s = 0.05;
-  p.command_every_n_cycles = 1;  // the fake runs its cycle at 1 kHz
+  p.link_rate_hz = 1000.0;  // the fake runs its cycle at 1 kHz
   p.telemetry_timeout_s = 0.3;   // the test machine is shared: a stalled cycle is no fault here
   return p;
 }
@@ -142,7 +142,7 @@ TEST(HardwareRobot, AnglesHoldBetweenTelemetryFramesAndFollowThem) {
   fo.telemetry_every = 4;  // the firmware's 1 kHz cycle, one telemetry frame per 4 of them
   FakeArduino fake(ScratchDir() / "ttyFAKE4", fo);
   HwParams p = DefaultParams(fake.device());
-  p.command_every_n_cycles = 4;
+  p.link_rate_hz = 250.0;
   const auto robot = Robot();
   Rig rig;
   HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p));

@@ -24,7 +24,7 @@ std::string Devices(const FakeArduino& fake) {
          " --set hw.i2c.bus=/dev/i2c-97 --set hw.gpio.chip=gpiochip97"
          " --set hw.serial.first_telemetry_timeout_s=3 --set hw.serial.ack_timeout_s=2"
          " --set hw.calibration.file=calibration.yaml"
-         " --set hw.serial.command_every_n_cycles=1"  // the fake's cycle is 1 kHz
+         " --set hw.serial.link_rate_hz=1000"  // the fake's cycle is 1 kHz
          // The CI machine is shared: a stalled cycle must not end the run (real-time behaviour
          // is measured on the robot, not here).
          " --set hw.serial.telemetry_timeout_s=3";

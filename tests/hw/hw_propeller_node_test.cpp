@@ -259,7 +259,7 @@ TEST(HwLaunch, DryRunLaunchFileRunsHardwarePropellersAndController) {
                                         "--set",      "hw.serial.first_telemetry_timeout_s=3",
                                         "--set",      "hw.serial.ack_timeout_s=2",
                                         "--set",      "hw.calibration.file=calibration.yaml",
-                                        "--set",      "hw.serial.command_every_n_cycles=1",
+                                        "--set",      "hw.serial.link_rate_hz=1000",
                                         "--set",      "hw.serial.telemetry_timeout_s=3",
                                         "--set",      "hw.gyro_calibration.duration_s=0"});
   const std::string prop_args =

@@ -91,11 +91,10 @@ TEST(HwSimavr, DryRunAgainstTheFirmwareInSimavrLosesNoFrames) {
   // The firmware's link rate (a build option) decides how often it takes a command.
   const int hz = FirmwareHz();
   ASSERT_TRUE(hz > 0 && 1000 % hz == 0) << hz;
-  const int every = 1000 / hz;
   const auto r = RunStride(
       dir, "hw rigid_walk --dry-run --duration 10 --out run --set hw.serial.device=" +
                (dir / "ttySIM").string() +
-               " --set hw.serial.command_every_n_cycles=" + std::to_string(every) +
+               " --set hw.serial.link_rate_hz=" + std::to_string(hz) +
                " --set hw.gyro_calibration.duration_s=0 --set hw.calibration.file=cal.yaml"
                // simavr in real time shares the CI machine: a stall is no fault here
                " --set hw.serial.telemetry_timeout_s=2 --set hw.serial.ack_timeout_s=1");

@@ -16,9 +16,7 @@ float64[4] current               # A
 float64[2] foot_force            # N, normal force (right, left)
 float64[2] foot_x                # m, contact point x
 float64[2] foot_xd               # m/s, contact material-point velocity (slip)
-int32[2] terrain_under_foot      # material index, -1 rigid floor
 float64[2] push_request          # N (x, z), scheduled
 float64[2] push_force            # N (x, z), applied by the propellers
-int32[2] push_throttle           # DShot throttle (x, z)
 uint32 servo_flags
 bool collapsed

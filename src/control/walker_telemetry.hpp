@@ -1,0 +1,55 @@
+// The telemetry of stride's walking controllers (the H-LIP walker and the examples built from the
+// same pieces): the paper's outputs desired and actual (eq. 4, plus the IK's COM x), the reduced
+// model's state, the planned step and the IK's result. Metrics find the outputs by their
+// y_des_<name> / y_act_<name> pairs and the IK by ik_error / ik_ok.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string_view>
+
+#include "control/ik.hpp"
+
+namespace stride::control {
+
+enum WalkerTelemetryIndex : int {
+  kTelYDes = 0,                        ///< y_des_<output>, kNumOutputs values
+  kTelYAct = kTelYDes + kNumOutputs,   ///< y_act_<output>, kNumOutputs values
+  kTelHlipP = kTelYAct + kNumOutputs,  ///< COM x relative to the stance foot (m)
+  kTelHlipV,                           ///< its velocity (m/s)
+  kTelHlipPPred,                       ///< predicted pre-impact p of the step in progress (m)
+  kTelHlipVPred,                       ///< (m/s)
+  kTelStepLength,                      ///< step length commanded for the step in progress (m)
+  kTelIkError,                         ///< residual of the last IK solve (m / rad)
+  kTelIkIterations,
+  kTelIkOk,  ///< 1 converged, 0 not
+  kNumWalkerTelemetry,
+};
+
+inline constexpr std::array<std::string_view, kNumWalkerTelemetry> kWalkerTelemetryNames = {
+    "y_des_com_x",   "y_des_com_z",   "y_des_swing_x", "y_des_swing_z", "y_des_pitch",
+    "y_act_com_x",   "y_act_com_z",   "y_act_swing_x", "y_act_swing_z", "y_act_pitch",
+    "hlip_p_m",      "hlip_v_mps",    "hlip_p_pred_m", "hlip_v_pred_mps", "step_length_m",
+    "ik_error",      "ik_iterations", "ik_ok"};
+
+/// The values, refreshed by the controller each tick.
+struct WalkerTelemetry {
+  std::array<double, kNumWalkerTelemetry> values{};
+
+  void set_outputs(const Output5& desired, const Output5& actual) {
+    for (int i = 0; i < kNumOutputs; ++i) {
+      values[kTelYDes + i] = desired[i];
+      values[kTelYAct + i] = actual[i];
+    }
+  }
+  void set_ik(const IkResult& ik) {
+    values[kTelIkError] = ik.error;
+    values[kTelIkIterations] = ik.iterations;
+    values[kTelIkOk] = ik.ok ? 1.0 : 0.0;
+  }
+  double output_desired(int i) const { return values[kTelYDes + i]; }
+  double output_actual(int i) const { return values[kTelYAct + i]; }
+  std::span<const double> span() const { return values; }
+};
+
+}  // namespace stride::control

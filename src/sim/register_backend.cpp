@@ -1,0 +1,25 @@
+#include "sim/register_backend.hpp"
+
+namespace stride::sim {
+namespace {
+
+SimParams params_of(const registry::BackendContext& c) {
+  return parse_sim_params(c.config.section("sim"), c.control_period_s, c.gravity_mps2);
+}
+
+}  // namespace
+
+std::unique_ptr<MujocoBackend> make_mujoco_backend(const registry::BackendContext& c) {
+  return std::make_unique<MujocoBackend>(c.robot, params_of(c), c.seed);
+}
+
+void register_backend(registry::Registry& registry) {
+  registry.add_backend(
+      "sim", "sim",
+      [](const registry::BackendContext& c) -> std::unique_ptr<Backend> {
+        return make_mujoco_backend(c);
+      },
+      [](const registry::BackendContext& c) { params_of(c); });
+}
+
+}  // namespace stride::sim
