@@ -16,8 +16,8 @@
 
 #include "app/commands.hpp"
 #include "bench/bench_measure.hpp"
-#include "config/config.hpp"
 #include "builtin/builtin.hpp"
+#include "config/config.hpp"
 #include "runtime/scenario.hpp"
 
 namespace stride::app {

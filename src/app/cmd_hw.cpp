@@ -9,15 +9,15 @@
 
 #include "app/commands.hpp"
 #include "app/hw_support.hpp"
+#include "builtin/builtin.hpp"
 #include "config/config.hpp"
 #include "hw/hardware_robot.hpp"
 #include "hw/hw_params.hpp"
-#include "runtime/loop.hpp"
-#include "runtime/scenario.hpp"
-#include "builtin/builtin.hpp"
 #include "hw/register_backend.hpp"
+#include "runtime/loop.hpp"
 #include "runtime/pacer.hpp"
 #include "runtime/run_folder.hpp"
+#include "runtime/scenario.hpp"
 
 namespace stride::app {
 namespace fs = std::filesystem;
@@ -353,8 +353,9 @@ int cmd_run(const HwArgs& a) {
               scenario.name.c_str(), out.loop.cycles, out.loop.time_s, pacer.overruns(),
               pacer.max_wake_latency_s() * 1e6, a.log ? " -> " : "", a.log ? out_dir.c_str() : "");
   if (out.summary.log_records_dropped > 0) {
-    std::printf("log: %ld cycle records dropped (the writer fell behind; the summary counts them)\n",
-                out.summary.log_records_dropped);
+    std::printf(
+        "log: %ld cycle records dropped (the writer fell behind; the summary counts them)\n",
+        out.summary.log_records_dropped);
   }
   std::printf("link: %s\n", s.summary().c_str());
   std::printf("round trip: %s\n", s.rtt.summary().c_str());

@@ -36,8 +36,9 @@ namespace {
 constexpr int kExitLinkLost = 3;
 
 // Standard topics the sim node publishes every cycle (the observation itself goes first, alone).
-constexpr std::array kSimTopics = {TopicId::kJointStates, TopicId::kJointTargets, TopicId::kImu,
-                                   TopicId::kContacts,    TopicId::kSimTruth,     TopicId::kPushForce};
+constexpr std::array kSimTopics = {TopicId::kJointStates, TopicId::kJointTargets,
+                                   TopicId::kImu,         TopicId::kContacts,
+                                   TopicId::kSimTruth,    TopicId::kPushForce};
 // The hardware node: sim truth does not exist there and the push force is the propeller node's.
 constexpr std::array kHardwareTopics = {TopicId::kJointStates, TopicId::kJointTargets,
                                         TopicId::kImu, TopicId::kContacts};
@@ -52,6 +53,7 @@ struct ServeResult {
   bool matched = true;
   bool link_lost = false, cancelled = false;
   runtime::RunOutput out;
+  PacerStats pacing;  // the real-time pacer's counts (zero when the run was not paced)
 };
 
 // What differs between the sim and the hardware node.
@@ -67,8 +69,8 @@ struct RobotNode {
 // `stride sim` writes); `on_matched` runs once the controller node is there (e.g. the hardware
 // handshake), before the first cycle.
 ServeResult serve(Backend& backend, const JointCommand& safe, const runtime::Scenario& scenario,
-                  const registry::Registry& registry, const NodeArgs& a,
-                  const bus::BusConfig& bc, const fs::path& out_dir, const RobotNode& node,
+                  const registry::Registry& registry, const NodeArgs& a, const bus::BusConfig& bc,
+                  const fs::path& out_dir, const RobotNode& node,
                   const std::function<void()>& on_matched,
                   std::unique_ptr<runtime::RunFolder>& folder) {
   ServeResult res;
@@ -76,8 +78,7 @@ ServeResult serve(Backend& backend, const JointCommand& safe, const runtime::Sce
   const std::unique_ptr<Controller> shape = builtin::make_controller(registry, scenario);
   bus::Participant participant(bc, node.participant);
   bus::RemoteController remote(participant, shape->telemetry_names(), bc.discovery_timeout_s,
-                               bc.command_timeout_s, safe,
-                               &stop_requested());
+                               bc.command_timeout_s, safe, &stop_requested());
   bus::BusPublisher standard(participant, node.topics);
   std::fprintf(stderr, "stride node %s: %s on domain %d (%s), waiting for a controller\n",
                node.node, scenario.name.c_str(), bc.domain_id,
@@ -112,9 +113,11 @@ ServeResult serve(Backend& backend, const JointCommand& safe, const runtime::Sce
   run.stop_sources = stops;
   run.sinks = sinks;
   res.out = runtime::run(scenario, backend, remote, run);
+  if (node.real_time) res.pacing = {pacer.cycles(), pacer.overruns(), pacer.max_wake_latency_s()};
   res.link_lost = remote.status() == bus::BusWait::kTimeout;
   res.cancelled = !res.link_lost && res.out.loop.end == runtime::LoopEnd::kStopRequested;
-  if (res.link_lost) std::fprintf(stderr, "stride node %s: %s\n", node.node, remote.message().c_str());
+  if (res.link_lost)
+    std::fprintf(stderr, "stride node %s: %s\n", node.node, remote.message().c_str());
   // The last observation tells the controller node the run is over.
   if (res.out.loop.end != runtime::LoopEnd::kStopRequested) remote.finish(res.out.loop.last, 1.0);
   return res;
@@ -156,9 +159,9 @@ int run_sim_node(const NodeArgs& a) {
   const std::unique_ptr<sim::MujocoBackend> backend =
       sim::make_mujoco_backend(builtin::backend_context(scenario));
   std::unique_ptr<runtime::RunFolder> folder;
-  const ServeResult r = serve(*backend, damping(backend->safe_damping_kd()), scenario, registry, a,
-                              bc, out_dir,
-                              {"sim", "stride_sim", kSimTopics, a.real_time, false}, {}, folder);
+  const ServeResult r =
+      serve(*backend, damping(backend->safe_damping_kd()), scenario, registry, a, bc, out_dir,
+            {"sim", "stride_sim", kSimTopics, a.real_time, false}, {}, folder);
   if (!r.matched) return r.cancelled ? 0 : kExitLinkLost;
   if (folder) folder->finish(r.out.summary);
   print_result("sim", scenario, r, out_dir);
@@ -188,7 +191,8 @@ int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_ru
   // first write()): an armed firmware without commands would trip its 50 ms watchdog.
   const auto start = [&] {
     robot->start();
-    for (const auto& n : robot->notes()) std::fprintf(stderr, "stride node hardware: %s\n", n.c_str());
+    for (const auto& n : robot->notes())
+      std::fprintf(stderr, "stride node hardware: %s\n", n.c_str());
     std::fprintf(stderr, "stride node hardware: %s on %s, %.0f Hz; Ctrl-C stops\n",
                  dry_run ? "DRY RUN (motors never enabled)"
                          : "READY (arms at the controller's first command)",
@@ -201,8 +205,7 @@ int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_ru
   robot->stop();
   if (!r.matched) return r.cancelled ? 0 : kExitLinkLost;
   if (folder) {
-    // The pacer's counts are the loop's; the node reports the link's.
-    folder->write_file("hw.json", hw_run_json(*robot, {}, dry_run, r.cancelled));
+    folder->write_file("hw.json", hw_run_json(*robot, r.pacing, dry_run, r.cancelled));
     folder->write_file("rtt.csv", robot->link_stats().rtt.csv());
     folder->finish(r.out.summary);
   }

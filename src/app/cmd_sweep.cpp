@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "app/commands.hpp"
-#include "config/config.hpp"
 #include "builtin/builtin.hpp"
+#include "config/config.hpp"
 #include "runtime/run_folder.hpp"
 #include "runtime/scenario.hpp"
 #include "sweep/sweep_runner.hpp"

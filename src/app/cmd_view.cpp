@@ -4,13 +4,13 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
-#include "builtin/builtin.hpp"
-#include "sim/register_backend.hpp"
 #include "app/video_command.hpp"
+#include "builtin/builtin.hpp"
 #include "config/config.hpp"
 #include "render/viewer.hpp"
 #include "runtime/loop.hpp"
 #include "runtime/scenario.hpp"
+#include "sim/register_backend.hpp"
 
 namespace stride::app {
 

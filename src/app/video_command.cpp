@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "config/config.hpp"
 #include "builtin/builtin.hpp"
+#include "config/config.hpp"
 #include "render/video_recorder.hpp"
 #include "sim/register_backend.hpp"
 

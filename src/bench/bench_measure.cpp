@@ -189,9 +189,8 @@ Recording record_walk(const runtime::Scenario& s, long timed_cycles) {
   LiveRun run(s);
   Recording rec;
   // Pre-reserved so that no reallocation happens inside the timed window.
-  const auto capacity =
-      static_cast<std::size_t>((kMaxStartS + kSettleWalkingS) * s.control_rate_hz +
-                               static_cast<double>(timed_cycles) + 16);
+  const auto capacity = static_cast<std::size_t>(
+      (kMaxStartS + kSettleWalkingS) * s.control_rate_hz + static_cast<double>(timed_cycles) + 16);
   rec.observations.reserve(capacity);
   rec.commands.reserve(capacity);
   rec.live_update_ns.reserve(static_cast<std::size_t>(timed_cycles));

@@ -119,20 +119,21 @@ RemoteController::RemoteController(Participant& participant,
       telemetry_reader_(participant, msg::TopicId::kControllerTelemetry) {}
 
 BusWait RemoteController::connect(double timeout_s) {
-  const bool ok = obs_writer_.writer().wait_for_match(timeout_s, 1, cancel_) &&
-                  cmd_reader_.reader().wait_for_match(timeout_s, 1, cancel_) &&
-                  state_reader_.reader().wait_for_match(timeout_s, 1, cancel_) &&
-                  (names_.empty() || telemetry_reader_.reader().wait_for_match(timeout_s, 1, cancel_));
+  const bool ok =
+      obs_writer_.writer().wait_for_match(timeout_s, 1, cancel_) &&
+      cmd_reader_.reader().wait_for_match(timeout_s, 1, cancel_) &&
+      state_reader_.reader().wait_for_match(timeout_s, 1, cancel_) &&
+      (names_.empty() || telemetry_reader_.reader().wait_for_match(timeout_s, 1, cancel_));
   if (!ok) {
     status_ = cancelled(cancel_) ? BusWait::kCancelled : BusWait::kTimeout;
-    message_ = status_ == BusWait::kCancelled ? "stopped while waiting for a controller"
-                                              : "no controller matched within " + seconds(timeout_s);
+    message_ = status_ == BusWait::kCancelled
+                   ? "stopped while waiting for a controller"
+                   : "no controller matched within " + seconds(timeout_s);
   }
   return status_;
 }
 
-BusWait RemoteController::wait_stamped(TopicReader& r, double stamp_s, double timeout_s,
-                                       int kind) {
+BusWait RemoteController::wait_stamped(TopicReader& r, double stamp_s, double timeout_s, int kind) {
   const msg::Stamp stamp = msg::to_stamp(stamp_s);
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   for (;;) {
@@ -164,15 +165,19 @@ JointCommand RemoteController::update(const Observation& obs) {
   const double timeout = answers_ == 0 ? first_timeout_s_ : timeout_s_;
   BusWait w = wait_stamped(cmd_reader_, obs.time_s, timeout, 0);
   if (w == BusWait::kOk) w = wait_stamped(state_reader_, obs.time_s, timeout, 1);
-  if (w == BusWait::kOk && !names_.empty()) w = wait_stamped(telemetry_reader_, obs.time_s, timeout, 2);
+  if (w == BusWait::kOk && !names_.empty())
+    w = wait_stamped(telemetry_reader_, obs.time_s, timeout, 2);
   if (w != BusWait::kOk) {
     status_ = w;
     if (w == BusWait::kTimeout) {
-      message_ = std::string("no ") + (answers_ == 0 ? "first " : "") +
-                 "joint command, walking state and telemetry for t = " +
-                 std::to_string(obs.time_s) + " s within " + seconds(timeout) +
-                 (answers_ == 0 ? " (bus.discovery_timeout_s)" : " (bus.command_timeout_s)") +
-                 ": motors to damping, run ends";
+      char b[320];
+      std::snprintf(b, sizeof b,
+                    "no %sjoint command, walking state%s for t = %.4f s within %.2f s (%s): motors "
+                    "to damping, run ends",
+                    answers_ == 0 ? "first " : "", names_.empty() ? "" : " and telemetry",
+                    obs.time_s, timeout,
+                    answers_ == 0 ? "bus.discovery_timeout_s" : "bus.command_timeout_s");
+      message_ = b;
     }
     return safe_;
   }

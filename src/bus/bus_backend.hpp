@@ -76,9 +76,7 @@ class RemoteController final : public Controller, public StopSource {
   void request_stop() override {}
   const ControllerState& state() const override { return state_; }
   std::span<const std::string_view> telemetry_names() const override { return names_; }
-  std::span<const double> telemetry() const override {
-    return {values_.data(), names_.size()};
-  }
+  std::span<const double> telemetry() const override { return {values_.data(), names_.size()}; }
   bool stop_requested() const noexcept override { return status_ != BusWait::kOk; }
 
   /// The run is over: publishes the last observation (the controller node's loop ends on it)

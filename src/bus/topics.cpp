@@ -8,7 +8,7 @@ Qos default_qos(msg::TopicId topic) {
     case msg::TopicId::kJointCommand:
     case msg::TopicId::kWalkingState:
     case msg::TopicId::kControllerTelemetry:  // the robot node waits for it like the state
-    case msg::TopicId::kPropellerCommand:  // a request: the propeller node reads it reliably
+    case msg::TopicId::kPropellerCommand:     // a request: the propeller node reads it reliably
       return Qos::kReliable;
     default:
       return Qos::kSensorData;

@@ -12,7 +12,8 @@
 namespace stride::bus {
 
 /// The lockstep topics (observation, joint command, walking state, controller telemetry) are
-/// reliable: the robot node waits for each cycle's command, state and telemetry. Everything else is ROS 2 sensor data (best effort, keep last).
+/// reliable: the robot node waits for each cycle's command, state and telemetry. Everything else is
+/// ROS 2 sensor data (best effort, keep last).
 Qos default_qos(msg::TopicId topic);
 
 /// DDS type name of a topic's message.

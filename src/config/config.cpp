@@ -222,6 +222,14 @@ void Config::set(std::string_view dotted_path, std::string_view value, std::stri
   state_->leaf_source[path] = std::move(source);
 }
 
+void Config::add_default_section(std::string_view key, const fs::path& file) {
+  if (has(key)) return;
+  const YAML::Node raw = load_yaml_file(file);
+  if (!raw.IsMap()) throw ConfigError(file.string() + ": top level must be a map");
+  state_->root[std::string(key)] = resolve(raw, std::string(key), file.lexically_normal().string(),
+                                           file.parent_path(), state_->leaf_source, 0);
+}
+
 Section Config::section(std::string_view dotted_path) const {
   YAML::Node node = dotted_path.empty() ? state_->root : find(state_->root, dotted_path);
   const std::string path(dotted_path);

@@ -49,6 +49,10 @@ class Config {
   /// (parsed as YAML). Throws ConfigError naming the path if it does not exist in the tree.
   void set(std::string_view dotted_path, std::string_view value, std::string source = "--set");
 
+  /// Adds the top-level section `key` from `file` (includes resolved, sources recorded) if the
+  /// tree has none: a default every scenario shares (the world) without each file naming it.
+  void add_default_section(std::string_view key, const std::filesystem::path& file);
+
   /// A typed, range-checked view of the map at a dotted path ("" = root).
   Section section(std::string_view dotted_path) const;
   bool has(std::string_view dotted_path) const;

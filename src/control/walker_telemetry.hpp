@@ -27,10 +27,10 @@ enum WalkerTelemetryIndex : int {
 };
 
 inline constexpr std::array<std::string_view, kNumWalkerTelemetry> kWalkerTelemetryNames = {
-    "y_des_com_x",   "y_des_com_z",   "y_des_swing_x", "y_des_swing_z", "y_des_pitch",
-    "y_act_com_x",   "y_act_com_z",   "y_act_swing_x", "y_act_swing_z", "y_act_pitch",
-    "hlip_p_m",      "hlip_v_mps",    "hlip_p_pred_m", "hlip_v_pred_mps", "step_length_m",
-    "ik_error",      "ik_iterations", "ik_ok"};
+    "y_des_com_x", "y_des_com_z",   "y_des_swing_x", "y_des_swing_z",   "y_des_pitch",
+    "y_act_com_x", "y_act_com_z",   "y_act_swing_x", "y_act_swing_z",   "y_act_pitch",
+    "hlip_p_m",    "hlip_v_mps",    "hlip_p_pred_m", "hlip_v_pred_mps", "step_length_m",
+    "ik_error",    "ik_iterations", "ik_ok"};
 
 /// The values, refreshed by the controller each tick.
 struct WalkerTelemetry {

@@ -1,8 +1,8 @@
 // The real robot as a stride::Backend: one synchronous cycle per control period (the loop's
 // real-time pacer holds it) -- read() drains the firmware's telemetry, reads both IMUs and the
-// foot switches and builds the Observation; write() sends the JointCommand. Anything missing, stale,
-// NaN or implausible latches a fault: link_ok goes false (the controller falls to its safe state)
-// and every later command is replaced by the stop command (damping; disabled in dry-run).
+// foot switches and builds the Observation; write() sends the JointCommand. Anything missing,
+// stale, NaN or implausible latches a fault: link_ok goes false (the controller falls to its safe
+// state) and every later command is replaced by the stop command (damping; disabled in dry-run).
 //
 // Dry-run: the firmware is never armed and every command goes out with mode disabled, so the
 // motors cannot be driven; devices that are absent are replaced by stand-ins (reported), so the

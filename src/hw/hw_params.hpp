@@ -38,7 +38,8 @@ struct HwParams {
   double ack_timeout_s = 0.2;
   double telemetry_timeout_s = 0.02;
   double reconnect_interval_s = 0.2;
-  double link_rate_hz = 1000.0;  ///< commands taken and joints reported per second (firmware STRIDE_FW_LINK_HZ)
+  double link_rate_hz =
+      1000.0;  ///< commands taken and joints reported per second (firmware STRIDE_FW_LINK_HZ)
 
   int watchdog_timeout_ms = 50;
   int velocity_window_samples = 10;

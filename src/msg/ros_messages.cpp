@@ -24,10 +24,14 @@ constexpr std::array<MessageTypeInfo, kNumMessageTypes> kTypes = {{
      schema::kSimTruth},
     {MessageType::kWrenchStamped, "geometry_msgs/msg/WrenchStamped",
      "geometry_msgs::msg::dds_::WrenchStamped_", schema::kWrenchStamped},
-    {MessageType::kControllerTelemetry, "stride_msgs/msg/ControllerTelemetry",
-     "stride_msgs::msg::dds_::ControllerTelemetry_", {}},
-    {MessageType::kBackendTelemetry, "stride_msgs/msg/BackendTelemetry",
-     "stride_msgs::msg::dds_::BackendTelemetry_", {}},
+    {MessageType::kControllerTelemetry,
+     "stride_msgs/msg/ControllerTelemetry",
+     "stride_msgs::msg::dds_::ControllerTelemetry_",
+     {}},
+    {MessageType::kBackendTelemetry,
+     "stride_msgs/msg/BackendTelemetry",
+     "stride_msgs::msg::dds_::BackendTelemetry_",
+     {}},
 }};
 
 void write_header(CdrWriter& w, double stamp_s, std::string_view frame_id) {

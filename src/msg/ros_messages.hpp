@@ -53,16 +53,16 @@ const MessageTypeInfo* find_message_type(std::string_view name);
 
 /// Which cycle data a topic carries (the encoder to use).
 enum class TopicId : std::uint8_t {
-  kObservation = 0,   ///< /stride/observation
-  kJointCommand,      ///< /stride/joint_command
-  kJointStates,       ///< /joint_states: measured position/velocity, effort = motor torque
-  kJointTargets,      ///< /stride/joint_targets: q_des, qd_des, tau_ff of the command
-  kImu,               ///< /imu/pelvis
-  kContacts,          ///< /stride/contacts
-  kWalkingState,      ///< /stride/walking_state
-  kSimTruth,          ///< /stride/sim_truth (only with Diagnostics)
-  kPushForce,         ///< /stride/push_force (only with Diagnostics)
-  kPropellerCommand,  ///< /stride/propeller_command: the requested force (only with Diagnostics)
+  kObservation = 0,      ///< /stride/observation
+  kJointCommand,         ///< /stride/joint_command
+  kJointStates,          ///< /joint_states: measured position/velocity, effort = motor torque
+  kJointTargets,         ///< /stride/joint_targets: q_des, qd_des, tau_ff of the command
+  kImu,                  ///< /imu/pelvis
+  kContacts,             ///< /stride/contacts
+  kWalkingState,         ///< /stride/walking_state
+  kSimTruth,             ///< /stride/sim_truth (only with Diagnostics)
+  kPushForce,            ///< /stride/push_force (only with Diagnostics)
+  kPropellerCommand,     ///< /stride/propeller_command: the requested force (only with Diagnostics)
   kControllerTelemetry,  ///< /stride/controller_telemetry (only if the controller reports any)
   kBackendTelemetry,     ///< /stride/backend_telemetry (only if the back-end reports any)
 };

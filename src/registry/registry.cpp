@@ -15,7 +15,8 @@ std::string join(const std::vector<std::string>& names) {
 
 void Registry::add_controller(std::string type, ControllerFactory make) {
   for (const auto& e : controllers_) {
-    if (e.type == type) throw std::invalid_argument("controller type " + type + " registered twice");
+    if (e.type == type)
+      throw std::invalid_argument("controller type " + type + " registered twice");
   }
   controllers_.push_back({std::move(type), std::move(make)});
 }
@@ -42,8 +43,8 @@ std::unique_ptr<Backend> Registry::make_backend(std::string_view kind,
   for (const auto& e : backends_) {
     if (e.kind == kind) return e.make(context);
   }
-  throw config::ConfigError("'" + std::string(kind) + "' is not a back-end kind (known: " +
-                            join(backend_kinds()) + ")");
+  throw config::ConfigError("'" + std::string(kind) +
+                            "' is not a back-end kind (known: " + join(backend_kinds()) + ")");
 }
 
 void Registry::check_backend_sections(const BackendContext& context) const {

@@ -13,11 +13,11 @@
 namespace stride::runtime {
 
 struct LoopOptions {
-  double duration_s = 10.0;       ///< back-end time to run
-  double control_period_s = 1e-3; ///< the pacer's schedule: cycle k is due k periods after start
-  double after_fall_s = 0.5;      ///< keep recording this long after the controller fell
-  double stop_at_s = -1.0;        ///< ask the controller to stop walking at this time (< 0: never)
-  Pacer* pacer = nullptr;         ///< null: as fast as the back-end goes (lockstep simulation)
+  double duration_s = 10.0;        ///< back-end time to run
+  double control_period_s = 1e-3;  ///< the pacer's schedule: cycle k is due k periods after start
+  double after_fall_s = 0.5;       ///< keep recording this long after the controller fell
+  double stop_at_s = -1.0;         ///< ask the controller to stop walking at this time (< 0: never)
+  Pacer* pacer = nullptr;          ///< null: as fast as the back-end goes (lockstep simulation)
   std::span<const StopSource* const> stop_sources = {};  ///< polled once per cycle
 };
 
@@ -30,9 +30,9 @@ enum class LoopEnd : std::uint8_t {
 
 struct LoopResult {
   long cycles = 0;
-  double time_s = 0.0;       ///< time of the last observation read
-  Observation last;          ///< the last observation read (not handed to the controller)
-  bool fell = false;         ///< the controller reported kFallen at some cycle
+  double time_s = 0.0;  ///< time of the last observation read
+  Observation last;     ///< the last observation read (not handed to the controller)
+  bool fell = false;    ///< the controller reported kFallen at some cycle
   LoopEnd end = LoopEnd::kDuration;
 };
 

@@ -41,7 +41,9 @@ void MetricsAccumulator::write(const CycleRecord& rec) {
   const ControllerState& st = rec.state;
   const Diagnostics* diag = rec.diagnostics();
   const std::span<const double> tel = rec.controller_values();
-  const auto value = [&](int i) { return i >= 0 && i < static_cast<int>(tel.size()) ? tel[i] : 0.0; };
+  const auto value = [&](int i) {
+    return i >= 0 && i < static_cast<int>(tel.size()) ? tel[i] : 0.0;
+  };
   ++cycles_;
   final_state_ = static_cast<int>(st.walk_state);
   v_des_ = st.velocity_desired_mps;

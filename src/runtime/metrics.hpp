@@ -2,12 +2,11 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <cmath>
 
 #include "core/interfaces.hpp"
 #include "core/types.hpp"
@@ -81,8 +80,8 @@ class MetricsAccumulator final : public CycleSink {
     bool walking;
   };
   double mass_kg_, v_limit_V_, dt_s_, gravity_mps2_;
-  std::vector<std::string> output_names_;           // <name> of each y_des_/y_act_ pair
-  std::vector<std::pair<int, int>> output_index_;   // (desired, actual) telemetry indexes
+  std::vector<std::string> output_names_;          // <name> of each y_des_/y_act_ pair
+  std::vector<std::pair<int, int>> output_index_;  // (desired, actual) telemetry indexes
   int ik_error_index_ = -1, ik_ok_index_ = -1;
   double push_start_s_ = NAN;
   std::vector<Sample> base_x_;  // decimated trajectory of the boom axis, for windowed means

@@ -32,7 +32,8 @@ void RealTimePacer::start() noexcept {
 void RealTimePacer::wait(double due_s) noexcept {
   ++cycles_;
   const double rate = options_.rate > 0.0 ? options_.rate : 1.0;
-  const std::int64_t due_ns = origin_ns_ + static_cast<std::int64_t>(std::llround(due_s / rate * 1e9));
+  const std::int64_t due_ns =
+      origin_ns_ + static_cast<std::int64_t>(std::llround(due_s / rate * 1e9));
   const std::int64_t max_lag_ns = static_cast<std::int64_t>(options_.max_lag_s * 1e9);
   std::int64_t now = clock_->now_ns();
   if (now > due_ns + max_lag_ns) {

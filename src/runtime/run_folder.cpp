@@ -22,12 +22,12 @@ void write_text(const fs::path& path, const std::string& content) {
 
 }  // namespace
 
-RunFolder::RunFolder(const fs::path& dir, const Scenario& scenario,
-                     const RunFolderOptions& options)
+RunFolder::RunFolder(const fs::path& dir, const Scenario& scenario, const RunFolderOptions& options)
     : dir_(dir), scenario_(scenario) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
-  if (ec) throw std::runtime_error(dir_.string() + ": cannot create the run folder: " + ec.message());
+  if (ec)
+    throw std::runtime_error(dir_.string() + ": cannot create the run folder: " + ec.message());
   write_text(dir_ / "config.yaml", scenario.config.to_yaml());
   if (options.cycle_logs) {
     csv_ = std::make_unique<CsvLog>((dir_ / "cycles.csv").string());
@@ -124,12 +124,11 @@ std::string summary_markdown(const Scenario& scenario, const Summary& s) {
       scenario.name.c_str(), scenario.description.c_str(), s.fell ? "FELL" : "walked",
       std::string(name(static_cast<WalkState>(s.final_state))).c_str(), s.duration_s, s.steps,
       s.velocity_desired_mps, s.mean_velocity_mps, s.velocity_error_mps, s.step_length_mean_m,
-      rms("com_z"), rms("swing_x"), rms("swing_z"), rms("pitch"),
-      s.ik_error_rms, s.ik_failures, s.joint_error_rms_rad, s.energy_J, s.distance_m, s.cot,
-      s.peak_torque_Nm, 100.0 * s.voltage_saturation_fraction, s.wall_time_s, s.real_time_factor);
+      rms("com_z"), rms("swing_x"), rms("swing_z"), rms("pitch"), s.ik_error_rms, s.ik_failures,
+      s.joint_error_rms_rad, s.energy_J, s.distance_m, s.cot, s.peak_torque_Nm,
+      100.0 * s.voltage_saturation_fraction, s.wall_time_s, s.real_time_factor);
   return buf;
 }
-
 
 MetricsSetup metrics_setup(const Scenario& s) {
   return {s.robot.total_mass_kg(), s.robot.motor.voltage_limit_V, 1.0 / s.control_rate_hz,
@@ -156,7 +155,8 @@ RunOutput run(const Scenario& scenario, Backend& backend, Controller& controller
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.summary =
       metrics.finish(static_cast<double>(out.loop.cycles) / scenario.control_rate_hz, wall);
-  if (options.folder != nullptr) out.summary.log_records_dropped = options.folder->dropped_records();
+  if (options.folder != nullptr)
+    out.summary.log_records_dropped = options.folder->dropped_records();
   return out;
 }
 

@@ -20,8 +20,8 @@
 namespace stride::runtime {
 
 struct RunFolderOptions {
-  bool cycle_logs = true;        ///< cycles.csv and log.mcap (sweep cells may go without)
-  bool drop_when_full = false;   ///< hardware: a full log ring drops (and counts), never waits
+  bool cycle_logs = true;       ///< cycles.csv and log.mcap (sweep cells may go without)
+  bool drop_when_full = false;  ///< hardware: a full log ring drops (and counts), never waits
   std::size_t ring_capacity = 4096;
 };
 

@@ -65,8 +65,7 @@ TerrainParams with_rigid_floor(TerrainParams t, const model::RobotDescription& r
 
 std::uint64_t terrain_seed(std::uint64_t run_seed) { return derive_seed(run_seed, 4); }
 
-SimParams parse_sim_params(const config::Section& s, double control_period_s,
-                           double gravity_mps2) {
+SimParams parse_sim_params(const config::Section& s, double control_period_s, double gravity_mps2) {
   SimParams p;
   p.control_period_s = control_period_s;
   p.mjcf.gravity_mps2 = gravity_mps2;

@@ -87,9 +87,7 @@ class MujocoBackend final : public Backend {
   void write(const JointCommand& command) override;
   void stop() noexcept override;
   const Diagnostics* diagnostics() const override { return &diag_; }
-  std::span<const std::string_view> telemetry_names() const override {
-    return kSimTelemetryNames;
-  }
+  std::span<const std::string_view> telemetry_names() const override { return kSimTelemetryNames; }
   std::span<const double> telemetry() const override { return telemetry_; }
 
   const mjModel* model() const { return model_.get(); }

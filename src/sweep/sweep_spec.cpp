@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <set>
 
-#include "config/config.hpp"
 #include "builtin/builtin.hpp"
+#include "config/config.hpp"
 #include "runtime/scenario.hpp"
 
 namespace stride::sweep {

@@ -154,7 +154,7 @@ TEST_F(CliTest, MisspelledKeyInYamlFileNamesFileAndKey) {
 
 TEST_F(CliTest, OutOfRangeValueInYamlFileNamesFile) {
   std::string text = ReadFile(kRigidWalk);
-  for (const char* inc : {"../robot/", "../controller/", "../sim/", "../log/"}) {
+  for (const char* inc : {"../robot/", "../world/", "../controller/", "../sim/", "../log/"}) {
     const auto at = text.find(inc);
     ASSERT_NE(at, std::string::npos) << inc;
     text.replace(at, 3, (kConfigDir / "").string());

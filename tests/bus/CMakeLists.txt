@@ -5,7 +5,7 @@ set(STRIDE_BUS_ISOLATED ${CMAKE_CURRENT_SOURCE_DIR}/isolated.sh)
 # --- bus_test (d): config, wrappers on each transport, QoS matching, BusBackend ---
 # The emulator property (read when gtest_discover_tests is called) prefixes every test command.
 set(CMAKE_CROSSCOMPILING_EMULATOR ${STRIDE_BUS_ISOLATED})
-stride_add_test(bus_test SOURCES bus_test.cpp LIBS stride_bus)
+stride_add_test(bus_test SOURCES bus_test.cpp LIBS stride_bus stride_runtime)
 unset(CMAKE_CROSSCOMPILING_EMULATOR)
 
 # --- (a) an independent subscriber from the public sensor_msgs/msg/JointState IDL ---

@@ -13,6 +13,7 @@
 #include "bus/topics.hpp"
 #include "config/config.hpp"
 #include "msg/ros_messages.hpp"
+#include "runtime/loop.hpp"
 
 namespace stride::bus {
 namespace {
@@ -153,14 +154,16 @@ TEST_P(Transports, JointStatesArriveByteForByte) {
   TopicReader r(b, msg::TopicId::kJointStates);
   ASSERT_TRUE(w.writer().wait_for_match(10.0));
   ASSERT_TRUE(r.reader().wait_for_match(10.0));
-  Observation obs;
-  Diagnostics diag;
+  CycleRecord rec;
+  rec.has_diag = true;
+  Observation& obs = rec.obs;
+  Diagnostics& diag = rec.diag;
   int received = 0;
   for (int i = 0; i < 20 && received == 0; ++i) {
     obs.time_s = 0.001 * i;
     obs.joint_position_rad = {0.1 * i, -0.2, 0.3, -0.4};
     diag.torque_Nm = {1.0, 2.0, 3.0, 4.0 + i};
-    ASSERT_TRUE(w.publish(obs, {}, {}, &diag));
+    ASSERT_TRUE(w.publish(rec));
     // Best effort: a sample may be lost, so wait a bounded time for any of them.
     if (r.reader().wait(0.5) && r.take()) {
       ++received;
@@ -222,22 +225,33 @@ TEST(Participant, SameTopicWithAnotherTypeIsAnError) {
   EXPECT_THROW(a.reader("/x", "sensor_msgs::msg::dds_::Imu_", Qos::kReliable, 512), BusError);
 }
 
-TEST(BusBackend, ConnectAndReadTimeOutWithClearErrors) {
+JointCommand Damping(double kd) {
+  JointCommand c;
+  c.mode = JointMode::kDamping;
+  c.kd_Nms_per_rad.fill(kd);
+  return c;
+}
+
+TEST(BusBackend, ASilentRobotIsAStopRequestWithAClearMessage) {
   BusConfig c = test_config(Transport::kLoopbackShm);
   c.discovery_timeout_s = 0.3;
   Participant p(c, "lonely_controller");
-  BusBackend backend(p, 1.0);
-  try {
-    backend.connect();
-    FAIL() << "connect() without a robot must time out";
-  } catch (const BusTimeout& e) {
-    EXPECT_NE(std::string(e.what()).find("rt/stride/observation"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("discovery_timeout_s"), std::string::npos) << e.what();
-  }
-  EXPECT_THROW(backend.read(), BusTimeout);
+  BusBackend backend(p, Damping(1.0));
+  EXPECT_EQ(backend.connect(), BusWait::kTimeout);
+  EXPECT_TRUE(backend.stop_requested());
+  EXPECT_NE(backend.message().find("rt/stride/observation"), std::string::npos)
+      << backend.message();
+  EXPECT_NE(backend.message().find("discovery_timeout_s"), std::string::npos) << backend.message();
+  Participant q(c, "another_controller");
+  BusBackend reading(q, Damping(1.0));
+  const Observation o = reading.read();  // nobody publishes: times out, no exception
+  EXPECT_FALSE(o.link_ok);
+  EXPECT_EQ(reading.status(), BusWait::kTimeout);
+  EXPECT_NE(reading.message().find("no observation"), std::string::npos) << reading.message();
   std::atomic<bool> cancel{true};
-  BusBackend cancelled(p, 1.0, &cancel);
-  EXPECT_THROW(cancelled.read(), BusCancelled);
+  BusBackend cancelled(p, Damping(1.0), &cancel);
+  cancelled.read();
+  EXPECT_EQ(cancelled.status(), BusWait::kCancelled);
 }
 
 TEST(BusBackend, LockstepWithAFakeRobot) {
@@ -245,16 +259,17 @@ TEST(BusBackend, LockstepWithAFakeRobot) {
   Participant robot(c, "fake_robot"), ctl(c, "controller");
   TopicWriter obs_w(robot, msg::TopicId::kObservation);
   TopicReader cmd_r(robot, msg::TopicId::kJointCommand);
-  BusBackend backend(ctl, 2.5);
+  BusBackend backend(ctl, Damping(2.5));
   ASSERT_TRUE(obs_w.writer().wait_for_match(10.0));
   ASSERT_TRUE(cmd_r.reader().wait_for_match(10.0));
-  backend.connect();
+  ASSERT_EQ(backend.connect(), BusWait::kOk);
+  CycleRecord rec;
   for (int k = 0; k < 50; ++k) {
-    Observation obs;
+    Observation& obs = rec.obs;
     obs.time_s = 0.001 * (k + 1);
     obs.joint_velocity_radps = {0.0, 0.0, 0.0, 1.0 * k};
     obs.contact_left = k % 2 == 0;
-    ASSERT_TRUE(obs_w.publish(obs, {}, {}, nullptr));
+    ASSERT_TRUE(obs_w.publish(rec));
     const Observation got = backend.read();
     EXPECT_EQ(got.time_s, obs.time_s);
     EXPECT_EQ(got.joint_velocity_radps[3], 1.0 * k);
@@ -280,6 +295,129 @@ TEST(BusBackend, LockstepWithAFakeRobot) {
   ASSERT_TRUE(msg::decode_joint_command(cmd_r.bytes(), damping));
   EXPECT_EQ(damping.mode, JointMode::kDamping);
   EXPECT_EQ(damping.kd_Nms_per_rad[2], 2.5);
+}
+
+// The two halves of a split run, each in the one loop: a fake robot driven through a
+// RemoteController, a fake controller driven through a BusBackend. The robot side sees the
+// controller's commands, state and telemetry of every cycle, and both end on the same cycle.
+class Clockwork final : public Backend {
+ public:
+  Observation read() override {
+    Observation o;
+    o.time_s = 1e-3 * static_cast<double>(writes);
+    o.joint_position_rad[0] = 0.01 * static_cast<double>(writes);
+    return o;
+  }
+  void write(const JointCommand& c) override {
+    ++writes;
+    last = c;
+  }
+  void stop() noexcept override { ++stops; }
+  long writes = 0;
+  int stops = 0;
+  JointCommand last;
+};
+
+class Echo final : public Controller {
+ public:
+  void reset(const Observation&) override {}
+  JointCommand update(const Observation& obs) override {
+    values_[0] = obs.joint_position_rad[0];
+    values_[1] = -obs.time_s;
+    ++state_.steps;
+    JointCommand c;
+    c.mode = JointMode::kActive;
+    c.q_des_rad[1] = 2.0 * obs.joint_position_rad[0];
+    return c;
+  }
+  void request_stop() override {}
+  const ControllerState& state() const override { return state_; }
+  std::span<const std::string_view> telemetry_names() const override { return names_; }
+  std::span<const double> telemetry() const override { return values_; }
+
+ private:
+  ControllerState state_;
+  std::array<std::string_view, 2> names_ = {"echo_q_rad", "minus_t_s"};
+  std::array<double, 2> values_{};
+};
+
+class Keep final : public CycleSink {
+ public:
+  void write(const CycleRecord& r) override { records.push_back(r); }
+  std::vector<CycleRecord> records;
+};
+
+TEST(SplitRun, RemoteControllerAndBusBackendRunTheSameCycles) {
+  const BusConfig c = test_config(Transport::kLoopbackShm);
+  Echo echo;
+  Participant robot_p(c, "robot_node"), ctl_p(c, "controller_node");
+  RemoteController remote(robot_p, echo.telemetry_names(), 10.0, 5.0, Damping(1.0));
+  BusBackend bus(ctl_p, Damping(1.0));
+  BusPublisher answers(ctl_p,
+                       std::array{msg::TopicId::kWalkingState, msg::TopicId::kControllerTelemetry});
+  runtime::LoopOptions o;
+  o.duration_s = 0.05;
+  runtime::LoopResult controller_side;
+  std::thread controller_node([&] {
+    std::array<Writer*, 2> extra = {&answers.writers()[0].writer(), &answers.writers()[1].writer()};
+    ASSERT_EQ(bus.connect(extra), BusWait::kOk);
+    const StopSource* stops[] = {&bus};
+    CycleSink* sinks[] = {&answers};
+    runtime::LoopOptions co = o;
+    co.stop_sources = stops;
+    controller_side = runtime::run_lockstep(bus, echo, co, sinks);
+  });
+  ASSERT_EQ(remote.connect(10.0), BusWait::kOk);
+  Clockwork robot;
+  Keep keep;
+  CycleSink* sinks[] = {&keep};
+  const StopSource* stops[] = {&remote};
+  runtime::LoopOptions ro = o;
+  ro.stop_sources = stops;
+  const runtime::LoopResult robot_side = runtime::run_lockstep(robot, remote, ro, sinks);
+  remote.finish(robot_side.last, 5.0);
+  controller_node.join();
+  EXPECT_EQ(remote.status(), BusWait::kOk) << remote.message();
+  EXPECT_EQ(robot_side.end, runtime::LoopEnd::kDuration);
+  EXPECT_EQ(robot_side.cycles, 50);
+  EXPECT_EQ(controller_side.cycles, 50);
+  EXPECT_EQ(controller_side.end, runtime::LoopEnd::kDuration);
+  ASSERT_EQ(keep.records.size(), 50u);
+  for (std::size_t k = 0; k < keep.records.size(); ++k) {
+    const CycleRecord& r = keep.records[k];
+    ASSERT_EQ(r.controller_count, 2);
+    EXPECT_EQ(r.controller_values()[0], r.obs.joint_position_rad[0]) << "cycle " << k;
+    EXPECT_EQ(r.controller_values()[1], -r.obs.time_s);
+    EXPECT_EQ(r.cmd.q_des_rad[1], 2.0 * r.obs.joint_position_rad[0]);
+    EXPECT_EQ(r.state.steps, static_cast<int>(k) + 1) << "the state of this very cycle";
+  }
+  EXPECT_EQ(robot.stops, 1);
+}
+
+TEST(SplitRun, AControllerThatStopsAnsweringStopsTheRobotInTheSafeState) {
+  BusConfig c = test_config(Transport::kLoopbackShm);
+  Echo echo;
+  Participant robot_p(c, "robot_node"), ctl_p(c, "mute_controller");
+  RemoteController remote(robot_p, echo.telemetry_names(), 0.5, 0.2, Damping(3.0));
+  // Readers and writers that match but never answer.
+  TopicReader obs_r(ctl_p, msg::TopicId::kObservation);
+  TopicWriter cmd_w(ctl_p, msg::TopicId::kJointCommand);
+  TopicWriter state_w(ctl_p, msg::TopicId::kWalkingState);
+  TopicWriter tel_w(ctl_p, msg::TopicId::kControllerTelemetry);
+  ASSERT_EQ(remote.connect(10.0), BusWait::kOk);
+  Clockwork robot;
+  const StopSource* stops[] = {&remote};
+  runtime::LoopOptions o;
+  o.duration_s = 10.0;
+  o.stop_sources = stops;
+  const runtime::LoopResult r = runtime::run_lockstep(robot, remote, o);
+  EXPECT_EQ(r.end, runtime::LoopEnd::kStopRequested);
+  EXPECT_EQ(remote.status(), BusWait::kTimeout);
+  EXPECT_NE(remote.message().find("first joint command"), std::string::npos) << remote.message();
+  EXPECT_EQ(robot.last.mode, JointMode::kDamping)
+      << "the cycle without an answer got the safe command";
+  EXPECT_EQ(robot.last.kd_Nms_per_rad[0], 3.0);
+  EXPECT_EQ(robot.stops, 1);
 }
 
 }  // namespace

@@ -63,6 +63,7 @@ class WalkingControllerTest : public ::testing::Test {
   }
 
   const ControllerState& State() const { return controller->state(); }
+  const WalkerTelemetry& Telemetry() const { return controller->walker_telemetry(); }
   double T() const { return static_cast<double>(tick) * dt; }
 
   /// Ticks with both feet down until the controller walks; returns the tick count it took.
@@ -108,15 +109,15 @@ TEST_F(WalkingControllerTest, StartsInHoldAndHoldsPostureInTheAir) {
     ASSERT_EQ(cmd.mode, JointMode::kActive);
     ASSERT_EQ(State().walk_state, WalkState::kHold) << "at t = " << T();
   }
-  EXPECT_TRUE(State().ik_ok);
+  EXPECT_TRUE(Telemetry().values[kTelIkOk] == 1.0);
   EXPECT_EQ(State().steps, 0);
   // The standing posture: feet foot_spacing_m apart, COM between them at the walking height.
   const double spacing = params.hold_foot_spacing_m;
-  EXPECT_NEAR(State().output_actual[kComZ], params.hlip.z0_m, 1e-6);
-  EXPECT_NEAR(State().output_actual[kComX], 0.5 * spacing, 1e-6);
-  EXPECT_NEAR(State().output_actual[kSwingX], spacing, 1e-6);
-  EXPECT_NEAR(State().output_actual[kSwingZ], 0.0, 1e-6);
-  EXPECT_NEAR(State().output_actual[kPitch], params.pitch_desired_rad, 1e-12);
+  EXPECT_NEAR(Telemetry().output_actual(kComZ), params.hlip.z0_m, 1e-6);
+  EXPECT_NEAR(Telemetry().output_actual(kComX), 0.5 * spacing, 1e-6);
+  EXPECT_NEAR(Telemetry().output_actual(kSwingX), spacing, 1e-6);
+  EXPECT_NEAR(Telemetry().output_actual(kSwingZ), 0.0, 1e-6);
+  EXPECT_NEAR(Telemetry().output_actual(kPitch), params.pitch_desired_rad, 1e-12);
 }
 
 TEST_F(WalkingControllerTest, FootContactMovesHoldToTouchdown) {
@@ -316,7 +317,7 @@ TEST_F(WalkingControllerTest, AlternatesStanceOverManySteps) {
       const JointCommand cmd =
           Tick(stance == Side::kRight || swing_down, stance == Side::kLeft || swing_down);
       ASSERT_EQ(cmd.mode, JointMode::kActive) << "fault " << State().fault_flags;
-      ASSERT_TRUE(State().ik_ok) << "IK failed at step " << step;
+      ASSERT_TRUE(Telemetry().values[kTelIkOk] == 1.0) << "IK failed at step " << step;
       for (int j = 0; j < kNumJoints; ++j) ASSERT_TRUE(std::isfinite(cmd.tau_ff_Nm[j]));
     }
   }

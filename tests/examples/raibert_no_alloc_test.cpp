@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "../support/update_allocations.hpp"
+#include "builtin/builtin.hpp"
 #include "controllers/raibert_walker.hpp"
 #include "runtime/scenario.hpp"
-#include "sim/mujoco_backend.hpp"
 
 namespace stride::examples {
 namespace {
@@ -13,12 +13,12 @@ namespace {
 TEST(RaibertWalkerLoop, UpdateNeverAllocates) {
   const runtime::Scenario s = runtime::load_scenario(
       STRIDE_CONFIG_DIR "/scenarios/raibert_walk.yaml", std::vector<runtime::Override>{});
-  sim::MujocoBackend backend(s.robot, s.sim, s.seed);
-  RaibertWalker controller(s.robot, s.raibert);
+  builtin::Built run = builtin::build(builtin::make_registry(), s, "sim");
+  ASSERT_NE(dynamic_cast<RaibertWalker*>(run.controller.get()), nullptr);
   const long allocations = testing_support::count_update_allocations(
-      backend, controller, static_cast<long>(5.0 * s.raibert.rate_hz));
-  ASSERT_EQ(controller.state().walk_state, WalkState::kWalking);
-  ASSERT_GT(controller.state().steps, 8);  // stance switches happened inside the counted calls
+      *run.backend, *run.controller, static_cast<long>(5.0 * s.control_rate_hz));
+  ASSERT_EQ(run.controller->state().walk_state, WalkState::kWalking);
+  ASSERT_GT(run.controller->state().steps, 8);  // stance switches happened inside the counted calls
   EXPECT_EQ(allocations, 0);
 }
 

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "builtin/builtin.hpp"
 #include "config/config.hpp"
 #include "runtime/scenario.hpp"
 
@@ -23,12 +24,23 @@ using Sets = std::vector<std::pair<std::string, std::string>>;
 
 const fs::path kScenarios = fs::path(STRIDE_CONFIG_DIR) / "scenarios";
 
+std::unique_ptr<Controller> Make(const runtime::Scenario& s) {
+  return builtin::make_controller(builtin::make_registry(), s);
+}
+
+// Loads and validates as `stride sim` does before a run.
+runtime::Scenario LoadChecked(const fs::path& file, const Sets& sets) {
+  runtime::Scenario s = runtime::load_scenario(file, sets);
+  builtin::validate(builtin::make_registry(), s);
+  return s;
+}
+
 TEST(RaibertWalker, WalksTenSecondsAtItsTargetSpeed) {
   const runtime::Scenario s =
       runtime::load_scenario(kScenarios / "raibert_walk.yaml", Sets{{"scenario.duration_s", "10"}});
   ASSERT_EQ(s.controller_type, "raibert");
-  EXPECT_NE(dynamic_cast<RaibertWalker*>(runtime::make_controller(s).get()), nullptr);
-  const runtime::RunOutput out = runtime::run_simulation(s, "");
+  EXPECT_NE(dynamic_cast<RaibertWalker*>(Make(s).get()), nullptr);
+  const runtime::RunOutput out = builtin::run_simulation(s, "");
   const auto& m = out.summary;
   EXPECT_FALSE(m.fell);
   EXPECT_EQ(m.final_state, static_cast<int>(WalkState::kWalking));
@@ -44,7 +56,7 @@ TEST(RaibertWalker, FollowsAnotherSpeed) {
   const runtime::Scenario s = runtime::load_scenario(
       kScenarios / "raibert_walk.yaml",
       Sets{{"scenario.duration_s", "10"}, {"controller.raibert.velocity_desired_mps", "0.1"}});
-  const auto m = runtime::run_simulation(s, "").summary;
+  const auto m = builtin::run_simulation(s, "").summary;
   EXPECT_FALSE(m.fell);
   EXPECT_NEAR(m.mean_velocity_mps, 0.1, 0.03);
 }
@@ -52,24 +64,24 @@ TEST(RaibertWalker, FollowsAnotherSpeed) {
 TEST(ControllerType, DefaultsToHlipAndRejectsUnknownTypes) {
   const runtime::Scenario hlip = runtime::load_scenario(kScenarios / "rigid_walk.yaml", Sets{});
   EXPECT_EQ(hlip.controller_type, "hlip");
-  EXPECT_EQ(dynamic_cast<RaibertWalker*>(runtime::make_controller(hlip).get()), nullptr);
+  EXPECT_EQ(dynamic_cast<RaibertWalker*>(Make(hlip).get()), nullptr);
   try {
-    runtime::load_scenario(kScenarios / "raibert_walk.yaml", Sets{{"controller.type", "mpc"}});
+    LoadChecked(kScenarios / "raibert_walk.yaml", Sets{{"controller.type", "mpc"}});
     FAIL() << "no error for controller.type: mpc";
   } catch (const config::ConfigError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("controller.type"), std::string::npos) << what;
     EXPECT_NE(what.find("raibert"), std::string::npos) << what;
   }
-  EXPECT_THROW(runtime::load_scenario(kScenarios / "raibert_walk.yaml",
-                                      Sets{{"controller.raibert.speed_gain_s", "7"}}),
-               config::ConfigError);  // out of range
+  EXPECT_THROW(
+      LoadChecked(kScenarios / "raibert_walk.yaml", Sets{{"controller.raibert.speed_gain_s", "7"}}),
+      config::ConfigError);  // out of range
   // Each controller reads only its own keys: the H-LIP's are unknown to the example.
   const fs::path file = fs::path(::testing::TempDir()) / "raibert_with_hlip_key.yaml";
   std::ofstream(file) << "include: " << (kScenarios / "raibert_walk.yaml").string()
                       << "\ncontroller:\n  hlip: {z0_m: 0.3}\n";
   try {
-    runtime::load_scenario(file, Sets{});
+    LoadChecked(file, Sets{});
     FAIL() << "no error for the unused key controller.hlip.z0_m";
   } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("controller.hlip"), std::string::npos) << e.what();

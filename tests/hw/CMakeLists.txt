@@ -8,7 +8,7 @@ target_include_directories(stride_hw_fakes PUBLIC ${CMAKE_SOURCE_DIR}/firmware
 stride_add_test(hw_serial_test SOURCES serial_link_test.cpp LIBS stride_hw stride_hw_fakes util)
 stride_add_test(hw_sensors_test SOURCES sensors_test.cpp realtime_test.cpp
   LIBS stride_hw stride_hw_fakes)
-stride_add_test(hw_robot_test SOURCES hardware_robot_test.cpp LIBS stride_hw stride_hw_fakes)
+stride_add_test(hw_robot_test SOURCES hardware_robot_test.cpp LIBS stride_hw stride_hw_fakes stride_runtime)
 # The CLI end to end: the fake Arduino in the test process, `stride` as a child process.
 stride_add_test(hw_cli_test SOURCES hw_cli_test.cpp LIBS stride_hw_fakes nlohmann_json::nlohmann_json)
 target_compile_definitions(hw_cli_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")

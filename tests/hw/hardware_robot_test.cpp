@@ -13,6 +13,7 @@
 #include "fake_devices.hpp"
 #include "hw/hw_params.hpp"
 #include "model/robot_description.hpp"
+#include "runtime/pacer.hpp"
 
 namespace stride::hw {
 namespace {
@@ -44,8 +45,8 @@ HwParams DefaultParams(const std::string& device) {
   // 50 ms; the watchdog test measures against whatever timeout is configured.
   p.watchdog_timeout_ms = 300;
   p.gyro_calibration_s = 0.05;
-  p.link_rate_hz = 1000.0;  // the fake runs its cycle at 1 kHz
-  p.telemetry_timeout_s = 0.3;   // the test machine is shared: a stalled cycle is no fault here
+  p.link_rate_hz = 1000.0;      // the fake runs its cycle at 1 kHz
+  p.telemetry_timeout_s = 0.3;  // the test machine is shared: a stalled cycle is no fault here
   return p;
 }
 
@@ -81,6 +82,28 @@ struct Rig {
   }
 };
 
+/// The loop's part of a cycle that HardwareRobot leaves to it: holding each read until its
+/// control period is due (runtime::RealTimePacer, as `stride hw` paces the robot).
+class Paced {
+ public:
+  explicit Paced(HardwareRobot& hw, double period_s = 1e-3) : hw_(hw), period_s_(period_s) {}
+  Observation read() {
+    if (cycles_ == 0) {
+      pacer_.start();
+    } else {
+      pacer_.wait(period_s_ * static_cast<double>(cycles_));
+    }
+    ++cycles_;
+    return hw_.read();
+  }
+
+ private:
+  HardwareRobot& hw_;
+  double period_s_;
+  runtime::RealTimePacer pacer_;
+  long cycles_ = 0;
+};
+
 JointCommand ActiveCommand() {
   JointCommand c;
   c.mode = JointMode::kActive;
@@ -100,6 +123,7 @@ TEST(HardwareRobot, DryRunCycleBuildsObservationsAndNeverArms) {
   const double kG = icm20948::kStandardGravity / icm20948::kStandardGravity;
   rig.pelvis_chip->set_motion({0.0, 0.0, 0.0}, {-std::sin(0.1) * kG, 0.0, std::cos(0.1) * kG});
   HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start({});
   ASSERT_NE(rig.right, nullptr);
   rig.boom_chip->set_motion({0.0, 0.0, 0.1 * 180.0 / std::numbers::pi}, {0.0, 0.0, 1.0});
@@ -108,7 +132,7 @@ TEST(HardwareRobot, DryRunCycleBuildsObservationsAndNeverArms) {
     // The knee turns by 317 counts (1 rad at 1993.6 counts/rev) at 3 rad/s.
     if (k < 317) fake.set_counts(1, 500 + k + 1);
     if (k == 100) rig.right->set(true);
-    obs = hw.read();
+    obs = loop.read();
     ASSERT_TRUE(obs.link_ok) << "cycle " << k << ": " << hw.fault();
     hw.write(ActiveCommand());
   }
@@ -146,12 +170,13 @@ TEST(HardwareRobot, AnglesHoldBetweenTelemetryFramesAndFollowThem) {
   const auto robot = Robot();
   Rig rig;
   HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start({});
   std::vector<Observation> obs;
   std::int32_t counts = 0;
   for (int k = 0; k < 300; ++k) {
     if (k % 4 == 0) fake.set_counts(0, ++counts);  // the joint turns steadily: 0.79 rad/s
-    obs.push_back(hw.read());
+    obs.push_back(loop.read());
     ASSERT_TRUE(obs.back().link_ok) << "cycle " << k << ": " << hw.fault();
     hw.write(ActiveCommand());
   }
@@ -182,6 +207,7 @@ TEST(HardwareRobot, ArmedRunNeedsZeroedEncodersThenArmsAndStopsToDamping) {
   {
     Rig rig;
     HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+    Paced loop(hw);
     try {
       hw.start({});
       FAIL() << "armed without an encoder zero";
@@ -202,11 +228,12 @@ TEST(HardwareRobot, ArmedRunNeedsZeroedEncodersThenArmsAndStopsToDamping) {
   EXPECT_EQ(fake.offsets(), cal.encoder_offset_counts) << "host and firmware offsets agree";
   Rig rig;
   HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start(cal);
   EXPECT_EQ(fake.arms_received(), 0) << "arming waits for the first command";
   Observation obs;
   for (int k = 0; k < 100; ++k) {
-    obs = hw.read();
+    obs = loop.read();
     ASSERT_TRUE(obs.link_ok) << hw.fault();
     hw.write(ActiveCommand());
   }
@@ -244,15 +271,16 @@ TEST(HardwareRobot, FirmwareWatchdogFiresWhenCommandsStopAndTheHostSeesTheFault)
   const Calibration cal = ZeroedCalibration(p, robot);
   Rig rig;
   HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start(cal);
   for (int k = 0; k < 50; ++k) {
-    ASSERT_TRUE(hw.read().link_ok) << hw.fault();
+    ASSERT_TRUE(loop.read().link_ok) << hw.fault();
     hw.write(ActiveCommand());
   }
   // The host hangs: reads, but sends nothing.
   Observation obs;
-  const double hang_at = hw.read().time_s;
-  while (obs.link_ok && obs.time_s < hang_at + 3.0) obs = hw.read();
+  const double hang_at = loop.read().time_s;
+  while (obs.link_ok && obs.time_s < hang_at + 3.0) obs = loop.read();
   EXPECT_FALSE(obs.link_ok);
   EXPECT_NE(hw.fault().find("watchdog"), std::string::npos) << hw.fault();
   const long fired = fake.watchdog_fired_ms(), last = fake.last_command_ms();
@@ -270,19 +298,20 @@ TEST(HardwareRobot, LateFirstCommandDoesNotTripTheWatchdog) {
   const Calibration cal = ZeroedCalibration(p, robot);
   Rig rig;
   HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start(cal);
   // A controller node still starting: 4 watchdog timeouts of observations without a command.
-  Observation obs = hw.read();
+  Observation obs = loop.read();
   const double t0 = obs.time_s;
   while (obs.time_s < t0 + 4 * p.watchdog_timeout_ms * 1e-3) {
     ASSERT_TRUE(obs.link_ok) << hw.fault();
-    obs = hw.read();
+    obs = loop.read();
   }
   EXPECT_EQ(fake.arms_received(), 0);
   EXPECT_EQ(fake.watchdog_fired_ms(), -1);
   for (int k = 0; k < 100; ++k) {
     hw.write(ActiveCommand());
-    obs = hw.read();
+    obs = loop.read();
     ASSERT_TRUE(obs.link_ok) << "cycle " << k << ": " << hw.fault();
   }
   EXPECT_EQ(fake.arms_received(), 1);
@@ -303,10 +332,11 @@ TEST(HardwareRobot, ControllerThatNeverSendsEndsDisarmedWithoutAFault) {
   const Calibration cal = ZeroedCalibration(p, robot);
   Rig rig;
   HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start(cal);
-  Observation obs = hw.read();
+  Observation obs = loop.read();
   const double t0 = obs.time_s;
-  while (obs.time_s < t0 + 3 * p.watchdog_timeout_ms * 1e-3) obs = hw.read();
+  while (obs.time_s < t0 + 3 * p.watchdog_timeout_ms * 1e-3) obs = loop.read();
   EXPECT_TRUE(obs.link_ok) << hw.fault();
   // The node gives up on the controller: stop() sends the stop commands to a disarmed firmware,
   // and a write() after it does not arm.
@@ -329,12 +359,13 @@ TEST(HardwareRobot, InvalidFirstCommandNeverArms) {
   const Calibration cal = ZeroedCalibration(p, robot);
   Rig rig;
   HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start(cal);
   JointCommand bad = ActiveCommand();
   bad.q_des_rad[2] = std::nan("");
-  hw.read();
+  loop.read();
   hw.write(bad);
-  EXPECT_FALSE(hw.read().link_ok);
+  EXPECT_FALSE(loop.read().link_ok);
   EXPECT_NE(hw.fault().find("invalid command"), std::string::npos) << hw.fault();
   hw.write(ActiveCommand());
   hw.stop();
@@ -349,16 +380,17 @@ TEST(HardwareRobot, SilentFirmwareIsAFaultWithinTheTelemetryTimeout) {
   const auto robot = Robot();
   Rig rig;
   HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start({});
   for (int k = 0; k < 20; ++k) {
-    hw.read();
+    loop.read();
     hw.write(ActiveCommand());
   }
   fake.set_silent(true);
-  const double silent_at = hw.read().time_s;
+  const double silent_at = loop.read().time_s;
   Observation obs;
   do {
-    obs = hw.read();
+    obs = loop.read();
     hw.write(ActiveCommand());
   } while (obs.link_ok && obs.time_s < silent_at + 2.0);
   EXPECT_FALSE(obs.link_ok);
@@ -373,21 +405,22 @@ TEST(HardwareRobot, ImplausibleEncoderAngleLatchesAFaultAndSendsStopCommands) {
   const Calibration cal = ZeroedCalibration(p, robot);
   Rig rig;
   HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start(cal);
   for (int k = 0; k < 20; ++k) {
-    ASSERT_TRUE(hw.read().link_ok);
+    ASSERT_TRUE(loop.read().link_ok);
     hw.write(ActiveCommand());
   }
   fake.set_counts(2, 5000);  // 15.8 rad: a lost zero or a broken encoder
   Observation obs;
   for (int k = 0; k < 2000 && obs.link_ok; ++k) {
-    obs = hw.read();
+    obs = loop.read();
     hw.write(ActiveCommand());
   }
   EXPECT_FALSE(obs.link_ok);
   EXPECT_NE(hw.fault().find("left_hip angle"), std::string::npos) << hw.fault();
   for (int k = 0; k < 10; ++k) {
-    hw.read();
+    loop.read();
     hw.write(ActiveCommand());  // the controller's command is replaced by the stop command
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -400,12 +433,13 @@ TEST(HardwareRobot, NanCommandIsNeverSentAndFaults) {
   const HwParams p = DefaultParams(fake.device());
   Rig rig;
   HardwareRobot hw(p, Robot(), {true, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start({});
-  hw.read();
+  loop.read();
   JointCommand bad = ActiveCommand();
   bad.tau_ff_Nm[3] = std::nan("");
   hw.write(bad);
-  EXPECT_FALSE(hw.read().link_ok);
+  EXPECT_FALSE(loop.read().link_ok);
   EXPECT_NE(hw.fault().find("invalid command"), std::string::npos) << hw.fault();
   EXPECT_EQ(hw.link_stats().commands_invalid, 1);
 }
@@ -418,6 +452,7 @@ TEST(HardwareRobot, MissingSensorsAreAnErrorUnlessDryRun) {
   {
     Rig rig;
     HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p, /*with_imus=*/false));
+    Paced loop(hw);
     try {
       hw.start(cal);
       FAIL();
@@ -430,9 +465,10 @@ TEST(HardwareRobot, MissingSensorsAreAnErrorUnlessDryRun) {
   }
   Rig rig;
   HardwareRobot hw(p, robot, {true, 1000.0}, rig.Make(p, false, false));
+  Paced loop(hw);
   hw.start(cal);
   EXPECT_EQ(hw.notes().size(), 4u) << "two IMUs and two switches replaced";
-  const Observation obs = hw.read();
+  const Observation obs = loop.read();
   EXPECT_TRUE(obs.link_ok) << hw.fault();
   EXPECT_DOUBLE_EQ(obs.pelvis_pitch_rad, 0.0);
   EXPECT_FALSE(obs.contact_left);
@@ -445,6 +481,7 @@ TEST(HardwareRobot, SilentFirmwareAtConnectIsAClearError) {
   p.first_telemetry_timeout_s = 0.3;
   Rig rig;
   HardwareRobot hw(p, Robot(), {true, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   try {
     hw.start({});
     FAIL();
@@ -460,12 +497,13 @@ TEST(HardwareRobot, FirmwareResetMidRunIsAFault) {
   HwParams p = DefaultParams(fake.device());
   Rig rig;
   HardwareRobot hw(p, Robot(), {true, 1000.0}, rig.Make(p));
+  Paced loop(hw);
   hw.start({});
-  for (int k = 0; k < 20; ++k) ASSERT_TRUE(hw.read().link_ok);
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(loop.read().link_ok);
   fake.reset_mcu();
   Observation obs;
-  const double reset_at = hw.read().time_s;
-  while (obs.link_ok && obs.time_s < reset_at + 2.0) obs = hw.read();
+  const double reset_at = loop.read().time_s;
+  while (obs.link_ok && obs.time_s < reset_at + 2.0) obs = loop.read();
   EXPECT_FALSE(obs.link_ok);
   EXPECT_NE(hw.fault().find("reset"), std::string::npos) << hw.fault();
 }

@@ -97,14 +97,15 @@ TEST(HwNode, ControllerThatNeverSendsEndsInASafeStop) {
   bus::TopicReader obs(p, msg::TopicId::kObservation);
   bus::TopicWriter cmd(p, msg::TopicId::kJointCommand);
   bus::TopicWriter state(p, msg::TopicId::kWalkingState);
+  bus::TopicWriter telemetry(p, msg::TopicId::kControllerTelemetry);
   const std::string exe = std::string("'") + STRIDE_EXE + "'";
   const int code =
       RunShell(dir, exe + " node hardware rigid_walk --dry-run --duration 30 --no-log " +
                         Devices(fake) + " --set bus.discovery_timeout_s=1.5 > hw.out 2> hw.err");
   const std::string out = ReadFile(dir / "hw.out"), err = ReadFile(dir / "hw.err");
   EXPECT_EQ(code, 3) << out << err;
-  EXPECT_NE(err.find("no first joint command and walking state for t = 0.0000 s within 1.50 s "
-                     "(bus.discovery_timeout_s): motors to damping, run ends"),
+  EXPECT_NE(err.find("no first joint command, walking state and telemetry for t = 0.0000 s within "
+                     "1.50 s (bus.discovery_timeout_s): motors to damping, run ends"),
             std::string::npos)
       << err;
   EXPECT_NE(out.find("LINK LOST"), std::string::npos) << out;

@@ -93,8 +93,7 @@ TEST(HwSimavr, DryRunAgainstTheFirmwareInSimavrLosesNoFrames) {
   ASSERT_TRUE(hz > 0 && 1000 % hz == 0) << hz;
   const auto r = RunStride(
       dir, "hw rigid_walk --dry-run --duration 10 --out run --set hw.serial.device=" +
-               (dir / "ttySIM").string() +
-               " --set hw.serial.link_rate_hz=" + std::to_string(hz) +
+               (dir / "ttySIM").string() + " --set hw.serial.link_rate_hz=" + std::to_string(hz) +
                " --set hw.gyro_calibration.duration_s=0 --set hw.calibration.file=cal.yaml"
                // simavr in real time shares the CI machine: a stall is no fault here
                " --set hw.serial.telemetry_timeout_s=2 --set hw.serial.ack_timeout_s=1");

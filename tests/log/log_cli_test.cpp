@@ -111,7 +111,17 @@ TEST_F(LogCli, ExportCsvOfEveryTopicLabelsJointStateByName) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   int files = 0;
   for (const auto& e : fs::directory_iterator(*work_ / "run/csv")) files += e.is_regular_file();
-  EXPECT_EQ(files, 10);
+  EXPECT_EQ(files, 12);  // every topic, the two telemetry topics among them
+  // The controller's telemetry, named by the schema the run wrote, equals cycles.csv's columns.
+  const auto tel = ParseCsv(ReadFile(*work_ / "run/csv/stride_controller_telemetry.csv"));
+  const auto cyc = ParseCsv(ReadFile(*work_ / "run/cycles.csv"));
+  ASSERT_EQ(tel.size(), cyc.size());
+  for (const char* name : {"hlip_p_m", "y_act_pitch", "ik_ok"}) {
+    const int a = Column(tel[0], name), b = Column(cyc[0], name);
+    for (std::size_t i = 1; i < tel.size(); i += 97) {
+      EXPECT_NEAR(std::stod(tel[i][a]), std::stod(cyc[i][b]), 1e-8) << name << " row " << i;
+    }
+  }
   const auto js = ParseCsv(ReadFile(*work_ / "run/csv/joint_states.csv"));
   Column(js[0], "position_right_hip_rad");
   Column(js[0], "effort_left_knee_Nm");

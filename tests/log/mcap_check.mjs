@@ -54,6 +54,8 @@ const TOPICS = {
   "/stride/sim_truth": "stride_msgs/msg/SimTruth",
   "/stride/push_force": "geometry_msgs/msg/WrenchStamped",
   "/stride/propeller_command": "geometry_msgs/msg/WrenchStamped",
+  "/stride/controller_telemetry": "stride_msgs/msg/ControllerTelemetry",
+  "/stride/backend_telemetry": "stride_msgs/msg/BackendTelemetry",
 };
 // Cycles whose /stride/propeller_command carries a non-zero request (checked against cycles.csv).
 let pushedMessages = 0;
@@ -131,8 +133,17 @@ function checkValues(topic, m, row, logTimeNs) {
       if (m.walk_state !== row.state) fail(`walking_state ${m.walk_state} != ${row.state} at ${t}`);
       if (m.stance !== row.stance) fail(`stance ${m.stance} != ${row.stance} at ${t}`);
       if (m.steps !== row.steps) fail(`steps ${m.steps} != ${row.steps} at ${t}`);
-      near("walking_state.hlip_p", m.hlip_p, row.hlip_p_m, 1e-8);
-      near("walking_state.output_actual[4]", m.output_actual[4], row.y_act_pitch, 1e-8);
+      near("walking_state.last_step_length", m.last_step_length, row.last_step_length_m, 1e-8);
+      break;
+    case "/stride/controller_telemetry":
+    case "/stride/backend_telemetry":
+      // One float64 per telemetry name, named by the schema this run wrote: each one is a
+      // column of cycles.csv under the same name.
+      for (const [name, value] of Object.entries(m)) {
+        if (name === "header") continue;
+        if (!(name in row)) { fail(`${topic}.${name}: no such column in cycles.csv`); continue; }
+        near(`${topic}.${name}`, value, row[name], 1e-8 * Math.max(1, Math.abs(row[name])));
+      }
       break;
     case "/stride/sim_truth":
       near("sim_truth.base_x", m.base_x, row.base_x_m, 1e-8);

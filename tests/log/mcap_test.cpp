@@ -322,16 +322,20 @@ TEST(McapLog, WritesEveryTopicEachCycle) {
     McapWriterOptions o;
     o.chunk_bytes = 20000;
     McapLog log(p.string(), o);
-    Observation obs;
-    JointCommand cmd;
-    ControllerState st;
-    Diagnostics diag;
+    const std::array<std::string_view, 2> controller_names = {"hlip_p_m", "ik_ok"};
+    const std::array<std::string_view, 1> backend_names = {"terrain_right"};
+    log.begin({controller_names, backend_names});
+    CycleRecord rec;
+    rec.controller_count = 2;
+    rec.backend_count = 1;
     for (int i = 0; i < kCycles; ++i) {
-      obs.time_s = 0.001 * i;
-      obs.joint_position_rad[1] = 0.01 * i;
-      st.steps = i / 100;
-      diag.push_force_N[0] = i;
-      log.write(obs, cmd, st, i >= 10 ? &diag : nullptr);  // diagnostics from cycle 10 on
+      rec.obs.time_s = 0.001 * i;
+      rec.obs.joint_position_rad[1] = 0.01 * i;
+      rec.state.steps = i / 100;
+      rec.diag.push_force_N[0] = i;
+      rec.has_diag = i >= 10;  // diagnostics from cycle 10 on
+      rec.controller_telemetry[0] = 0.5 * i;
+      log.write(rec);
     }
   }
   std::map<std::string, int> counts;
@@ -350,6 +354,9 @@ TEST(McapLog, WritesEveryTopicEachCycle) {
         } else if (ch.topic == "/stride/push_force") {
           WrenchData w;
           if (!decode_wrench_stamped(m.data, w) || w.force[0] != i) ++bad;
+        } else if (ch.topic == "/stride/controller_telemetry") {
+          std::array<double, 2> v{};
+          if (!decode_telemetry(m.data, v) || v[0] != 0.5 * i) ++bad;
         }
       });
   EXPECT_TRUE(s.complete);
@@ -363,10 +370,17 @@ TEST(McapLog, WritesEveryTopicEachCycle) {
     EXPECT_EQ(ch.message_encoding, "cdr");
     EXPECT_EQ(schema.encoding, "ros2msg");
     ASSERT_NE(find_message_type(schema.name), nullptr) << schema.name;
-    EXPECT_EQ(find_message_type(schema.name)->schema, schema.data);
+    if (ch.topic == "/stride/controller_telemetry") {
+      EXPECT_EQ(schema.data,
+                telemetry_schema(std::array<std::string_view, 2>{"hlip_p_m", "ik_ok"}));
+    } else if (ch.topic == "/stride/backend_telemetry") {
+      EXPECT_EQ(schema.data, telemetry_schema(std::array<std::string_view, 1>{"terrain_right"}));
+    } else {
+      EXPECT_EQ(find_message_type(schema.name)->schema, schema.data);
+    }
     EXPECT_EQ(ch.metadata.at(0).first, "offered_qos_profiles");
   }
-  EXPECT_EQ(s.schemas.size(), 8u);  // JointState shared by two topics
+  EXPECT_EQ(s.schemas.size(), 10u);  // JointState shared by two topics
 }
 
 }  // namespace

@@ -55,15 +55,16 @@ TEST_P(McapLogNoAlloc, WriteNeverAllocatesAfterTheFirstChunk) {
   o.chunk_bytes = 65536;
   o.compression = GetParam();
   McapLog log(path.string(), o);
-  Observation obs;
-  JointCommand cmd;
-  ControllerState st;
-  Diagnostics diag;
+  const std::array<std::string_view, 3> names = {"a", "b", "c"};
+  log.begin({names, names});
+  CycleRecord rec;
+  rec.has_diag = true;
+  rec.controller_count = rec.backend_count = 3;
   long cycle = 0;
   auto run = [&](long n) {
     for (long i = 0; i < n; ++i, ++cycle) {
-      obs.time_s = 1e-3 * static_cast<double>(cycle);
-      log.write(obs, cmd, st, &diag);
+      rec.obs.time_s = 1e-3 * static_cast<double>(cycle);
+      log.write(rec);
     }
   };
   run(200);  // first chunks: schemas, channels, index buffers reach their size

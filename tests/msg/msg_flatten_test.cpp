@@ -45,11 +45,11 @@ TEST(MessageFlattener, DecodesEveryStrideMessageFromItsSchema) {
   cmd.tau_ff_Nm = {0, 0, 0, -1.5};
   ControllerState st;
   st.walk_state = WalkState::kStopped;
-  st.ik_iterations = 7;
+  st.last_step_length_m = 0.07;
   st.fault_flags = 9;
   Diagnostics d;
   d.foot_force_N = {3, 4};
-  d.push_throttle = {5, 6};
+  d.push_request_N = {5, 6};
   d.collapsed = true;
   d.push_force_N = {2.5, -1};
   std::array<std::uint8_t, kMaxMessageBytes> buf{};
@@ -85,14 +85,14 @@ TEST(MessageFlattener, DecodesEveryStrideMessageFromItsSchema) {
 
   Flat ws = flatten(MessageType::kWalkingState, bytes(encode_walking_state(st, 0.0, buf)));
   EXPECT_EQ(ws.at("walk_state"), "3");
-  EXPECT_EQ(ws.at("ik_iterations"), "7");
+  EXPECT_EQ(ws.at("last_step_length_m"), "0.07");
   EXPECT_EQ(ws.at("phase_time_s"), "0");
   EXPECT_EQ(ws.names.back(), "fault_flags");
   EXPECT_EQ(ws.values.back(), "9");
 
   Flat tr = flatten(MessageType::kSimTruth, bytes(encode_sim_truth(d, 0.0, buf)));
   EXPECT_EQ(tr.at("foot_force_left_N"), "4");  // labels from the comment "(right, left)"
-  EXPECT_EQ(tr.at("push_throttle_z"), "6");
+  EXPECT_EQ(tr.at("push_request_z_N"), "6");
   EXPECT_EQ(tr.names.back(), "collapsed");
   EXPECT_EQ(tr.values.back(), "1");
 

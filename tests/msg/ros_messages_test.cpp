@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "msg/cdr.hpp"
+#include "msg/msg_flatten.hpp"
 
 namespace stride::msg {
 namespace {
@@ -296,40 +297,56 @@ TEST(Messages, WalkingStateLayoutAndRoundTrip) {
   st.stance = Side::kLeft;
   st.steps = 17;
   st.phase_time_s = 0.12;
-  st.output_desired = {1, 2, 3, 4, 5};
-  st.output_actual = {6, 7, 8, 9, 10};
-  st.ik_error = 1e-9;
-  st.ik_iterations = 3;
-  st.ik_ok = false;
-  st.q_des_rad = {0.1, 0.2, 0.3, 0.4};
-  st.tau_ff_Nm = {1, 1, 2, 2};
+  st.velocity_command_mps = 0.25;
+  st.last_step_length_m = 0.06;
   st.fault_flags = 0x80000001u;
   std::array<std::uint8_t, kMaxMessageBytes> buf{};
   const Bytes b = encoded(encode_walking_state(st, 1.0, buf), buf);
-  // walk_state 13, stance 14, pad 15, steps 16; phase 24; v_des 32; v_cmd 40;
-  // output_desired 48..87; output_actual 88..127; hlip p/v/p_pred/v_pred 128..159;
-  // step_length 160; last 168; ik_error 176; ik_iterations 184; ik_ok 188; pad 189..191;
-  // q_des 192..223; qd_des 224..255; tau_ff 256..287; fault_flags 288..291.
-  ASSERT_EQ(b.size(), 4u + 292u);
+  // walk_state 13, stance 14, pad 15, steps 16; phase 24; v_des 32; v_cmd 40; last step 48;
+  // fault_flags 56..59.
+  ASSERT_EQ(b.size(), 4u + 60u);
   EXPECT_EQ(at<std::uint8_t>(b, 13), 2);
   EXPECT_EQ(at<std::uint8_t>(b, 14), 1);
   EXPECT_EQ(at<std::int32_t>(b, 16), 17);
   EXPECT_EQ(at<double>(b, 24), 0.12);
-  EXPECT_EQ(at<double>(b, 48 + 32), 5.0);
-  EXPECT_EQ(at<double>(b, 88), 6.0);
-  EXPECT_EQ(at<double>(b, 176), 1e-9);
-  EXPECT_EQ(at<std::int32_t>(b, 184), 3);
-  EXPECT_EQ(at<std::uint8_t>(b, 188), 0);
-  EXPECT_EQ(at<double>(b, 192 + 24), 0.4);
-  EXPECT_EQ(at<double>(b, 256 + 16), 2.0);
-  EXPECT_EQ(at<std::uint32_t>(b, 288), 0x80000001u);
+  EXPECT_EQ(at<double>(b, 40), 0.25);
+  EXPECT_EQ(at<double>(b, 48), 0.06);
+  EXPECT_EQ(at<std::uint32_t>(b, 56), 0x80000001u);
   ControllerState back;
   ASSERT_TRUE(decode_walking_state(b, back));
   EXPECT_EQ(back.walk_state, WalkState::kWalking);
   EXPECT_EQ(back.stance, Side::kLeft);
-  EXPECT_EQ(back.output_actual, st.output_actual);
-  EXPECT_FALSE(back.ik_ok);
+  EXPECT_EQ(back.last_step_length_m, st.last_step_length_m);
   EXPECT_EQ(back.fault_flags, st.fault_flags);
+}
+
+TEST(Messages, TelemetryCarriesItsValuesAfterTheHeaderAndNamesThemInTheSchema) {
+  const std::array<double, 3> values = {0.5, -2.0, 7.0};
+  std::array<std::uint8_t, kMaxMessageBytes> buf{};
+  const Bytes b = encoded(encode_telemetry(values, 2.5, buf), buf);
+  // header 0..12, pad to 16, three float64.
+  ASSERT_EQ(b.size(), 4u + 16u + 24u);
+  EXPECT_EQ(at<double>(b, 16), 0.5);
+  EXPECT_EQ(at<double>(b, 32), 7.0);
+  std::array<double, 3> back{};
+  HeaderData h;
+  ASSERT_TRUE(decode_telemetry(b, back, &h));
+  EXPECT_EQ(back, values);
+  EXPECT_EQ(h.stamp.sec, 2);
+  std::array<double, 2> fewer{};
+  EXPECT_FALSE(decode_telemetry(b, fewer)) << "a count that does not match the message";
+  const std::array<std::string_view, 3> names = {"a_m", "b_mps", "c"};
+  const std::string schema = telemetry_schema(names);
+  EXPECT_EQ(schema.rfind("std_msgs/Header header\nfloat64 a_m\nfloat64 b_mps\nfloat64 c\n", 0), 0u)
+      << schema;
+  EXPECT_NE(schema.find("MSG: std_msgs/Header"), std::string::npos);
+  EXPECT_NE(schema.find("MSG: builtin_interfaces/Time"), std::string::npos) << schema;
+  // The schema-driven decoder reads it back by name, as `stride log export-csv` does.
+  MessageFlattener flat("stride_msgs/msg/ControllerTelemetry", schema);
+  std::vector<std::string> cols, vals;
+  ASSERT_TRUE(flat.flatten(b, cols, vals));
+  ASSERT_EQ(cols.back(), "c");
+  EXPECT_EQ(vals.back(), "7");
 }
 
 TEST(Messages, SimTruthAndPushForceRoundTrip) {
@@ -337,25 +354,21 @@ TEST(Messages, SimTruthAndPushForceRoundTrip) {
   d.base_x_m = 1.25;
   d.com_xd_mps = 0.2;
   d.current_A = {1, 2, 3, 4};
-  d.terrain_under_foot = {-1, 2};
   d.push_force_N = {3.0, -1.0};
-  d.push_throttle = {100, 0};
   d.servo_flags = 5;
   d.collapsed = true;
   std::array<std::uint8_t, kMaxMessageBytes> buf{};
   const Bytes b = encoded(encode_sim_truth(d, 4.0, buf), buf);
-  // 7 doubles 16..71; five float64[4] 72..231; three float64[2] 232..279; int32[2] 280..287;
-  // two float64[2] 288..319; int32[2] 320..327; servo_flags 328; collapsed 332.
-  ASSERT_EQ(b.size(), 4u + 333u);
+  // 7 doubles 16..71; five float64[4] 72..231; five float64[2] 232..311; servo_flags 312;
+  // collapsed 316.
+  ASSERT_EQ(b.size(), 4u + 317u);
   EXPECT_EQ(at<double>(b, 16), 1.25);
-  EXPECT_EQ(at<std::int32_t>(b, 280), -1);
-  EXPECT_EQ(at<double>(b, 304), 3.0);
-  EXPECT_EQ(at<std::uint32_t>(b, 328), 5u);
+  EXPECT_EQ(at<double>(b, 296), 3.0);
+  EXPECT_EQ(at<std::uint32_t>(b, 312), 5u);
   Diagnostics back;
   ASSERT_TRUE(decode_sim_truth(b, back));
   EXPECT_EQ(back.current_A, d.current_A);
-  EXPECT_EQ(back.terrain_under_foot, d.terrain_under_foot);
-  EXPECT_EQ(back.push_throttle, d.push_throttle);
+  EXPECT_EQ(back.push_force_N, d.push_force_N);
   EXPECT_TRUE(back.collapsed);
 
   const Bytes w = encoded(encode_push_force(d, 4.0, buf), buf);
@@ -375,15 +388,16 @@ TEST(Messages, SimTruthAndPushForceRoundTrip) {
   EXPECT_EQ(wd.header.stamp.sec, 4);
 }
 
-TEST(Messages, EncodeTopicSkipsDiagnosticsTopicsWithoutDiagnostics) {
+TEST(Messages, EncodeTopicSkipsTopicsTheRecordHasNoDataFor) {
   std::array<std::uint8_t, kMaxMessageBytes> buf{};
-  const Observation obs;
-  const JointCommand cmd;
-  const ControllerState st;
-  const Diagnostics diag;
+  CycleRecord full;
+  full.has_diag = true;
+  full.controller_count = 2;
+  full.backend_count = 1;
+  const CycleRecord bare;  // no Diagnostics, no telemetry
   for (const TopicInfo& t : kTopics) {
-    EXPECT_GT(encode_topic(t.id, obs, cmd, st, &diag, buf), 0u) << t.name;
-    EXPECT_EQ(encode_topic(t.id, obs, cmd, st, nullptr, buf) == 0, t.needs_diagnostics) << t.name;
+    EXPECT_GT(encode_topic(t.id, full, buf), 0u) << t.name;
+    EXPECT_EQ(encode_topic(t.id, bare, buf) == 0, t.needs_diagnostics || t.telemetry) << t.name;
     EXPECT_EQ(&kTopics[static_cast<int>(t.id)], &t);
   }
 }

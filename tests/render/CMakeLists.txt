@@ -1,6 +1,6 @@
 # --- render_test: offscreen frames (EGL) show the robot where the camera projects it; ffmpeg
 # pipe and render settings fail clearly ---
-stride_add_test(render_test SOURCES render_test.cpp LIBS stride_render stride_runtime)
+stride_add_test(render_test SOURCES render_test.cpp LIBS stride_render stride_builtin)
 # --- end render_test ---
 # --- render_cli_test: stride sim --video / stride render (ffprobe: size, fps, frames), stride view
 # without a display, and their bad options ---

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "builtin/builtin.hpp"
 #include "config/config.hpp"
 #include "model/mjcf.hpp"
 #include "render/gl_context.hpp"
@@ -19,6 +20,7 @@
 #include "render/scene_renderer.hpp"
 #include "render/video_encoder.hpp"
 #include "runtime/scenario.hpp"
+#include "sim/register_backend.hpp"
 
 namespace stride::render {
 namespace {
@@ -58,7 +60,7 @@ struct Capture {
 };
 
 /// Grabs frames at the given cycles of a run.
-class FrameGrabber final : public CycleLog {
+class FrameGrabber final : public CycleSink {
  public:
   FrameGrabber(const sim::MujocoBackend& backend, std::vector<long> cycles, bool no_track = false)
       : backend_(backend),
@@ -71,8 +73,8 @@ class FrameGrabber final : public CycleLog {
     }
   }
 
-  void write(const Observation& obs, const JointCommand&, const ControllerState&,
-             const Diagnostics*) override {
+  void write(const CycleRecord& record) override {
+    const Observation& obs = record.obs;
     const long cycle = cycle_++;
     if (std::find(cycles_.begin(), cycles_.end(), cycle) == cycles_.end()) return;
     gl_.make_current();
@@ -117,6 +119,20 @@ class FrameGrabber final : public CycleLog {
   std::unique_ptr<SceneRenderer> trackless_;
 };
 
+/// Runs a scenario on the simulated robot with a sink made for its back-end (the sink needs the
+/// MuJoCo model and data), as `stride sim --video` does.
+template <typename MakeSink>
+runtime::RunOutput RunWith(const runtime::Scenario& s, MakeSink make_sink) {
+  const registry::Registry registry = builtin::make_registry();
+  builtin::validate(registry, s);
+  const auto backend = sim::make_mujoco_backend(builtin::backend_context(s));
+  const auto controller = builtin::make_controller(registry, s);
+  CycleSink* sinks[] = {make_sink(*backend)};
+  runtime::RunOptions options;
+  options.sinks = sinks;
+  return runtime::run(s, *backend, *controller, options);
+}
+
 int PixelDiff(const Image& a, const Image& b, int x, int y) {
   const unsigned char* p = a.at(x, y);
   const unsigned char* q = b.at(x, y);
@@ -148,7 +164,7 @@ TEST(OffscreenRenderTest, ThreeFramesOfAWalkShowTheRobotWhereTheCameraProjectsIt
   // Held in the air (0.2 s), standing (0.7 s), stepping (1.4 s) at 1 kHz.
   const runtime::Scenario s = Scenario("rigid_walk", 1.5);
   std::unique_ptr<FrameGrabber> grabber;
-  runtime::run_simulation(s, "", [&](sim::MujocoBackend& backend) {
+  RunWith(s, [&](sim::MujocoBackend& backend) {
     grabber = std::make_unique<FrameGrabber>(backend, std::vector<long>{200, 700, 1400});
     return grabber.get();
   });
@@ -181,16 +197,16 @@ TEST(OffscreenRenderTest, ThreeFramesOfAWalkShowTheRobotWhereTheCameraProjectsIt
 
 TEST(OffscreenRenderTest, RenderingChangesNothingInTheSimulation) {
   const runtime::Scenario s = Scenario("rigid_walk", 1.0);
-  const runtime::RunOutput plain = runtime::run_simulation(s, "");
+  const runtime::RunOutput plain = builtin::run_simulation(s, "");
   std::unique_ptr<FrameGrabber> grabber;
   std::vector<long> every_100th;
   for (long c = 0; c < 1000; c += 100) every_100th.push_back(c);
-  const runtime::RunOutput filmed = runtime::run_simulation(s, "", [&](sim::MujocoBackend& b) {
+  const runtime::RunOutput filmed = RunWith(s, [&](sim::MujocoBackend& b) {
     grabber = std::make_unique<FrameGrabber>(b, every_100th);
     return grabber.get();
   });
   EXPECT_EQ(grabber->captures.size(), every_100th.size());
-  EXPECT_EQ(plain.cycles, filmed.cycles);
+  EXPECT_EQ(plain.loop.cycles, filmed.loop.cycles);
   EXPECT_EQ(plain.summary.distance_m, filmed.summary.distance_m);
   EXPECT_EQ(plain.summary.energy_J, filmed.summary.energy_J);
   EXPECT_EQ(plain.summary.joint_error_rms_rad, filmed.summary.joint_error_rms_rad);
@@ -202,7 +218,7 @@ TEST(OffscreenRenderTest, TheTerrainTrackIsDrawnBeyondThePhysicsWindow) {
   // edge shows track that no physics geom stands for.
   const runtime::Scenario terrain = Scenario("terrain_chickpeas", 0.01);
   std::unique_ptr<FrameGrabber> g;
-  runtime::run_simulation(terrain, "", [&](sim::MujocoBackend& be) {
+  RunWith(terrain, [&](sim::MujocoBackend& be) {
     g = std::make_unique<FrameGrabber>(be, std::vector<long>{0}, true);
     return g.get();
   });

@@ -1,12 +1,15 @@
-# Runtime tests: whole simulated runs through runtime::load_scenario / run_simulation, their run
-# folder (summary.json, config.yaml, cycles.csv) and determinism. About 10 s of CPU in all.
-stride_add_test(runtime_test SOURCES scenario_run_test.cpp
-  LIBS stride_runtime nlohmann_json::nlohmann_json)
+# Runtime tests: the loop, pacing, the log ring and the metrics alone (fakes, an injected clock);
+# then whole simulated runs through the builtin registry, their run folder and determinism.
+stride_add_test(runtime_loop_test SOURCES loop_test.cpp LIBS stride_runtime)
+stride_add_test(runtime_test SOURCES scenario_run_test.cpp restructure_values_test.cpp
+  LIBS stride_builtin nlohmann_json::nlohmann_json)
+target_compile_definitions(runtime_test PRIVATE
+                           STRIDE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # --- experiments_test: the paper's experiments as scenarios (push, terrain, stepping in place) ---
 stride_add_test(experiments_test SOURCES experiments_test.cpp
-  LIBS stride_runtime nlohmann_json::nlohmann_json)
+  LIBS stride_builtin nlohmann_json::nlohmann_json)
 # --- end experiments_test ---
 
 # Its own executable: it replaces the global operator new to count allocations.
 stride_add_test(runtime_no_alloc_test SOURCES no_alloc_test.cpp
-                ${CMAKE_SOURCE_DIR}/tests/support/update_allocations.cpp LIBS stride_runtime)
+                ${CMAKE_SOURCE_DIR}/tests/support/update_allocations.cpp LIBS stride_builtin)

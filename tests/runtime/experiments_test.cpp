@@ -13,7 +13,10 @@
 #include <utility>
 #include <vector>
 
+#include "builtin/builtin.hpp"
+#include "runtime/run_folder.hpp"
 #include "runtime/scenario.hpp"
+#include "sim/mujoco_backend.hpp"
 
 namespace stride::runtime {
 namespace {
@@ -35,7 +38,7 @@ RunResult RunScenario(const std::string& name, double duration_s, Sets extra = {
   Sets sets = {{"scenario.duration_s", std::to_string(duration_s)}};
   sets.insert(sets.end(), extra.begin(), extra.end());
   RunResult r{load_scenario(ScenarioFile(name), sets), {}, {}};
-  r.summary = run_simulation(r.scenario, "").summary;
+  r.summary = builtin::run_simulation(r.scenario, "").summary;
   r.json = nlohmann::json::parse(summary_json(r.scenario, r.summary));
   return r;
 }
@@ -125,7 +128,9 @@ TEST(PushExperiment, NoScheduleNoPushObject) {
 TEST(TerrainExperiment, ReportsTheWalkingMetrics) {
   const RunResult& r = Chickpeas();
   EXPECT_FALSE(r.summary.fell) << "fault_flags " << r.summary.fault_flags;
-  ASSERT_EQ(r.scenario.sim.terrain.blocks.size(), 12u);
+  ASSERT_EQ(
+      sim::parse_sim_params(r.scenario.config.section("sim"), 1e-3, 9.81).terrain.blocks.size(),
+      12u);
   for (const char* key : {"stance_slip_rms_mps", "com_velocity_mean_mps", "com_velocity_std_mps",
                           "power_mean_W", "cot", "cot_mechanical"}) {
     EXPECT_TRUE(FiniteNumber(r.json, key)) << key << ": " << r.json.dump(2);

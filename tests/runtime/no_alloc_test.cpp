@@ -1,25 +1,55 @@
-// The control loop must not allocate: WalkingController::update() is counted for operator new
-// over a real closed-loop walk (hold, touchdown, walking, stance switches).
+// The control loop must not allocate: WalkingController::update() alone, and the whole loop of a
+// logged run (controller, physics, metrics, the log ring that feeds cycles.csv and log.mcap) are
+// counted for operator new over a real closed-loop walk (hold, touchdown, walking, stance
+// switches).
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "../support/update_allocations.hpp"
-#include "control/walking_controller.hpp"
+#include "builtin/builtin.hpp"
+#include "runtime/run_folder.hpp"
 #include "runtime/scenario.hpp"
-#include "sim/mujoco_backend.hpp"
 
 namespace stride::runtime {
 namespace {
 
+Scenario RigidWalk(double duration_s) {
+  return load_scenario(STRIDE_CONFIG_DIR "/scenarios/rigid_walk.yaml",
+                       std::vector<std::pair<std::string, std::string>>{
+                           {"scenario.duration_s", std::to_string(duration_s)}});
+}
+
 TEST(ControlLoop, WalkingControllerUpdateNeverAllocates) {
-  const Scenario s =
-      load_scenario(STRIDE_CONFIG_DIR "/scenarios/rigid_walk.yaml", std::vector<Override>{});
-  sim::MujocoBackend backend(s.robot, s.sim, s.seed);
-  control::WalkingController controller(s.robot, s.controller);
+  const Scenario s = RigidWalk(6.0);
+  builtin::Built run = builtin::build(builtin::make_registry(), s, "sim");
   const long allocations = testing_support::count_update_allocations(
-      backend, controller, static_cast<long>(6.0 * s.controller.rate_hz));
-  ASSERT_EQ(controller.state().walk_state, WalkState::kWalking);
-  ASSERT_GT(controller.state().steps, 10);  // stance switches happened inside the counted calls
+      *run.backend, *run.controller, static_cast<long>(6.0 * s.control_rate_hz));
+  ASSERT_EQ(run.controller->state().walk_state, WalkState::kWalking);
+  ASSERT_GT(run.controller->state().steps,
+            10);  // stance switches happened inside the counted calls
   EXPECT_EQ(allocations, 0);
+}
+
+TEST(ControlLoop, ALoggedRunsLoopNeverAllocates) {
+  const Scenario s = RigidWalk(6.0);
+  builtin::Built built = builtin::build(builtin::make_registry(), s, "sim");
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / "stride_no_alloc_logged";
+  std::filesystem::remove_all(dir);
+  RunFolder folder(dir, s);
+  // From 1 s (the logs. first chunk is under way) to 5.9 s, before the files are finished:
+  // steps and the ramp to speed are inside.
+  testing_support::LoopAllocationCounter counter(1000, 5900);
+  CycleSink* sinks[] = {&counter};
+  RunOptions options;
+  options.folder = &folder;
+  options.sinks = sinks;
+  const RunOutput out = run(s, *built.backend, *built.controller, options);
+  folder.finish(out.summary);
+  ASSERT_GT(out.summary.steps, 10);
+  EXPECT_EQ(counter.counted_cycles(), 4900);
+  EXPECT_EQ(counter.allocations(), 0);
 }
 
 }  // namespace

@@ -14,12 +14,17 @@
 #include <utility>
 #include <vector>
 
+#include "builtin/builtin.hpp"
 #include "config/config.hpp"
+#include "control/walker_telemetry.hpp"
 #include "runtime/csv_log.hpp"
 #include "runtime/scenario.hpp"
+#include "sim/mujoco_backend.hpp"
 
 namespace stride::runtime {
 namespace {
+
+using builtin::run_simulation;
 
 namespace fs = std::filesystem;
 using Sets = std::vector<std::pair<std::string, std::string>>;
@@ -75,12 +80,15 @@ void ExpectWalked(const Summary& s, double v_des) {
   EXPECT_DOUBLE_EQ(s.velocity_desired_mps, v_des);
   EXPECT_LE(s.velocity_error_mps, 0.02) << "mean " << s.mean_velocity_mps;
   EXPECT_NEAR(s.mean_velocity_mps, v_des, 0.02);
+  EXPECT_GE(s.ik_failures, 0) << "the H-LIP walker reports its IK";
   EXPECT_LE(s.ik_failures, 5);
   EXPECT_LT(s.ik_error_rms, 1e-4);
   EXPECT_LT(s.joint_error_rms_rad, 0.1);
   EXPECT_TRUE(std::isfinite(s.energy_J) && s.energy_J > 0.0) << s.energy_J;
-  for (int i = 0; i < kNumOutputs; ++i) {
-    EXPECT_TRUE(std::isfinite(s.output_rms[i])) << kOutputNames[i];
+  ASSERT_EQ(s.output_rms.size(), static_cast<std::size_t>(control::kNumOutputs));
+  for (int i = 0; i < control::kNumOutputs; ++i) {
+    EXPECT_EQ(s.output_rms[i].first, control::kOutputNames[i]);
+    EXPECT_TRUE(std::isfinite(s.output_rms[i].second)) << control::kOutputNames[i];
   }
 }
 
@@ -94,7 +102,7 @@ TEST(ScenarioRunTest, RigidWalkWalksAtDesiredSpeed) {
   ExpectWalked(s, 0.2);
   EXPECT_GT(s.steps, 50);
   EXPECT_NEAR(s.duration_s, 20.0, 1e-6);
-  EXPECT_EQ(out.cycles, 20000);  // 20 s at 1 kHz, nothing cut short
+  EXPECT_EQ(out.loop.cycles, 20000);  // 20 s at 1 kHz, nothing cut short
   // 0.2 m/s at T = 0.3 s: 0.06 m per step, less what the rolling feet add (docs/controller.md).
   EXPECT_GT(s.step_length_mean_m, 0.02);
   EXPECT_LT(s.step_length_mean_m, 0.08);
@@ -133,8 +141,8 @@ TEST(ScenarioRunTest, CollapseIsReportedAsFall) {
   EXPECT_TRUE(out.summary.fell);
   EXPECT_EQ(static_cast<WalkState>(out.summary.final_state), WalkState::kFallen);
   EXPECT_NE(out.summary.fault_flags, 0u);
-  EXPECT_LT(out.cycles, 9000) << "the run did not end after the fall";
-  EXPECT_NEAR(out.summary.duration_s, static_cast<double>(out.cycles) / 1000.0, 1e-9);
+  EXPECT_LT(out.loop.cycles, 9000) << "the run did not end after the fall";
+  EXPECT_NEAR(out.summary.duration_s, static_cast<double>(out.loop.cycles) / 1000.0, 1e-9);
 }
 
 // (c) A run is a pure function of its configuration and seed.
@@ -143,7 +151,7 @@ TEST(ScenarioRunTest, SameSeedGivesByteIdenticalRun) {
   const fs::path a = TestDir("a"), b = TestDir("b");
   const RunOutput ra = run_simulation(scenario, a);
   const RunOutput rb = run_simulation(scenario, b);
-  EXPECT_EQ(ra.cycles, rb.cycles);
+  EXPECT_EQ(ra.loop.cycles, rb.loop.cycles);
   const std::string csv_a = ReadFile(a / "cycles.csv");
   ASSERT_GT(csv_a.size(), 100000u);
   EXPECT_TRUE(csv_a == ReadFile(b / "cycles.csv")) << "cycles.csv differs between two runs";
@@ -176,9 +184,10 @@ TEST(ScenarioRunTest, RunFolderConfigReproducesTheRun) {
   EXPECT_EQ(reloaded.name, scenario.name);
   EXPECT_EQ(reloaded.seed, 7u);
   EXPECT_DOUBLE_EQ(reloaded.duration_s, 6.0);
-  EXPECT_DOUBLE_EQ(reloaded.controller.velocity_desired_mps, 0.15);
+  EXPECT_DOUBLE_EQ(
+      reloaded.config.section("controller.hlip").number("velocity_desired_mps", -1.0, 1.0), 0.15);
   const RunOutput r2 = run_simulation(reloaded, again);
-  EXPECT_EQ(r1.cycles, r2.cycles);
+  EXPECT_EQ(r1.loop.cycles, r2.loop.cycles);
   EXPECT_TRUE(ReadFile(first / "cycles.csv") == ReadFile(again / "cycles.csv"))
       << "rerun from config.yaml differs";
   EXPECT_EQ(WithoutTiming(ReadJson(first / "summary.json")),
@@ -224,22 +233,42 @@ TEST_F(RunFolderTest, SummaryJsonHasEveryRequiredKey) {
   EXPECT_EQ(j["scenario"], "rigid_walk");
 }
 
+// A typo anywhere in the tree -- in the controller's section, the simulation's, or one the run
+// does not use -- is rejected before the run, naming the key.
+TEST(ScenarioLoadTest, UnknownKeysAnywhereAreRejectedBeforeARun) {
+  const registry::Registry registry = builtin::make_registry();
+  const std::vector<std::pair<std::string, std::string>> typos = {
+      {"controller.hlip.z0_mm", "controller:\n  hlip:\n    z0_mm: 1\n"},
+      {"sim.motors.servo_rate", "sim:\n  motors:\n    servo_rate: 1\n"},
+      {"world.gravity", "world:\n  gravity: 1\n"}};
+  for (const auto& [key, yaml] : typos) {
+    const config::Config tree = config::Config::from_string(
+        "include: " + kRigidWalk.string() + "\n" + yaml, "typo.yaml", kRigidWalk.parent_path());
+    try {
+      builtin::validate(registry, scenario_from_config(tree));
+      FAIL() << key << ": no error";
+    } catch (const config::ConfigError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(key)) << e.what();
+    }
+  }
+}
+
 // (f) cycles.csv: the documented header, one row per control cycle, every row complete.
 TEST_F(RunFolderTest, CsvHasDocumentedColumnsAndOneRowPerCycle) {
   const std::vector<std::string> lines = Split(ReadFile(dir / "cycles.csv"), '\n');
   ASSERT_GE(lines.size(), 2u);
   EXPECT_EQ(lines.back(), "") << "file must end with a newline";
   const std::vector<std::string> rows(lines.begin() + 1, lines.end() - 1);
-  EXPECT_EQ(static_cast<long>(rows.size()), out.cycles);
-  EXPECT_EQ(out.cycles, 4000);
+  EXPECT_EQ(static_cast<long>(rows.size()), out.loop.cycles);
+  EXPECT_EQ(out.loop.cycles, 4000);
 
-  EXPECT_EQ(lines[0], CsvLog::header());
+  EXPECT_EQ(lines[0], CsvLog::header({control::kWalkerTelemetryNames, sim::kSimTelemetryNames}));
   const std::vector<std::string> cols = Split(lines[0], ',');
   std::vector<std::string> expected = {"time_s",        "state",     "stance",     "steps",
                                        "phase_s",       "v_des_mps", "hlip_p_m",   "hlip_v_mps",
                                        "step_length_m", "ik_error",  "pitch_rad",  "contact_right",
                                        "contact_left",  "base_x_m",  "fault_flags"};
-  for (auto o : kOutputNames) {
+  for (auto o : control::kOutputNames) {
     expected.push_back("y_des_" + std::string(o));
     expected.push_back("y_act_" + std::string(o));
   }
@@ -279,10 +308,10 @@ TEST_F(RunFolderTest, CsvHasDocumentedColumnsAndOneRowPerCycle) {
   EXPECT_TRUE(fs::exists(dir / "config.yaml"));
 }
 
-// A bad override fails loading, before any simulation, naming the key.
+// A bad override fails validation, before any simulation, naming the key.
 TEST(ScenarioLoadTest, BadOverrideIsRejectedWithKey) {
   try {
-    RigidWalk(1.0, {{"controller.hlip.z0_m", "5"}});
+    builtin::validate(builtin::make_registry(), RigidWalk(1.0, {{"controller.hlip.z0_m", "5"}}));
     FAIL() << "no error";
   } catch (const config::ConfigError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("controller.hlip.z0_m"));
@@ -290,11 +319,15 @@ TEST(ScenarioLoadTest, BadOverrideIsRejectedWithKey) {
   }
 }
 
+sim::SimParams SimOf(const Scenario& s) {
+  return sim::parse_sim_params(s.config.section("sim"), 1.0 / s.control_rate_hz, s.gravity_mps2);
+}
+
 TEST(ScenarioLoadTest, ServoRateMustDivideThePhysicsRate) {
-  EXPECT_EQ(RigidWalk(1.0).sim.servo_period_steps, 2);  // 1 kHz, the firmware's rate
-  EXPECT_EQ(RigidWalk(1.0, {{"sim.motors.servo_rate_hz", "250"}}).sim.servo_period_steps, 8);
+  EXPECT_EQ(SimOf(RigidWalk(1.0)).servo_period_steps, 2);  // 1 kHz, the firmware's rate
+  EXPECT_EQ(SimOf(RigidWalk(1.0, {{"sim.motors.servo_rate_hz", "250"}})).servo_period_steps, 8);
   try {
-    RigidWalk(1.0, {{"sim.motors.servo_rate_hz", "300"}});
+    SimOf(RigidWalk(1.0, {{"sim.motors.servo_rate_hz", "300"}}));
     FAIL() << "no error";
   } catch (const config::ConfigError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("servo_rate_hz"));

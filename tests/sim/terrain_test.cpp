@@ -494,8 +494,12 @@ TEST(TerrainInSimulation, MaterialUnderFootIsReported) {
   const Diagnostics* diag = backend.diagnostics();
   ASSERT_NE(diag, nullptr);
   for (int s = 0; s < 2; ++s) {
-    EXPECT_EQ(diag->terrain_under_foot[s], material_at(backend.terrain(), diag->foot_x_m[s]));
-    EXPECT_EQ(diag->terrain_under_foot[s], MaterialIndex(w.sim.terrain, "chickpeas"));
+    // The simulation reports it as its telemetry, per foot.
+    const double under = backend.telemetry()[kTelTerrainRight + s];
+    EXPECT_EQ(backend.telemetry_names()[kTelTerrainRight + s],
+              s == 0 ? "terrain_right" : "terrain_left");
+    EXPECT_EQ(under, material_at(backend.terrain(), diag->foot_x_m[s]));
+    EXPECT_EQ(under, MaterialIndex(w.sim.terrain, "chickpeas"));
   }
 }
 

@@ -16,7 +16,8 @@ namespace stride::sim {
 using Sets = std::vector<std::pair<std::string, std::string>>;
 
 /// What MujocoBackend needs from a scenario file, read without the runtime layer (this is the
-/// same parsing runtime::load_scenario does for robot, controller.rate_hz, sim and seed).
+/// same parsing the scenario and the sim back-end's factory do for robot, world,
+/// controller.rate_hz, sim and seed).
 struct World {
   model::RobotDescription robot;
   SimParams sim;
@@ -29,7 +30,8 @@ inline World LoadWorld(const std::filesystem::path& scenario, const Sets& sets =
   World w;
   w.robot = model::parse_robot_description(c.section("robot"));
   const double rate_hz = c.section("controller").number("rate_hz", 50.0, 10000.0);
-  w.sim = parse_sim_params(c.section("sim"), 1.0 / rate_hz);
+  w.sim = parse_sim_params(c.section("sim"), 1.0 / rate_hz,
+                           c.section("world").number("gravity_mps2", 0.1, 100.0));
   w.seed = static_cast<std::uint64_t>(c.section("scenario").integer("seed", 0, 2147483647));
   return w;
 }
