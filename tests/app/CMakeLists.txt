@@ -4,6 +4,10 @@ stride_add_test(bench_test SOURCES bench_test.cpp LIBS nlohmann_json::nlohmann_j
 target_compile_definitions(bench_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
 add_dependencies(bench_test stride)
 # --- end bench_test ---
+# --- cli_args_test: the option parser and every command's arguments, without running one ---
+stride_add_test(cli_args_test SOURCES cli_args_test.cpp LIBS stride_cli)
+target_compile_definitions(cli_args_test PRIVATE STRIDE_VERSION="${PROJECT_VERSION}")
+# --- end cli_args_test ---
 # --- cli_test: `stride sim` / `stride help` as a user runs them (exit codes, stdout, stderr, files) ---
 stride_add_test(cli_test SOURCES cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>")
