@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "bench/bench_measure.hpp"
 #include "config/config.hpp"
@@ -21,58 +22,6 @@
 
 namespace stride::app {
 namespace {
-
-constexpr const char* kUsage =
-    "usage: stride bench [--json] [--scenario NAME] [--seconds S] [--repetitions N]";
-
-struct BenchArgs {
-  bool json = false;
-  std::string scenario = "rigid_walk";
-  bench::BenchSettings settings;
-};
-
-// A bad argument: reported as one line, exit code 2.
-class ArgError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-double parse_number(const std::string& opt, const std::string& text, double lo, double hi) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) || v < lo || v > hi) {
-    char range[64];
-    std::snprintf(range, sizeof(range), "[%g, %g]", lo, hi);
-    throw ArgError(opt + " " + text + ": expected a number in " + range);
-  }
-  return v;
-}
-
-BenchArgs parse_args(const std::vector<std::string>& args) {
-  BenchArgs b;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw ArgError(a + ": needs a value");
-      return args[++i];
-    };
-    if (a == "--json") {
-      b.json = true;
-    } else if (a == "--scenario") {
-      b.scenario = value();
-    } else if (a == "--seconds") {
-      // Upper bound: an hour of simulated walking is already far past the 60 s budget.
-      b.settings.seconds = parse_number(a, value(), 0.01, 3600.0);
-    } else if (a == "--repetitions") {
-      const double n = parse_number(a, value(), 1, 1000);
-      if (n != std::floor(n)) throw ArgError(a + ": expected a whole number");
-      b.settings.repetitions = static_cast<int>(n);
-    } else {
-      throw ArgError(a + ": unknown argument");
-    }
-  }
-  return b;
-}
 
 // What `nproc` prints: the CPUs this process may run on.
 int cpus_available() {
@@ -219,13 +168,8 @@ void print_json(const std::vector<Line>& lines, const bench::BenchResult& r) {
 }  // namespace
 
 int cmd_bench(const std::vector<std::string>& argv) {
-  BenchArgs args;
-  try {
-    args = parse_args(argv);
-  } catch (const ArgError& e) {
-    std::fprintf(stderr, "stride bench: %s (%s)\n", e.what(), kUsage);
-    return 2;
-  }
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const BenchArgs args = parse_bench_args(argv);
   try {
     const runtime::Scenario scenario = runtime::load_scenario(
         runtime::resolve_scenario(args.scenario), std::vector<runtime::Override>{});

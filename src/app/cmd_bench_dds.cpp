@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "app/node_support.hpp"
 #include "bus/topics.hpp"
@@ -36,59 +37,7 @@ double monotonic_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-struct BenchArgs {
-  double seconds = 5.0;
-  double rate_hz = 1000.0;
-  bool json = false;
-  std::string role = "receiver";
-  std::vector<std::string> bus_args;  ///< --bus / --set bus.* as given (passed to the sender)
-  NodeArgs node;
-};
-
-BenchArgs parse(const std::vector<std::string>& args) {
-  BenchArgs b;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    auto value = [&](const char* opt) -> std::string {
-      if (i + 1 >= args.size()) throw config::ConfigError(std::string(opt) + ": needs a value");
-      return args[++i];
-    };
-    auto number = [&](const char* opt, double lo, double hi) {
-      const std::string v = value(opt);
-      try {
-        std::size_t used = 0;
-        const double d = std::stod(v, &used);
-        if (used == v.size() && d >= lo && d <= hi) return d;
-      } catch (const std::exception&) {
-      }
-      throw config::ConfigError(std::string(opt) + " " + v + ": expected a number in [" +
-                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    };
-    if (args[i] == "--seconds") {
-      b.seconds = number("--seconds", 0.1, 3600.0);
-    } else if (args[i] == "--rate") {
-      b.rate_hz = number("--rate", 1.0, 20000.0);
-    } else if (args[i] == "--json") {
-      b.json = true;
-    } else if (args[i] == "--role") {
-      b.role = value("--role");
-      if (b.role != "sender" && b.role != "receiver" && b.role != "echo") {
-        throw config::ConfigError("--role " + b.role + ": expected sender, receiver or echo");
-      }
-    } else if (args[i] == "--bus" || args[i] == "--set") {
-      b.bus_args.push_back(args[i]);
-      b.bus_args.push_back(value(args[i].c_str()));
-    } else {
-      throw config::ConfigError(args[i] + ": unknown option of stride bench dds");
-    }
-  }
-  b.node = parse_node_args(b.bus_args, false);
-  if (!b.node.sets.empty()) {
-    throw config::ConfigError("--set " + b.node.sets[0].first + ": only bus.* keys apply here");
-  }
-  return b;
-}
-
-int run_sender(const BenchArgs& b, const bus::BusConfig& bc) {
+int run_sender(const BenchDdsArgs& b, const bus::BusConfig& bc) {
   bus::Participant p(bc, "stride_bench_sender");
   bus::TopicWriter w(p, msg::TopicId::kObservation);
   if (!w.writer().wait_for_match(bc.discovery_timeout_s, 1, &stop_requested())) return 3;
@@ -115,7 +64,7 @@ int run_sender(const BenchArgs& b, const bus::BusConfig& bc) {
 }
 
 // Starts `stride bench dds --role <role>` with the same timing and bus options.
-pid_t spawn_role(const std::string& role, const BenchArgs& b) {
+pid_t spawn_role(const std::string& role, const BenchDdsArgs& b) {
   const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
   std::vector<std::string> argv_s = {exe,
                                      "bench",
@@ -193,7 +142,7 @@ Stats stats(std::vector<double> v) {
 // The sim's half: publish an observation, wait for the command stamped with its time, repeat at
 // the rate. The time from write to the decoded answer is what one split-run cycle costs on top
 // of physics and control.
-bool run_lockstep(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long& timeouts) {
+bool run_lockstep(const BenchDdsArgs& b, const bus::BusConfig& bc, Stats& out, long& timeouts) {
   bus::Participant p(bc, "stride_bench_robot");
   bus::TopicWriter obs_w(p, msg::TopicId::kObservation);
   bus::TopicReader cmd_r(p, msg::TopicId::kJointCommand);
@@ -242,7 +191,7 @@ bool run_lockstep(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long
 }
 
 // One hop: a child sends, this process receives. False if nothing arrived.
-bool run_one_hop(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long& expected_out,
+bool run_one_hop(const BenchDdsArgs& b, const bus::BusConfig& bc, Stats& out, long& expected_out,
                  std::uint32_t& bytes) {
   bus::Participant p(bc, "stride_bench_receiver");
   // The observation's own QoS, except a deep local queue: a receiver descheduled for more than
@@ -287,7 +236,7 @@ bool run_one_hop(const BenchArgs& b, const bus::BusConfig& bc, Stats& out, long&
   return true;
 }
 
-int run_receiver(const BenchArgs& b, const bus::BusConfig& bc) {
+int run_receiver(const BenchDdsArgs& b, const bus::BusConfig& bc) {
   Stats hop, rtt;
   long expected = 0, timeouts = 0;
   std::uint32_t bytes = 0;
@@ -323,8 +272,9 @@ int run_receiver(const BenchArgs& b, const bus::BusConfig& bc) {
 }  // namespace
 
 int cmd_bench_dds(const std::vector<std::string>& args) {
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const BenchDdsArgs b = parse_bench_dds_args(args);
   try {
-    const BenchArgs b = parse(args);
     const bus::BusConfig bc = node_bus_config(b.node);
     install_stop_signals();
     if (b.role == "sender") return run_sender(b, bc);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "app/hw_support.hpp"
 #include "config/config.hpp"
@@ -20,58 +21,6 @@
 
 namespace stride::app {
 namespace fs = std::filesystem;
-
-namespace {
-
-struct HwArgs {
-  std::string target;  // scenario, "check" or "calibrate"
-  std::string hw_file;
-  std::string out_dir;
-  bool dry_run = false;
-  bool log = true;
-  std::vector<runtime::Override> sets;
-};
-
-HwArgs parse_args(const std::vector<std::string>& args) {
-  HwArgs a;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& s = args[i];
-    auto value = [&](const char* opt) -> std::string {
-      if (i + 1 >= args.size()) throw config::ConfigError(std::string(opt) + ": needs a value");
-      return args[++i];
-    };
-    if (s == "--dry-run") {
-      a.dry_run = true;
-    } else if (s == "--duration") {
-      a.sets.push_back({"scenario.duration_s", value("--duration"), "--duration"});
-    } else if (s == "--out") {
-      a.out_dir = value("--out");
-    } else if (s == "--no-log") {
-      a.log = false;
-    } else if (s == "--hw") {
-      a.hw_file = value("--hw");
-    } else if (s == "--set") {
-      const std::string kv = value("--set");
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) {
-        throw config::ConfigError("--set " + kv + ": expected key=value");
-      }
-      a.sets.push_back({kv.substr(0, eq), kv.substr(eq + 1), "--set"});
-    } else if (s.starts_with("--")) {
-      throw config::ConfigError(s + ": unknown option (see: stride help)");
-    } else if (a.target.empty()) {
-      a.target = s;
-    } else {
-      throw config::ConfigError(s + ": unexpected argument");
-    }
-  }
-  if (a.target.empty()) {
-    throw config::ConfigError("missing <scenario>|check|calibrate (see: stride help)");
-  }
-  return a;
-}
-
-}  // namespace
 
 fs::path default_hw_file() { return config::find_config_file("hw/default.yaml"); }
 
@@ -370,8 +319,9 @@ int cmd_run(const HwArgs& a) {
 }  // namespace
 
 int cmd_hw(const std::vector<std::string>& args) {
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const HwArgs a = parse_hw_args(args);
   try {
-    const HwArgs a = parse_args(args);
     if (a.target == "check") return cmd_check(a);
     if (a.target == "calibrate") return cmd_calibrate(a);
     return cmd_run(a);

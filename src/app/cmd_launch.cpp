@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "app/node_support.hpp"
 #include "config/config.hpp"
@@ -57,26 +58,11 @@ int cmd_launch(const std::vector<std::string>& args) {
   std::vector<Child> children;
   double stop_timeout_s = 5.0;
   std::string launch_name;
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const LaunchArgs parsed = parse_launch_args(args);
+  const std::string& file = parsed.file;
+  const std::vector<std::pair<std::string, std::string>>& sets = parsed.sets;
   try {
-    std::string file;
-    std::vector<std::pair<std::string, std::string>> sets;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      if (args[i] == "--set" && i + 1 < args.size()) {
-        const std::string kv = args[++i];
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) {
-          throw config::ConfigError("--set " + kv + ": expected key=value");
-        }
-        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-      } else if (args[i].starts_with("--")) {
-        throw config::ConfigError(args[i] + ": unknown option (see: stride help)");
-      } else if (file.empty()) {
-        file = args[i];
-      } else {
-        throw config::ConfigError(args[i] + ": unexpected argument (one launch file)");
-      }
-    }
-    if (file.empty()) throw config::ConfigError("missing <launch.yaml> (see: stride help)");
     config::Config cfg = config::Config::load_file(file);
     for (const auto& [k, v] : sets) cfg.set(k, v);
     const config::Section launch = cfg.section("launch");

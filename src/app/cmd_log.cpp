@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "log/mcap_reader.hpp"
 #include "msg/msg_flatten.hpp"
@@ -17,13 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-int log_info(const std::vector<std::string>& args) {
-  if (args.size() != 1) throw UsageError("log info: expected one <log.mcap>");
-  const std::string& path = args[0];
+int log_info(const LogArgs& args) {
+  const std::string& path = args.log_file;
   const log::McapScan s = log::scan_mcap(path);
   std::printf("file:     %s (%.1f MB), profile '%s', written by '%s'\n", path.c_str(),
               static_cast<double>(s.file_size) / 1e6, s.profile.c_str(), s.library.c_str());
@@ -75,28 +71,10 @@ std::string csv_name(std::string topic) {
   return (topic.empty() ? "topic" : topic) + ".csv";
 }
 
-int log_export_csv(const std::vector<std::string>& args) {
-  std::string path, out_dir;
-  std::set<std::string> topics;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw UsageError(a + ": needs a value");
-      return args[++i];
-    };
-    if (a == "--topic") {
-      topics.insert(value());
-    } else if (a == "--out") {
-      out_dir = value();
-    } else if (a.starts_with("--")) {
-      throw UsageError(a + ": unknown option (see: stride help)");
-    } else if (path.empty()) {
-      path = a;
-    } else {
-      throw UsageError(a + ": unexpected argument (one log file)");
-    }
-  }
-  if (path.empty()) throw UsageError("log export-csv: missing <log.mcap>");
+int log_export_csv(const LogArgs& args) {
+  const std::string& path = args.log_file;
+  std::string out_dir = args.out_dir;
+  const std::set<std::string>& topics = args.topics;
   if (out_dir.empty()) out_dir = (fs::path(path).parent_path() / "csv").string();
 
   // One pass: a topic's decoder is made when its Channel record is read, its file opened at its
@@ -205,14 +183,12 @@ int log_export_csv(const std::vector<std::string>& args) {
 }  // namespace
 
 int cmd_log(const std::vector<std::string>& args) {
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const LogArgs a = parse_log_args(args);
   try {
-    if (args.empty()) throw UsageError("log: expected info or export-csv (see: stride help)");
-    const std::vector<std::string> rest(args.begin() + 1, args.end());
-    if (args[0] == "info") return log_info(rest);
-    if (args[0] == "export-csv") return log_export_csv(rest);
-    throw UsageError("log " + args[0] + ": unknown (expected info or export-csv)");
+    return a.verb == "info" ? log_info(a) : log_export_csv(a);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "stride: %s\n", e.what());
+    std::fprintf(stderr, "stride log %s: %s\n", a.verb.c_str(), e.what());
     return 2;
   }
 }

@@ -250,9 +250,7 @@ int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_ru
   if (a.real_time) {
     throw config::ConfigError("--real-time: the hardware node always runs on the wall clock");
   }
-  std::vector<runtime::Override> sets;
-  for (const auto& [k, v] : a.sets) sets.push_back({k, v, "--set"});
-  config::Config cfg = load_hw_run_config(a.scenario, hw_file, sets);
+  config::Config cfg = load_hw_run_config(a.scenario, hw_file, a.sets);
   const hw::HwParams hwp = hw::parse_hw_params(cfg.section("hw"));
   const runtime::Scenario scenario = runtime::scenario_from_config(cfg);
   const bus::BusConfig bc = node_bus_config(a);
@@ -352,33 +350,14 @@ int run_controller_node(const NodeArgs& a) {
 }  // namespace
 
 int cmd_node(const std::vector<std::string>& args) {
-  const std::string kind = args.empty() ? "" : args[0];
-  const std::string prog = "stride node " + kind;
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const NodeArgs a = parse_node_args(args);
+  const std::string prog = "stride node " + a.kind;
   try {
-    if (kind != "sim" && kind != "controller" && kind != "hardware" && kind != "propellers") {
-      throw config::ConfigError(
-          "expected `stride node sim|controller|hardware <scenario>` or `stride node propellers`");
-    }
-    // The hardware node's own options; the rest are every node's.
-    std::vector<std::string> rest;
-    std::string hw_file;
-    bool dry_run = false;
-    for (std::size_t i = 1; i < args.size(); ++i) {
-      const bool hw_node = kind == "hardware" || kind == "propellers";
-      if (kind == "hardware" && args[i] == "--dry-run") {
-        dry_run = true;
-      } else if (hw_node && args[i] == "--hw") {
-        if (i + 1 >= args.size()) throw config::ConfigError("--hw: needs a value");
-        hw_file = args[++i];
-      } else {
-        rest.push_back(args[i]);
-      }
-    }
-    const NodeArgs a = parse_node_args(rest, kind != "propellers");
     install_stop_signals();
-    if (kind == "propellers") return run_propellers_node(a, hw_file);
-    if (kind == "hardware") return run_hardware_node(a, hw_file, dry_run);
-    return kind == "sim" ? run_sim_node(a) : run_controller_node(a);
+    if (a.kind == "propellers") return run_propellers_node(a, a.hw_file);
+    if (a.kind == "hardware") return run_hardware_node(a, a.hw_file, a.dry_run);
+    return a.kind == "sim" ? run_sim_node(a) : run_controller_node(a);
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "%s: %s\n", prog.c_str(), e.what());
     return 2;

@@ -47,7 +47,8 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
       "hw:\n  include: " + fs::absolute(hw_path).string() + "\n", "stride node propellers", ".");
   config::Config sim_cfg = config::Config::from_string(
       "sim:\n  include: " + fs::absolute(sim_path).string() + "\n", "stride node propellers", ".");
-  for (const auto& [k, v] : a.sets) (k.starts_with("sim.") ? sim_cfg : hw_cfg).set(k, v, "--set");
+  for (const auto& o : a.sets)
+    (o.key.starts_with("sim.") ? sim_cfg : hw_cfg).set(o.key, o.value, o.source);
   const hw::HwParams hwp = hw::parse_hw_params(hw_cfg.section("hw"));
   hw_cfg.check_all_used();
   if (!hwp.propellers.present) {

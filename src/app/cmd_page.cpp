@@ -3,12 +3,12 @@
 
 #include <atomic>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "config/config.hpp"
 #include "web/http_server.hpp"
@@ -23,42 +23,15 @@ namespace fs = std::filesystem;
 std::atomic<bool> g_serve_stop{false};
 extern "C" void on_serve_signal(int) { g_serve_stop.store(true); }
 
-double parse_number(const std::string& opt, const std::string& text, double min, double max) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(v >= min && v <= max)) {
-    throw config::ConfigError(opt + " " + text + ": expected a number in [" + std::to_string(min) +
-                              ", " + std::to_string(max) + "]");
-  }
-  return v;
-}
-
 }  // namespace
 
 int cmd_page(const std::vector<std::string>& args) {
-  constexpr const char* kUsage = "usage: stride page <run-dir> [--out FILE] [--rate HZ]";
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const PageArgs parsed = parse_page_args(args);
+  const std::string& dir = parsed.run_dir;
+  const std::string& out = parsed.out;
+  const web::RunPageOptions& opt = parsed.options;
   try {
-    std::string dir, out;
-    web::RunPageOptions opt;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= args.size()) throw config::ConfigError(a + ": needs a value (" + kUsage + ")");
-        return args[++i];
-      };
-      if (a == "--out") {
-        out = value();
-      } else if (a == "--rate") {
-        opt.rate_hz = parse_number(a, value(), 1.0, 1000.0);
-      } else if (a.starts_with("--")) {
-        throw config::ConfigError(a + ": unknown option (" + kUsage + ")");
-      } else if (dir.empty()) {
-        dir = a;
-      } else {
-        throw config::ConfigError(a + ": unexpected argument (one run folder per page)");
-      }
-    }
-    if (dir.empty()) throw config::ConfigError(std::string("missing <run-dir> (") + kUsage + ")");
     if (!fs::is_directory(dir)) throw config::ConfigError(dir + ": no such directory");
     const fs::path out_file = out.empty() ? fs::path(dir) / "report" / "run.html" : fs::path(out);
     const std::size_t bytes = web::write_run_page(dir, out_file, opt);
@@ -74,31 +47,12 @@ int cmd_page(const std::vector<std::string>& args) {
 }
 
 int cmd_serve(const std::vector<std::string>& args) {
-  constexpr const char* kUsage = "usage: stride serve <dir> [--port N] [--host ADDR]";
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const ServeArgs parsed = parse_serve_args(args);
+  const std::string& dir = parsed.dir;
+  const std::string& host = parsed.host;
+  const int port = parsed.port;
   try {
-    std::string dir, host = "127.0.0.1";
-    int port = 8000;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= args.size()) throw config::ConfigError(a + ": needs a value (" + kUsage + ")");
-        return args[++i];
-      };
-      if (a == "--port") {
-        const double p = parse_number(a, value(), 0, 65535);
-        if (p != static_cast<int>(p)) throw config::ConfigError("--port: expected an integer");
-        port = static_cast<int>(p);
-      } else if (a == "--host") {
-        host = value();
-      } else if (a.starts_with("--")) {
-        throw config::ConfigError(a + ": unknown option (" + kUsage + ")");
-      } else if (dir.empty()) {
-        dir = a;
-      } else {
-        throw config::ConfigError(a + ": unexpected argument (one folder)");
-      }
-    }
-    if (dir.empty()) throw config::ConfigError(std::string("missing <dir> (") + kUsage + ")");
     if (!fs::is_directory(dir)) throw config::ConfigError(dir + ": no such directory");
     web::StaticServer server(dir, host, port);
     struct sigaction sa {};

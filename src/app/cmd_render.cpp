@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "app/video_command.hpp"
 #include "config/config.hpp"
@@ -13,36 +14,11 @@ namespace stride::app {
 namespace fs = std::filesystem;
 
 int cmd_render(const std::vector<std::string>& args) {
-  std::string run_dir;
-  PictureOptions pictures;
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  RenderArgs parsed = parse_render_args(args);
+  const std::string& run_dir = parsed.run_dir;
+  PictureOptions& pictures = parsed.pictures;
   try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (a == "--out") {
-        if (i + 1 >= args.size()) throw config::ConfigError("--out: needs a value");
-        pictures.video = args[++i];
-      } else if (a == "--video") {
-        throw config::ConfigError("--video: stride render takes --out FILE");
-      } else if (a == "--set") {
-        if (i + 1 >= args.size()) throw config::ConfigError("--set: needs a value");
-        const std::string kv = args[++i];
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0 || !render::is_picture_key(kv.substr(0, eq))) {
-          throw config::ConfigError("--set " + kv +
-                                    ": expected render.<key>=value or viewer.<key>=value (the "
-                                    "run itself is fixed by its config.yaml)");
-        }
-        pictures.sets.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
-      } else if (parse_picture_option(args, i, pictures)) {
-      } else if (a.starts_with("--")) {
-        throw config::ConfigError(a + ": unknown option (see: stride help)");
-      } else if (run_dir.empty()) {
-        run_dir = a;
-      } else {
-        throw config::ConfigError(a + ": unexpected argument (one run folder)");
-      }
-    }
-    if (run_dir.empty()) throw config::ConfigError("missing <run-dir> (see: stride help)");
     const fs::path config_file = fs::path(run_dir) / "config.yaml";
     if (!fs::exists(config_file)) {
       throw config::ConfigError(config_file.string() +

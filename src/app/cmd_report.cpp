@@ -15,7 +15,9 @@
 #include <system_error>
 #include <vector>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
+#include "config/config.hpp"
 #include "web/run_page.hpp"
 
 namespace stride::app {
@@ -26,51 +28,8 @@ namespace fs = std::filesystem;
 // Debian's interpreter, on purpose: a python3 earlier on PATH (pyenv, venv) lacks matplotlib.
 constexpr const char* kPython = "/usr/bin/python3";
 constexpr const char* kScript = "report/stride_report.py";
-constexpr const char* kUsage =
-    "usage: stride report <run-or-sweep-dir> [--out DIR] [--window-start S] [--window S]";
 // The generator failed in a way that is not bad input (a bug): its traceback is on stderr.
 constexpr int kGeneratorFailed = 3;
-
-class ArgError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct ReportArgs {
-  std::string dir;
-  std::vector<std::string> passthrough;  ///< options handed to the script as given
-};
-
-void check_number(const std::string& opt, const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || v < 0.0) {
-    throw ArgError(opt + " " + text + ": expected a number of seconds >= 0");
-  }
-}
-
-ReportArgs parse_args(const std::vector<std::string>& args) {
-  ReportArgs r;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool takes_value = a == "--out" || a == "--window-start" || a == "--window";
-    if (takes_value) {
-      if (i + 1 >= args.size()) throw ArgError(a + ": needs a value (" + kUsage + ")");
-      const std::string& v = args[++i];
-      if (a != "--out") check_number(a, v);
-      r.passthrough.insert(r.passthrough.end(), {a, v});
-    } else if (a.starts_with("--")) {
-      throw ArgError(a + ": unknown option (" + kUsage + ")");
-    } else if (r.dir.empty()) {
-      r.dir = a;
-    } else {
-      throw ArgError(a + ": unexpected argument (one folder per report)");
-    }
-  }
-  if (r.dir.empty()) throw ArgError(std::string("missing <run-or-sweep-dir> (") + kUsage + ")");
-  return r;
-}
 
 /// The report script: the source tree's (compile definition), else one next to the executable
 /// (build/<preset>/stride -> ../../tools, or an installed ../share/stride/tools).
@@ -120,22 +79,24 @@ int run_process(const std::vector<std::string>& argv, bool quiet) {
 }  // namespace
 
 int cmd_report(const std::vector<std::string>& args) {
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const ReportArgs a = parse_report_args(args);
   try {
-    const ReportArgs a = parse_args(args);
-    if (!fs::is_directory(a.dir)) throw ArgError(a.dir + ": no such directory");
+    if (!fs::is_directory(a.dir)) throw config::ConfigError(a.dir + ": no such directory");
     if (!fs::is_regular_file(fs::path(a.dir) / "summary.json") &&
         !fs::is_regular_file(fs::path(a.dir) / "table.csv")) {
-      throw ArgError(a.dir + ": no summary.json (run folder) or table.csv (sweep folder)");
+      throw config::ConfigError(a.dir +
+                                ": no summary.json (run folder) or table.csv (sweep folder)");
     }
     if (run_process({kPython, "-c", "import matplotlib, numpy"}, true) != 0) {
-      throw ArgError(std::string(kPython) +
-                     " cannot import matplotlib/numpy; install the Debian packages: "
-                     "apt-get install python3-matplotlib python3-numpy");
+      throw config::ConfigError(std::string(kPython) +
+                                " cannot import matplotlib/numpy; install the Debian packages: "
+                                "apt-get install python3-matplotlib python3-numpy");
     }
     const auto script = find_script();
     if (!script) {
-      throw ArgError(std::string("cannot find tools/") + kScript + " (looked in " +
-                     STRIDE_TOOLS_DIR + " and next to the executable)");
+      throw config::ConfigError(std::string("cannot find tools/") + kScript + " (looked in " +
+                                STRIDE_TOOLS_DIR + " and next to the executable)");
     }
     // A run folder's report also holds the animated run page (index.html links it).
     if (fs::is_regular_file(fs::path(a.dir) / "cycles.csv")) {
@@ -155,7 +116,7 @@ int cmd_report(const std::vector<std::string>& args) {
     if (rc == 0 || rc == 2) return rc;  // 2: the script printed its one-line reason
     std::fprintf(stderr, "stride report: %s failed (exit %d)\n", script->c_str(), rc);
     return kGeneratorFailed;
-  } catch (const ArgError& e) {
+  } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "stride report: %s\n", e.what());
     return 2;
   }

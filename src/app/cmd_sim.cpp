@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "app/video_command.hpp"
 #include "config/config.hpp"
@@ -11,54 +12,14 @@ namespace stride::app {
 namespace fs = std::filesystem;
 
 int cmd_sim(const std::vector<std::string>& args) {
-  std::string scenario_arg, out_dir;
-  std::vector<runtime::Override> sets;
-  bool log = true;
-  PictureOptions pictures;
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  SimArgs parsed = parse_sim_args(args);
+  const std::string& scenario_arg = parsed.scenario;
+  std::string& out_dir = parsed.out_dir;
+  const std::vector<runtime::Override>& sets = parsed.sets;
+  const bool log = parsed.log;
+  const PictureOptions& pictures = parsed.pictures;
   try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&](const char* opt) -> std::string {
-        if (i + 1 >= args.size()) throw config::ConfigError(std::string(opt) + ": needs a value");
-        return args[++i];
-      };
-      if (a == "--duration") {
-        sets.push_back({"scenario.duration_s", value("--duration"), "--duration"});
-      } else if (a == "--seed") {
-        sets.push_back({"scenario.seed", value("--seed"), "--seed"});
-      } else if (a == "--out") {
-        out_dir = value("--out");
-      } else if (a == "--no-log") {
-        log = false;
-      } else if (a == "--set") {
-        const std::string kv = value("--set");
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) {
-          throw config::ConfigError("--set " + kv + ": expected key=value");
-        }
-        if (render::is_picture_key(kv.substr(0, eq))) {
-          pictures.sets.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
-        } else {
-          sets.push_back({kv.substr(0, eq), kv.substr(eq + 1), "--set"});
-        }
-      } else if (parse_picture_option(args, i, pictures)) {
-      } else if (a.starts_with("--")) {
-        throw config::ConfigError(a + ": unknown option (see: stride help)");
-      } else if (scenario_arg.empty()) {
-        scenario_arg = a;
-      } else {
-        throw config::ConfigError(a + ": unexpected argument (one scenario per run)");
-      }
-    }
-    if (scenario_arg.empty()) {
-      throw config::ConfigError("missing <scenario.yaml|name> (see: stride help)");
-    }
-    if (pictures.video.empty() && (!pictures.size.empty() || !pictures.fps.empty() ||
-                                   !pictures.sets.empty() || !pictures.render_config.empty())) {
-      throw config::ConfigError(
-          "--video-size, --fps, --render-config and --set render.* need "
-          "--video FILE");
-    }
     render::PictureSettings pics;
     if (!pictures.video.empty()) pics = load_pictures(pictures);  // bad keys fail before the run
     const runtime::Scenario scenario =

@@ -1,13 +1,12 @@
 // `stride sweep <sweep.yaml>`: a grid of simulation runs in parallel child processes, resumable,
 // shardable over machines, merged into one table. See docs/sweep.md.
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <stdexcept>
-#include <thread>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "config/config.hpp"
 #include "runtime/scenario.hpp"
@@ -21,93 +20,17 @@ namespace {
 namespace fs = std::filesystem;
 using config::ConfigError;
 
-struct SweepOptions {
-  std::string sweep_file;
-  std::string out_dir;
-  int jobs = 0;  // 0: one per hardware thread
-  int shard_index = 0;
-  int shard_count = 1;
-  bool log = true;
-  bool dry_run = false;
-  bool collect = false;
-};
-
-int parse_int(const std::string& opt, const std::string& text, int min, int max) {
-  int v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || v < min || v > max) {
-    throw ConfigError(opt + " " + text + ": must be an integer in [" + std::to_string(min) + ", " +
-                      std::to_string(max) + "]");
-  }
-  return v;
-}
-
-SweepOptions parse_options(const std::vector<std::string>& args) {
-  SweepOptions o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](const char* opt) -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError(std::string(opt) + ": needs a value");
-      return args[++i];
-    };
-    if (a == "--out") {
-      o.out_dir = value("--out");
-    } else if (a == "--jobs") {
-      o.jobs = parse_int("--jobs", value("--jobs"), 1, 4096);
-    } else if (a == "--shard") {
-      const std::string s = value("--shard");
-      const auto slash = s.find('/');
-      if (slash == std::string::npos) throw ConfigError("--shard " + s + ": expected I/N");
-      o.shard_count = parse_int("--shard", s.substr(slash + 1), 1, 1000000);
-      o.shard_index = parse_int("--shard", s.substr(0, slash), 0, o.shard_count - 1);
-    } else if (a == "--no-log") {
-      o.log = false;
-    } else if (a == "--dry-run") {
-      o.dry_run = true;
-    } else if (a == "--collect") {
-      o.collect = true;
-    } else if (a.starts_with("--")) {
-      throw ConfigError(a + ": unknown option (see: stride help)");
-    } else if (o.sweep_file.empty()) {
-      o.sweep_file = a;
-    } else {
-      throw ConfigError(a + ": unexpected argument (one sweep file per run)");
-    }
-  }
-  if (o.sweep_file.empty()) throw ConfigError("missing <sweep.yaml> (see: stride help)");
-  if (o.jobs == 0) o.jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  return o;
-}
-
 // The child of a --no-log sweep: `stride sim --no-log` writes no run folder at all, but a cell
 // needs config.yaml and summary.json, so this runs the simulation without the per-cycle CSV
 // and writes what `stride sim --out` writes except cycles.csv.
 //   stride sweep --run-cell <scenario.yaml> [--set key=value]... --out DIR
 int run_cell(const std::vector<std::string>& args) {
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const SweepCellArgs parsed = parse_sweep_cell_args(args);
+  const std::string& scenario_path = parsed.scenario_path;
+  const std::string& out_dir = parsed.out_dir;
+  const std::vector<runtime::Override>& sets = parsed.sets;
   try {
-    std::string scenario_path, out_dir;
-    std::vector<runtime::Override> sets;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if ((a == "--set" || a == "--out") && i + 1 >= args.size()) {
-        throw ConfigError(a + ": needs a value");
-      }
-      if (a == "--set") {
-        const std::string kv = args[++i];
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) throw ConfigError("--set " + kv + ": key=value");
-        sets.push_back({kv.substr(0, eq), kv.substr(eq + 1), "--set"});
-      } else if (a == "--out") {
-        out_dir = args[++i];
-      } else if (scenario_path.empty() && !a.starts_with("--")) {
-        scenario_path = a;
-      } else {
-        throw ConfigError(a + ": unexpected argument");
-      }
-    }
-    if (scenario_path.empty() || out_dir.empty()) {
-      throw ConfigError("usage: stride sweep --run-cell <scenario.yaml> [--set k=v]... --out DIR");
-    }
     const runtime::Scenario scenario = runtime::load_scenario(scenario_path, sets);
     fs::create_directories(out_dir);
     std::ofstream(fs::path(out_dir) / "config.yaml") << scenario.config.to_yaml();
@@ -142,7 +65,7 @@ std::vector<std::string> child_args(const sweep::Cell& cell, const fs::path& dir
   return args;
 }
 
-int run_sweep(const SweepOptions& opt) {
+int run_sweep(const SweepArgs& opt) {
   const sweep::Spec spec = sweep::load_spec(opt.sweep_file);
   // Every cell is loaded here, so a typo in any of them stops the sweep before the first run.
   const std::vector<sweep::Cell> cells = sweep::expand_cells(spec);
@@ -222,8 +145,10 @@ int cmd_sweep(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "--run-cell") {
     return run_cell(std::vector<std::string>(args.begin() + 1, args.end()));
   }
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const SweepArgs opt = parse_sweep_args(args);
   try {
-    return run_sweep(parse_options(args));
+    return run_sweep(opt);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "stride sweep: %s\n", e.what());
     return 2;

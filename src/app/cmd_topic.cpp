@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "app/node_support.hpp"
 #include "bus/topics.hpp"
@@ -175,63 +176,6 @@ bool print_message(MessageType type, std::span<const std::uint8_t> b) {
   return false;
 }
 
-struct TopicArgs {
-  std::string verb, topic;
-  double seconds = -1.0;
-  long count = -1;
-  NodeArgs node;
-};
-
-TopicArgs parse_topic_args(const std::vector<std::string>& args) {
-  TopicArgs t;
-  std::vector<std::string> rest;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    auto number = [&](const char* opt) {
-      if (i + 1 >= args.size()) throw config::ConfigError(std::string(opt) + ": needs a value");
-      const std::string v = args[++i];
-      try {
-        std::size_t used = 0;
-        const double d = std::stod(v, &used);
-        if (used != v.size() || !(d > 0)) throw std::invalid_argument(v);
-        return d;
-      } catch (const std::exception&) {
-        throw config::ConfigError(std::string(opt) + " " + v + ": expected a positive number");
-      }
-    };
-    if (args[i] == "--seconds") {
-      t.seconds = number("--seconds");
-    } else if (args[i] == "--count") {
-      t.count = static_cast<long>(number("--count"));
-    } else if (args[i] == "--bus" || args[i] == "--set") {
-      rest.push_back(args[i]);
-      if (i + 1 < args.size()) rest.push_back(args[++i]);
-    } else if (args[i].starts_with("--")) {
-      throw config::ConfigError(args[i] + ": unknown option (see: stride help)");
-    } else if (t.verb.empty()) {
-      t.verb = args[i];
-    } else if (t.topic.empty()) {
-      t.topic = args[i];
-    } else {
-      throw config::ConfigError(args[i] + ": unexpected argument");
-    }
-  }
-  if (t.verb != "list" && t.verb != "echo" && t.verb != "hz") {
-    throw config::ConfigError("expected `stride topic list|echo <topic>|hz <topic>`");
-  }
-  if (t.verb != "list" && t.topic.empty()) {
-    throw config::ConfigError("stride topic " + t.verb + ": missing <topic> (e.g. /joint_states)");
-  }
-  if (t.verb == "list" && !t.topic.empty()) {
-    throw config::ConfigError(t.topic + ": unexpected argument");
-  }
-  if (!t.topic.empty() && !t.topic.starts_with('/')) t.topic = "/" + t.topic;
-  t.node = parse_node_args(rest, false);
-  if (!t.node.sets.empty()) {
-    throw config::ConfigError("--set " + t.node.sets[0].first + ": only bus.* keys apply here");
-  }
-  return t;
-}
-
 // The DDS type of a topic: stride's own from the registry, any other from discovery.
 std::string topic_type(const std::string& ros_topic, Discovery& disc, double timeout_s) {
   for (const auto& t : msg::kTopics) {
@@ -253,8 +197,9 @@ std::string topic_type(const std::string& ros_topic, Discovery& disc, double tim
 }  // namespace
 
 int cmd_topic(const std::vector<std::string>& args) {
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const TopicArgs t = parse_topic_args(args);
   try {
-    const TopicArgs t = parse_topic_args(args);
     const bus::BusConfig bc = node_bus_config(t.node);
     install_stop_signals();
     Discovery disc;

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "app/args.hpp"
 #include "app/commands.hpp"
 #include "app/video_command.hpp"
 #include "config/config.hpp"
@@ -13,56 +14,14 @@
 namespace stride::app {
 
 int cmd_view(const std::vector<std::string>& args) {
-  std::string scenario_arg;
-  std::vector<runtime::Override> sets;
-  PictureOptions pictures;
+  // A bad command line and --help go up to cli::run_stride, which answers both for every command.
+  const ViewArgs parsed = parse_view_args(args);
+  const std::string& scenario_arg = parsed.scenario;
+  const std::vector<runtime::Override>& sets = parsed.sets;
+  const PictureOptions& pictures = parsed.pictures;
   render::ViewerOptions options;
+  if (parsed.exit_after_s) options.exit_after_s = *parsed.exit_after_s;
   try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= args.size()) throw config::ConfigError(a + ": needs a value");
-        return args[++i];
-      };
-      if (a == "--duration") {
-        sets.push_back({"scenario.duration_s", value(), "--duration"});
-      } else if (a == "--seed") {
-        sets.push_back({"scenario.seed", value(), "--seed"});
-      } else if (a == "--exit-after") {
-        const std::string v = value();
-        std::size_t used = 0;
-        try {
-          options.exit_after_s = std::stod(v, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != v.size() || !(options.exit_after_s >= 0.0)) {
-          throw config::ConfigError("--exit-after " + v + ": expected seconds >= 0");
-        }
-      } else if (a == "--render-config") {
-        pictures.render_config = value();
-      } else if (a == "--set") {
-        const std::string kv = value();
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) {
-          throw config::ConfigError("--set " + kv + ": expected key=value");
-        }
-        if (render::is_picture_key(kv.substr(0, eq))) {
-          pictures.sets.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
-        } else {
-          sets.push_back({kv.substr(0, eq), kv.substr(eq + 1), "--set"});
-        }
-      } else if (a.starts_with("--")) {
-        throw config::ConfigError(a + ": unknown option (see: stride help)");
-      } else if (scenario_arg.empty()) {
-        scenario_arg = a;
-      } else {
-        throw config::ConfigError(a + ": unexpected argument (one scenario)");
-      }
-    }
-    if (scenario_arg.empty()) {
-      throw config::ConfigError("missing <scenario.yaml|name> (see: stride help)");
-    }
     const render::PictureSettings pics = load_pictures(pictures);
     const runtime::Scenario scenario =
         runtime::load_scenario(runtime::resolve_scenario(scenario_arg), sets);

@@ -1,5 +1,6 @@
-// Shared pieces of the DDS commands (stride node, launch, topic, bench dds): arguments, the
-// bus configuration and a Ctrl-C / SIGTERM flag.
+// Shared pieces of the DDS commands (stride node, launch, topic, bench dds): the bus
+// configuration of their arguments (NodeArgs, parsed in app/args.cpp) and a Ctrl-C / SIGTERM
+// flag.
 #pragma once
 
 #include <atomic>
@@ -7,24 +8,10 @@
 #include <utility>
 #include <vector>
 
+#include "app/args.hpp"
 #include "bus/bus_config.hpp"
 
 namespace stride::app {
-
-/// Options common to the nodes: a scenario, its overrides and the bus settings.
-struct NodeArgs {
-  std::string scenario;                                   ///< file or name
-  std::vector<std::pair<std::string, std::string>> sets;  ///< scenario --set (and --duration...)
-  std::vector<std::pair<std::string, std::string>> bus_sets;  ///< --set bus.<key>=...
-  std::string bus_file;                                       ///< --bus FILE (default file if "")
-  std::string out_dir;                                        ///< --out DIR
-  bool log = true;                                            ///< not --no-log
-  bool real_time = false;  ///< --real-time: the sim node paces its cycles to the wall clock
-};
-
-/// Parses [<scenario>] [--duration S] [--seed N] [--out DIR] [--no-log] [--real-time] [--bus FILE]
-/// [--set key=value]...; `need_scenario` makes the scenario mandatory. Throws ConfigError.
-NodeArgs parse_node_args(const std::vector<std::string>& args, bool need_scenario);
 
 /// The bus settings of these arguments.
 bus::BusConfig node_bus_config(const NodeArgs& a);

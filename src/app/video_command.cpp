@@ -9,26 +9,6 @@
 namespace stride::app {
 namespace fs = std::filesystem;
 
-bool parse_picture_option(const std::vector<std::string>& args, std::size_t& i, PictureOptions& o) {
-  const std::string& a = args[i];
-  auto value = [&]() -> std::string {
-    if (i + 1 >= args.size()) throw config::ConfigError(a + ": needs a value");
-    return args[++i];
-  };
-  if (a == "--video") {
-    o.video = value();
-  } else if (a == "--video-size") {
-    o.size = value();
-  } else if (a == "--fps") {
-    o.fps = value();
-  } else if (a == "--render-config") {
-    o.render_config = value();
-  } else {
-    return false;
-  }
-  return true;
-}
-
 render::PictureSettings load_pictures(const PictureOptions& o) {
   fs::path file = o.render_config;
   if (file.empty()) {

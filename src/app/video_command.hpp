@@ -1,5 +1,6 @@
 // Video options shared by `stride sim --video` and `stride render`, and `stride view`'s render
-// settings: where the render file is, and the command-line overrides of it.
+// settings: where the render file is, and the command-line overrides of it (PictureOptions,
+// parsed in app/args.cpp).
 #pragma once
 
 #include <filesystem>
@@ -7,23 +8,11 @@
 #include <utility>
 #include <vector>
 
+#include "app/args.hpp"
 #include "render/render_params.hpp"
 #include "runtime/scenario.hpp"
 
 namespace stride::app {
-
-struct PictureOptions {
-  std::string video;          ///< --video FILE (sim) / --out FILE (render)
-  std::string size;           ///< --video-size WxH
-  std::string fps;            ///< --fps N
-  std::string render_config;  ///< --render-config FILE (default: config/render/default.yaml)
-  std::vector<std::pair<std::string, std::string>> sets;  ///< --set render.* / viewer.*
-};
-
-/// Consumes args[i] (and its value) if it is a picture option; throws ConfigError for a
-/// missing value.
-bool parse_picture_option(const std::vector<std::string>& args, std::size_t& i,
-                          PictureOptions& options);
 
 /// The render file (validated) with --set, --video-size and --fps applied.
 render::PictureSettings load_pictures(const PictureOptions& options);
