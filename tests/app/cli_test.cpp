@@ -247,6 +247,38 @@ TEST_F(CliTest, HelpPrintsUsage) {
   EXPECT_EQ(r.err, "");
 }
 
+// Every command's --help (and -h) is its usage on stdout, exit code 0, nothing run.
+TEST_F(CliTest, CommandHelpGoesToStdout) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"sim --help", "usage: stride sim "},
+      {"sim rigid_walk -h", "usage: stride sim "},
+      {"help sim", "usage: stride sim "},
+      {"node sim --help", "usage: stride node sim "}};
+  for (const auto& [args, usage] : cases) {
+    const CliRun r = Stride(args);
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+    EXPECT_THAT(r.out, HasSubstr(usage)) << args;
+    EXPECT_THAT(r.out, HasSubstr("--duration S")) << args;
+    EXPECT_EQ(r.err, "") << args;
+  }
+  EXPECT_FALSE(fs::exists(work / "runs")) << "--help runs nothing";
+}
+
+TEST_F(CliTest, VersionPrintsTheProjectVersion) {
+  const CliRun r = Stride("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.out, ::testing::MatchesRegex("stride [0-9]+\\.[0-9]+\\.[0-9]+\n"));
+  EXPECT_EQ(r.err, "");
+}
+
+// A usage error names the command and where its options are described.
+TEST_F(CliTest, UsageErrorPointsToTheCommandsHelp) {
+  const CliRun r = Stride("node sim rigid_walk --dry-run");
+  ExpectBadInput(r);
+  EXPECT_THAT(r.err, StartsWith("stride node sim: --dry-run: unknown option"));
+  EXPECT_THAT(r.err, HasSubstr("(see: stride node sim --help)"));
+}
+
 TEST_F(CliTest, UnknownCommandAndNoArgumentsAreBadInput) {
   const CliRun unknown = Stride("simulate rigid_walk");
   EXPECT_EQ(unknown.exit_code, 2);
