@@ -24,3 +24,16 @@ if(STRIDE_CLANG_FORMAT)
   add_test(NAME clang_format_check
            COMMAND ${STRIDE_CLANG_FORMAT} --dry-run --Werror ${STRIDE_FORMATTED_SOURCES})
 endif()
+
+# The layering rule (docs/architecture.md): includes per layer, and no library below the
+# back-ends linking MuJoCo, GL or Fast-DDS (read from a throwaway configure's target graph).
+add_test(NAME layering_check
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layers.py ${CMAKE_SOURCE_DIR}
+                 --links)
+set_tests_properties(layering_check PROPERTIES TIMEOUT 120)
+# ... and the checker sees a violation when there is one.
+add_test(NAME layering_check_catches_a_violation
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layers.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/support/layers_violation)
+set_tests_properties(layering_check_catches_a_violation PROPERTIES
+                     PASS_REGULAR_EXPRESSION "runtime may not depend on sim")

@@ -229,13 +229,19 @@ TEST(HardwareRobot, ArmedRunNeedsZeroedEncodersThenArmsAndStopsToDamping) {
   Rig rig;
   HardwareRobot hw(p, robot, {false, 1000.0}, rig.Make(p));
   Paced loop(hw);
+  EXPECT_EQ(hw.state(), HwState::kIdle);
+  hw.write(ActiveCommand());  // before start(): nothing is sent
+  EXPECT_EQ(fake.commands_received(), 0);
   hw.start(cal);
+  EXPECT_EQ(hw.state(), HwState::kStarted);
+  EXPECT_THROW(hw.start(cal), std::logic_error) << "one handshake per robot";
   EXPECT_EQ(fake.arms_received(), 0) << "arming waits for the first command";
   Observation obs;
   for (int k = 0; k < 100; ++k) {
     obs = loop.read();
     ASSERT_TRUE(obs.link_ok) << hw.fault();
     hw.write(ActiveCommand());
+    if (k == 0) EXPECT_EQ(hw.state(), HwState::kArmed);
   }
   EXPECT_EQ(fake.arms_received(), 1);
   EXPECT_TRUE(hw.was_armed());
@@ -250,6 +256,16 @@ TEST(HardwareRobot, ArmedRunNeedsZeroedEncodersThenArmsAndStopsToDamping) {
   EXPECT_EQ(fake.last_mode(), protocol::kCommandDamping);
   EXPECT_EQ(fake.status() & protocol::kStatusArmed, 0) << "disarmed at the end";
   EXPECT_EQ(fake.status() & protocol::kStatusFaultLatched, 0) << "a clean stop, no watchdog";
+  EXPECT_EQ(hw.state(), HwState::kStopped);
+  // The loop ends every run with stop(), and a command after it is not sent: stop() twice and a
+  // late write() change nothing.
+  const long sent = hw.stop_commands_sent(), received = fake.commands_received();
+  hw.stop();
+  hw.write(ActiveCommand());
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(hw.stop_commands_sent(), sent);
+  EXPECT_EQ(fake.commands_received(), received);
+  EXPECT_EQ(fake.arms_received(), 1) << "never re-armed";
 }
 
 /// An armed robot whose encoders the fake has zeroed (through the real client).

@@ -84,6 +84,10 @@ TEST(HwCli, DryRunWritesTheRunFolderAndPrintsTheLinkStatistics) {
   const auto summary = nlohmann::json::parse(ReadFile(dir / "run" / "summary.json"));
   EXPECT_EQ(summary["scenario"], "rigid_walk");
   EXPECT_FALSE(summary["fell"].get<bool>());
+  // The logs kept up: on hardware a full log ring drops records (never delays a cycle) and the
+  // summary counts them; here none was dropped.
+  EXPECT_EQ(summary["log_records_dropped"].get<long>(), 0) << summary.dump();
+  EXPECT_EQ(hwj["state"], "stopped");
   // The run folder's config.yaml holds the hw section: it reruns as it was.
   const auto again = RunStride(dir, "hw run/config.yaml --dry-run --duration 0.3 --out run2");
   EXPECT_EQ(again.exit_code, 0) << again.out << again.err;

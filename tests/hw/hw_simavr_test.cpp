@@ -106,6 +106,8 @@ TEST(HwSimavr, DryRunAgainstTheFirmwareInSimavrLosesNoFrames) {
   const double speed = std::stod(sim.substr(sim.rfind('(', x) + 1));
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const auto hwj = nlohmann::json::parse(ReadFile(dir / "run" / "hw.json"));
+  const auto summary = nlohmann::json::parse(ReadFile(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["log_records_dropped"].get<long>(), 0) << "the log writer kept up";
   const auto& link = hwj["link"];
   EXPECT_EQ(link["lost"].get<long>(), 0) << link.dump();
   EXPECT_EQ(link["corrupt"].get<long>(), 0) << link.dump();

@@ -20,8 +20,10 @@ CYCLE_COLUMNS = (
      "com_xd_mps", "stance_foot_xd_mps", "push_force_x_N"]
     + [f"y_des_{o}" for o in OUTPUTS] + [f"y_act_{o}" for o in OUTPUTS]
     + [f"q_des_{j}_rad" for j in JOINTS] + [f"q_{j}_rad" for j in JOINTS])
-# A column that may hold names instead of numbers.
+# The material under the stance foot (built from the simulation's per-foot telemetry columns, or
+# read from an older run folder's `terrain` column, which may hold names instead of numbers).
 TERRAIN_COLUMN = "terrain"
+TERRAIN_PER_FOOT = ("terrain_right", "terrain_left")  # Side order: stance 0 = right
 # WalkState::kWalking in src/core/interfaces.hpp.
 STATE_WALKING = 2
 # Column names a sweep table may use to point at a cell's run folder (stride sweep writes
@@ -102,7 +104,12 @@ def load_columns(path, names, dtype=float):
 
 
 def load_terrain(path):
-    """The terrain column as block indices, and {index: name} when the column holds names."""
+    """The material under the stance foot per cycle as block indices, and {index: name} when an
+    older `terrain` column holds names."""
+    per_foot = load_columns(path, ["stance", *TERRAIN_PER_FOOT])
+    if all(n in per_foot for n in ("stance", *TERRAIN_PER_FOOT)):
+        right, left = (per_foot[n] for n in TERRAIN_PER_FOOT)
+        return np.where(per_foot["stance"] == 0, right, left), {}
     raw = load_columns(path, [TERRAIN_COLUMN], dtype=str).get(TERRAIN_COLUMN)
     if raw is None:
         return None, {}
@@ -117,8 +124,8 @@ def load_terrain(path):
 def terrain_names_from_config(config_path):
     """{material index: name} of the run's terrain catalogue, or {}.
 
-    The CSV's `terrain` column indexes sim.terrain.materials in config.yaml's order (-1: rigid
-    floor or connector block). Needs python3-yaml; without it the legend shows indices.
+    The terrain columns index sim.terrain.materials in config.yaml's order (-1: rigid floor or
+    connector block). Needs python3-yaml; without it the legend shows indices.
     """
     try:
         import yaml  # pylint: disable=import-outside-toplevel
