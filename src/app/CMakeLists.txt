@@ -8,7 +8,7 @@ target_include_directories(stride_cli PUBLIC ${STRIDE_SRC})
 target_link_libraries(stride_cli PUBLIC CLI11::CLI11 stride_runtime PRIVATE stride_render)
 target_compile_definitions(stride_cli PRIVATE STRIDE_VERSION="${PROJECT_VERSION}")
 add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp cmd_sweep.cpp cmd_report.cpp cmd_log.cpp
-               cmd_hw.cpp cmd_view.cpp cmd_render.cpp video_command.cpp cmd_page.cpp)
+               cmd_hw.cpp cmd_view.cpp cmd_render.cpp pictures.cpp cmd_page.cpp)
 target_link_libraries(stride PRIVATE stride_cli stride_runtime stride_hw stride_sweep stride_bench
                       stride_web stride_viewer stride_render)
 # DDS nodes and tools (src/bus)

@@ -6,7 +6,7 @@
 
 #include "app/args.hpp"
 #include "app/commands.hpp"
-#include "app/video_command.hpp"
+#include "app/pictures.hpp"
 #include "config/config.hpp"
 #include "runtime/scenario.hpp"
 

@@ -4,7 +4,7 @@
 
 #include "app/args.hpp"
 #include "app/commands.hpp"
-#include "app/video_command.hpp"
+#include "app/pictures.hpp"
 #include "builtin/builtin.hpp"
 #include "config/config.hpp"
 #include "runtime/scenario.hpp"

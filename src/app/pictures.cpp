@@ -1,4 +1,4 @@
-#include "app/video_command.hpp"
+#include "app/pictures.hpp"
 
 #include <cstdio>
 #include <memory>

@@ -1,6 +1,6 @@
-// Video options shared by `stride sim --video` and `stride render`, and `stride view`'s render
-// settings: where the render file is, and the command-line overrides of it (PictureOptions,
-// parsed in app/args.cpp).
+// The pictures of a simulated run, shared by `stride sim --video`, `stride render` and
+// `stride view`: the render settings (the render file and its command-line overrides,
+// PictureOptions, parsed in app/args.cpp) and a run filmed offscreen.
 #pragma once
 
 #include <filesystem>
