@@ -13,7 +13,6 @@
 #include <array>
 #include <cstdint>
 
-#include "config/config.hpp"
 #include "control/servo/joint_servo.h"
 #include "core/interfaces.hpp"
 #include "model/mjcf.hpp"
@@ -22,49 +21,10 @@
 #include "sim/mujoco_loader.hpp"
 #include "sim/propellers.hpp"
 #include "sim/sensor_models.hpp"
+#include "sim/sim_params.hpp"
 #include "sim/terrain.hpp"
 
 namespace stride::sim {
-
-/// How the simulated operator holds the robot at the start: held in the air (x, pitch fixed),
-/// lowered until a foot touches, then let go.
-struct StartParams {
-  double hold_s = 0.5;           ///< time held still in the air
-  double clearance_m = 0.02;     ///< foot clearance (straight legs) while held
-  double lower_speed_mps = 0.1;  ///< lowering speed after hold_s
-  double release_delay_s = 0.1;  ///< x and pitch are let go this long after the first contact
-};
-
-struct SimParams {
-  model::MjcfOptions mjcf;
-  double control_period_s = 0.001;
-  bool sensor_noise = true;          ///< false: exact (but still quantized) sensors
-  bool ideal_joint_sensing = false;  ///< true: true joint angles and velocities (no encoder)
-  double encoder_velocity_cutoff_hz = 200.0;  ///< firmware velocity low-pass
-  int encoder_velocity_window_samples = 20;   ///< firmware velocity difference window
-  double bus_voltage_V = 12.0;
-  double servo_limit_margin_rad = 0.2;
-  /// The firmware's servo runs every this many physics steps (its output held in between):
-  /// `motors.servo_rate_hz`, default the physics rate.
-  int servo_period_steps = 1;
-  /// The host <-> motor-controller link takes a command and reports the joints once every this
-  /// many control periods (`motors.link_rate_hz`, the firmware's STRIDE_FW_LINK_HZ); between two
-  /// the servo extrapolates q_des with qd_des and the observation holds the last report.
-  int link_period_cycles = 1;
-  double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
-  double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
-  StartParams start;
-  TerrainParams terrain;
-  DisturbanceParams disturbances;
-};
-
-/// Reads `sim` (physics, sensors, start) given the controller's period and the world's gravity.
-SimParams parse_sim_params(const config::Section& sim, double control_period_s,
-                           double gravity_mps2);
-
-/// The seed of the terrain track's grain layout for a run seed (what the back-end uses), so a
-/// viewer can rebuild the exact track of a run.
-std::uint64_t terrain_seed(std::uint64_t run_seed);
 
 /// The simulation's telemetry (beyond Diagnostics): the terrain material under each foot (index
 /// into sim.terrain.materials, -1 the rigid floor) and the DShot throttle each propeller is sent.

@@ -1,0 +1,69 @@
+// The `sim` section of a run's configuration (config/sim/default.yaml), validated: the
+// simulation's own settings (physics numerics, sensors as reported, the link and servo rates, the
+// start sequence, the terrain track, the propeller rig and its pushes), and the seeds of its
+// random parts. The robot itself is the robot description (model/robot_description).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "config/config.hpp"
+#include "model/mjcf.hpp"
+#include "sim/propellers.hpp"
+#include "sim/terrain.hpp"
+
+namespace stride::sim {
+
+/// How the simulated operator holds the robot at the start: held in the air (x, pitch fixed),
+/// lowered until a foot touches, then let go.
+struct StartParams {
+  double hold_s = 0.5;           ///< time held still in the air
+  double clearance_m = 0.02;     ///< foot clearance (straight legs) while held
+  double lower_speed_mps = 0.1;  ///< lowering speed after hold_s
+  double release_delay_s = 0.1;  ///< x and pitch are let go this long after the first contact
+};
+
+struct SimParams {
+  model::MjcfOptions mjcf;
+  double control_period_s = 0.001;
+  bool sensor_noise = true;          ///< false: exact (but still quantized) sensors
+  bool ideal_joint_sensing = false;  ///< true: true joint angles and velocities (no encoder)
+  double encoder_velocity_cutoff_hz = 200.0;  ///< firmware velocity low-pass
+  int encoder_velocity_window_samples = 20;   ///< firmware velocity difference window
+  double bus_voltage_V = 12.0;
+  double servo_limit_margin_rad = 0.2;
+  /// The firmware's servo runs every this many physics steps (its output held in between):
+  /// `motors.servo_rate_hz`, default the physics rate.
+  int servo_period_steps = 1;
+  /// The host <-> motor-controller link takes a command and reports the joints once every this
+  /// many control periods (`motors.link_rate_hz`, the firmware's STRIDE_FW_LINK_HZ); between two
+  /// the servo extrapolates q_des with qd_des and the observation holds the last report.
+  int link_period_cycles = 1;
+  double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
+  double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
+  StartParams start;
+  TerrainParams terrain;
+  DisturbanceParams disturbances;
+};
+
+/// Reads `sim` (physics, sensors, start, terrain, disturbances) given the controller's period and
+/// the world's gravity.
+SimParams parse_sim_params(const config::Section& sim, double control_period_s,
+                           double gravity_mps2);
+
+/// The simulation's random parts, each its own reproducible stream of one run seed (so that,
+/// e.g., a terrain change leaves the sensor noise as it was).
+enum class SeedStream : std::uint64_t {
+  kPelvisImu = 1,
+  kBoomSpeed = 2,
+  kDisturbanceRig = 3,
+  kTerrain = 4,
+};
+/// The seed of one stream for a run seed (splitmix64 finaliser).
+std::uint64_t stream_seed(std::uint64_t run_seed, SeedStream stream);
+
+/// The seed of the terrain track's grain layout for a run seed (what the back-end uses), so a
+/// viewer can rebuild the exact track of a run.
+std::uint64_t terrain_seed(std::uint64_t run_seed);
+
+}  // namespace stride::sim
