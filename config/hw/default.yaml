@@ -69,8 +69,8 @@ safety:
 calibration:
   file: hw_calibration.yaml        # written by stride hw calibrate, read by stride hw
   pose_rad: [0.0, 0.0, 0.0, 0.0]   # the known pose of stride hw calibrate: legs straight, hanging
-# The disturbance rig's Arduino Uno (firmware/disturbance, `stride node propellers`). The thrust
-# curve sent to it is the sim's (config/sim propellers.thrust_curve): one curve for sim and rig.
+# The link to the disturbance rig's Arduino Uno (firmware/disturbance, `stride node propellers`).
+# The rig itself (thrust curve, directions) is config/rig/default.yaml: one rig for sim and hw.
 propellers:
   device: /dev/ttyUSB0       # the Uno's USB serial
   baud: 250000               # the firmware's rate (firmware/disturbance/main.cpp: why 250 kbaud)

@@ -9,6 +9,8 @@ robot:
   include: ../robot/stride.yaml
 world:
   include: ../world/default.yaml
+rig:
+  include: ../rig/default.yaml
 controller:
   include: ../controller/raibert_walk.yaml
 sim:

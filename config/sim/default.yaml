@@ -45,13 +45,7 @@ terrain:
   materials:
     include: ../terrain/materials.yaml
 
-# Disturbance rig: two propellers on the boom (docs/disturbances.md).
-propellers:
-  thrust_curve:                   # DShot throttle -> thrust; upstream's linear map to 1271.51 gf
-    throttle: [48, 2047]
-    thrust_gf: [0.0, 1271.51]
-  horizontal: {direction: 1, time_constant_s: 0.05}
-  vertical: {direction: 1, time_constant_s: 0.05}
-# Scheduled pushes: {propeller: horizontal|vertical, type: step|ramp|pulse|random, start_s,
+# Scheduled pushes on the disturbance rig's propellers (the rig itself: config/rig/default.yaml,
+# docs/disturbances.md): {propeller: horizontal|vertical, type: step|ramp|pulse|random, start_s,
 # magnitude_N, + end_s (ramp, random), duration_s (pulse), period_s (random)}.
 disturbances: []

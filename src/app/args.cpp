@@ -98,7 +98,7 @@ CommandSpec node_kind_command(const std::string& kind) {
     c.options = {cli::text("--hw", "FILE", "the rig's link (default: config/hw/default.yaml)"),
                  cli::text("--out", "DIR", "log both topics to DIR/log.mcap"),
                  cli::text("--bus", "FILE", "bus settings (default: config/bus/default.yaml)"),
-                 cli::key_value("--set", "hw.propellers.*, sim.* (thrust curve) or bus.* key")};
+                 cli::key_value("--set", "hw.propellers.*, rig.* (thrust curve) or bus.* key")};
     return c;
   }
   c.positionals = {{"scenario", "scenario file (.yaml) or name under config/scenarios/"}};

@@ -1,9 +1,10 @@
 // stride node propellers: the disturbance rig on the bus. Force requests (geometry_msgs/
 // WrenchStamped on /stride/propeller_command: force.x along the track, force.z vertical, N) become
-// PropellerCommand thrusts through the sim's propeller directions; the firmware's telemetry (thrust
-// after its ramp) is published as the applied force on /stride/push_force, as the sim publishes
-// its propellers' force. No request for propellers.request_timeout_s -> zero thrust; link loss,
-// Ctrl-C or any error -> zero thrust and Disarm (the firmware's own failsafe is the backstop).
+// PropellerCommand thrusts through the rig description's propeller directions; the firmware's
+// telemetry (thrust after its ramp) is published as the applied force on /stride/push_force, as
+// the sim publishes its propellers' force. No request for propellers.request_timeout_s -> zero
+// thrust; link loss, Ctrl-C or any error -> zero thrust and Disarm (the firmware's own failsafe is
+// the backstop).
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -17,8 +18,8 @@
 #include "bus/topics.hpp"
 #include "hw/propeller_client.hpp"
 #include "log/mcap_log.hpp"
+#include "model/rig_description.hpp"
 #include "msg/ros_messages.hpp"
-#include "sim/propellers.hpp"
 
 namespace stride::app {
 namespace fs = std::filesystem;
@@ -37,27 +38,26 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
   if (a.real_time || !a.log) {
     throw config::ConfigError("--no-log and --real-time do not apply to the propeller node");
   }
-  // The rig's link from the hw file; the thrust curve and directions from the sim config (one
-  // curve for the simulated and the real rig).
+  // The rig's link from the hw file; the rig itself (thrust curve, directions) from the rig
+  // description every simulated run uses (config/rig/default.yaml): one rig for sim and hardware.
   const fs::path hw_path = hw_file.empty() ? default_hw_file() : fs::path(hw_file);
   if (!fs::exists(hw_path)) throw config::ConfigError(hw_path.string() + ": no such file");
-  const fs::path sim_path =
-      fs::path(default_hw_file()).parent_path().parent_path() / "sim" / "default.yaml";
-  config::Config hw_cfg = config::Config::from_string(
-      "hw:\n  include: " + fs::absolute(hw_path).string() + "\n", "stride node propellers", ".");
-  config::Config sim_cfg = config::Config::from_string(
-      "sim:\n  include: " + fs::absolute(sim_path).string() + "\n", "stride node propellers", ".");
-  for (const auto& o : a.sets)
-    (o.key.starts_with("sim.") ? sim_cfg : hw_cfg).set(o.key, o.value, o.source);
-  const hw::HwParams hwp = hw::parse_hw_params(hw_cfg.section("hw"));
-  hw_cfg.check_all_used();
+  const fs::path rig_path = config::find_config_file("rig/default.yaml");
+  config::Config cfg = config::Config::from_string(
+      "hw:\n  include: " + fs::absolute(hw_path).string() +
+          "\nrig:\n  include: " + fs::absolute(rig_path).string() + "\n",
+      "stride node propellers", ".");
+  for (const auto& o : a.sets) cfg.set(o.key, o.value, o.source);
+  const hw::HwParams hwp = hw::parse_hw_params(cfg.section("hw"));
+  const model::RigDescription rig = model::parse_rig_description(cfg.section("rig"));
+  cfg.check_all_used();
   if (!hwp.propellers.present) {
     throw config::ConfigError(hw_path.string() + ": no `propellers:` section (the rig's link)");
   }
   const hw::PropellerLinkParams& link = hwp.propellers;
-  const sim::DisturbanceParams dist = sim::parse_disturbance_params(sim_cfg.section("sim"));
-  const protocol::PropellerConfigMsg pcfg = hw::propeller_config(dist.curve, link);
-  const double dir_h = dist.propellers[0].direction, dir_v = dist.propellers[1].direction;
+  const protocol::PropellerConfigMsg pcfg = hw::propeller_config(rig, link);
+  const double dir_h = rig.propeller(model::PropellerAxis::kHorizontal).direction;
+  const double dir_v = rig.propeller(model::PropellerAxis::kVertical).direction;
   const bus::BusConfig bc = node_bus_config(a);
 
   bus::Participant participant(bc, "stride_propellers");

@@ -1,5 +1,7 @@
 // The `hw` section of a run's configuration (config/hw/default.yaml), validated, plus what is
-// derived from it and the robot description: the firmware's Config message, the calibration file.
+// derived from it and the descriptions of what it drives: the motor firmware's Config message
+// (robot description), the propeller firmware's PropellerConfig (rig description), the
+// calibration file.
 #pragma once
 
 #include <array>
@@ -13,12 +15,14 @@
 #include "hw/icm20948.hpp"
 #include "hw/realtime.hpp"
 #include "hw/serial_port.hpp"
+#include "model/rig_description.hpp"
 #include "model/robot_description.hpp"
 #include "protocol/messages.h"
 
 namespace stride::hw {
 
-/// The disturbance rig's Arduino Uno (firmware/disturbance; `hw.propellers`, optional).
+/// The link to the disturbance rig's Arduino Uno (firmware/disturbance; `hw.propellers`,
+/// optional). What the rig is (thrust curve, directions) is the rig description's.
 struct PropellerLinkParams {
   bool present = false;  ///< hw.propellers exists
   SerialOptions serial{"/dev/ttyUSB0", 250000, true};
@@ -79,6 +83,13 @@ HwParams parse_hw_params(const config::Section& hw);
 /// The Config message for the firmware: watchdog and estimator from hw, counts/rev, motor
 /// constants and joint limits from the robot description.
 protocol::ConfigMsg firmware_config(const HwParams& hw, const model::RobotDescription& robot);
+
+/// The PropellerConfig message for the propeller firmware: the rig's thrust curve (in N; the
+/// description's throttles are whole DShot values) and the link's ramp and failsafe. Throws
+/// DeviceError naming rig.thrust_curve when the curve does not fit the message or the firmware's
+/// range checks (2..8 points, 48..2047 increasing, thrust non-decreasing).
+protocol::PropellerConfigMsg propeller_config(const model::RigDescription& rig,
+                                              const PropellerLinkParams& link);
 
 /// What `stride hw calibrate` measured.
 struct Calibration {

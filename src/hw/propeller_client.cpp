@@ -8,32 +8,6 @@
 
 namespace stride::hw {
 
-protocol::PropellerConfigMsg propeller_config(const sim::ThrustCurve& curve,
-                                              const PropellerLinkParams& link) {
-  protocol::PropellerConfigMsg m{};
-  const std::size_t n = curve.throttle.size();
-  if (n < 2 || n > protocol::kThrustCurveMaxPoints || curve.thrust_N.size() != n) {
-    throw DeviceError("sim.propellers.thrust_curve: " + std::to_string(n) +
-                      " points; the propeller firmware takes 2 .. " +
-                      std::to_string(protocol::kThrustCurveMaxPoints));
-  }
-  m.points = static_cast<std::uint8_t>(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double u = std::round(curve.throttle[i]);
-    if (!(u >= sim::kDshotMin && u <= sim::kDshotMax) || (i > 0 && u <= m.throttle[i - 1]) ||
-        !(curve.thrust_N[i] >= 0.0)) {
-      throw DeviceError("sim.propellers.thrust_curve: point " + std::to_string(i) +
-                        " is outside the firmware's range (throttle 48..2047 increasing, "
-                        "thrust >= 0)");
-    }
-    m.throttle[i] = static_cast<std::uint16_t>(u);
-    m.thrust_N[i] = static_cast<float>(curve.thrust_N[i]);
-  }
-  m.ramp_N_per_s = static_cast<float>(link.ramp_N_per_s);
-  m.failsafe_ms = static_cast<std::uint16_t>(link.failsafe_ms);
-  return m;
-}
-
 std::string PropellerStats::summary() const {
   char buf[256];
   std::snprintf(buf, sizeof buf,

@@ -1,8 +1,9 @@
 // Host driver of the disturbance rig's firmware (firmware/disturbance on the Arduino Uno): the
 // same framing as the motor controller's link (src/protocol) on its own serial port, at the
-// firmware's baud. PropellerConfig carries the thrust curve of the sim config (one curve for the
-// simulated and the real rig), Arm/Disarm, PropellerCommand thrust per propeller in N, and
-// PropellerTelemetry (DShot throttle sent, thrust after the ramp, status) with link statistics.
+// firmware's baud. PropellerConfig carries the rig description's thrust curve (hw/hw_params: one
+// curve for the simulated and the real rig), Arm/Disarm, PropellerCommand thrust per propeller in
+// N, and PropellerTelemetry (DShot throttle sent, thrust after the ramp, status) with link
+// statistics.
 #pragma once
 
 #include <array>
@@ -12,15 +13,8 @@
 #include "hw/hw_params.hpp"
 #include "hw/serial_port.hpp"
 #include "protocol/protocol.h"
-#include "sim/propellers.hpp"
 
 namespace stride::hw {
-
-/// PropellerConfig from the sim's thrust curve (throttle rounded to DShot integers) and the
-/// rig's ramp and failsafe. Throws DeviceError when the curve does not fit the message or the
-/// firmware's range checks (2..8 points, 48..2047 increasing, thrust non-decreasing).
-protocol::PropellerConfigMsg propeller_config(const sim::ThrustCurve& curve,
-                                              const PropellerLinkParams& link);
 
 struct PropellerStats {
   long telemetry_ok = 0;

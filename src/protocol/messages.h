@@ -154,7 +154,7 @@ struct ConfigMsg {
   JointLimitsMsg joint[kNumJoints];
 };
 
-/// Propellers of the disturbance rig (0 = horizontal, 1 = vertical, as config/sim propellers).
+/// Propellers of the disturbance rig (0 = horizontal, 1 = vertical, as config/rig/default.yaml).
 const uint8_t kNumPropellers = 2;
 /// Points of the propeller thrust curve (DShot throttle -> thrust, piecewise linear).
 const uint8_t kThrustCurveMaxPoints = 8;
@@ -164,7 +164,7 @@ struct PropellerCommandMsg {
   int16_t thrust_mN[kNumPropellers];  ///< 1e-3 N, >= 0 used (negative = 0: the ESCs do not reverse)
 };
 
-/// kMsgPropellerConfig: the thrust curve (config/sim propellers.thrust_curve, in N) and limits.
+/// kMsgPropellerConfig: the thrust curve (config/rig/default.yaml thrust_curve, in N) and limits.
 struct PropellerConfigMsg {
   uint8_t points;                            ///< used curve points, 2 .. kThrustCurveMaxPoints
   uint16_t throttle[kThrustCurveMaxPoints];  ///< DShot throttle, 48 .. 2047, increasing

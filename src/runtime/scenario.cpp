@@ -16,8 +16,10 @@ namespace stride::runtime {
 Scenario scenario_from_config(config::Config config) {
   Scenario s;
   s.config = std::move(config);
-  // A scenario that names no world walks in the shipped one (config/world/default.yaml).
+  // A scenario that names no world or rig walks in the shipped ones (config/world/default.yaml,
+  // config/rig/default.yaml: the rig the propeller node drives).
   s.config.add_default_section("world", config::find_config_file("world/default.yaml"));
+  s.config.add_default_section("rig", config::find_config_file("rig/default.yaml"));
   const auto run = s.config.section("scenario");
   s.name = run.string("name");
   s.description = run.has("description") ? run.string("description") : "";

@@ -55,8 +55,8 @@ TerrainParams with_rigid_floor(TerrainParams t, const model::RobotDescription& r
 
 }  // namespace
 
-MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const SimParams& params,
-                             std::uint64_t seed)
+MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const model::RigDescription& rig,
+                             const SimParams& params, std::uint64_t seed)
     : robot_(robot),
       params_(params),
       planar_(model::make_planar_model(robot, params.mjcf.gravity_mps2)),
@@ -75,7 +75,7 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const SimPara
       boom_speed_(boom_noise(robot, params.sensor_noise),
                   stream_seed(seed, SeedStream::kBoomSpeed)),
       switches_{ContactSwitchModel(switch_params(robot)), ContactSwitchModel(switch_params(robot))},
-      rig_(params.disturbances, stream_seed(seed, SeedStream::kDisturbanceRig)) {
+      rig_(rig, params.disturbances, stream_seed(seed, SeedStream::kDisturbanceRig)) {
   track_.bind(model_.get());
   substeps_ = static_cast<int>(std::lround(params_.control_period_s / model_->opt.timestep));
   for (int s = 0; s < 2; ++s) {
@@ -195,8 +195,8 @@ void MujocoBackend::physics_step() {
   // Propellers on the boom: their thrust reaches the pelvis at the pitch axis (no pitch torque).
   rig_.step(t, m->opt.timestep);
   for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = 0.0;
-  d->qfrc_applied[kDofX] = pelvis_force_[0] + rig_.state(PropellerAxis::kHorizontal).force_N;
-  d->qfrc_applied[kDofZ] = pelvis_force_[1] + rig_.state(PropellerAxis::kVertical).force_N;
+  d->qfrc_applied[kDofX] = pelvis_force_[0] + rig_.state(model::PropellerAxis::kHorizontal).force_N;
+  d->qfrc_applied[kDofZ] = pelvis_force_[1] + rig_.state(model::PropellerAxis::kVertical).force_N;
   mj_step(m, d);
   // Contact switches see every physics step.
   foot_forces(diag_.foot_force_N);
@@ -230,8 +230,8 @@ void MujocoBackend::update_truth() {
         (planar_data_.foot_jacobian[s].row(0) * qd)(0) - planar_.foot_radius_m * shin_rate;
     telemetry_[kTelTerrainRight + s] = material_at(params_.terrain, diag_.foot_x_m[s]);
   }
-  for (int a = 0; a < 2; ++a) {
-    const PropellerState& ps = rig_.state(static_cast<PropellerAxis>(a));
+  for (int a = 0; a < model::kNumPropellers; ++a) {
+    const PropellerState& ps = rig_.state(static_cast<model::PropellerAxis>(a));
     diag_.push_request_N[a] = ps.request_N;
     diag_.push_force_N[a] = ps.force_N;
     telemetry_[kTelThrottleX + a] = ps.throttle;

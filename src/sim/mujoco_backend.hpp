@@ -17,6 +17,7 @@
 #include "core/interfaces.hpp"
 #include "model/mjcf.hpp"
 #include "model/planar_model.hpp"
+#include "model/rig_description.hpp"
 #include "model/robot_description.hpp"
 #include "sim/mujoco_loader.hpp"
 #include "sim/propellers.hpp"
@@ -40,8 +41,10 @@ inline constexpr std::array<std::string_view, kNumSimTelemetry> kSimTelemetryNam
 
 class MujocoBackend final : public Backend {
  public:
-  /// Builds the model from the description; throws std::runtime_error on a bad model.
-  MujocoBackend(const model::RobotDescription& robot, const SimParams& params, std::uint64_t seed);
+  /// Builds the model from the robot's description, the propellers from the rig's; throws
+  /// std::runtime_error on a bad model.
+  MujocoBackend(const model::RobotDescription& robot, const model::RigDescription& rig,
+                const SimParams& params, std::uint64_t seed);
 
   Observation read() override;
   void write(const JointCommand& command) override;

@@ -3,41 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
+#include <utility>
 
 namespace stride::sim {
-namespace {
-
-constexpr double kGramForceN = 9.80665e-3;
-
-double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
-  if (x <= xs.front()) return ys.front();
-  if (x >= xs.back()) return ys.back();
-  const auto it = std::upper_bound(xs.begin(), xs.end(), x);
-  const std::size_t i = static_cast<std::size_t>(it - xs.begin()) - 1;
-  const double f = (x - xs[i]) / (xs[i + 1] - xs[i]);
-  return ys[i] + f * (ys[i + 1] - ys[i]);
-}
-
-}  // namespace
-
-double ThrustCurve::thrust(double throttle_value) const {
-  if (throttle_value < kDshotMin) return 0.0;
-  return interpolate(throttle, thrust_N, throttle_value);
-}
-
-double ThrustCurve::throttle_for(double thrust_value) const {
-  if (thrust_value <= thrust_N.front()) return throttle.front();
-  if (thrust_value >= thrust_N.back()) return throttle.back();
-  // thrust_N is non-decreasing: invert on the first segment that reaches the value.
-  for (std::size_t i = 0; i + 1 < thrust_N.size(); ++i) {
-    if (thrust_value <= thrust_N[i + 1] && thrust_N[i + 1] > thrust_N[i]) {
-      const double f = (thrust_value - thrust_N[i]) / (thrust_N[i + 1] - thrust_N[i]);
-      return throttle[i] + f * (throttle[i + 1] - throttle[i]);
-    }
-  }
-  return throttle.back();
-}
 
 double DisturbanceSchedule::request_N(double t, const std::vector<double>& levels) const {
   if (t < start_s) return 0.0;
@@ -58,29 +26,13 @@ double DisturbanceSchedule::request_N(double t, const std::vector<double>& level
   return 0.0;
 }
 
-DisturbanceParams parse_disturbance_params(const config::Section& sim) {
-  DisturbanceParams p;
-  const auto pr = sim.child("propellers");
-  const auto curve = pr.child("thrust_curve");
-  const auto throttle = curve.numbers("throttle", 2, kDshotMin, kDshotMax);
-  const auto thrust_gf = curve.numbers("thrust_gf", 2, 0.0, 20000.0);
-  if (throttle[1] <= throttle[0]) curve.fail("throttle", "must increase");
-  if (thrust_gf[1] < thrust_gf[0]) curve.fail("thrust_gf", "must not decrease");
-  p.curve.throttle = throttle;
-  for (double g : thrust_gf) p.curve.thrust_N.push_back(g * kGramForceN);
-  const char* names[2] = {"horizontal", "vertical"};
-  for (int a = 0; a < 2; ++a) {
-    const auto s = pr.child(names[a]);
-    const double dir = s.number("direction", -1.0, 1.0);
-    if (dir != 1.0 && dir != -1.0) s.fail("direction", "must be 1 or -1");
-    p.propellers[a].direction = dir;
-    p.propellers[a].time_constant_s = s.number("time_constant_s", 0.0, 2.0);
-  }
+std::vector<DisturbanceSchedule> parse_disturbance_schedules(const config::Section& sim) {
+  std::vector<DisturbanceSchedule> schedules;
   for (const auto& d : sim.list("disturbances")) {
     DisturbanceSchedule sc;
     sc.axis = d.choice("propeller", {"horizontal", "vertical"}) == "horizontal"
-                  ? PropellerAxis::kHorizontal
-                  : PropellerAxis::kVertical;
+                  ? model::PropellerAxis::kHorizontal
+                  : model::PropellerAxis::kVertical;
     const std::string type = d.choice("type", {"step", "ramp", "pulse", "random"});
     sc.start_s = d.number("start_s", 0.0, 36000.0);
     sc.magnitude_N = d.number("magnitude_N", -50.0, 50.0);
@@ -97,15 +49,16 @@ DisturbanceParams parse_disturbance_params(const config::Section& sim) {
       sc.end_s = d.number("end_s", sc.start_s, 36000.0);
       sc.period_s = d.number("period_s", 0.01, 60.0);
     }
-    p.schedules.push_back(sc);
+    schedules.push_back(sc);
   }
-  return p;
+  return schedules;
 }
 
-DisturbanceRig::DisturbanceRig(const DisturbanceParams& params, std::uint64_t seed)
-    : params_(params) {
+DisturbanceRig::DisturbanceRig(const model::RigDescription& rig,
+                               std::vector<DisturbanceSchedule> schedules, std::uint64_t seed)
+    : rig_(rig), schedules_(std::move(schedules)) {
   std::mt19937_64 rng(seed);
-  for (const auto& s : params_.schedules) {
+  for (const auto& s : schedules_) {
     std::vector<double> levels;
     if (s.type == DisturbanceSchedule::Type::kRandom) {
       const auto n = static_cast<std::size_t>(std::ceil((s.end_s - s.start_s) / s.period_s));
@@ -121,31 +74,32 @@ DisturbanceRig::DisturbanceRig(const DisturbanceParams& params, std::uint64_t se
 
 double DisturbanceRig::first_start_s() const {
   double t = std::numeric_limits<double>::quiet_NaN();
-  for (const auto& s : params_.schedules) t = std::isnan(t) ? s.start_s : std::min(t, s.start_s);
+  for (const auto& s : schedules_) t = std::isnan(t) ? s.start_s : std::min(t, s.start_s);
   return t;
 }
 
 void DisturbanceRig::step(double t_s, double dt_s) {
-  for (int a = 0; a < 2; ++a) {
+  const model::ThrustCurve& curve = rig_.thrust_curve;
+  for (int a = 0; a < model::kNumPropellers; ++a) {
     double request = 0.0;
-    for (std::size_t i = 0; i < params_.schedules.size(); ++i) {
-      if (static_cast<int>(params_.schedules[i].axis) == a) {
-        request += params_.schedules[i].request_N(t_s, random_levels_[i]);
+    for (std::size_t i = 0; i < schedules_.size(); ++i) {
+      if (static_cast<int>(schedules_[i].axis) == a) {
+        request += schedules_[i].request_N(t_s, random_levels_[i]);
       }
     }
     PropellerState& st = state_[a];
-    const PropellerParams& pp = params_.propellers[a];
+    const model::PropellerDescription& pp = rig_.propellers[a];
     st.request_N = request;
     // A propeller pushes one way only: requests against its mounting give no thrust.
     const double along = request * pp.direction;
     if (along <= 0.0) {
       st.throttle = 0;
     } else {
-      st.throttle =
-          static_cast<int>(std::clamp(std::lround(params_.curve.throttle_for(along)),
-                                      static_cast<long>(kDshotMin), static_cast<long>(kDshotMax)));
+      st.throttle = static_cast<int>(std::clamp(std::lround(curve.throttle_for(along)),
+                                                static_cast<long>(model::kDshotThrottleMin),
+                                                static_cast<long>(model::kDshotThrottleMax)));
     }
-    const double target = st.throttle == 0 ? 0.0 : params_.curve.thrust(st.throttle);
+    const double target = st.throttle == 0 ? 0.0 : curve.thrust(st.throttle);
     const double alpha =
         pp.time_constant_s > 0.0 ? 1.0 - std::exp(-dt_s / pp.time_constant_s) : 1.0;
     st.thrust_N += alpha * (target - st.thrust_N);

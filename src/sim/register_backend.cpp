@@ -1,5 +1,7 @@
 #include "sim/register_backend.hpp"
 
+#include "model/rig_description.hpp"
+
 namespace stride::sim {
 namespace {
 
@@ -7,10 +9,15 @@ SimParams params_of(const registry::BackendContext& c) {
   return parse_sim_params(c.config.section("sim"), c.control_period_s, c.gravity_mps2);
 }
 
+// The propellers the simulation pushes with are the real rig's (the top-level `rig`).
+model::RigDescription rig_of(const registry::BackendContext& c) {
+  return model::parse_rig_description(c.config.section("rig"));
+}
+
 }  // namespace
 
 std::unique_ptr<MujocoBackend> make_mujoco_backend(const registry::BackendContext& c) {
-  return std::make_unique<MujocoBackend>(c.robot, params_of(c), c.seed);
+  return std::make_unique<MujocoBackend>(c.robot, rig_of(c), params_of(c), c.seed);
 }
 
 void register_backend(registry::Registry& registry) {
@@ -19,7 +26,10 @@ void register_backend(registry::Registry& registry) {
       [](const registry::BackendContext& c) -> std::unique_ptr<Backend> {
         return make_mujoco_backend(c);
       },
-      [](const registry::BackendContext& c) { params_of(c); });
+      [](const registry::BackendContext& c) {
+        params_of(c);
+        rig_of(c);
+      });
 }
 
 }  // namespace stride::sim

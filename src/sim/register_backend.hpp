@@ -8,7 +8,8 @@
 
 namespace stride::sim {
 
-/// The MuJoCo back-end of a resolved tree (its `sim` section, the world's gravity, the seed).
+/// The MuJoCo back-end of a resolved tree (its `sim` and `rig` sections, the world's gravity, the
+/// seed).
 std::unique_ptr<MujocoBackend> make_mujoco_backend(const registry::BackendContext& context);
 
 /// Adds "sim".

@@ -73,7 +73,13 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s, do
   p.start.lower_speed_mps = st.number("lower_speed_mps", 0.001, 2.0);
   p.start.release_delay_s = st.number("release_delay_s", 0.0, 5.0);
   p.terrain = parse_terrain_params(s);
-  p.disturbances = parse_disturbance_params(s);
+  // The rig itself (thrust curve, directions, lags) is the top-level `rig` the hardware shares;
+  // a tree written before it moved says where it went rather than "unknown key".
+  if (s.has("propellers")) {
+    s.fail("propellers", "moved to the top-level `rig` section (config/rig/default.yaml)");
+  }
+  p.disturbances = parse_disturbance_schedules(s);
   return p;
 }
+
 }  // namespace stride::sim

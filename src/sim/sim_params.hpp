@@ -1,7 +1,8 @@
 // The `sim` section of a run's configuration (config/sim/default.yaml), validated: the
 // simulation's own settings (physics numerics, sensors as reported, the link and servo rates, the
-// start sequence, the terrain track, the propeller rig and its pushes), and the seeds of its
-// random parts. The robot itself is the robot description (model/robot_description).
+// start sequence, the terrain track, the scheduled pushes), and the seeds of its random parts.
+// What is simulated comes from the descriptions the hardware shares: the robot
+// (model/robot_description) and the disturbance rig (model/rig_description).
 #pragma once
 
 #include <cstdint>
@@ -43,7 +44,8 @@ struct SimParams {
   double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
   StartParams start;
   TerrainParams terrain;
-  DisturbanceParams disturbances;
+  /// `disturbances`: the pushes this run schedules on the rig's propellers.
+  std::vector<DisturbanceSchedule> disturbances;
 };
 
 /// Reads `sim` (physics, sensors, start, terrain, disturbances) given the controller's period and

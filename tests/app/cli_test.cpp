@@ -154,7 +154,8 @@ TEST_F(CliTest, MisspelledKeyInYamlFileNamesFileAndKey) {
 
 TEST_F(CliTest, OutOfRangeValueInYamlFileNamesFile) {
   std::string text = ReadFile(kRigidWalk);
-  for (const char* inc : {"../robot/", "../world/", "../controller/", "../sim/", "../log/"}) {
+  for (const char* inc :
+       {"../robot/", "../world/", "../rig/", "../controller/", "../sim/", "../log/"}) {
     const auto at = text.find(inc);
     ASSERT_NE(at, std::string::npos) << inc;
     text.replace(at, 3, (kConfigDir / "").string());

@@ -5,7 +5,8 @@ target_link_libraries(stride_hw_fakes PUBLIC stride_protocol stride_servo util)
 target_include_directories(stride_hw_fakes PUBLIC ${CMAKE_SOURCE_DIR}/firmware
                            ${CMAKE_CURRENT_SOURCE_DIR})
 
-stride_add_test(hw_serial_test SOURCES serial_link_test.cpp LIBS stride_hw stride_hw_fakes util)
+stride_add_test(hw_serial_test SOURCES serial_link_test.cpp propeller_config_test.cpp
+  LIBS stride_hw stride_hw_fakes util)
 stride_add_test(hw_sensors_test SOURCES sensors_test.cpp realtime_test.cpp
   LIBS stride_hw stride_hw_fakes)
 stride_add_test(hw_robot_test SOURCES hardware_robot_test.cpp LIBS stride_hw stride_hw_fakes stride_runtime)

@@ -1,8 +1,8 @@
 // `stride node propellers` against the real propeller firmware ELF in simavr (stride_simavr_host,
 // UART0 on a pty at 250 kbaud, real time): a force requested on /stride/propeller_command arrives
-// as the DShot throttle the sim's thrust curve gives (firmware telemetry) and comes back as the
-// applied force on /stride/push_force; Ctrl-C leaves the firmware disarmed at throttle 0. Runs
-// inside tests/bus/isolated.sh (own network namespace, private /dev/shm).
+// as the DShot throttle the rig description's thrust curve gives (firmware telemetry) and comes
+// back as the applied force on /stride/push_force; Ctrl-C leaves the firmware disarmed at throttle
+// 0. Runs inside tests/bus/isolated.sh (own network namespace, private /dev/shm).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -62,7 +62,7 @@ bool WaitFor(const fs::path& file, const std::string& text, double timeout_s) {
   return false;
 }
 
-// Upstream's linear curve of config/sim/default.yaml, written out independently of both the
+// Upstream's linear curve of config/rig/default.yaml, written out independently of both the
 // firmware's and the sim's interpolation: throttle 48..2047 -> 0..1271.51 gf, rounded up.
 int ExpectedThrottle(double thrust_N) {
   const double max_N = 1271.51e-3 * 9.80665;
@@ -317,6 +317,10 @@ TEST(HwPropellerNode, BadConfigurationIsNamed) {
   expect_named("typo", "hw.propellers.bad=1", "hw.propellers.bad");
   expect_named("slow", "hw.propellers.command_period_s=0.04", "hw.propellers.command_period_s");
   expect_named("none", "hw.propellers.device=/dev/ttyNONE97", "/dev/ttyNONE97");
+  // The rig description (config/rig/default.yaml) is checked as a simulated run checks it.
+  expect_named("direction", "rig.horizontal.direction=0.5", "rig.horizontal.direction");
+  expect_named("curve", "rig.thrust_curve.1.throttle=48", "rig.thrust_curve.1.throttle");
+  expect_named("moved", "sim.propellers.thrust_curve.throttle=[48, 2047]", "sim.propellers");
 }
 
 }  // namespace

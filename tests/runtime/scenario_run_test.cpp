@@ -319,6 +319,22 @@ TEST(ScenarioLoadTest, BadOverrideIsRejectedWithKey) {
   }
 }
 
+// The rig is a default section like the world: a scenario that names neither walks in the
+// shipped ones, with the rig the propeller node drives (config/rig/default.yaml).
+TEST(ScenarioLoadTest, ScenarioWithoutRigGetsTheShippedOne) {
+  const fs::path dir(STRIDE_CONFIG_DIR);
+  const auto include = [&](const char* key, const fs::path& file) {
+    return std::string(key) + ": {include: " + (dir / file).string() + "}\n";
+  };
+  const Scenario s = scenario_from_config(config::Config::from_string(
+      "scenario: {name: no_rig, duration_s: 1, seed: 1}\n" + include("robot", "robot/stride.yaml") +
+          include("controller", "controller/hlip_walk.yaml") + include("sim", "sim/default.yaml"),
+      "no_rig.yaml"));
+  EXPECT_THAT(s.config.source_of("rig.thrust_curve.1.thrust_gf"),
+              ::testing::HasSubstr("rig/default.yaml"));
+  EXPECT_NO_THROW(builtin::validate(builtin::make_registry(), s));
+}
+
 sim::SimParams SimOf(const Scenario& s) {
   return sim::parse_sim_params(s.config.section("sim"), 1.0 / s.control_rate_hz, s.gravity_mps2);
 }

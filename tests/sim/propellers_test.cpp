@@ -1,6 +1,6 @@
-// The disturbance rig (sim/propellers): thrust curve, DShot throttle of a force request, the
-// motors' first-order spin-up lag, the schedule shapes and the parsing of sim.propellers /
-// sim.disturbances.
+// The simulated disturbance rig (sim/propellers) on the shipped rig description: DShot throttle of
+// a force request, the motors' first-order spin-up lag, the schedule shapes and the parsing of
+// sim.disturbances. The thrust curve itself and the parsing of `rig`: tests/model.
 #include "sim/propellers.hpp"
 
 #include <gmock/gmock.h>
@@ -15,10 +15,13 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "model/rig_description.hpp"
+#include "sim/sim_params.hpp"
 
 namespace stride::sim {
 namespace {
 
+using model::PropellerAxis;
 using ::testing::HasSubstr;
 
 constexpr double kGramForceN = 9.80665e-3;
@@ -26,23 +29,28 @@ constexpr double kDt = 0.0005;  // config/sim/default.yaml physics.timestep_s
 
 const std::filesystem::path kSimDefault =
     std::filesystem::path(STRIDE_CONFIG_DIR) / "sim" / "default.yaml";
+const std::filesystem::path kRigDefault =
+    std::filesystem::path(STRIDE_CONFIG_DIR) / "rig" / "default.yaml";
 
-/// config/sim/default.yaml (the sim tree at the root) with `disturbances` replaced.
-DisturbanceParams DefaultWith(const std::string& disturbances) {
-  config::Config c = config::Config::load_file(kSimDefault);
-  c.set("disturbances", disturbances);
-  return parse_disturbance_params(c.section(""));
+/// What a DisturbanceRig is built from.
+struct RigSetup {
+  model::RigDescription rig;
+  std::vector<DisturbanceSchedule> schedules;
+};
+
+/// config/rig/default.yaml, and the schedules of config/sim/default.yaml (the sim tree at the
+/// root) with `disturbances` replaced.
+RigSetup DefaultWith(const std::string& disturbances) {
+  const config::Config rig = config::Config::load_file(kRigDefault);
+  config::Config sim = config::Config::load_file(kSimDefault);
+  sim.set("disturbances", disturbances);
+  return {model::parse_rig_description(rig.section("")),
+          parse_disturbance_schedules(sim.section(""))};
 }
 
-/// A small `sim:` tree: the default rig and one schedule given as a YAML flow map body.
-std::string SimYaml(const std::string& schedule, const std::string& horizontal_direction = "1") {
+/// A small `sim:` tree: one schedule given as a YAML flow map body.
+std::string SimYaml(const std::string& schedule) {
   return "sim:\n"
-         "  propellers:\n"
-         "    thrust_curve: {throttle: [48, 2047], thrust_gf: [0.0, 1271.51]}\n"
-         "    horizontal: {direction: " +
-         horizontal_direction +
-         ", time_constant_s: 0.05}\n"
-         "    vertical: {direction: 1, time_constant_s: 0.05}\n"
          "  disturbances:\n" +
          (schedule.empty() ? std::string("    []\n") : "    - {" + schedule + "}\n");
 }
@@ -52,7 +60,7 @@ std::string SimYaml(const std::string& schedule, const std::string& horizontal_d
 std::string ParseError(const std::string& yaml) {
   try {
     config::Config c = config::Config::from_string(yaml, "test.yaml");
-    (void)parse_disturbance_params(c.section("sim"));
+    (void)parse_disturbance_schedules(c.section("sim"));
     c.check_all_used();
   } catch (const config::ConfigError& e) {
     return e.what();
@@ -70,73 +78,20 @@ std::vector<PropellerState> StepRig(DisturbanceRig& rig, int steps, PropellerAxi
   return out;
 }
 
-// --- ThrustCurve -------------------------------------------------------------------------------
-
-ThrustCurve ThreePointCurve() { return {{48.0, 1000.0, 2047.0}, {0.0, 4.0, 12.0}}; }
-
-TEST(ThrustCurve, InterpolatesPiecewiseLinear) {
-  const ThrustCurve c = ThreePointCurve();
-  EXPECT_DOUBLE_EQ(c.thrust(48.0), 0.0);
-  EXPECT_DOUBLE_EQ(c.thrust(1000.0), 4.0);
-  EXPECT_DOUBLE_EQ(c.thrust(524.0), 2.0);
-  EXPECT_DOUBLE_EQ(c.thrust(1523.5), 8.0);
-  EXPECT_DOUBLE_EQ(c.thrust(2047.0), 12.0);
-  EXPECT_DOUBLE_EQ(c.max_thrust_N(), 12.0);
-}
-
-TEST(ThrustCurve, ThrottleForInvertsThrust) {
-  const ThrustCurve c = ThreePointCurve();
-  for (double f = 0.0; f <= 12.0; f += 0.25) {
-    EXPECT_NEAR(c.thrust(c.throttle_for(f)), f, 1e-9) << "thrust " << f;
-  }
-  for (double u = 48.0; u <= 2047.0; u += 37.0) {
-    EXPECT_NEAR(c.throttle_for(c.thrust(u)), u, 1e-9) << "throttle " << u;
-  }
-}
-
-TEST(ThrustCurve, ClampsOutsideItsRange) {
-  const ThrustCurve c = ThreePointCurve();
-  EXPECT_DOUBLE_EQ(c.throttle_for(-1.0), 48.0);
-  EXPECT_DOUBLE_EQ(c.throttle_for(0.0), 48.0);
-  EXPECT_DOUBLE_EQ(c.throttle_for(12.0), 2047.0);
-  EXPECT_DOUBLE_EQ(c.throttle_for(100.0), 2047.0);
-  EXPECT_DOUBLE_EQ(c.thrust(5000.0), 12.0);
-  // 0..47 are DShot commands, not throttle: no thrust.
-  EXPECT_DOUBLE_EQ(c.thrust(0.0), 0.0);
-  EXPECT_DOUBLE_EQ(c.thrust(47.0), 0.0);
-  const ThrustCurve offset{{48.0, 2047.0}, {0.5, 10.0}};
-  EXPECT_DOUBLE_EQ(offset.throttle_for(0.2), 48.0);
-  EXPECT_DOUBLE_EQ(offset.thrust(47.0), 0.0);
-}
-
-TEST(ThrustCurve, FlatSegmentGivesTheSmallestThrottle) {
-  const ThrustCurve c{{48.0, 500.0, 1000.0, 2047.0}, {0.0, 2.0, 2.0, 5.0}};
-  EXPECT_DOUBLE_EQ(c.throttle_for(2.0), 500.0);
-  EXPECT_NEAR(c.throttle_for(2.5), 1000.0 + 1047.0 / 6.0, 1e-9);
-  EXPECT_NEAR(c.thrust(c.throttle_for(3.5)), 3.5, 1e-9);
-}
-
 // --- The rig -----------------------------------------------------------------------------------
 
-TEST(DisturbanceRig, DefaultConfigIsTheLinearUpstreamCurve) {
-  const DisturbanceParams p = DefaultWith("[]");
-  ASSERT_EQ(p.curve.throttle.size(), 2u);
-  EXPECT_DOUBLE_EQ(p.curve.throttle[0], 48.0);
-  EXPECT_DOUBLE_EQ(p.curve.throttle[1], 2047.0);
-  EXPECT_DOUBLE_EQ(p.curve.thrust_N[0], 0.0);
-  EXPECT_NEAR(p.curve.thrust_N[1], 1271.51 * kGramForceN, 1e-12);
-  EXPECT_DOUBLE_EQ(p.propellers[0].time_constant_s, 0.05);
-  EXPECT_DOUBLE_EQ(p.propellers[1].time_constant_s, 0.05);
+TEST(DisturbanceRig, DefaultConfigSchedulesNothing) {
+  const RigSetup p = DefaultWith("[]");
   EXPECT_TRUE(p.schedules.empty());
-  const DisturbanceRig rig(p, 1);
+  const DisturbanceRig rig(p.rig, p.schedules, 1);
   EXPECT_FALSE(rig.active());
   EXPECT_TRUE(std::isnan(rig.first_start_s()));
 }
 
 TEST(DisturbanceRig, StepOf3NSendsTheLinearDshotThrottle) {
-  const DisturbanceParams p =
+  const RigSetup p =
       DefaultWith("[{propeller: horizontal, type: step, start_s: 0.1, magnitude_N: 3.0}]");
-  DisturbanceRig rig(p, 7);
+  DisturbanceRig rig(p.rig, p.schedules, 7);
   EXPECT_TRUE(rig.active());
   EXPECT_DOUBLE_EQ(rig.first_start_s(), 0.1);
   const int expected = static_cast<int>(std::lround(48.0 + 3.0 / (1271.51 * kGramForceN) * 1999.0));
@@ -159,13 +114,13 @@ TEST(DisturbanceRig, StepOf3NSendsTheLinearDshotThrottle) {
 }
 
 TEST(DisturbanceRig, ThrustFollowsAFirstOrderLag) {
-  const DisturbanceParams p =
+  const RigSetup p =
       DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 3.0}]");
-  DisturbanceRig rig(p, 7);
-  const double tau = p.propellers[0].time_constant_s;
+  DisturbanceRig rig(p.rig, p.schedules, 7);
+  const double tau = p.rig.propellers[0].time_constant_s;
   const int per_tau = static_cast<int>(std::lround(tau / kDt));
   const auto h = StepRig(rig, 6 * per_tau, PropellerAxis::kHorizontal);
-  const double target = p.curve.thrust(h.front().throttle);
+  const double target = p.rig.thrust_curve.thrust(h.front().throttle);
   EXPECT_NEAR(target, 3.0, 0.01);  // the DShot rounding: one count is 6 mN
   // Monotone rise towards the target, never past it.
   for (std::size_t k = 1; k < h.size(); ++k) {
@@ -181,21 +136,20 @@ TEST(DisturbanceRig, ThrustFollowsAFirstOrderLag) {
 }
 
 TEST(DisturbanceRig, ZeroTimeConstantIsInstantaneous) {
-  DisturbanceParams p =
-      DefaultWith("[{propeller: vertical, type: step, start_s: 0.0, magnitude_N: 2.0}]");
-  p.propellers[1].time_constant_s = 0.0;
-  DisturbanceRig rig(p, 1);
+  RigSetup p = DefaultWith("[{propeller: vertical, type: step, start_s: 0.0, magnitude_N: 2.0}]");
+  p.rig.propellers[1].time_constant_s = 0.0;
+  DisturbanceRig rig(p.rig, p.schedules, 1);
   rig.step(0.0, kDt);
   const auto& v = rig.state(PropellerAxis::kVertical);
   EXPECT_NEAR(v.force_N, 2.0, 0.01);
-  EXPECT_DOUBLE_EQ(v.thrust_N, p.curve.thrust(v.throttle));
+  EXPECT_DOUBLE_EQ(v.thrust_N, p.rig.thrust_curve.thrust(v.throttle));
 }
 
 TEST(DisturbanceRig, RequestAgainstTheMountingGivesNothing) {
   {
-    const DisturbanceParams p =
+    const RigSetup p =
         DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: -3.0}]");
-    DisturbanceRig rig(p, 1);
+    DisturbanceRig rig(p.rig, p.schedules, 1);
     for (const auto& s : StepRig(rig, 200, PropellerAxis::kHorizontal)) {
       EXPECT_DOUBLE_EQ(s.request_N, -3.0);
       EXPECT_EQ(s.throttle, 0);
@@ -204,16 +158,15 @@ TEST(DisturbanceRig, RequestAgainstTheMountingGivesNothing) {
     }
   }
   // Mounted backwards (direction -1): a push along -x works, one along +x does not.
-  DisturbanceParams p =
-      DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 3.0}]");
-  p.propellers[0].direction = -1.0;
-  DisturbanceRig forward(p, 1);
+  RigSetup p = DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 3.0}]");
+  p.rig.propellers[0].direction = -1.0;
+  DisturbanceRig forward(p.rig, p.schedules, 1);
   for (const auto& s : StepRig(forward, 200, PropellerAxis::kHorizontal)) {
     EXPECT_EQ(s.throttle, 0);
     EXPECT_DOUBLE_EQ(s.force_N, 0.0);
   }
   p.schedules[0].magnitude_N = -3.0;
-  DisturbanceRig backward(p, 1);
+  DisturbanceRig backward(p.rig, p.schedules, 1);
   const auto h = StepRig(backward, 1000, PropellerAxis::kHorizontal);
   EXPECT_EQ(h.back().throttle, 529);
   EXPECT_GT(h.back().thrust_N, 2.9);
@@ -221,19 +174,19 @@ TEST(DisturbanceRig, RequestAgainstTheMountingGivesNothing) {
 }
 
 TEST(DisturbanceRig, RequestsAboveTheCurveSaturate) {
-  const DisturbanceParams p =
+  const RigSetup p =
       DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 40.0}]");
-  DisturbanceRig rig(p, 1);
+  DisturbanceRig rig(p.rig, p.schedules, 1);
   rig.step(0.0, kDt);
-  EXPECT_EQ(rig.state(PropellerAxis::kHorizontal).throttle, kDshotMax);
+  EXPECT_EQ(rig.state(PropellerAxis::kHorizontal).throttle, model::kDshotThrottleMax);
 }
 
 TEST(DisturbanceRig, SchedulesOnOneAxisAdd) {
-  const DisturbanceParams p = DefaultWith(
+  const RigSetup p = DefaultWith(
       "[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 1.0},"
       " {propeller: horizontal, type: step, start_s: 0.05, magnitude_N: 2.0},"
       " {propeller: vertical, type: step, start_s: 0.2, magnitude_N: 1.5}]");
-  DisturbanceRig rig(p, 1);
+  DisturbanceRig rig(p.rig, p.schedules, 1);
   EXPECT_DOUBLE_EQ(rig.first_start_s(), 0.0);
   rig.step(0.01, kDt);
   EXPECT_DOUBLE_EQ(rig.state(PropellerAxis::kHorizontal).request_N, 1.0);
@@ -258,9 +211,9 @@ TEST(DisturbanceSchedule, PulseEnds) {
   EXPECT_DOUBLE_EQ(s.request_N(10.0, {}), 0.0);
 
   // Through the rig: the thrust decays to ~0 after the pulse.
-  const DisturbanceParams p = DefaultWith(
+  const RigSetup p = DefaultWith(
       "[{propeller: horizontal, type: pulse, start_s: 0.05, duration_s: 0.1, magnitude_N: 2.0}]");
-  DisturbanceRig rig(p, 1);
+  DisturbanceRig rig(p.rig, p.schedules, 1);
   const auto h = StepRig(rig, 1000, PropellerAxis::kHorizontal);  // 0.5 s
   EXPECT_GT(h[299].thrust_N, 1.5);                                // end of the pulse (t = 0.1495)
   EXPECT_EQ(h[301].throttle, 0);
@@ -297,11 +250,11 @@ TEST(DisturbanceSchedule, StepHolds) {
 }
 
 std::vector<double> RandomRequests(std::uint64_t seed, double magnitude = 2.0) {
-  const DisturbanceParams p = DefaultWith(
+  const RigSetup p = DefaultWith(
       "[{propeller: horizontal, type: random, start_s: 0.1, end_s: 1.1, period_s: 0.05, "
       "magnitude_N: " +
       std::to_string(magnitude) + "}]");
-  DisturbanceRig rig(p, seed);
+  DisturbanceRig rig(p.rig, p.schedules, seed);
   std::vector<double> out;
   for (const auto& s : StepRig(rig, 2400, PropellerAxis::kHorizontal)) out.push_back(s.request_N);
   return out;  // 0 .. 1.2 s
@@ -358,10 +311,6 @@ TEST(DisturbanceSchedule, RandomLevelsComeFromTheListPerPeriod) {
 TEST(ParseDisturbances, ReadsEveryType) {
   const std::string yaml =
       "sim:\n"
-      "  propellers:\n"
-      "    thrust_curve: {throttle: [48, 2047], thrust_gf: [0.0, 1271.51]}\n"
-      "    horizontal: {direction: -1, time_constant_s: 0.03}\n"
-      "    vertical: {direction: 1, time_constant_s: 0.07}\n"
       "  disturbances:\n"
       "    - {propeller: horizontal, type: step, start_s: 1, magnitude_N: -3}\n"
       "    - {propeller: vertical, type: ramp, start_s: 2, end_s: 4, magnitude_N: 1}\n"
@@ -369,25 +318,22 @@ TEST(ParseDisturbances, ReadsEveryType) {
       "    - {propeller: vertical, type: random, start_s: 5, end_s: 6, period_s: 0.1,"
       " magnitude_N: 1.5}\n";
   config::Config c = config::Config::from_string(yaml, "test.yaml");
-  const DisturbanceParams p = parse_disturbance_params(c.section("sim"));
+  const std::vector<DisturbanceSchedule> schedules = parse_disturbance_schedules(c.section("sim"));
   EXPECT_NO_THROW(c.check_all_used());
-  EXPECT_DOUBLE_EQ(p.propellers[0].direction, -1.0);
-  EXPECT_DOUBLE_EQ(p.propellers[0].time_constant_s, 0.03);
-  EXPECT_DOUBLE_EQ(p.propellers[1].time_constant_s, 0.07);
-  ASSERT_EQ(p.schedules.size(), 4u);
+  ASSERT_EQ(schedules.size(), 4u);
   using T = DisturbanceSchedule::Type;
-  EXPECT_EQ(p.schedules[0].type, T::kStep);
-  EXPECT_EQ(p.schedules[0].axis, PropellerAxis::kHorizontal);
-  EXPECT_DOUBLE_EQ(p.schedules[0].magnitude_N, -3.0);
-  EXPECT_EQ(p.schedules[1].type, T::kRamp);
-  EXPECT_EQ(p.schedules[1].axis, PropellerAxis::kVertical);
-  EXPECT_DOUBLE_EQ(p.schedules[1].end_s, 4.0);
-  EXPECT_EQ(p.schedules[2].type, T::kPulse);
-  EXPECT_DOUBLE_EQ(p.schedules[2].duration_s, 0.2);
-  EXPECT_EQ(p.schedules[3].type, T::kRandom);
-  EXPECT_DOUBLE_EQ(p.schedules[3].period_s, 0.1);
-  EXPECT_DOUBLE_EQ(p.schedules[3].end_s, 6.0);
-  EXPECT_DOUBLE_EQ(p.schedules[3].start_s, 5.0);
+  EXPECT_EQ(schedules[0].type, T::kStep);
+  EXPECT_EQ(schedules[0].axis, PropellerAxis::kHorizontal);
+  EXPECT_DOUBLE_EQ(schedules[0].magnitude_N, -3.0);
+  EXPECT_EQ(schedules[1].type, T::kRamp);
+  EXPECT_EQ(schedules[1].axis, PropellerAxis::kVertical);
+  EXPECT_DOUBLE_EQ(schedules[1].end_s, 4.0);
+  EXPECT_EQ(schedules[2].type, T::kPulse);
+  EXPECT_DOUBLE_EQ(schedules[2].duration_s, 0.2);
+  EXPECT_EQ(schedules[3].type, T::kRandom);
+  EXPECT_DOUBLE_EQ(schedules[3].period_s, 0.1);
+  EXPECT_DOUBLE_EQ(schedules[3].end_s, 6.0);
+  EXPECT_DOUBLE_EQ(schedules[3].start_s, 5.0);
 }
 
 TEST(ParseDisturbances, ValidScheduleParses) {
@@ -441,27 +387,20 @@ TEST(ParseDisturbances, RampEndBeforeStartIsRejected) {
               HasSubstr("sim.disturbances.0.end_s"));
 }
 
-TEST(ParseDisturbances, DirectionMustBeOneOrMinusOne) {
-  const std::string e =
-      ParseError(SimYaml("propeller: horizontal, type: step, start_s: 1, magnitude_N: 3", "0.5"));
-  EXPECT_THAT(e, HasSubstr("sim.propellers.horizontal.direction"));
-  EXPECT_THAT(e, HasSubstr("1 or -1"));
-  EXPECT_THAT(ParseError(SimYaml("", "2")), HasSubstr("sim.propellers.horizontal.direction"));
-  EXPECT_EQ(ParseError(SimYaml("", "-1")), "");
-}
-
-TEST(ParseDisturbances, ThrustCurveMustIncrease) {
-  config::Config c = config::Config::load_file(kSimDefault);
-  c.set("propellers.thrust_curve.throttle", "[2047, 48]");
+// The rig left `sim` for the top-level `rig`: a tree that still has it is told where it went.
+TEST(ParseDisturbances, PropellersInSimSayWhereTheyMoved) {
+  config::Config c = config::Config::from_string(
+      "sim:\n  include: " + kSimDefault.string() +
+          "\n  propellers:\n    horizontal: {direction: 1, time_constant_s: 0.05}\n",
+      "old_scenario.yaml");
   try {
-    (void)parse_disturbance_params(c.section(""));
+    (void)parse_sim_params(c.section("sim"), 1e-3, 9.81);
     FAIL() << "no ConfigError";
   } catch (const config::ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("propellers.thrust_curve.throttle"));
+    EXPECT_THAT(e.what(), HasSubstr("old_scenario.yaml"));
+    EXPECT_THAT(e.what(), HasSubstr("sim.propellers"));
+    EXPECT_THAT(e.what(), HasSubstr("config/rig/default.yaml"));
   }
-  config::Config d = config::Config::load_file(kSimDefault);
-  d.set("propellers.thrust_curve.thrust_gf", "[100, 50]");
-  EXPECT_THROW((void)parse_disturbance_params(d.section("")), config::ConfigError);
 }
 
 }  // namespace

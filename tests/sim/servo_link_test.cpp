@@ -33,7 +33,7 @@ JointCommand Hold(double q0_rad) {
 TEST(ServoLink, JointsAreReportedOncePerLinkPeriod) {
   const World w = LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "250"}});
   ASSERT_EQ(w.sim.link_period_cycles, 4);  // 1 kHz controller, 250 Hz link
-  MujocoBackend backend(w.robot, w.sim, w.seed);
+  MujocoBackend backend(w.robot, w.rig, w.sim, w.seed);
   std::vector<Observation> obs;
   for (int i = 0; i < 200; ++i) {  // held in the air: the hip swings towards 0.4 rad
     obs.push_back(backend.read());
@@ -56,7 +56,7 @@ TEST(ServoLink, JointsAreReportedOncePerLinkPeriod) {
 
 TEST(ServoLink, CommandsBetweenLinkSlotsNeverReachTheServo) {
   const World w = LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "250"}});
-  MujocoBackend backend(w.robot, w.sim, w.seed);
+  MujocoBackend backend(w.robot, w.rig, w.sim, w.seed);
   // The link takes writes 0, 4, 8, ...: those ask for +0.4 rad, the others for -0.4 rad.
   for (int i = 0; i < 300; ++i) {
     (void)backend.read();
@@ -67,7 +67,7 @@ TEST(ServoLink, CommandsBetweenLinkSlotsNeverReachTheServo) {
   // on the negative side.
   const World fast = LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "1000"}});
   ASSERT_EQ(fast.sim.link_period_cycles, 1);
-  MujocoBackend every(fast.robot, fast.sim, fast.seed);
+  MujocoBackend every(fast.robot, fast.rig, fast.sim, fast.seed);
   for (int i = 0; i < 300; ++i) {
     (void)every.read();
     every.write(Hold(i % 4 == 3 ? 0.4 : -0.4));

@@ -399,10 +399,10 @@ TEST(TerrainInSimulation, ModelSizeIndependentOfTrackLength) {
   const World longest = LoadWorld(kChickpeas, {{"sim.terrain.repeat", "400"}});
   const World rigid = LoadWorld(kChickpeas, {{"sim.terrain.blocks", "[]"}});
   ASSERT_EQ(longer.sim.terrain.blocks.size(), 40u);
-  const MujocoBackend a(shorter.robot, shorter.sim, shorter.seed);
-  const MujocoBackend b(longer.robot, longer.sim, longer.seed);
-  const MujocoBackend c(longest.robot, longest.sim, longest.seed);
-  const MujocoBackend r(rigid.robot, rigid.sim, rigid.seed);
+  const MujocoBackend a(shorter.robot, shorter.rig, shorter.sim, shorter.seed);
+  const MujocoBackend b(longer.robot, longer.rig, longer.sim, longer.seed);
+  const MujocoBackend c(longest.robot, longest.rig, longest.sim, longest.seed);
+  const MujocoBackend r(rigid.robot, rigid.rig, rigid.sim, rigid.seed);
   // The pools are sized by the most pieces any 1 m window of the generated track holds, so the
   // count can differ by a grain or two with the track's random layout, never grow with it.
   EXPECT_LE(std::abs(a.model()->ngeom - b.model()->ngeom), 2)
@@ -422,7 +422,7 @@ TEST(TerrainInSimulation, ModelSizeIndependentOfTrackLength) {
 
 TEST(TerrainInSimulation, PlacedGeomsAreTheTrackAroundTheRobot) {
   const World w = LoadWorld(kChickpeas);
-  MujocoBackend backend(w.robot, w.sim, w.seed);
+  MujocoBackend backend(w.robot, w.rig, w.sim, w.seed);
   // Held in the air by the start sequence (hold_s 0.5 s), x = 0; motors off.
   const JointCommand zero{};
   for (int i = 0; i < 300; ++i) {
@@ -487,7 +487,7 @@ TEST(TerrainInSimulation, PlacedGeomsAreTheTrackAroundTheRobot) {
 
 TEST(TerrainInSimulation, MaterialUnderFootIsReported) {
   const World w = LoadWorld(kChickpeas, {{"sim.terrain.start_x_m", "-0.3"}});
-  MujocoBackend backend(w.robot, w.sim, w.seed);
+  MujocoBackend backend(w.robot, w.rig, w.sim, w.seed);
   const JointCommand zero{};
   (void)backend.read();
   backend.write(zero);

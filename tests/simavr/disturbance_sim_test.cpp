@@ -19,7 +19,7 @@ using stride::simavr::SimBoard;
 namespace proto = stride::protocol;
 
 const Pin kEsc[2] = {{'B', 0}, {'B', 1}};
-constexpr double kMaxThrustN = 1271.51 * 9.80665e-3;  // config/sim: 1271.51 gf at throttle 2047
+constexpr double kMaxThrustN = 1271.51 * 9.80665e-3;  // config/rig: 1271.51 gf at throttle 2047
 
 stride::simavr::SimBoardOptions options() {
   stride::simavr::SimBoardOptions o;
