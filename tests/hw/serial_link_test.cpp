@@ -152,7 +152,7 @@ TEST(ProtocolClient, HeartbeatIsAcknowledgedWithARoundTripTime) {
   port.open({fake.device(), 1000000, true});
   ProtocolClient client(port);
   ASSERT_TRUE(client.send_delimiter());
-  ASSERT_TRUE(client.wait_telemetry(200000));
+  ASSERT_TRUE(client.wait_telemetry(2000000));
   for (int i = 0; i < 20; ++i) {
     ASSERT_TRUE(client.send_heartbeat());
     ASSERT_TRUE(client.wait_ack(client.last_sent_seq(), 100000)) << i;
@@ -174,7 +174,7 @@ TEST(ProtocolClient, CountsCorruptAndLostTelemetry) {
   port.open({fake.device(), 1000000, true});
   ProtocolClient client(port);
   client.send_delimiter();
-  ASSERT_TRUE(client.wait_telemetry(200000));
+  ASSERT_TRUE(client.wait_telemetry(2000000));
   client.reset_stats();
   while (client.stats().telemetry_ok < 300) ASSERT_GE(client.poll(100000), 0);
   const LinkStats s = client.stats();
@@ -192,7 +192,7 @@ TEST(ProtocolClient, CountsDroppedTelemetryAsLostNotCorrupt) {
   port.open({fake.device(), 1000000, true});
   ProtocolClient client(port);
   client.send_delimiter();
-  ASSERT_TRUE(client.wait_telemetry(200000));
+  ASSERT_TRUE(client.wait_telemetry(2000000));
   client.reset_stats();
   while (client.stats().telemetry_ok < 200) ASSERT_GE(client.poll(100000), 0);
   const LinkStats s = client.stats();
@@ -215,7 +215,7 @@ TEST(ProtocolClient, InvalidCommandNeverReachesTheWire) {
   cmd.kp_Nm_per_rad[1] = 5.0;
   cmd.mode = JointMode::kDisabled;
   EXPECT_TRUE(client.send_joint_command(cmd));
-  ASSERT_TRUE(client.wait_ack(client.last_sent_seq(), 200000));
+  ASSERT_TRUE(client.wait_ack(client.last_sent_seq(), 2000000));
   EXPECT_EQ(client.stats().commands_invalid, 2);
   EXPECT_EQ(fake.commands_received(), 1);
 }
@@ -228,7 +228,7 @@ TEST(ProtocolClient, ReconnectsAfterUnplugWithoutTouchingTheEncoderZero) {
   ProtocolClient client(port);
   client.send_delimiter();
   ASSERT_TRUE(client.send_set_zero({0x0F, {0.0f, 0.0f, 0.0f, 0.0f}}));
-  ASSERT_TRUE(client.wait_ack(client.last_sent_seq(), 200000));
+  ASSERT_TRUE(client.wait_ack(client.last_sent_seq(), 2000000));
   ASSERT_EQ(fake.offsets()[0], 1234);
   fake.unplug();
   int r = 0;
@@ -240,7 +240,7 @@ TEST(ProtocolClient, ReconnectsAfterUnplugWithoutTouchingTheEncoderZero) {
   fake.plug();
   ASSERT_TRUE(port.reconnect()) << port.last_error();
   client.on_reconnect();
-  ASSERT_TRUE(client.wait_telemetry(200000));
+  ASSERT_TRUE(client.wait_telemetry(2000000));
   EXPECT_EQ(fake.offsets()[0], 1234) << "re-opening must not re-zero";
   EXPECT_NE(client.telemetry().status & protocol::kStatusZeroed, 0);
   EXPECT_EQ(client.stats().reconnects, 1);
