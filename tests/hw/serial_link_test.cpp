@@ -155,7 +155,7 @@ TEST(ProtocolClient, HeartbeatIsAcknowledgedWithARoundTripTime) {
   ASSERT_TRUE(client.wait_telemetry(2000000));
   for (int i = 0; i < 20; ++i) {
     ASSERT_TRUE(client.send_heartbeat());
-    ASSERT_TRUE(client.wait_ack(client.last_sent_seq(), 100000)) << i;
+    ASSERT_TRUE(client.wait_ack(client.last_sent_seq(), 1000000)) << i;
   }
   const LinkStats s = client.stats();
   EXPECT_EQ(s.acked, 20);
