@@ -185,4 +185,31 @@ RelativeCom com_relative_to_foot(const ModelData& data, Side stance) {
   return r;
 }
 
+double angular_momentum_about_foot(const PlanarModel& model, const ModelData& data, Side stance) {
+  const int s = static_cast<int>(stance);
+  const Vector2 c = data.foot_contact_m[s];
+  const Jacobian2& jc = data.foot_jacobian[s];
+  const Vector7& qd = data.qd;
+  // Point (x, z) with velocity (vx, vz) relative to c: (r x v)_y = r_z v_x - r_x v_z.
+  const auto orbital = [&](double mass, const Vector2& r, const Jacobian2& j) {
+    const Vector2 rel = r - c;
+    const Vector2 vel = (j - jc) * qd;
+    return mass * (rel.y() * vel.x() - rel.x() * vel.y());
+  };
+  const double w_pelvis = qd[kDofPitch];
+  double l = model.pelvis.iyy_kgm2 * w_pelvis +
+             orbital(model.pelvis.mass_kg, data.pelvis_com_m, data.pelvis_com_jacobian);
+  for (int k = 0; k < 2; ++k) {
+    const PlanarLeg& leg = model.legs[k];
+    const int hip = dof_of_joint(hip_index(static_cast<Side>(k)));
+    const double w_thigh = w_pelvis + qd[hip];
+    const double w_shin = w_thigh + qd[hip + 1];
+    l += leg.thigh.iyy_kgm2 * w_thigh +
+         orbital(leg.thigh.mass_kg, data.thigh_com_m[k], data.thigh_com_jacobian[k]);
+    l += leg.shin.iyy_kgm2 * w_shin +
+         orbital(leg.shin.mass_kg, data.shin_com_m[k], data.shin_com_jacobian[k]);
+  }
+  return l;
+}
+
 }  // namespace stride::model

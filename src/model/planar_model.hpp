@@ -149,6 +149,12 @@ struct RelativeCom {
 
 /// COM minus the contact point of `stance` (needs compute_jacobians; uses data.qd).
 RelativeCom com_relative_to_foot(const ModelData& data, Side stance);
+/// The robot's angular momentum about +y about the contact point of `stance`, from velocities
+/// relative to that point (so the unmeasured base velocity drops out): every link's spin Iyy w
+/// plus m (r - c) x (v - v_c). kg m^2/s; needs compute_jacobians (uses data.qd). For a point
+/// mass m at height z moving at v it is m z v.
+double angular_momentum_about_foot(const PlanarModel& model, const ModelData& data, Side stance);
+
 /// d(COM - contact point of `stance`)/dq (needs compute_jacobians).
 inline Jacobian2 com_relative_to_foot_jacobian(const ModelData& data, Side stance) {
   const int s = static_cast<int>(stance);

@@ -38,6 +38,7 @@ constexpr double kTol = 1e-9;  // the brief's bar; the achieved errors are ~1e-1
 /// Largest error seen per quantity, to report the achieved agreement.
 struct MaxErrors {
   double position = 0, jacobian = 0, bias = 0, mass = 0, coriolis_gravity = 0, gravity = 0;
+  double angular_momentum = 0;
 };
 
 template <typename A, typename B>
@@ -104,6 +105,20 @@ MaxErrors compare_with_mujoco(const RobotDescription& robot, int states, unsigne
     }
     track(e.jacobian, err(jcom, data.com_jacobian));
 
+    // Angular momentum about each foot's contact point, from MuJoCo's about the whole robot's
+    // COM: L_c = L_com + m (r_com - c) x (v_com - v_c), y components.
+    mj_subtreeVel(m, d);
+    const double l_com = d->subtree_angmom[3 * 1 + 1];
+    const Vector2 v_com(d->subtree_linvel[3 * 1 + 0], d->subtree_linvel[3 * 1 + 2]);
+    for (int s = 0; s < 2; ++s) {
+      const Vector2 c = data.foot_contact_m[s];
+      const Vector2 v_c = data.foot_jacobian[s] * qd;
+      const Vector2 r = data.com_m - c, v = v_com - v_c;
+      const double expected = l_com + model.total_mass_kg * (r.y() * v.x() - r.x() * v.y());
+      track(e.angular_momentum,
+            std::abs(angular_momentum_about_foot(model, data, static_cast<Side>(s)) - expected));
+    }
+
     // Dynamics.
     mjtNum full[kNq * kNq];
     mj_fullM(m, full, d->qM);
@@ -144,11 +159,12 @@ void expect_within(const MaxErrors& e, double tol) {
   EXPECT_LT(e.mass, tol);
   EXPECT_LT(e.coriolis_gravity, tol);
   EXPECT_LT(e.gravity, tol);
+  EXPECT_LT(e.angular_momentum, tol);
   ::testing::Test::RecordProperty("max_jacobian_error", std::to_string(e.jacobian));
   std::printf(
       "max |error|: position %.2e m, Jacobian %.2e, Jdot*qd %.2e m/s^2, M %.2e, c+g %.2e, "
-      "g %.2e\n",
-      e.position, e.jacobian, e.bias, e.mass, e.coriolis_gravity, e.gravity);
+      "g %.2e, L %.2e kg m^2/s\n",
+      e.position, e.jacobian, e.bias, e.mass, e.coriolis_gravity, e.gravity, e.angular_momentum);
 }
 
 TEST(PlanarModel, MatchesMujocoAtRandomStates) {
