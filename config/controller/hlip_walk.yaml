@@ -17,8 +17,7 @@ hlip:
   step_length_max_m: 0.25      # |step length| clamp
 
 # Once-per-step integral of the speed error. The robot is not a LIP (legs are half its mass,
-# rolling feet), so the nominal H-LIP walks at an offset speed (shared/reference/walking-notes.md
-# item 4); this removes it without touching the S2S gains. Off = the paper's plain controller.
+# rolling feet), so the nominal H-LIP walks at an offset speed (docs/controller.md); this removes it without touching the S2S gains. Off = the paper's plain controller.
 velocity_integrator:
   enabled: false
   gain: 0.3

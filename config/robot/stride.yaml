@@ -6,8 +6,7 @@
 # Joint zero = straight legs hanging down. Positions are of the child frame in its parent frame.
 #
 # Sources: masses, COMs, inertias and geometry are the upstream MJCF
-# (well-robotics/STRIDE ba9b1f0, description/model/planarBiped/STRIDE.xml; see
-# shared/reference/stride-upstream.md §4.1), re-expressed in a pelvis frame whose origin is the
+# (well-robotics/STRIDE ba9b1f0, description/model/planarBiped/STRIDE.xml), re-expressed in a pelvis frame whose origin is the
 # boom pitch axis: upstream's hinge sits at (-0.02, 0, -0.022) in its pelvis frame, so every
 # pelvis-frame point below is upstream's point minus that offset (e.g. pelvis COM
 # (-0.026461, 0.0042068, -0.046589) - (-0.02, 0, -0.022) = (-0.006461, 0.0042068, -0.024589)).
