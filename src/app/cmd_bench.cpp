@@ -1,6 +1,6 @@
-// `stride bench`: times the controller tick, the whole closed loop and bare mj_step (see
-// app/bench_measure.hpp for what each number is) and prints them as aligned lines or one JSON
-// object.
+// `stride bench`: times the controller tick, the whole closed loop (with and without the run
+// folder's logs) and bare mj_step (see bench/bench_measure.hpp for what each number is) and
+// prints them as aligned lines or one JSON object.
 #include <mujoco/mujoco.h>
 #include <sched.h>
 
@@ -115,6 +115,9 @@ std::vector<Line> result_lines(const BenchArgs& args, const bench::BenchResult& 
       {"ik_iterations_mean", num(r.ik_iterations_mean), "per tick", 2},
       {"timer_overhead_ns", num(r.timer_overhead_ns), "ns (steady_clock::now pair)", 0},
       {"sim_closed_loop_steps_per_s", num(r.closed_loop_steps_per_s), "steps/s", 0},
+      {"sim_closed_loop_logged_steps_per_s", num(r.closed_loop_logged_steps_per_s),
+       "steps/s (+ cycles.csv, log.mcap; until closed)", 0},
+      {"logged_over_closed_loop_ratio", num(r.logged_over_closed_loop), "x", 3},
       {"mj_step_raw_steps_per_s", num(r.raw_steps_per_s), "steps/s", 0},
       {"raw_over_closed_loop_ratio", num(r.raw_over_closed_loop), "x (zero control)", 2},
       {"mj_step_replay_steps_per_s", num(r.replay_steps_per_s), "steps/s (walk's own states)", 0},
@@ -125,6 +128,8 @@ std::vector<Line> result_lines(const BenchArgs& args, const bench::BenchResult& 
       {"mj_step_replay_contacts_mean", num(r.replay_contacts_mean), "contacts", 2},
       {"log_csv_ns_per_cycle", num(r.log_csv_ns_per_cycle), "ns (cycles.csv, per cycle)", 0},
       {"log_mcap_ns_per_cycle", num(r.log_mcap_ns_per_cycle), "ns (log.mcap, all topics)", 0},
+      {"log_closed_loop_ns_per_cycle", num(r.log_closed_loop_ns_per_cycle),
+       "ns (logged - unlogged closed loop, per cycle)", 0},
       {"log_csv_bytes_per_cycle", num(r.log_csv_bytes_per_cycle), "bytes", 0},
       {"log_mcap_bytes_per_cycle", num(r.log_mcap_bytes_per_cycle), "bytes", 0},
       {"nproc", cpus_available(), "", 0},
@@ -159,10 +164,12 @@ void print_json(const std::vector<Line>& lines, const bench::BenchResult& r) {
   nlohmann::json j;
   for (const auto& l : lines) j[l.name] = l.value;
   // The individual repetitions, to judge how noisy the medians are.
-  j["per_repetition"] = {{"controller_update_ns_median", r.per_rep_update_median_ns},
-                         {"sim_closed_loop_steps_per_s", r.per_rep_closed_loop_steps_per_s},
-                         {"mj_step_raw_steps_per_s", r.per_rep_raw_steps_per_s},
-                         {"mj_step_replay_steps_per_s", r.per_rep_replay_steps_per_s}};
+  j["per_repetition"] = {
+      {"controller_update_ns_median", r.per_rep_update_median_ns},
+      {"sim_closed_loop_steps_per_s", r.per_rep_closed_loop_steps_per_s},
+      {"sim_closed_loop_logged_steps_per_s", r.per_rep_closed_loop_logged_steps_per_s},
+      {"mj_step_raw_steps_per_s", r.per_rep_raw_steps_per_s},
+      {"mj_step_replay_steps_per_s", r.per_rep_replay_steps_per_s}};
   std::printf("%s\n", j.dump(2).c_str());
 }
 

@@ -1,12 +1,19 @@
 #include "bench/bench_measure.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
 
 #include "bench/bench_log.hpp"
 #include "builtin/builtin.hpp"
+#include "runtime/loop.hpp"
+#include "runtime/run_folder.hpp"
 #include "sim/mujoco_backend.hpp"
 #include "sim/mujoco_loader.hpp"
 #include "sim/register_backend.hpp"
@@ -65,7 +72,8 @@ bool same_command(const JointCommand& a, const JointCommand& b) {
          a.tau_ff_Nm == b.tau_ff_Nm;
 }
 
-bool is_walking(const Controller& c) { return c.state().walk_state == WalkState::kWalking; }
+bool is_walking(const ControllerState& state) { return state.walk_state == WalkState::kWalking; }
+bool is_walking(const Controller& c) { return is_walking(c.state()); }
 
 // The scenario's controller, as `stride sim` builds it (any registered type).
 std::unique_ptr<Controller> make_controller(const runtime::Scenario& s) {
@@ -81,61 +89,173 @@ int telemetry_index(const Controller& c, std::string_view name) {
   return -1;
 }
 
-// One closed-loop run of the scenario: backend and controller built exactly as `stride sim`
-// builds them, so every run with the same seed is the same run.
-struct LiveRun {
-  explicit LiveRun(const runtime::Scenario& s)
-      : backend_ptr(sim::make_mujoco_backend(builtin::backend_context(s))),
-        controller_ptr(make_controller(s)),
-        backend(*backend_ptr),
-        controller(*controller_ptr) {
-    obs = backend.read();
-    controller.reset(obs);
-  }
-
-  // One read -> update -> write cycle; leaves the next observation in obs.
-  JointCommand cycle() {
-    const JointCommand cmd = controller.update(obs);
-    backend.write(cmd);
-    obs = backend.read();
-    return cmd;
-  }
-
-  // Runs untimed cycles until the controller has walked kSettleWalkingS. `each(obs, cmd)` sees
-  // every cycle (the recording run keeps them).
-  template <typename Each>
-  void warm_up(Each&& each) {
-    double walking_since_s = -1.0;
-    while (true) {
-      if (walking_since_s < 0.0 && is_walking(controller)) walking_since_s = obs.time_s;
-      if (walking_since_s >= 0.0 && obs.time_s - walking_since_s >= kSettleWalkingS - 1e-9) break;
-      if (walking_since_s < 0.0 && obs.time_s > kMaxStartS) {
-        throw BenchWalkError("the controller did not start walking within " +
-                             std::to_string(kMaxStartS) + " s of simulated time");
-      }
-      const Observation o = obs;
-      const JointCommand cmd = cycle();
-      each(o, cmd);
-      if (controller.state().walk_state == WalkState::kFallen) {
-        throw BenchWalkError(
-            "the robot fell during the warm-up at t = " + std::to_string(obs.time_s) + " s");
-      }
-    }
-  }
-
-  std::unique_ptr<sim::MujocoBackend> backend_ptr;
-  std::unique_ptr<Controller> controller_ptr;
-  sim::MujocoBackend& backend;
-  Controller& controller;
-  Observation obs;
-};
-
-void require_walked(long not_walking_cycles, const char* what) {
+void require_walking_throughout(long not_walking_cycles, const std::string& what) {
   if (not_walking_cycles > 0) {
-    throw BenchWalkError(std::string(what) + ": the controller left the walking state in " +
+    throw BenchWalkError(what + ": the controller left the walking state in " +
                          std::to_string(not_walking_cycles) +
                          " timed cycles (fell?); the numbers would not describe walking");
   }
+}
+
+// The controller the loop calls in the recording run: the scenario's own, with each update()
+// timed (the live figure: the call inside the closed loop, physics in between, colder caches).
+// Two clock reads per cycle and a store; nothing else changes, so the run is the same run.
+class TimedController final : public Controller {
+ public:
+  explicit TimedController(Controller& inner) : inner_(inner) {}
+  void reset(const Observation& first) override { inner_.reset(first); }
+  JointCommand update(const Observation& obs) override {
+    const auto t0 = Clock::now();
+    const JointCommand cmd = inner_.update(obs);
+    const auto t1 = Clock::now();
+    last_update_ns_ = elapsed_ns(t0, t1);
+    return cmd;
+  }
+  void request_stop() override { inner_.request_stop(); }
+  const ControllerState& state() const override { return inner_.state(); }
+  double velocity_desired_mps() const override { return inner_.velocity_desired_mps(); }
+  void set_velocity_desired(double v_mps) override { inner_.set_velocity_desired(v_mps); }
+  JointCommand safe_command() const override { return inner_.safe_command(); }
+  std::span<const std::string_view> telemetry_names() const override {
+    return inner_.telemetry_names();
+  }
+  std::span<const double> telemetry() const override { return inner_.telemetry(); }
+
+  /// Duration of the latest update() (the cycle a sink is being handed).
+  std::int64_t last_update_ns() const { return last_update_ns_; }
+
+ private:
+  Controller& inner_;
+  std::int64_t last_update_ns_ = 0;
+};
+
+// Finds the timed window in a run of the loop and ends the run after it. The window is the
+// `timed_cycles` cycles from the first one whose observation comes kSettleWalkingS after the
+// controller began walking. A sink sees a cycle after its update() and before its physics, so
+// the window's wall time runs from its first record to the record after its last: exactly
+// timed_cycles cycles of physics, read, update and record. At the window's start the physics
+// state is copied (for bare mj_step from the same state); during it the contacts after each
+// cycle's physics and the cycles the controller was not walking are counted. A walk that never
+// starts, or falls before the window, ends the loop too; require_walked() reports it after the
+// loop (a sink does not throw from write()).
+class TimedWindow final : public CycleSink, public StopSource {
+ public:
+  /// `snapshot` (null: none) gets the physics state the window starts in.
+  TimedWindow(const sim::MujocoBackend& backend, long timed_cycles, mjData* snapshot = nullptr)
+      : backend_(backend), timed_cycles_(timed_cycles), snapshot_(snapshot) {}
+
+  void write(const CycleRecord& record) override {
+    if (over_) return;
+    const double t_s = record.obs.time_s;
+    if (position_ < 0) {
+      // The warm-up: decided on this cycle's observation with the state the previous update()
+      // left, i.e. before this cycle's update -- where the window's first update must be.
+      if (walking_since_s_ < 0.0 && was_walking_) walking_since_s_ = t_s;
+      if (walking_since_s_ >= 0.0 && t_s - walking_since_s_ >= kSettleWalkingS - 1e-9) {
+        if (snapshot_ != nullptr) mj_copyData(snapshot_, backend_.model(), backend_.data());
+        position_ = 0;
+        start_sim_s_ = t_s;
+        started_at_ = Clock::now();  // after the copy: not part of the window
+      } else {
+        if (walking_since_s_ < 0.0 && t_s > kMaxStartS) {
+          fail(Failure::kNeverWalked, t_s);
+          return;
+        }
+        was_walking_ = is_walking(record.state);
+        if (record.state.walk_state == WalkState::kFallen) fail(Failure::kFellInWarmUp, t_s);
+        return;
+      }
+    } else {
+      const auto now = Clock::now();
+      ++position_;
+      contacts_ += backend_.data()->ncon;  // after the previous cycle's physics
+      if (position_ == timed_cycles_) {
+        ended_at_ = now;
+        end_sim_s_ = t_s;
+        over_ = true;
+        return;
+      }
+    }
+    if (!is_walking(record.state)) ++not_walking_;
+  }
+  bool stop_requested() const noexcept override { return over_; }
+
+  /// Where the record just written falls: -1 before the window, 0 .. timed_cycles - 1 inside
+  /// it, timed_cycles for the record after it (which ends the window and the loop).
+  long position() const { return position_; }
+  long timed_cycles() const { return timed_cycles_; }
+
+  /// After the loop: throws BenchWalkError unless the whole window ran with the controller
+  /// walking. `what` names the run in the message.
+  void require_walked(const std::string& what) const {
+    if (failure_ == Failure::kNeverWalked) {
+      throw BenchWalkError(what + ": the controller did not start walking within " +
+                           std::to_string(kMaxStartS) + " s of simulated time");
+    }
+    if (failure_ == Failure::kFellInWarmUp) {
+      throw BenchWalkError(what + ": the robot fell during the warm-up at t = " +
+                           std::to_string(failed_at_s_) + " s");
+    }
+    require_walking_throughout(not_walking_, what);
+    if (position_ < timed_cycles_) {
+      throw BenchWalkError(what + ": the run ended after " +
+                           std::to_string(std::max(0L, position_)) + " of " +
+                           std::to_string(timed_cycles_) +
+                           " timed cycles (fell?); the numbers would not describe walking");
+    }
+  }
+
+  Clock::time_point started_at() const { return started_at_; }
+  double wall_s() const { return 1e-9 * static_cast<double>(elapsed_ns(started_at_, ended_at_)); }
+  double start_sim_s() const { return start_sim_s_; }
+  double sim_s() const { return end_sim_s_ - start_sim_s_; }
+  double contacts_mean() const {
+    return static_cast<double>(contacts_) / static_cast<double>(timed_cycles_);
+  }
+
+ private:
+  enum class Failure : std::uint8_t { kNone, kNeverWalked, kFellInWarmUp };
+  void fail(Failure failure, double t_s) {
+    failure_ = failure;
+    failed_at_s_ = t_s;
+    over_ = true;
+  }
+
+  const sim::MujocoBackend& backend_;
+  const long timed_cycles_;
+  mjData* const snapshot_;
+  double walking_since_s_ = -1.0;
+  bool was_walking_ = false;
+  long position_ = -1;
+  bool over_ = false;
+  Failure failure_ = Failure::kNone;
+  double failed_at_s_ = 0.0;
+  long not_walking_ = 0;
+  long contacts_ = 0;  // one int load per cycle: noise next to a cycle's physics
+  double start_sim_s_ = 0.0;
+  double end_sim_s_ = 0.0;
+  Clock::time_point started_at_{};
+  Clock::time_point ended_at_{};
+};
+
+// One run of the loop (runtime::run_lockstep) ended by `window`: no pacer, no scheduled stop, a
+// duration the window always fits in. `sinks` should start with the window (the later ones ask
+// it where each record falls).
+void run_through_window(const runtime::Scenario& s, Backend& backend, Controller& controller,
+                        TimedWindow& window, std::span<CycleSink* const> sinks) {
+  const StopSource* const stop_sources[] = {&window};
+  runtime::LoopOptions options;
+  options.duration_s = kMaxStartS + kSettleWalkingS +
+                       static_cast<double>(window.timed_cycles() + 2) / s.control_rate_hz + 1.0;
+  options.control_period_s = 1.0 / s.control_rate_hz;
+  options.stop_sources = stop_sources;
+  runtime::run_lockstep(backend, controller, options, sinks);
+}
+
+// The scenario's simulated robot, as `stride sim` builds it (MujocoBackend: the bench reads its
+// physics), so every run with the same seed is the same run.
+std::unique_ptr<sim::MujocoBackend> make_backend(const runtime::Scenario& s) {
+  return sim::make_mujoco_backend(builtin::backend_context(s));
 }
 
 // The physics state at the start of every timed cycle and the motor voltages of its last physics
@@ -185,37 +305,55 @@ struct Recording {
   PhysicsTrace physics;  // of the timed window
 };
 
+// Keeps the recording run's cycles up to the window's end (into storage reserved up front, so
+// nothing allocates in the loop): every observation and command, and in the window the live
+// update() time and the physics trace. A record is handed over before its cycle's physics, so a
+// cycle's start state is read at its own record and its last voltages at the next one.
+class WalkRecorder final : public CycleSink {
+ public:
+  WalkRecorder(const TimedWindow& window, const TimedController& controller,
+               const sim::MujocoBackend& backend, Recording& recording)
+      : window_(window), controller_(controller), backend_(backend), rec_(recording) {}
+
+  void write(const CycleRecord& record) override {
+    const long position = window_.position();
+    const mjModel* m = backend_.model();
+    const mjData* d = backend_.data();
+    if (position >= 1) rec_.physics.push_ctrl(m, d);
+    if (position >= window_.timed_cycles()) return;
+    if (position == 0) rec_.first_timed = rec_.observations.size();
+    rec_.observations.push_back(record.obs);
+    rec_.commands.push_back(record.cmd);
+    if (position >= 0) {
+      rec_.physics.push_state(m, d);
+      rec_.live_update_ns.push_back(controller_.last_update_ns());
+    }
+  }
+
+ private:
+  const TimedWindow& window_;
+  const TimedController& controller_;
+  const sim::MujocoBackend& backend_;
+  Recording& rec_;
+};
+
 Recording record_walk(const runtime::Scenario& s, long timed_cycles) {
-  LiveRun run(s);
+  const std::unique_ptr<sim::MujocoBackend> backend = make_backend(s);
+  const std::unique_ptr<Controller> controller = make_controller(s);
+  TimedController timed(*controller);
   Recording rec;
-  // Pre-reserved so that no reallocation happens inside the timed window.
+  // Pre-reserved so that nothing reallocates inside the loop.
   const auto capacity = static_cast<std::size_t>(
       (kMaxStartS + kSettleWalkingS) * s.control_rate_hz + static_cast<double>(timed_cycles) + 16);
   rec.observations.reserve(capacity);
   rec.commands.reserve(capacity);
   rec.live_update_ns.reserve(static_cast<std::size_t>(timed_cycles));
-  run.warm_up([&](const Observation& o, const JointCommand& c) {
-    rec.observations.push_back(o);
-    rec.commands.push_back(c);
-  });
-  rec.first_timed = rec.observations.size();
-  const mjModel* m = run.backend.model();
-  rec.physics.reserve(m, timed_cycles);
-  long not_walking = 0;
-  for (long i = 0; i < timed_cycles; ++i) {
-    rec.observations.push_back(run.obs);
-    rec.physics.push_state(m, run.backend.data());
-    const auto t0 = Clock::now();
-    const JointCommand cmd = run.controller.update(run.obs);
-    const auto t1 = Clock::now();
-    rec.live_update_ns.push_back(elapsed_ns(t0, t1));
-    rec.commands.push_back(cmd);
-    if (!is_walking(run.controller)) ++not_walking;
-    run.backend.write(cmd);
-    rec.physics.push_ctrl(m, run.backend.data());
-    run.obs = run.backend.read();
-  }
-  require_walked(not_walking, "recording run");
+  rec.physics.reserve(backend->model(), timed_cycles);
+  TimedWindow window(*backend, timed_cycles);
+  WalkRecorder recorder(window, timed, *backend, rec);
+  CycleSink* const sinks[] = {&window, &recorder};
+  run_through_window(s, *backend, timed, window, sinks);
+  window.require_walked("recording run");
   return rec;
 }
 
@@ -246,7 +384,7 @@ ReplayRep replay(const runtime::Scenario& s, const Recording& rec, std::vector<s
     if (ik_iterations >= 0) ik_sum += std::lround(c.telemetry()[ik_iterations]);
     if (!is_walking(c)) ++not_walking;
   }
-  require_walked(not_walking, "replay");
+  require_walking_throughout(not_walking, "replay");
   out.times = call_times(ns);
   out.ik_iterations_mean = ik_iterations >= 0
                                ? static_cast<double>(ik_sum) / static_cast<double>(ns.size())
@@ -256,6 +394,7 @@ ReplayRep replay(const runtime::Scenario& s, const Recording& rec, std::vector<s
 
 struct LoopRep {
   double closed_loop_steps_per_s = 0.0;
+  double closed_loop_wall_s = 0.0;
   double raw_steps_per_s = 0.0;
   double real_time_factor = 0.0;
   double closed_loop_contacts_mean = 0.0;
@@ -275,35 +414,27 @@ struct LoopRep {
 // inside the timing; it is tiny next to a physics step.
 LoopRep closed_loop_and_raw(const runtime::Scenario& s, const PhysicsTrace& trace,
                             long timed_cycles) {
-  LiveRun run(s);
-  run.warm_up([](const Observation&, const JointCommand&) {});
-  const mjModel* m = run.backend.model();
+  const std::unique_ptr<sim::MujocoBackend> backend = make_backend(s);
+  const std::unique_ptr<Controller> controller = make_controller(s);
+  const mjModel* m = backend->model();
   sim::MjDataPtr raw = sim::make_data(m);
-  mj_copyData(raw.get(), m, run.backend.data());
+  TimedWindow window(*backend, timed_cycles, raw.get());
+  CycleSink* const sinks[] = {&window};
+  run_through_window(s, *backend, *controller, window, sinks);
+  window.require_walked("closed loop");
+
+  LoopRep out;
+  out.warmup_sim_s = window.start_sim_s();
+  out.substeps = backend->substeps();
+  const long steps = timed_cycles * backend->substeps();
+  out.closed_loop_wall_s = window.wall_s();
+  out.closed_loop_steps_per_s = static_cast<double>(steps) / out.closed_loop_wall_s;
+  out.real_time_factor = window.sim_s() / out.closed_loop_wall_s;
+  out.closed_loop_contacts_mean = window.contacts_mean();
+
   for (int i = 0; i < m->nu; ++i) raw->ctrl[i] = 0.0;
   for (int i = 0; i < m->nv; ++i) raw->qfrc_applied[i] = 0.0;
   for (int i = 0; i < 6 * m->nbody; ++i) raw->xfrc_applied[i] = 0.0;
-
-  LoopRep out;
-  out.warmup_sim_s = run.obs.time_s;
-  out.substeps = run.backend.substeps();
-  const double sim_t0_s = run.obs.time_s;
-  long contacts = 0;  // one int load per cycle: noise next to a cycle's physics
-  long not_walking = 0;
-  const auto t0 = Clock::now();
-  for (long i = 0; i < timed_cycles; ++i) {
-    run.cycle();
-    contacts += run.backend.data()->ncon;
-    not_walking += is_walking(run.controller) ? 0 : 1;
-  }
-  const auto t1 = Clock::now();
-  require_walked(not_walking, "closed loop");
-  const double wall_s = 1e-9 * static_cast<double>(elapsed_ns(t0, t1));
-  const long steps = timed_cycles * run.backend.substeps();
-  out.closed_loop_steps_per_s = static_cast<double>(steps) / wall_s;
-  out.real_time_factor = (run.obs.time_s - sim_t0_s) / wall_s;
-  out.closed_loop_contacts_mean = static_cast<double>(contacts) / static_cast<double>(timed_cycles);
-
   long raw_contacts = 0;
   const auto r0 = Clock::now();
   for (long i = 0; i < steps; ++i) {
@@ -316,7 +447,7 @@ LoopRep closed_loop_and_raw(const runtime::Scenario& s, const PhysicsTrace& trac
   out.raw_contacts_mean = static_cast<double>(raw_contacts) / static_cast<double>(steps);
 
   sim::MjDataPtr replay = sim::make_data(m);
-  const int substeps = run.backend.substeps();
+  const int substeps = backend->substeps();
   long replay_contacts = 0;
   const auto p0 = Clock::now();
   for (std::size_t k = 0; k < trace.cycles(); ++k) {
@@ -330,6 +461,68 @@ LoopRep closed_loop_and_raw(const runtime::Scenario& s, const PhysicsTrace& trac
   const auto replay_steps = static_cast<double>(trace.cycles() * substeps);
   out.replay_steps_per_s = replay_steps / (1e-9 * static_cast<double>(elapsed_ns(p0, p1)));
   out.replay_contacts_mean = static_cast<double>(replay_contacts) / replay_steps;
+  return out;
+}
+
+// Hands the run folder's logs the timed window's cycles only, so the logged run's time covers
+// writing exactly the cycles it times: no backlog of warm-up records left in the ring when the
+// window starts.
+class WindowCycles final : public CycleSink {
+ public:
+  WindowCycles(const TimedWindow& window, CycleSink& logs) : window_(window), logs_(logs) {}
+  void begin(const TelemetryNames& names) override { logs_.begin(names); }
+  void write(const CycleRecord& record) override {
+    const long position = window_.position();
+    if (position >= 0 && position < window_.timed_cycles()) logs_.write(record);
+  }
+  void end() override { logs_.end(); }
+
+ private:
+  const TimedWindow& window_;
+  CycleSink& logs_;
+};
+
+// A temporary run folder's directory, removed with everything in it when this goes.
+class TemporaryDirectory {
+ public:
+  explicit TemporaryDirectory(std::filesystem::path path) : path_(std::move(path)) {}
+  ~TemporaryDirectory() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);  // best effort: a leftover is not worth a throw
+  }
+  TemporaryDirectory(const TemporaryDirectory&) = delete;
+  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct LoggedRep {
+  double steps_per_s = 0.0;
+  double wall_s = 0.0;
+};
+
+// The same closed loop with a run folder's logs behind it (runtime::RunFolder with its default
+// options: cycles.csv and log.mcap with the scenario's log.mcap settings, fed by the writer
+// thread through the ring), timed from the window's start until run_lockstep returns: after the
+// window the loop ends, the ring is drained and both files are closed -- what a user waits for.
+// That end also holds the one cycle that runs after the window (the loop asks its stop sources
+// at the top of a cycle): 1/timed_cycles more work, counted against the logs.
+LoggedRep closed_loop_logged(const runtime::Scenario& s, long timed_cycles,
+                             const std::filesystem::path& dir) {
+  const std::unique_ptr<sim::MujocoBackend> backend = make_backend(s);
+  const std::unique_ptr<Controller> controller = make_controller(s);
+  runtime::RunFolder folder(dir, s);
+  TimedWindow window(*backend, timed_cycles);
+  WindowCycles logs(window, *folder.sink());
+  CycleSink* const sinks[] = {&window, &logs};
+  run_through_window(s, *backend, *controller, window, sinks);
+  const auto returned = Clock::now();
+  window.require_walked("logged closed loop");
+  LoggedRep out;
+  out.wall_s = 1e-9 * static_cast<double>(elapsed_ns(window.started_at(), returned));
+  out.steps_per_s = static_cast<double>(timed_cycles * backend->substeps()) / out.wall_s;
   return out;
 }
 
@@ -371,10 +564,15 @@ BenchResult run_bench(const runtime::Scenario& s, const BenchSettings& settings)
   r.update = median_of(update_reps);
   r.ik_iterations_mean = median(ik_reps);
 
-  // Closed loop and raw mj_step, paired within each repetition (the first is warm-up).
+  // Closed loop, raw mj_step and the logged closed loop, paired within each repetition (the
+  // first is warm-up).
+  const TemporaryDirectory run_dir(std::filesystem::temp_directory_path() /
+                                   ("stride-bench-run-" + std::to_string(::getpid())));
   std::vector<double> ratio, rtf, contacts, raw_contacts, replay_ratio, replay_contacts;
+  std::vector<double> logged_ratio, logging_ns;
   for (int k = 0; k <= settings.repetitions; ++k) {
     const LoopRep rep = closed_loop_and_raw(s, rec.physics, r.timed_cycles);
+    const LoggedRep logged = closed_loop_logged(s, r.timed_cycles, run_dir.path());
     r.warmup_sim_s = rep.warmup_sim_s;
     r.physics_steps_per_cycle = rep.substeps;
     if (k == 0) continue;
@@ -387,6 +585,10 @@ BenchResult run_bench(const runtime::Scenario& s, const BenchSettings& settings)
     r.per_rep_replay_steps_per_s.push_back(rep.replay_steps_per_s);
     replay_ratio.push_back(rep.replay_steps_per_s / rep.closed_loop_steps_per_s);
     replay_contacts.push_back(rep.replay_contacts_mean);
+    r.per_rep_closed_loop_logged_steps_per_s.push_back(logged.steps_per_s);
+    logged_ratio.push_back(logged.steps_per_s / rep.closed_loop_steps_per_s);
+    logging_ns.push_back(1e9 * (logged.wall_s - rep.closed_loop_wall_s) /
+                         static_cast<double>(r.timed_cycles));
   }
   r.closed_loop_steps_per_s = median(r.per_rep_closed_loop_steps_per_s);
   r.raw_steps_per_s = median(r.per_rep_raw_steps_per_s);
@@ -397,6 +599,9 @@ BenchResult run_bench(const runtime::Scenario& s, const BenchSettings& settings)
   r.replay_steps_per_s = median(r.per_rep_replay_steps_per_s);
   r.replay_over_closed_loop = median(replay_ratio);
   r.replay_contacts_mean = median(replay_contacts);
+  r.closed_loop_logged_steps_per_s = median(r.per_rep_closed_loop_logged_steps_per_s);
+  r.logged_over_closed_loop = median(logged_ratio);
+  r.log_closed_loop_ns_per_cycle = median(logging_ns);
 
   const LogCost log = measure_log_cost(s, settings.seconds, settings.repetitions);
   r.log_csv_ns_per_cycle = log.csv_ns_per_cycle;

@@ -1,7 +1,9 @@
-// The measurements behind `stride bench`: the controller tick, the whole closed loop and bare
-// mj_step on the same generated model, each repeated and summarised by the median of the
-// repetitions. Self-contained timing (std::chrono::steady_clock), no benchmark framework, so the
-// CLI can run it anywhere the simulator runs.
+// The measurements behind `stride bench`: the controller tick, the whole closed loop (with and
+// without the run folder's logs) and bare mj_step on the same generated model, each repeated and
+// summarised by the median of the repetitions. Every closed loop is runtime::run_lockstep, the
+// loop every run uses; only the tick replay calls the controller itself. Self-contained timing
+// (std::chrono::steady_clock), no benchmark framework, so the CLI can run it anywhere the simulator
+// runs.
 #pragma once
 
 #include <stdexcept>
@@ -38,7 +40,7 @@ struct BenchResult {
   long timed_cycles = 0;      ///< control cycles in one timed window
   double warmup_sim_s = 0.0;  ///< simulated time before each timed window (start + settling)
 
-  // WalkingController::update() replayed on recorded walking observations.
+  // The scenario's controller's update() replayed on recorded walking observations.
   CallTimes update;
   bool replay_matches_live = true;  ///< every replayed command equals the live run's
   double ik_iterations_mean = 0.0;
@@ -46,7 +48,15 @@ struct BenchResult {
   CallTimes update_live;
   double timer_overhead_ns = 0.0;  ///< median of two back-to-back steady_clock::now()
 
+  /// runtime::run_lockstep over the timed window, no sinks but the bench's own: physics steps
+  /// per wall second.
   double closed_loop_steps_per_s = 0.0;
+  /// The same loop with a runtime::RunFolder's logs (cycles.csv, log.mcap with the scenario's
+  /// settings, writer thread) fed the window's cycles, timed until run_lockstep returns (ring
+  /// drained, files closed).
+  double closed_loop_logged_steps_per_s = 0.0;
+  double logged_over_closed_loop = 0.0;       ///< per repetition logged / closed loop, median
+  double log_closed_loop_ns_per_cycle = 0.0;  ///< (logged - unlogged wall time) / timed cycles
   /// Bare mj_step, zero control, from the state the timed window starts in. Unsupported, the
   /// robot slumps: its contacts differ from walking (see raw_contacts_mean).
   double raw_steps_per_s = 0.0;
@@ -60,7 +70,7 @@ struct BenchResult {
   double closed_loop_contacts_mean = 0.0;  ///< mean mjData::ncon after each control cycle
   double raw_contacts_mean = 0.0;          ///< mean ncon after each bare mj_step
 
-  // Logging cost per cycle (app/bench_log.hpp): the walk's cycles written through each sink.
+  // Logging cost per cycle (bench/bench_log.hpp): the walk's cycles written through each sink.
   double log_csv_ns_per_cycle = 0.0;
   double log_mcap_ns_per_cycle = 0.0;
   double log_csv_bytes_per_cycle = 0.0;
@@ -68,6 +78,7 @@ struct BenchResult {
 
   std::vector<double> per_rep_update_median_ns;
   std::vector<double> per_rep_closed_loop_steps_per_s;
+  std::vector<double> per_rep_closed_loop_logged_steps_per_s;
   std::vector<double> per_rep_raw_steps_per_s;
   std::vector<double> per_rep_replay_steps_per_s;
 };

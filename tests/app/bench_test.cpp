@@ -46,6 +46,7 @@ TEST(BenchTest, JsonHasPositiveFiniteMeasurements) {
        {"controller_update_ns_median", "controller_update_ns_p90", "controller_update_ns_p99",
         "controller_update_ns_max", "controller_update_live_ns_median",
         "controller_update_live_ns_p99", "ik_iterations_mean", "sim_closed_loop_steps_per_s",
+        "sim_closed_loop_logged_steps_per_s", "logged_over_closed_loop_ratio",
         "mj_step_raw_steps_per_s", "raw_over_closed_loop_ratio", "mj_step_replay_steps_per_s",
         "replay_over_closed_loop_ratio", "real_time_factor", "nproc"}) {
     ASSERT_TRUE(j.contains(key)) << key;
@@ -62,6 +63,26 @@ TEST(BenchTest, JsonHasPositiveFiniteMeasurements) {
   EXPECT_EQ(j["controller_update_samples"].get<int>(), 1000);  // 1 s at the 1 kHz control rate
   EXPECT_TRUE(j["replay_matches_live"].get<bool>())
       << "the replayed controller did not go through the live run's states";
+}
+
+TEST(BenchTest, LoggedClosedLoopIsReportedPerRepetition) {
+  // The logged closed loop runs in every repetition next to the unlogged one. How close the two
+  // are is the benchmark's finding (a speed target), not something a timed unit test can hold
+  // on a busy machine; what must hold is that both are there and their difference is a number.
+  const nlohmann::json& j = short_bench();
+  ASSERT_TRUE(j.is_object());
+  ASSERT_TRUE(j.contains("log_closed_loop_ns_per_cycle"));
+  ASSERT_TRUE(j["log_closed_loop_ns_per_cycle"].is_number())
+      << j["log_closed_loop_ns_per_cycle"].dump();  // logged - unlogged: noise may make it < 0
+  EXPECT_TRUE(std::isfinite(j["log_closed_loop_ns_per_cycle"].get<double>()));
+  const nlohmann::json& reps = j["per_repetition"];
+  ASSERT_TRUE(reps.contains("sim_closed_loop_logged_steps_per_s"));
+  ASSERT_EQ(reps["sim_closed_loop_logged_steps_per_s"].size(), 5u);
+  ASSERT_EQ(reps["sim_closed_loop_steps_per_s"].size(), 5u);
+  for (const auto& v : reps["sim_closed_loop_logged_steps_per_s"]) {
+    EXPECT_TRUE(v.is_number() && std::isfinite(v.get<double>()) && v.get<double>() > 0.0)
+        << v.dump();
+  }
 }
 
 TEST(BenchTest, PercentilesAreOrdered) {
@@ -94,6 +115,7 @@ TEST(BenchTest, PlainOutputHasAlignedLines) {
   ASSERT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("controller_update_ns_median"), std::string::npos);
   EXPECT_NE(r.out.find("sim_closed_loop_steps_per_s"), std::string::npos);
+  EXPECT_NE(r.out.find("sim_closed_loop_logged_steps_per_s"), std::string::npos);
   EXPECT_NE(r.out.find("mj_step_raw_steps_per_s"), std::string::npos);
   EXPECT_EQ(r.out.find('{'), std::string::npos) << "plain output must not be JSON";
 }
