@@ -2,19 +2,41 @@
 
 #include <readerwriterqueue/readerwritercircularbuffer.h>
 
+#include <chrono>
+#include <semaphore>
 #include <stdexcept>
 
 namespace stride::runtime {
 
-// One slot: a cycle, or the end marker that tells the writer to finish.
+namespace {
+
+// How long the writer sleeps once it has emptied the ring. It drains in batches instead of
+// waiting on the ring for each record: a writer asleep on the ring makes every write() wake it
+// (a futex syscall on the loop's thread, and a context switch per cycle on both). 1 ms is one
+// record at 1 kHz and a few dozen in lockstep simulation, far from filling the ring.
+constexpr std::chrono::microseconds kWriterNap{1000};
+
+}  // namespace
+
+// The records, and how the loop tells the writer it is done: a flag (read before the writer's
+// last drain) and a semaphore that cuts the writer's nap short.
 struct AsyncSink::Ring {
-  struct Item {
-    CycleRecord record;
-    bool last = false;
-  };
-  explicit Ring(std::size_t capacity) : queue(capacity) {}
-  moodycamel::BlockingReaderWriterCircularBuffer<Item> queue;
-  Item scratch;  // producer-side staging (the ring copies from it)
+  explicit Ring(std::size_t capacity) : queue(capacity) {
+    // Touch every slot now: the first write into a fresh page faults (4096 records are 6 MB), and
+    // those faults belong in set-up, not in the run's first cycles. The ring cycles through a
+    // power of two of slots at least `capacity`: filling it to capacity twice reaches them all.
+    const CycleRecord blank{};
+    CycleRecord out;
+    for (int pass = 0; pass < 2; ++pass) {
+      while (queue.try_enqueue(blank)) {
+      }
+      while (queue.try_dequeue(out)) {
+      }
+    }
+  }
+  moodycamel::BlockingReaderWriterCircularBuffer<CycleRecord> queue;
+  std::atomic<bool> finishing{false};
+  std::binary_semaphore wake{0};
 };
 
 AsyncSink::AsyncSink(std::vector<CycleSink*> downstream, const AsyncSinkOptions& options)
@@ -38,27 +60,30 @@ void AsyncSink::begin(const TelemetryNames& names) {
 }
 
 void AsyncSink::write(const CycleRecord& record) {
-  Ring::Item& item = ring_->scratch;
-  item.record = record;
-  item.last = false;
+  // Nobody waits on the ring's items, so enqueueing is a copy and an atomic add, never a syscall
+  // (only a full ring in lockstep makes this wait, and the writer's next dequeue wakes it).
   if (options_.drop_when_full) {
-    if (!ring_->queue.try_enqueue(item)) dropped_.fetch_add(1, std::memory_order_relaxed);
+    if (!ring_->queue.try_enqueue(record)) dropped_.fetch_add(1, std::memory_order_relaxed);
   } else {
-    ring_->queue.wait_enqueue(item);
+    ring_->queue.wait_enqueue(record);
   }
 }
 
 void AsyncSink::run() noexcept {
-  Ring::Item item;
+  CycleRecord record;
   for (;;) {
-    ring_->queue.wait_dequeue(item);
-    if (item.last) return;
-    if (error_) continue;  // keep draining so the producer never blocks on a dead writer
-    try {
-      for (CycleSink* s : downstream_) s->write(item.record);
-    } catch (...) {
-      error_ = std::current_exception();
+    // Read before draining: every record written before end() set the flag is in this drain.
+    const bool last_drain = ring_->finishing.load(std::memory_order_acquire);
+    while (ring_->queue.try_dequeue(record)) {
+      if (error_) continue;  // keep draining so the producer never blocks on a dead writer
+      try {
+        for (CycleSink* s : downstream_) s->write(record);
+      } catch (...) {
+        error_ = std::current_exception();
+      }
     }
+    if (last_drain) return;
+    (void)ring_->wake.try_acquire_for(kWriterNap);
   }
 }
 
@@ -66,9 +91,8 @@ void AsyncSink::end() {
   if (ended_) return;
   ended_ = true;
   if (writer_.joinable()) {
-    Ring::Item& item = ring_->scratch;
-    item.last = true;
-    ring_->queue.wait_enqueue(item);  // the end marker is never dropped
+    ring_->finishing.store(true, std::memory_order_release);
+    ring_->wake.release();  // once: the writer returns after its next drain
     writer_.join();
   }
   if (error_) std::rethrow_exception(error_);
