@@ -166,11 +166,10 @@ class TimedWindow final : public CycleSink, public StopSource {
         return;
       }
     } else {
-      const auto now = Clock::now();
       ++position_;
       contacts_ += backend_.data()->ncon;  // after the previous cycle's physics
       if (position_ == timed_cycles_) {
-        ended_at_ = now;
+        ended_at_ = Clock::now();
         end_sim_s_ = t_s;
         over_ = true;
         return;
