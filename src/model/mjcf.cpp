@@ -15,8 +15,8 @@
 //    tau = (k_t N / R) V - (k_t N)(k_e N) / R * w, so the gear is k_t N / R and the w term is the
 //    joint damping (back-EMF plus gearbox viscous). Damping in the joint, unlike an explicit force,
 //    is integrated implicitly by MuJoCo's Euler integrator, which keeps the tiny pitch inertia
-//    stable at 0.5 ms (an explicit damping force on it diverges). A coasting (open-winding) motor has no back-EMF
-//    damping; a back-end modelling that changes dof_damping at run time.
+//    stable at 0.5 ms (an explicit damping force on it diverges). A coasting (open-winding) motor
+//    has no back-EMF damping; a back-end modelling that changes dof_damping at run time.
 #include "model/mjcf.hpp"
 
 #include <cmath>
