@@ -65,8 +65,8 @@ Observation BusBackend::read() {
     if (!obs_reader_.reader().wait(timeout, cancel_)) {
       status_ = cancelled(cancel_) ? BusWait::kCancelled : BusWait::kTimeout;
       message_ = status_ == BusWait::kCancelled
-                     ? "stopped"
-                     : "no observation on " + obs_reader_.reader().topic() + " within " +
+                     ? "Ctrl-C or SIGTERM while waiting for an observation"
+                     : "link lost: no observation on " + obs_reader_.reader().topic() + " within " +
                            seconds(timeout) + " (bus.observation_timeout_s) after t = " +
                            std::to_string(last_time_s_) + " s";
       last_.link_ok = false;
@@ -169,11 +169,12 @@ JointCommand RemoteController::update(const Observation& obs) {
     w = wait_stamped(telemetry_reader_, obs.time_s, timeout, 2);
   if (w != BusWait::kOk) {
     status_ = w;
+    if (w == BusWait::kCancelled) message_ = "Ctrl-C or SIGTERM while waiting for the controller";
     if (w == BusWait::kTimeout) {
       char b[320];
       std::snprintf(b, sizeof b,
-                    "no %sjoint command, walking state%s for t = %.4f s within %.2f s (%s): motors "
-                    "to damping, run ends",
+                    "link lost: no %sjoint command, walking state%s for t = %.4f s within %.2f s "
+                    "(%s): motors to damping, run ends",
                     answers_ == 0 ? "first " : "", names_.empty() ? "" : " and telemetry",
                     obs.time_s, timeout,
                     answers_ == 0 ? "bus.discovery_timeout_s" : "bus.command_timeout_s");

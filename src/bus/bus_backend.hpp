@@ -37,6 +37,11 @@ class BusBackend final : public Backend, public StopSource {
   /// Publishes the safe command; never throws.
   void stop() noexcept override;
   bool stop_requested() const noexcept override { return status_ != BusWait::kOk; }
+  /// A robot gone silent is a fault; a cancelled wait (Ctrl-C) the operator's request.
+  StopKind stop_kind() const noexcept override {
+    return status_ == BusWait::kCancelled ? StopKind::kOperator : StopKind::kFault;
+  }
+  std::string_view stop_reason() const noexcept override { return message_; }
 
   BusWait status() const { return status_; }
   /// What went wrong, for the operator ("" while fine).
@@ -78,6 +83,11 @@ class RemoteController final : public Controller, public StopSource {
   std::span<const std::string_view> telemetry_names() const override { return names_; }
   std::span<const double> telemetry() const override { return {values_.data(), names_.size()}; }
   bool stop_requested() const noexcept override { return status_ != BusWait::kOk; }
+  /// A controller gone silent is a fault; a cancelled wait (Ctrl-C) the operator's request.
+  StopKind stop_kind() const noexcept override {
+    return status_ == BusWait::kCancelled ? StopKind::kOperator : StopKind::kFault;
+  }
+  std::string_view stop_reason() const noexcept override { return message_; }
 
   /// The run is over: publishes the last observation (the controller node's loop ends on it)
   /// and waits up to `timeout_s` for it to be acknowledged.

@@ -159,12 +159,21 @@ class CycleSink {
   virtual void end() {}
 };
 
+/// Who asked a run to stop: the operator (Ctrl-C, a closed window), or a fault (a peer gone
+/// silent, a device error). A run's outcome follows it: "interrupted" or "fault".
+enum class StopKind : std::uint8_t { kOperator, kFault };
+
 /// Something the loop asks, once per cycle, whether the run should end now (Ctrl-C, a window
 /// closed, a peer gone silent). The loop then stops the back-end: a request, not an exception.
 class StopSource {
  public:
   virtual ~StopSource() = default;
   virtual bool stop_requested() const noexcept = 0;
+  /// Asked once stop_requested() is true.
+  virtual StopKind stop_kind() const noexcept { return StopKind::kOperator; }
+  /// Why, in one line for the operator and summary.json ("" : nothing beyond the kind). Valid
+  /// while the source lives and its state does not change.
+  virtual std::string_view stop_reason() const noexcept { return {}; }
 };
 
 /// Holds each cycle until it is due: nothing in lockstep simulation, a real-time clock on

@@ -99,6 +99,7 @@ void ViewerWindow::attach(sim::MujocoBackend& backend, Controller& controller,
   step_cycles_left_ = 0;
   reset_requested_ = false;
   request_ = ViewerRequest::kNone;
+  request_reason_ = {};
   info_ = OverlayInfo{};
   sim_time_s_ = 0.0;
   info_.velocity_desired_mps = velocity_desired_mps_;
@@ -209,15 +210,21 @@ void ViewerWindow::apply_inputs() {
 
 void ViewerWindow::poll() {
   glfwPollEvents();
-  if (g_stop_signal != 0 || glfwWindowShouldClose(window_) || quit_requested_ ||
-      (options_.exit_after_s >= 0.0 &&
-       std::chrono::duration<double>(Clock::now() - opened_).count() >= options_.exit_after_s)) {
+  const bool timed_out =
+      options_.exit_after_s >= 0.0 &&
+      std::chrono::duration<double>(Clock::now() - opened_).count() >= options_.exit_after_s;
+  if (g_stop_signal != 0 || glfwWindowShouldClose(window_) || quit_requested_ || timed_out) {
     request_ = ViewerRequest::kQuit;
+    request_reason_ = g_stop_signal != 0               ? "Ctrl-C or SIGTERM"
+                      : glfwWindowShouldClose(window_) ? "the window was closed"
+                      : quit_requested_                ? "Esc or Q"
+                                                       : "--exit-after reached";
     return;
   }
   if (reset_requested_) {
     reset_requested_ = false;
     request_ = ViewerRequest::kReset;
+    request_reason_ = "reset with R or Backspace";
     return;
   }
   if (backend_ != nullptr) apply_inputs();
@@ -332,6 +339,7 @@ ViewerRequest ViewerWindow::idle() {
   }
   const ViewerRequest r = request_;
   request_ = ViewerRequest::kNone;
+  request_reason_ = {};
   return r;
 }
 

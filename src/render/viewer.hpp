@@ -53,8 +53,11 @@ class ViewerWindow final : public CycleSink, public Pacer, public StopSource {
   /// Pacing: real time, slow motion, or held while paused (drawing and answering keys).
   void start() noexcept override;
   void wait(double due_s) noexcept override;
-  /// The user asked to reset or quit.
+  /// The user asked to reset or quit: the operator's request, never a fault.
   bool stop_requested() const noexcept override { return request_ != ViewerRequest::kNone; }
+  StopKind stop_kind() const noexcept override { return StopKind::kOperator; }
+  /// Which request it was ("window closed", "reset (R)", ...).
+  std::string_view stop_reason() const noexcept override { return request_reason_; }
   /// After the loop has ended (duration reached, fallen, or stopped): keeps drawing and answering
   /// keys until the user resets or quits, and says which (clearing the request).
   ViewerRequest idle();
@@ -96,6 +99,7 @@ class ViewerWindow final : public CycleSink, public Pacer, public StopSource {
   bool reset_requested_ = false;
   bool quit_requested_ = false;
   ViewerRequest request_ = ViewerRequest::kNone;
+  std::string_view request_reason_;  // a literal: why request_ was set
   double velocity_desired_mps_ = 0.0;
   std::array<double, 2> manual_push_N_{};
   double last_x_ = 0.0, last_y_ = 0.0;

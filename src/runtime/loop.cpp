@@ -15,11 +15,12 @@ void check_telemetry(const char* who, const TelemetrySource& source) {
   }
 }
 
-bool stop_requested(std::span<const StopSource* const> sources) noexcept {
+/// The first source that asks to stop, or null.
+const StopSource* stop_requested(std::span<const StopSource* const> sources) noexcept {
   for (const StopSource* s : sources) {
-    if (s != nullptr && s->stop_requested()) return true;
+    if (s != nullptr && s->stop_requested()) return s;
   }
-  return false;
+  return nullptr;
 }
 
 }  // namespace
@@ -57,8 +58,10 @@ LoopResult run_lockstep(Backend& backend, Controller& controller, const LoopOpti
     bool stop_sent = false;
     for (;;) {
       if (obs.time_s >= options.duration_s - 1e-9) break;
-      if (stop_requested(options.stop_sources)) {
+      if (const StopSource* stop = stop_requested(options.stop_sources)) {
         result.end = LoopEnd::kStopRequested;
+        result.stop_kind = stop->stop_kind();
+        result.stop_reason = stop->stop_reason();  // once, as the loop ends
         break;
       }
       if (!stop_sent && options.stop_at_s >= 0.0 && obs.time_s >= options.stop_at_s) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 
 #include "core/interfaces.hpp"
 
@@ -34,6 +35,10 @@ struct LoopResult {
   Observation last;     ///< the last observation read (not handed to the controller)
   bool fell = false;    ///< the controller reported kFallen at some cycle
   LoopEnd end = LoopEnd::kDuration;
+  /// kStopRequested: what the stop source that ended the run said of itself (copied when the
+  /// loop ends, so it outlives the source).
+  StopKind stop_kind = StopKind::kOperator;
+  std::string stop_reason;
 };
 
 /// Runs the loop: sinks get begin(), one write() per cycle, end(). Every run ends with

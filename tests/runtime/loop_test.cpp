@@ -107,7 +107,11 @@ class RecordingSink final : public CycleSink {
 class FlagStop final : public StopSource {
  public:
   bool stop_requested() const noexcept override { return flag; }
+  StopKind stop_kind() const noexcept override { return kind; }
+  std::string_view stop_reason() const noexcept override { return reason; }
   bool flag = false;
+  StopKind kind = StopKind::kOperator;
+  std::string reason;
 };
 
 TEST(Loop, ACycleIsReadUpdateRecordWriteAndTheRunEndsInStop) {
@@ -167,11 +171,35 @@ TEST(Loop, AStopRequestEndsTheRunBeforeTheNextUpdate) {
   LoopOptions o;
   o.duration_s = 10.0;
   o.stop_sources = stops;
+  stop.kind = StopKind::kFault;
+  stop.reason = "link lost: the peer went silent";
   const LoopResult r = run_lockstep(backend, controller, o, sinks);
   EXPECT_EQ(r.end, LoopEnd::kStopRequested);
   EXPECT_EQ(r.cycles, 3);
   EXPECT_EQ(controller.updates, 3);
   EXPECT_EQ(backend.stops, 1);
+  // What the source said of itself outlives it: the outcome is decided after the loop.
+  EXPECT_EQ(r.stop_kind, StopKind::kFault);
+  stop.reason = "changed";
+  EXPECT_EQ(r.stop_reason, "link lost: the peer went silent");
+}
+
+TEST(Loop, AStopSourceIsTheOperatorsRequestUnlessItSaysOtherwise) {
+  class Plain final : public StopSource {
+   public:
+    bool stop_requested() const noexcept override { return true; }
+  } plain;
+  std::vector<std::string> ev;
+  FakeBackend backend(&ev);
+  FakeController controller(&ev);
+  const StopSource* stops[] = {&plain};
+  LoopOptions o;
+  o.stop_sources = stops;
+  const LoopResult r = run_lockstep(backend, controller, o);
+  EXPECT_EQ(r.end, LoopEnd::kStopRequested);
+  EXPECT_EQ(r.cycles, 0);
+  EXPECT_EQ(r.stop_kind, StopKind::kOperator);
+  EXPECT_EQ(r.stop_reason, "");
 }
 
 TEST(Loop, AFallEndsTheRunAfterTheGraceTime) {
