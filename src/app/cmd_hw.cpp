@@ -248,10 +248,12 @@ config::Config load_hw_run_config(const std::string& scenario_arg, const std::st
 
 namespace {
 
-// Ctrl-C / SIGTERM, as the loop polls it.
+// Ctrl-C / SIGTERM, as the loop polls it: the operator's request.
 class InterruptStop final : public StopSource {
  public:
   bool stop_requested() const noexcept override { return hw::interrupt_requested(); }
+  StopKind stop_kind() const noexcept override { return StopKind::kOperator; }
+  std::string_view stop_reason() const noexcept override { return "Ctrl-C or SIGTERM"; }
 };
 
 int cmd_run(const HwArgs& a) {
@@ -289,8 +291,9 @@ int cmd_run(const HwArgs& a) {
   run.folder = folder.get();
   run.pacer = &pacer;
   run.stop_sources = stops;
-  const runtime::RunOutput out = runtime::run(scenario, *robot, *controller, run);
-  const bool interrupted = out.loop.end == runtime::LoopEnd::kStopRequested;
+  runtime::RunOutput out = runtime::run(scenario, *robot, *controller, run);
+  runtime::attribute_backend_fault(out.summary, out.loop, robot->fault());
+  const bool interrupted = out.summary.outcome == runtime::Outcome::kInterrupted;
   const PacerStats pacing{pacer.cycles(), pacer.overruns(), pacer.max_wake_latency_s()};
   if (folder) {
     folder->write_file("hw.json", hw_run_json(*robot, pacing, a.dry_run, interrupted));
@@ -298,9 +301,12 @@ int cmd_run(const HwArgs& a) {
     folder->finish(out.summary);
   }
   const hw::LinkStats s = robot->link_stats();
-  std::printf("%s: %ld cycles in %.2f s, %ld overruns (max wake-up latency %.0f us)%s%s\n",
-              scenario.name.c_str(), out.loop.cycles, out.loop.time_s, pacer.overruns(),
-              pacer.max_wake_latency_s() * 1e6, a.log ? " -> " : "", a.log ? out_dir.c_str() : "");
+  const std::string_view outcome = runtime::headline(out.summary.outcome);
+  std::printf("%s: %.*s%s, %ld cycles in %.2f s, %ld overruns (max wake-up latency %.0f us)%s%s\n",
+              scenario.name.c_str(), static_cast<int>(outcome.size()), outcome.data(),
+              runtime::outcome_note(out.summary).c_str(), out.loop.cycles, out.loop.time_s,
+              pacer.overruns(), pacer.max_wake_latency_s() * 1e6, a.log ? " -> " : "",
+              a.log ? out_dir.c_str() : "");
   if (out.summary.log_records_dropped > 0) {
     std::printf(
         "log: %ld cycle records dropped (the writer fell behind; the summary counts them)\n",
@@ -316,7 +322,7 @@ int cmd_run(const HwArgs& a) {
   if (!robot->fault().empty()) {
     std::printf("%s: %s\n", interrupted ? "stopped" : "FAULT", robot->fault().c_str());
   }
-  return robot->fault().empty() || interrupted ? 0 : 1;
+  return out.summary.outcome == runtime::Outcome::kWalked || interrupted ? 0 : 1;
 }
 
 }  // namespace

@@ -43,10 +43,12 @@ constexpr std::array kSimTopics = {TopicId::kJointStates, TopicId::kJointTargets
 constexpr std::array kHardwareTopics = {TopicId::kJointStates, TopicId::kJointTargets,
                                         TopicId::kImu, TopicId::kContacts};
 
-// The Ctrl-C / SIGTERM flag of the DDS commands, as the loop polls it.
+// The Ctrl-C / SIGTERM flag of the DDS commands, as the loop polls it: the operator's request.
 class SignalStop final : public StopSource {
  public:
   bool stop_requested() const noexcept override { return app::stop_requested().load(); }
+  StopKind stop_kind() const noexcept override { return StopKind::kOperator; }
+  std::string_view stop_reason() const noexcept override { return "Ctrl-C or SIGTERM"; }
 };
 
 struct ServeResult {
@@ -126,15 +128,12 @@ ServeResult serve(Backend& backend, const JointCommand& safe, const runtime::Sce
 void print_result(const char* node, const runtime::Scenario& scenario, const ServeResult& r,
                   const fs::path& out_dir) {
   const runtime::Summary& s = r.out.summary;
+  const std::string_view outcome = runtime::headline(s.outcome);
   std::printf(
-      "%s (node %s): %s after %.1f s, %d steps, v = %.3f m/s (desired %.3f), RTF %.1fx%s%s\n",
-      scenario.name.c_str(), node,
-      r.link_lost   ? "LINK LOST"
-      : r.cancelled ? "stopped"
-      : s.fell      ? "FELL"
-                    : "walked",
-      s.duration_s, s.steps, s.mean_velocity_mps, s.velocity_desired_mps, s.real_time_factor,
-      out_dir.empty() ? "" : " -> ", out_dir.string().c_str());
+      "%s (node %s): %.*s after %.1f s%s, %d steps, v = %.3f m/s (desired %.3f), RTF %.1fx%s%s\n",
+      scenario.name.c_str(), node, static_cast<int>(outcome.size()), outcome.data(), s.duration_s,
+      runtime::outcome_note(s).c_str(), s.steps, s.mean_velocity_mps, s.velocity_desired_mps,
+      s.real_time_factor, out_dir.empty() ? "" : " -> ", out_dir.string().c_str());
 }
 
 JointCommand damping(double kd) {
@@ -166,7 +165,8 @@ int run_sim_node(const NodeArgs& a) {
   if (folder) folder->finish(r.out.summary);
   print_result("sim", scenario, r, out_dir);
   if (r.link_lost) return kExitLinkLost;
-  return r.out.summary.fell ? 1 : 0;
+  const runtime::Outcome outcome = r.out.summary.outcome;
+  return outcome == runtime::Outcome::kWalked || outcome == runtime::Outcome::kInterrupted ? 0 : 1;
 }
 
 int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_run) {
@@ -194,11 +194,12 @@ int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_ru
                  hwp.serial.device.c_str(), scenario.control_rate_hz);
   };
   std::unique_ptr<runtime::RunFolder> folder;
-  const ServeResult r =
+  ServeResult r =
       serve(*robot, damping(hwp.stop_damping_kd_Nms_per_rad), scenario, registry, a, bc, out_dir,
             {"hardware", "stride_hardware", kHardwareTopics, true, true}, start, folder);
   robot->stop();
   if (!r.matched) return r.cancelled ? 0 : kExitLinkLost;
+  runtime::attribute_backend_fault(r.out.summary, r.out.loop, robot->fault());
   if (folder) {
     folder->write_file("hw.json", hw_run_json(*robot, r.pacing, dry_run, r.cancelled));
     folder->write_file("rtt.csv", robot->link_stats().rtt.csv());
@@ -215,8 +216,8 @@ int run_hardware_node(const NodeArgs& a, const std::string& hw_file, bool dry_ru
                                      "controller's first command)");
   if (!robot->fault().empty()) std::printf("FAULT: %s\n", robot->fault().c_str());
   if (r.link_lost) return kExitLinkLost;
-  if (!robot->fault().empty() && !r.cancelled) return 1;
-  return r.out.summary.fell ? 1 : 0;
+  const runtime::Outcome outcome = r.out.summary.outcome;
+  return outcome == runtime::Outcome::kWalked || outcome == runtime::Outcome::kInterrupted ? 0 : 1;
 }
 
 int run_controller_node(const NodeArgs& a) {
@@ -235,20 +236,21 @@ int run_controller_node(const NodeArgs& a) {
   std::vector<bus::Writer*> extra = {&answers.writers()[0].writer()};
   if (!controller->telemetry_names().empty()) extra.push_back(&answers.writers()[1].writer());
   if (backend.connect(extra) == bus::BusWait::kOk) {
-    runtime::LoopOptions opt;
-    opt.duration_s = scenario.duration_s;
-    opt.stop_at_s = scenario.stop_at_s;
-    opt.control_period_s = 1.0 / scenario.control_rate_hz;
     const StopSource* stops[] = {&backend};
-    opt.stop_sources = stops;
     CycleSink* sinks[] = {&answers};
-    // The robot node keeps the metrics and the run folder.
-    const runtime::LoopResult r = runtime::run_lockstep(backend, *controller, opt, sinks);
+    // The robot node keeps the run folder; the metrics here give this end's outcome.
+    runtime::RunOptions run;
+    run.stop_sources = stops;
+    run.sinks = sinks;
+    const runtime::RunOutput r = runtime::run(scenario, backend, *controller, run);
     for (bus::Writer* w : extra) w->wait_for_acknowledgments(1.0);
     if (backend.status() == bus::BusWait::kOk) {
-      std::printf("%s (node controller): %s, %ld cycles, %d steps\n", scenario.name.c_str(),
-                  r.fell ? "FELL" : "done", r.cycles, controller->state().steps);
-      return r.fell ? 1 : 0;
+      const std::string_view outcome = runtime::headline(r.summary.outcome);
+      std::printf("%s (node controller): %.*s%s, %ld cycles, %d steps\n", scenario.name.c_str(),
+                  static_cast<int>(outcome.size()), outcome.data(),
+                  runtime::outcome_note(r.summary).c_str(), r.loop.cycles,
+                  controller->state().steps);
+      return r.summary.outcome == runtime::Outcome::kWalked ? 0 : 1;
     }
   }
   if (backend.status() == bus::BusWait::kCancelled) {

@@ -29,8 +29,10 @@ int cmd_render(const std::vector<std::string>& args) {
     const runtime::Scenario scenario =
         runtime::scenario_from_config(config::Config::load_file(config_file));
     const runtime::RunOutput out = run_with_video(scenario, "", pics.render, pictures.video);
-    std::printf("%s: re-simulated %.1f s (%s, %d steps)\n", scenario.name.c_str(),
-                out.summary.duration_s, out.summary.fell ? "FELL" : "walked", out.summary.steps);
+    const std::string_view outcome = runtime::headline(out.summary.outcome);
+    std::printf("%s: re-simulated %.1f s (%.*s, %d steps)\n", scenario.name.c_str(),
+                out.summary.duration_s, static_cast<int>(outcome.size()), outcome.data(),
+                out.summary.steps);
     return 0;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "stride render: %s\n", e.what());

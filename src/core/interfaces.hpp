@@ -13,10 +13,35 @@
 
 namespace stride {
 
+/// How a back-end knows a group of Diagnostics fields.
+enum class DiagnosticSource : std::uint8_t {
+  kMeasured,  ///< measured by the hardware, or the simulation's ground truth
+  kAbsent,    ///< not filled: the fields stay at their defaults and mean nothing
+};
+
+/// Which Diagnostics fields a back-end fills; fixed for the back-end's lifetime. The simulation
+/// fills them all (the default). The metrics write null for what is absent rather than a
+/// default zero that looks measured, and estimate what they can from the motor model.
+struct DiagnosticFields {
+  DiagnosticSource boom = DiagnosticSource::kMeasured;     ///< base_x_m, base_xd_mps
+  DiagnosticSource base_z = DiagnosticSource::kMeasured;   ///< base_z_m
+  DiagnosticSource pitch = DiagnosticSource::kMeasured;    ///< pitch_rad
+  DiagnosticSource com = DiagnosticSource::kMeasured;      ///< com_x_m, com_z_m, com_xd_mps
+  DiagnosticSource joints = DiagnosticSource::kMeasured;   ///< q_rad, qd_radps
+  DiagnosticSource voltage = DiagnosticSource::kMeasured;  ///< voltage_V
+  DiagnosticSource current = DiagnosticSource::kMeasured;  ///< current_A
+  DiagnosticSource torque = DiagnosticSource::kMeasured;   ///< torque_Nm
+  DiagnosticSource feet = DiagnosticSource::kMeasured;     ///< foot_force_N, foot_x_m, foot_xd_mps
+  DiagnosticSource push = DiagnosticSource::kMeasured;     ///< push_request_N, push_force_N, start
+  DiagnosticSource servo_flags = DiagnosticSource::kMeasured;
+  DiagnosticSource collapsed = DiagnosticSource::kMeasured;
+};
+
 /// What a back-end knows beyond the Observation about the robot and the world it is in: ground
 /// truth in simulation, motor electrical state where the hardware reports it. Used for metrics
 /// and logs, never by a controller. Back-end-specific extras (the simulated terrain, the
-/// propellers' DShot values) are that back-end's telemetry, not fields here.
+/// propellers' DShot values) are that back-end's telemetry, not fields here. `fields` says
+/// which of the others the back-end fills.
 struct Diagnostics {
   double base_x_m = 0.0;  ///< boom pitch-axis position along the track
   double base_z_m = 0.0;
@@ -39,6 +64,7 @@ struct Diagnostics {
   double push_start_s = NAN;               ///< start of the first scheduled push (NaN: none)
   std::uint32_t servo_flags = 0;           ///< OR of the joint servos' flags this cycle
   bool collapsed = false;                  ///< ground truth says the robot is down
+  DiagnosticFields fields;                 ///< which of the above this back-end fills
 };
 
 /// The most values one component (a controller, a back-end) may report as telemetry.

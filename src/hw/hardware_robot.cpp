@@ -136,6 +136,12 @@ HardwareRobot::HardwareRobot(const HwParams& hw, const model::RobotDescription& 
                                 " Hz) into whole cycles");
   }
   link_period_cycles_ = static_cast<int>(std::lround(ratio));
+  // What this robot measures: the boom axis (integrated from the boom IMU's speed), the pelvis
+  // pitch, the joints and the motor voltages (the firmware's duty times the bus voltage). No
+  // current or torque sensor, no COM, feet or push ground truth: the metrics write those null.
+  constexpr DiagnosticSource kAbsent = DiagnosticSource::kAbsent;
+  DiagnosticFields& f = diag_.fields;
+  f.base_z = f.com = f.current = f.torque = f.feet = f.push = f.servo_flags = f.collapsed = kAbsent;
 }
 
 HardwareRobot::~HardwareRobot() {

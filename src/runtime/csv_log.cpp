@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace stride::runtime {
@@ -102,7 +103,14 @@ void CsvLog::write(const CycleRecord& rec) {
   const JointCommand& cmd = rec.cmd;
   const ControllerState& st = rec.state;
   const Diagnostics& d = rec.diag;  // all-default when the back-end has none
+  // What the back-end does not fill (or has no diagnostics for at all) is "nan", not a default
+  // zero that reads as a measurement.
+  const auto filled = [&](DiagnosticSource s) {
+    return rec.has_diag && s == DiagnosticSource::kMeasured;
+  };
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   Row r;
+  const auto add_if = [&r](bool has, double v) { r.add(has ? v : kNone); };
   r.add_time(obs.time_s);
   r.add_int(static_cast<int>(st.walk_state));
   r.add_int(static_cast<int>(st.stance));
@@ -121,23 +129,24 @@ void CsvLog::write(const CycleRecord& rec) {
   r.add_int(obs.contact_right);
   r.add_int(obs.contact_left);
   r.add_int(st.fault_flags);
-  for (double v : d.torque_Nm) r.add(v);
-  for (double v : d.voltage_V) r.add(v);
-  for (double v : d.current_A) r.add(v);
-  for (double v : d.q_rad) r.add(v);
-  for (double v : d.qd_radps) r.add(v);
-  r.add(d.base_x_m);
-  r.add(d.base_z_m);
-  r.add(d.base_xd_mps);
-  r.add(d.com_xd_mps);
-  r.add(d.foot_force_N[0]);
-  r.add(d.foot_force_N[1]);
+  const DiagnosticFields& f = d.fields;
+  for (double v : d.torque_Nm) add_if(filled(f.torque), v);
+  for (double v : d.voltage_V) add_if(filled(f.voltage), v);
+  for (double v : d.current_A) add_if(filled(f.current), v);
+  for (double v : d.q_rad) add_if(filled(f.joints), v);
+  for (double v : d.qd_radps) add_if(filled(f.joints), v);
+  add_if(filled(f.boom), d.base_x_m);
+  add_if(filled(f.base_z), d.base_z_m);
+  add_if(filled(f.boom), d.base_xd_mps);
+  add_if(filled(f.com), d.com_xd_mps);
+  add_if(filled(f.feet), d.foot_force_N[0]);
+  add_if(filled(f.feet), d.foot_force_N[1]);
   r.add_int(d.servo_flags);
-  r.add(d.foot_xd_mps[static_cast<int>(st.stance)]);
-  r.add(d.push_request_N[0]);
-  r.add(d.push_request_N[1]);
-  r.add(d.push_force_N[0]);
-  r.add(d.push_force_N[1]);
+  add_if(filled(f.feet), d.foot_xd_mps[static_cast<int>(st.stance)]);
+  add_if(filled(f.push), d.push_request_N[0]);
+  add_if(filled(f.push), d.push_request_N[1]);
+  add_if(filled(f.push), d.push_force_N[0]);
+  add_if(filled(f.push), d.push_force_N[1]);
   for (double v : rec.controller_values()) r.add(v);
   for (double v : rec.backend_values()) r.add(v);
   *r.end++ = '\n';

@@ -2,16 +2,53 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace stride::runtime {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// 100 Hz is plenty to place a window's start and keeps the trace small; the sums in each sample
+// cover every cycle.
+constexpr double kTracePeriod_s = 0.01;
+// Below this the robot stepped in place: a cost of transport would divide by noise.
+constexpr double kCotMinDistance_m = 0.02;
+constexpr double kPushBefore_s = 3.0;  // steps that land this long before the push
+constexpr double kPushAfter_s = 5.0;   // steps that land in this last part of the run
+
+bool measured(DiagnosticSource s) { return s == DiagnosticSource::kMeasured; }
+
+/// Earlier of two times, NaN standing for "never".
+double earliest(double a, double b) {
+  if (std::isnan(a)) return b;
+  if (std::isnan(b)) return a;
+  return std::min(a, b);
+}
+
+}  // namespace
+
+std::string_view name(Outcome outcome) {
+  constexpr std::array<std::string_view, 4> kNames = {"walked", "fell", "fault", "interrupted"};
+  return kNames[static_cast<int>(outcome)];
+}
+
+std::string_view headline(Outcome outcome) {
+  constexpr std::array<std::string_view, 4> kHeadlines = {"walked", "FELL", "FAULT", "interrupted"};
+  return kHeadlines[static_cast<int>(outcome)];
+}
+
+std::string outcome_note(const Summary& summary) {
+  return summary.outcome == Outcome::kWalked ? std::string() : " (" + summary.outcome_reason + ")";
+}
 
 MetricsAccumulator::MetricsAccumulator(const MetricsSetup& setup)
     : mass_kg_(setup.total_mass_kg),
       v_limit_V_(setup.voltage_limit_V),
       dt_s_(setup.control_period_s),
-      gravity_mps2_(setup.gravity_mps2) {
-  base_x_.reserve(1 << 16);
+      gravity_mps2_(setup.gravity_mps2),
+      motor_(setup.motor) {
+  trace_.reserve(1 << 16);
   steps_.reserve(1 << 12);
 }
 
@@ -44,18 +81,18 @@ void MetricsAccumulator::write(const CycleRecord& rec) {
   const auto value = [&](int i) {
     return i >= 0 && i < static_cast<int>(tel.size()) ? tel[i] : 0.0;
   };
-  ++cycles_;
   final_state_ = static_cast<int>(st.walk_state);
   v_des_ = st.velocity_desired_mps;
+  if (!obs.link_ok && std::isnan(link_down_at_s_)) link_down_at_s_ = obs.time_s;
   if (st.walk_state == WalkState::kFallen) {
-    fell_ = true;
+    if (std::isnan(fell_at_s_)) {
+      fell_at_s_ = obs.time_s;
+      fall_fault_flags_ = st.fault_flags;
+    }
     faults_ |= st.fault_flags;
   }
-  if (st.steps > last_steps_) {
-    steps_.emplace_back(obs.time_s, st.last_step_length_m);
-    last_steps_ = st.steps;
-  }
-  if (st.walk_state == WalkState::kWalking) {
+  const bool walking = st.walk_state == WalkState::kWalking;
+  if (walking) {
     ++walking_cycles_;
     for (std::size_t i = 0; i < output_index_.size(); ++i) {
       const double e = value(output_index_[i].first) - value(output_index_[i].second);
@@ -67,40 +104,193 @@ void MetricsAccumulator::write(const CycleRecord& rec) {
       jsq += e * e;
     }
     joint_sq_ += jsq / kNumJoints;
-    ++ik_cycles_;
     const double ik_error = value(ik_error_index_);
     ik_sq_ += ik_error * ik_error;
     if (ik_ok_index_ >= 0 && value(ik_ok_index_) == 0.0) ++ik_failures_;
   }
-  if (diag != nullptr) {
-    push_start_s_ = diag->push_start_s;
-    fell_ |= diag->collapsed;
-    bool saturated = false;
-    for (int j = 0; j < kNumJoints; ++j) {
-      energy_J_ += std::max(0.0, diag->voltage_V[j] * diag->current_A[j]) * dt_s_;
-      mech_J_ += std::max(0.0, diag->torque_Nm[j] * diag->qd_radps[j]) * dt_s_;
-      peak_tau_ = std::max(peak_tau_, std::abs(diag->torque_Nm[j]));
-      saturated |= std::abs(diag->voltage_V[j]) >= v_limit_V_ * 0.999;
-    }
-    saturated_cycles_ += saturated;
-    if (!have_x0_) {
-      x0_ = diag->base_x_m;
-      have_x0_ = true;
-    }
-    x_last_ = diag->base_x_m;
-    // 100 Hz is plenty for a mean over seconds and keeps the trace small.
-    if (base_x_.empty() || obs.time_s - base_x_.back().t >= 0.01 - 1e-12) {
-      base_x_.push_back({obs.time_s, diag->base_x_m, diag->com_xd_mps,
-                         diag->foot_xd_mps[static_cast<int>(st.stance)], energy_J_, mech_J_,
-                         st.walk_state == WalkState::kWalking});
-    }
+  if (diag != nullptr && !have_diag_) {
+    have_diag_ = true;
+    fields_ = diag->fields;
+    // Power is V I; without a current (or torque) measurement the motor law gives it from the
+    // measured voltage and joint speed: tau = k_t N (V - k_e N w) / R, I = tau / (k_t N).
+    const bool model_inputs = measured(fields_.voltage) && measured(fields_.joints);
+    const auto provenance = [&](DiagnosticSource s) {
+      if (measured(s) && model_inputs) return Provenance::kMeasured;
+      return model_inputs ? Provenance::kEstimated : Provenance::kAbsent;
+    };
+    electrical_ = provenance(fields_.current);
+    mechanical_ = provenance(fields_.torque);
+  }
+  const double x = diag != nullptr ? diag->base_x_m : kNaN;
+  if (st.steps > last_steps_) {
+    steps_.push_back({obs.time_s, x, st.last_step_length_m});
+    last_steps_ = st.steps;
+  }
+  if (diag == nullptr) return;
+  ++diag_cycles_;
+  push_start_s_ = measured(fields_.push) ? diag->push_start_s : kNaN;
+  if (diag->collapsed && measured(fields_.collapsed) && std::isnan(collapsed_at_s_)) {
+    collapsed_at_s_ = obs.time_s;
+  }
+  bool saturated = false;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double v = diag->voltage_V[j], w = diag->qd_radps[j];
+    const double tau =
+        electrical_ == Provenance::kEstimated || mechanical_ == Provenance::kEstimated
+            ? motor_.voltage_gain_Nm_per_V() * v - motor_.back_emf_damping_Nms_per_rad() * w
+            : 0.0;
+    const double current = electrical_ == Provenance::kEstimated
+                               ? tau / (motor_.torque_constant_Nm_per_A * motor_.gear_ratio)
+                               : diag->current_A[j];
+    const double torque = mechanical_ == Provenance::kEstimated ? tau : diag->torque_Nm[j];
+    now_.e_el += std::max(0.0, v * current) * dt_s_;
+    now_.e_mech += std::max(0.0, torque * w) * dt_s_;
+    peak_tau_ = std::max(peak_tau_, std::abs(torque));
+    saturated |= std::abs(v) >= v_limit_V_ * 0.999;
+  }
+  saturated_cycles_ += saturated;
+  now_.t = obs.time_s;
+  now_.x = x;
+  now_.com_xd += diag->com_xd_mps;
+  now_.com_xd_sq += diag->com_xd_mps * diag->com_xd_mps;
+  ++now_.cycles;
+  if (walking) {
+    const double slip = diag->foot_xd_mps[static_cast<int>(st.stance)];
+    now_.slip_sq += slip * slip;
+    ++now_.walking;
+  }
+  if (trace_.empty() || obs.time_s - trace_.back().t >= kTracePeriod_s - 1e-12) {
+    trace_.push_back(now_);
   }
 }
 
-Summary MetricsAccumulator::finish(double duration_s, double wall_time_s) const {
-  const double push_start_s = push_start_s_;
+void MetricsAccumulator::fill_summary_windows(Summary& s, double duration_s) const {
+  // The last half: from the first sample at or after duration_s / 2 to the last cycle.
+  const auto first = std::lower_bound(trace_.begin(), trace_.end(), duration_s / 2.0 - 1e-9,
+                                      [](const Sample& smp, double t) { return smp.t < t; });
+  if (first == trace_.end() || !(now_.t > first->t)) return;
+  const Sample& a = *first;
+  const Sample& b = now_;
+  const double window_s = b.t - a.t;
+  s.last_half_start_s = a.t;
+  s.last_half_end_s = b.t;
+
+  // Each step's mean speed, from the touchdown before it to its own.
+  const auto step_error = [&](std::size_t k) {
+    const Step& p = steps_[k - 1];
+    const Step& q = steps_[k];
+    return std::abs((q.x - p.x) / (q.t - p.t) - v_des_);
+  };
+  const auto mean_over_steps = [&](double from_s, double to_s, auto&& of) {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 1; k < steps_.size(); ++k) {
+      if (steps_[k].t > from_s && steps_[k].t <= to_s && steps_[k].t > steps_[k - 1].t) {
+        sum += of(k);
+        ++n;
+      }
+    }
+    return n > 0 ? sum / n : kNaN;
+  };
+  const auto length = [&](std::size_t k) { return steps_[k].length; };
+
+  if (measured(fields_.boom)) {
+    s.mean_velocity_mps = (b.x - a.x) / window_s;
+    s.velocity_error_mps = std::abs(s.mean_velocity_mps - v_des_);
+    s.step_velocity_error_mps = mean_over_steps(a.t, b.t, step_error);
+    s.distance_window_m = std::abs(b.x - a.x);
+  }
+  // Step lengths are the controller's own measurement: they need no diagnostics. (The first
+  // touchdown counts here too; it has no previous one for a speed.)
+  {
+    double sum = 0.0;
+    int n = 0;
+    for (const Step& st : steps_) {
+      if (st.t > a.t && st.t <= b.t) {
+        sum += st.length;
+        ++n;
+      }
+    }
+    s.step_length_mean_m = n > 0 ? sum / n : kNaN;
+  }
+  const double weight_N = mass_kg_ * gravity_mps2_;
+  const bool moved = s.distance_window_m > kCotMinDistance_m;
+  if (electrical_ != Provenance::kAbsent) {
+    s.energy_window_J = b.e_el - a.e_el;
+    s.power_mean_W = s.energy_window_J / window_s;
+    s.cot = moved ? s.energy_window_J / (weight_N * s.distance_window_m) : kNaN;
+  }
+  if (mechanical_ != Provenance::kAbsent) {
+    s.cot_mechanical = moved ? (b.e_mech - a.e_mech) / (weight_N * s.distance_window_m) : kNaN;
+  }
+  const long n = b.cycles - a.cycles;
+  if (measured(fields_.com) && n > 0) {
+    s.com_velocity_mean_mps = (b.com_xd - a.com_xd) / static_cast<double>(n);
+    const double mean_sq = (b.com_xd_sq - a.com_xd_sq) / static_cast<double>(n);
+    s.com_velocity_std_mps =
+        std::sqrt(std::max(0.0, mean_sq - s.com_velocity_mean_mps * s.com_velocity_mean_mps));
+  }
+  const long n_walk = b.walking - a.walking;
+  if (measured(fields_.feet) && n_walk > 0) {
+    s.stance_slip_rms_mps = std::sqrt((b.slip_sq - a.slip_sq) / static_cast<double>(n_walk));
+  }
+
+  const double push_s = push_start_s_;
+  if (std::isfinite(push_s) && push_s >= 0.0) {
+    s.has_push = true;
+    s.push_start_s = push_s;
+    if (measured(fields_.boom)) {
+      s.push_step_velocity_error_before_mps =
+          mean_over_steps(push_s - kPushBefore_s - 1e-9, push_s - 1e-9, step_error);
+      s.push_step_velocity_error_after_mps =
+          mean_over_steps(duration_s - kPushAfter_s - 1e-9, b.t, step_error);
+    }
+    s.push_step_length_mean_after_m =
+        mean_over_steps(duration_s - kPushAfter_s - 1e-9, b.t, length);
+  }
+}
+
+void MetricsAccumulator::fill_outcome(Summary& s, const LoopResult& loop) const {
+  char line[400];
+  const double fall_s = earliest(fell_at_s_, collapsed_at_s_);
+  if (!std::isnan(link_down_at_s_) && !(fall_s < link_down_at_s_)) {
+    // The fall that follows a dead link is the controller's safe state, not the robot's doing.
+    s.outcome = Outcome::kFault;
+    std::snprintf(line, sizeof line,
+                  "the back-end reported a fault at t = %.3f s, link_ok false: the controller "
+                  "went to its safe state",
+                  link_down_at_s_);
+  } else if (!std::isnan(fall_s) && fell_at_s_ == fall_s) {
+    s.outcome = Outcome::kFell;
+    std::snprintf(line, sizeof line, "the controller fell at t = %.3f s, fault_flags 0x%x",
+                  fell_at_s_, static_cast<unsigned>(fall_fault_flags_));
+  } else if (!std::isnan(fall_s)) {
+    s.outcome = Outcome::kFell;
+    std::snprintf(line, sizeof line,
+                  "ground truth: the robot collapsed at t = %.3f s, before the controller "
+                  "fell",
+                  collapsed_at_s_);
+  } else if (loop.end == LoopEnd::kStopRequested) {
+    const bool fault = loop.stop_kind == StopKind::kFault;
+    s.outcome = fault ? Outcome::kFault : Outcome::kInterrupted;
+    const std::string_view why = !loop.stop_reason.empty() ? std::string_view(loop.stop_reason)
+                                 : fault                   ? "a stop source reported a fault"
+                                                           : "stopped by the operator";
+    std::snprintf(line, sizeof line, "%.*s, at t = %.3f s", static_cast<int>(why.size()),
+                  why.data(), loop.time_s);
+  } else {
+    s.outcome = Outcome::kWalked;
+    const std::string_view state = name(static_cast<WalkState>(final_state_));
+    std::snprintf(line, sizeof line, "ran its %.1f s; final state %.*s", s.duration_s,
+                  static_cast<int>(state.size()), state.data());
+  }
+  s.outcome_reason = line;
+  s.fell = s.outcome == Outcome::kFell;
+}
+
+Summary MetricsAccumulator::finish(double duration_s, double wall_time_s,
+                                   const LoopResult& loop) const {
   Summary s;
-  s.fell = fell_;
   s.fault_flags = faults_;
   s.final_state = final_state_;
   s.duration_s = duration_s;
@@ -108,105 +298,24 @@ Summary MetricsAccumulator::finish(double duration_s, double wall_time_s) const 
   s.velocity_desired_mps = v_des_;
   s.wall_time_s = wall_time_s;
   s.real_time_factor = wall_time_s > 0.0 ? duration_s / wall_time_s : 0.0;
-  const double t_half = duration_s / 2.0;
-  if (base_x_.size() >= 2) {
-    std::size_t i0 = 0;
-    while (i0 + 1 < base_x_.size() && base_x_[i0].t < t_half) ++i0;
-    const auto& a = base_x_[i0];
-    const auto& b = base_x_.back();
-    if (b.t > a.t) s.mean_velocity_mps = (b.x - a.x) / (b.t - a.t);
-  }
-  s.velocity_error_mps = std::abs(s.mean_velocity_mps - v_des_);
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& [t, u] : steps_) {
-    if (t >= t_half) {
-      sum += u;
-      ++n;
-    }
-  }
-  s.step_length_mean_m = n > 0 ? sum / n : 0.0;
   for (std::size_t i = 0; i < output_names_.size(); ++i) {
     s.output_rms.emplace_back(output_names_[i],
                               walking_cycles_ > 0 ? std::sqrt(out_sq_[i] / walking_cycles_) : 0.0);
   }
-  if (ik_error_index_ >= 0) s.ik_error_rms = ik_cycles_ > 0 ? std::sqrt(ik_sq_ / ik_cycles_) : 0.0;
+  if (ik_error_index_ >= 0) {
+    s.ik_error_rms = walking_cycles_ > 0 ? std::sqrt(ik_sq_ / walking_cycles_) : 0.0;
+  }
   s.ik_failures = ik_ok_index_ >= 0 ? ik_failures_ : -1;
   s.joint_error_rms_rad = walking_cycles_ > 0 ? std::sqrt(joint_sq_ / walking_cycles_) : 0.0;
-  s.energy_J = energy_J_;
-  s.distance_m = std::abs(x_last_ - x0_);
-  s.peak_torque_Nm = peak_tau_;
-
-  // Last-half statistics from the 100 Hz samples.
-  if (base_x_.size() >= 2) {
-    std::size_t i0 = 0;
-    while (i0 + 1 < base_x_.size() && base_x_[i0].t < t_half) ++i0;
-    const Sample& a = base_x_[i0];
-    const Sample& b = base_x_.back();
-    double sum = 0.0, sum_sq = 0.0, slip_sq = 0.0;
-    long n = 0, n_walk = 0;
-    for (std::size_t i = i0; i < base_x_.size(); ++i) {
-      sum += base_x_[i].com_xd;
-      sum_sq += base_x_[i].com_xd * base_x_[i].com_xd;
-      ++n;
-      if (base_x_[i].walking) {
-        slip_sq += base_x_[i].foot_xd * base_x_[i].foot_xd;
-        ++n_walk;
-      }
-    }
-    s.com_velocity_mean_mps = n > 0 ? sum / n : 0.0;
-    s.com_velocity_std_mps =
-        n > 1 ? std::sqrt(
-                    std::max(0.0, sum_sq / n - s.com_velocity_mean_mps * s.com_velocity_mean_mps))
-              : 0.0;
-    s.stance_slip_rms_mps = n_walk > 0 ? std::sqrt(slip_sq / n_walk) : 0.0;
-    const double window_s = b.t - a.t;
-    const double distance = std::abs(b.x - a.x);
-    s.power_mean_W = window_s > 0.0 ? (b.e_el - a.e_el) / window_s : 0.0;
-    // COT of steady walking (last half); NaN when the robot steps in place.
-    s.cot = distance > 0.02 ? (b.e_el - a.e_el) / (mass_kg_ * gravity_mps2_ * distance)
-                            : std::numeric_limits<double>::quiet_NaN();
-    s.cot_mechanical = distance > 0.02
-                           ? (b.e_mech - a.e_mech) / (mass_kg_ * gravity_mps2_ * distance)
-                           : std::numeric_limits<double>::quiet_NaN();
+  s.electrical = electrical_;
+  s.mechanical = mechanical_;
+  if (mechanical_ != Provenance::kAbsent) s.peak_torque_Nm = peak_tau_;
+  if (have_diag_ && measured(fields_.voltage) && diag_cycles_ > 0) {
+    s.voltage_saturation_fraction =
+        static_cast<double>(saturated_cycles_) / static_cast<double>(diag_cycles_);
   }
-
-  if (push_start_s >= 0.0 && std::isfinite(push_start_s)) {
-    // Each step's mean forward speed from the boom-axis position at consecutive touchdowns.
-    auto x_at = [&](double t) {
-      auto it = std::lower_bound(base_x_.begin(), base_x_.end(), t,
-                                 [](const Sample& smp, double tt) { return smp.t < tt; });
-      if (it == base_x_.end()) return base_x_.back().x;
-      return it->x;
-    };
-    double before = 0.0, after = 0.0, step_after = 0.0;
-    int n_before = 0, n_after = 0;
-    const double after_from = duration_s - 5.0;
-    for (std::size_t k = 1; k < steps_.size(); ++k) {
-      const double t0 = steps_[k - 1].first, t1 = steps_[k].first;
-      if (t1 <= t0) continue;
-      const double v = (x_at(t1) - x_at(t0)) / (t1 - t0);
-      if (t1 >= push_start_s - 3.0 && t1 < push_start_s) {
-        before += std::abs(v - v_des_);
-        ++n_before;
-      }
-      if (t1 >= after_from) {
-        after += std::abs(v - v_des_);
-        step_after += steps_[k].second;
-        ++n_after;
-      }
-    }
-    s.has_push = true;
-    s.push_start_s = push_start_s;
-    s.push_velocity_error_before_mps =
-        n_before > 0 ? before / n_before : std::numeric_limits<double>::quiet_NaN();
-    s.push_velocity_error_after_mps =
-        n_after > 0 ? after / n_after : std::numeric_limits<double>::quiet_NaN();
-    s.push_step_length_mean_after_m =
-        n_after > 0 ? step_after / n_after : std::numeric_limits<double>::quiet_NaN();
-  }
-  s.voltage_saturation_fraction =
-      cycles_ > 0 ? static_cast<double>(saturated_cycles_) / static_cast<double>(cycles_) : 0.0;
+  fill_summary_windows(s, duration_s);
+  fill_outcome(s, loop);
   return s;
 }
 

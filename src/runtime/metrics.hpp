@@ -1,102 +1,164 @@
-// Run metrics: accumulated once per control cycle, summarised at the end of a run.
+// Run metrics: accumulated once per control cycle, summarised at the end of a run, with the run's
+// outcome as it happened. docs/metrics.md defines every number, its window and its source.
 #pragma once
 
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "core/interfaces.hpp"
 #include "core/types.hpp"
+#include "model/robot_description.hpp"
+#include "runtime/loop.hpp"
 
 namespace stride::runtime {
 
-/// The numbers `summary.json` reports (issue "Walking STRIDE in simulation").
+/// How a run ended, in the order the metrics decide it: the first of a fall, a dead link and a
+/// stop request that happened decides; a run with none of them walked.
+enum class Outcome : std::uint8_t {
+  kWalked,       ///< it ran until its duration: no fall, no fault, no interruption
+  kFell,         ///< the controller fell (or ground truth saw the robot collapse), link up
+  kFault,        ///< the link, a peer or a device died: a stop source of kind kFault, or the
+                 ///< observation's link_ok false (the hardware's latched fault) at or before
+                 ///< the fall it causes
+  kInterrupted,  ///< the operator stopped it (Ctrl-C, a closed window)
+};
+std::string_view name(Outcome outcome);
+/// The outcome as the commands print it: its name, in capitals when something went wrong
+/// ("walked", "FELL", "FAULT", "interrupted").
+std::string_view headline(Outcome outcome);
+
+/// Where a summary value comes from. summary.json writes an estimated value under
+/// `<key>_estimated` and null under `<key>`; an absent one as null.
+enum class Provenance : std::uint8_t {
+  kMeasured,   ///< from measured diagnostics (or the simulation's ground truth)
+  kEstimated,  ///< from the motor model, with the measured voltage and joint velocity
+  kAbsent,     ///< the back-end measures nothing it could come from
+};
+
+/// The numbers `summary.json` reports. NaN: not measured (null in summary.json). The window of
+/// each family is stated in summary.json's `windows` and in docs/metrics.md.
 struct Summary {
-  bool fell = false;
+  Outcome outcome = Outcome::kWalked;
+  std::string outcome_reason;  ///< one line
+  bool fell = false;           ///< outcome == kFell
   double duration_s = 0.0;
   int steps = 0;
   double velocity_desired_mps = 0.0;
-  double mean_velocity_mps = 0.0;   ///< boom-axis x displacement / time, last half of the run
-  double velocity_error_mps = 0.0;  ///< |mean - v_des| over the same window
-  double step_length_mean_m = 0.0;  ///< realised step lengths, last half of the run
-  /// desired - actual while walking, per output the controller reports as a telemetry pair
+  // The last half of the run: the first 10 ms sample at or after duration_s / 2 .. the last
+  // cycle. Speeds from the boom-axis position.
+  double last_half_start_s = NAN, last_half_end_s = NAN;
+  double mean_velocity_mps = NAN;   ///< boom-axis displacement / time over the last half
+  double velocity_error_mps = NAN;  ///< |mean_velocity_mps - v_des|: the error of the mean speed
+  /// Mean over the steps that land in the last half of |v_k - v_des|, v_k a step's mean speed
+  /// (boom-axis displacement from the previous touchdown to its own / that time).
+  double step_velocity_error_mps = NAN;
+  double step_length_mean_m = NAN;  ///< realised step lengths of the same steps
+  // Walking cycles of the whole run:
+  /// desired - actual, per output the controller reports as a telemetry pair
   /// `y_des_<name>` / `y_act_<name>` (in its order; empty if it reports none).
   std::vector<std::pair<std::string, double>> output_rms;
   double ik_error_rms = NAN;  ///< from the telemetry `ik_error` (NaN: the controller has none)
   int ik_failures = -1;       ///< cycles with telemetry `ik_ok` == 0 (-1: no such telemetry)
-  double joint_error_rms_rad = 0.0;  ///< q_des - q (measured) while walking
-  double energy_J = 0.0;             ///< electrical energy drawn by the motors, sum max(V I, 0)
-  double distance_m = 0.0;           ///< |x displacement| over the whole run
-  double cot = 0.0;                  ///< energy / (m g distance); NaN when distance is ~0
+  double joint_error_rms_rad = 0.0;  ///< q_des - q (measured)
+  // The last half of the run: energy and the distance it moved the robot, one window for all.
+  Provenance electrical = Provenance::kAbsent;  ///< of energy_window_J, power_mean_W, cot
+  Provenance mechanical = Provenance::kAbsent;  ///< of cot_mechanical, peak_torque_Nm
+  double energy_window_J = NAN;    ///< electrical energy drawn, sum over motors of max(V I, 0) dt
+  double distance_window_m = NAN;  ///< |boom-axis displacement|
+  double power_mean_W = NAN;       ///< energy_window_J / the window's time
+  double cot = NAN;                ///< energy_window_J / (m g distance_window_m); NaN below 2 cm
+  double cot_mechanical = NAN;     ///< positive joint work / (m g distance_window_m)
+  double com_velocity_mean_mps = NAN;  ///< true COM forward velocity, mean over the cycles
+  double com_velocity_std_mps = NAN;
+  double stance_slip_rms_mps = NAN;  ///< stance-foot contact point forward velocity, walking
+  // The whole run:
+  double peak_torque_Nm = NAN;
+  double voltage_saturation_fraction = NAN;  ///< share of cycles with some |V| at the limit
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;
   long log_records_dropped = -1;  ///< cycles the log ring dropped (-1: the run wrote no logs)
-  double peak_torque_Nm = 0.0;
-  double voltage_saturation_fraction = 0.0;  ///< share of cycles with some |V| at the limit
   std::uint32_t fault_flags = 0;
   int final_state = 0;  ///< WalkState at the end
-  // Windowed over the last half of the run, like mean_velocity_mps:
-  double com_velocity_mean_mps = 0.0;  ///< true COM forward velocity
-  double com_velocity_std_mps = 0.0;
-  double stance_slip_rms_mps = 0.0;  ///< stance-foot contact point forward velocity (walking)
-  double power_mean_W = 0.0;         ///< electrical, sum over motors of max(V I, 0)
-  double cot_mechanical = 0.0;       ///< positive joint work / (m g distance)
-  // A run with a scheduled push (push.start_s finite):
+  // A run with a scheduled push (push.start_s finite): per-step errors as above, over the steps
+  // that land in the 3 s before the push and those that land in the last 5 s of the run.
   bool has_push = false;
   double push_start_s = 0.0;
-  double push_velocity_error_before_mps = 0.0;  ///< steps in the 3 s before the push
-  double push_velocity_error_after_mps = 0.0;   ///< steps in the last 5 s of the run
-  double push_step_length_mean_after_m = 0.0;
+  double push_step_velocity_error_before_mps = NAN;
+  double push_step_velocity_error_after_mps = NAN;
+  double push_step_length_mean_after_m = NAN;
 };
+
+/// What follows the headline on the commands' one result line: "" when the run walked, else
+/// " (<outcome_reason>)".
+std::string outcome_note(const Summary& summary);
 
 /// What the metrics need to know of the robot and its world (set up once per run).
 struct MetricsSetup {
   double total_mass_kg = 0.0;
   double voltage_limit_V = 12.0;
   double control_period_s = 1e-3;
-  double gravity_mps2 = 9.81;  ///< the world's, for the costs of transport
+  double gravity_mps2 = 9.81;     ///< the world's, for the costs of transport
+  model::MotorConstants motor{};  ///< for the estimates where current or torque is not measured
 };
 
 /// Accumulates per-cycle data as the loop's first sink. No allocation per cycle except amortised
-/// step-list growth.
+/// growth of the 100 Hz trace and the step list past their reserve.
 class MetricsAccumulator final : public CycleSink {
  public:
   explicit MetricsAccumulator(const MetricsSetup& setup);
   /// Finds the controller's output pairs and IK telemetry by name.
   void begin(const TelemetryNames& names) override;
   void write(const CycleRecord& record) override;
-  /// The summary over every cycle written; `duration_s` is the back-end time of the run. The
-  /// push metrics are computed when the last Diagnostics name a push start.
-  Summary finish(double duration_s, double wall_time_s) const;
+  /// The summary over every cycle written; `duration_s` is the back-end time of the run, `loop`
+  /// how the loop ended (for the outcome). The push metrics are computed when the last
+  /// Diagnostics name a push start.
+  Summary finish(double duration_s, double wall_time_s, const LoopResult& loop = {}) const;
 
  private:
+  // Sums from the first cycle up to and including this one; a window's value is the difference
+  // of its two ends, so every cycle in it counts, not only the 100 Hz samples.
   struct Sample {
-    double t, x;             // time, boom-axis x
-    double com_xd, foot_xd;  // true COM and stance-foot forward velocity
-    double e_el, e_mech;     // cumulative electrical / positive mechanical energy (J)
-    bool walking;
+    double t = 0.0, x = 0.0;          // time, boom-axis x
+    double e_el = 0.0, e_mech = 0.0;  // electrical / positive mechanical energy (J)
+    double com_xd = 0.0, com_xd_sq = 0.0;
+    double slip_sq = 0.0;  // squared stance-foot velocity, walking cycles
+    long cycles = 0, walking = 0;
   };
+  struct Step {
+    double t, x, length;  // touchdown time, boom-axis x then, realised step length
+  };
+  void fill_summary_windows(Summary& s, double duration_s) const;
+  void fill_outcome(Summary& s, const LoopResult& loop) const;
+
   double mass_kg_, v_limit_V_, dt_s_, gravity_mps2_;
+  model::MotorConstants motor_;
   std::vector<std::string> output_names_;          // <name> of each y_des_/y_act_ pair
   std::vector<std::pair<int, int>> output_index_;  // (desired, actual) telemetry indexes
   int ik_error_index_ = -1, ik_ok_index_ = -1;
   double push_start_s_ = NAN;
-  std::vector<Sample> base_x_;  // decimated trajectory of the boom axis, for windowed means
-  std::vector<std::pair<double, double>> steps_;  // (time, realised step length)
+  std::vector<Sample> trace_;  // every 10 ms, for the windows
+  Sample now_;                 // the sums up to the last cycle with diagnostics
+  std::vector<Step> steps_;
   int last_steps_ = 0;
-  long walking_cycles_ = 0, ik_cycles_ = 0, cycles_ = 0, saturated_cycles_ = 0;
+  long walking_cycles_ = 0, diag_cycles_ = 0, saturated_cycles_ = 0;
   std::vector<double> out_sq_;
-  double ik_sq_ = 0.0, joint_sq_ = 0.0, energy_J_ = 0.0, mech_J_ = 0.0, peak_tau_ = 0.0;
+  double ik_sq_ = 0.0, joint_sq_ = 0.0, peak_tau_ = 0.0;
   int ik_failures_ = 0;
-  bool fell_ = false;
   std::uint32_t faults_ = 0;
   int final_state_ = 0;
   double v_des_ = 0.0;
-  bool have_x0_ = false;
-  double x0_ = 0.0, x_last_ = 0.0;
+  bool have_diag_ = false;
+  DiagnosticFields fields_{};  // as the first Diagnostics declared them
+  Provenance electrical_ = Provenance::kAbsent, mechanical_ = Provenance::kAbsent;
+  // What happened first (NaN: never): the controller's fall, ground truth's collapse, an
+  // observation with link_ok false.
+  double fell_at_s_ = NAN, collapsed_at_s_ = NAN, link_down_at_s_ = NAN;
+  std::uint32_t fall_fault_flags_ = 0;
 };
 
 }  // namespace stride::runtime

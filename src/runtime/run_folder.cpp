@@ -47,21 +47,52 @@ void RunFolder::finish(const Summary& summary) const {
   write_text(dir_ / "summary.json", summary_json(scenario_, summary));
 }
 
+namespace {
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+/// `key` as measured; an estimate under `key_estimated` (and null under `key`, so no reader
+/// takes an estimate for a measurement); null when nothing could give it.
+void put(nlohmann::json& j, const std::string& key, double v, Provenance from) {
+  j[key] = from == Provenance::kMeasured ? number_or_null(v) : nlohmann::json(nullptr);
+  if (from == Provenance::kEstimated) j[key + "_estimated"] = number_or_null(v);
+}
+
+}  // namespace
+
 std::string summary_json(const Scenario& scenario, const Summary& s) {
-  auto num = [](double v) -> nlohmann::json {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-  };
+  const auto num = number_or_null;
   nlohmann::json j;
   j["scenario"] = scenario.name;
   j["seed"] = scenario.seed;
+  j["outcome"] = std::string(name(s.outcome));
+  j["outcome_reason"] = s.outcome_reason;
   j["fell"] = s.fell;
   j["final_state"] = std::string(name(static_cast<WalkState>(s.final_state)));
   j["fault_flags"] = s.fault_flags;
   j["duration_s"] = s.duration_s;
   j["steps"] = s.steps;
+  // One window per family of metrics (docs/metrics.md lists the keys of each).
+  constexpr const char* kLastHalf = "last half of the run";
+  nlohmann::json windows;
+  windows["last_half_s"] = {num(s.last_half_start_s), num(s.last_half_end_s)};
+  windows["speed"] = kLastHalf;
+  windows["energy"] = kLastHalf;
+  windows["com_velocity"] = kLastHalf;
+  windows["slip"] = "walking cycles in the last half of the run";
+  windows["tracking"] = "walking cycles of the whole run";
+  windows["actuation"] = "the whole run";
+  if (s.has_push) {
+    windows["push_before"] = "steps landing in the 3 s before push.start_s";
+    windows["push_after"] = "steps landing in the last 5 s of the run";
+  }
+  j["windows"] = windows;
   j["velocity_desired_mps"] = s.velocity_desired_mps;
   j["mean_velocity_mps"] = num(s.mean_velocity_mps);
   j["velocity_error_mps"] = num(s.velocity_error_mps);
+  j["step_velocity_error_mps"] = num(s.step_velocity_error_mps);
   j["step_length_mean_m"] = num(s.step_length_mean_m);
   nlohmann::json out = nlohmann::json::object();
   for (const auto& [output, rms] : s.output_rms) out[output] = num(rms);
@@ -69,23 +100,23 @@ std::string summary_json(const Scenario& scenario, const Summary& s) {
   j["ik_error_rms"] = num(s.ik_error_rms);
   j["ik_failures"] = s.ik_failures >= 0 ? nlohmann::json(s.ik_failures) : nlohmann::json(nullptr);
   j["joint_error_rms_rad"] = num(s.joint_error_rms_rad);
-  j["energy_J"] = num(s.energy_J);
-  j["distance_m"] = num(s.distance_m);
-  j["cot"] = num(s.cot);
-  j["cot_mechanical"] = num(s.cot_mechanical);
-  j["power_mean_W"] = num(s.power_mean_W);
+  put(j, "energy_window_J", s.energy_window_J, s.electrical);
+  j["distance_window_m"] = num(s.distance_window_m);
+  put(j, "power_mean_W", s.power_mean_W, s.electrical);
+  put(j, "cot", s.cot, s.electrical);
+  put(j, "cot_mechanical", s.cot_mechanical, s.mechanical);
   j["com_velocity_mean_mps"] = num(s.com_velocity_mean_mps);
   j["com_velocity_std_mps"] = num(s.com_velocity_std_mps);
   j["stance_slip_rms_mps"] = num(s.stance_slip_rms_mps);
   if (s.has_push) {
     nlohmann::json p;
     p["start_s"] = s.push_start_s;
-    p["velocity_error_before_mps"] = num(s.push_velocity_error_before_mps);
-    p["velocity_error_after_mps"] = num(s.push_velocity_error_after_mps);
+    p["step_velocity_error_before_mps"] = num(s.push_step_velocity_error_before_mps);
+    p["step_velocity_error_after_mps"] = num(s.push_step_velocity_error_after_mps);
     p["step_length_mean_after_m"] = num(s.push_step_length_mean_after_m);
     j["push"] = p;
   }
-  j["peak_torque_Nm"] = num(s.peak_torque_Nm);
+  put(j, "peak_torque_Nm", s.peak_torque_Nm, s.mechanical);
   j["voltage_saturation_fraction"] = num(s.voltage_saturation_fraction);
   j["wall_time_s"] = num(s.wall_time_s);
   j["real_time_factor"] = num(s.real_time_factor);
@@ -95,44 +126,67 @@ std::string summary_json(const Scenario& scenario, const Summary& s) {
 }
 
 std::string summary_markdown(const Scenario& scenario, const Summary& s) {
-  const auto rms = [&](std::string_view output) {
-    for (const auto& [o, v] : s.output_rms) {
-      if (o == output) return v;
-    }
-    return std::nan("");
+  // A value, "n/a" when not measured, "(estimated)" after an estimate.
+  const auto value = [](double v, const char* format, Provenance from = Provenance::kMeasured) {
+    if (!std::isfinite(v) || from == Provenance::kAbsent) return std::string("n/a");
+    char b[64];
+    std::snprintf(b, sizeof b, format, v);
+    return std::string(b) + (from == Provenance::kEstimated ? " (estimated)" : "");
   };
-  char buf[4096];
-  std::snprintf(
-      buf, sizeof(buf),
-      "# %s\n\n%s\n\n"
-      "| metric | value |\n|---|---|\n"
-      "| result | %s (final state: %s) |\n"
-      "| simulated time | %.2f s |\n"
-      "| steps | %d |\n"
-      "| desired speed | %.3f m/s |\n"
-      "| mean speed, last half | %.4f m/s (error %.4f m/s) |\n"
-      "| mean step length, last half | %.4f m |\n"
-      "| output RMS com_z / swing_x / swing_z / pitch | %.4f m / %.4f m / %.4f m / %.4f rad |\n"
-      "| IK residual RMS | %.2e (failures: %d) |\n"
-      "| joint tracking RMS | %.4f rad |\n"
-      "| electrical energy | %.1f J over %.2f m (COT %.2f) |\n"
-      "| peak motor torque | %.2f N m (voltage at the 12 V limit in %.1f %% of cycles) |\n"
-      "| wall time | %.2f s (%.1fx real time) |\n\n"
-      "Files: `summary.json` (these numbers), `config.yaml` (the resolved configuration: "
-      "`stride sim config.yaml` reruns it), `cycles.csv` (one row per control cycle), `log.mcap` "
-      "(every topic, ROS 2 CDR: `stride log info log.mcap`).\n",
-      scenario.name.c_str(), scenario.description.c_str(), s.fell ? "FELL" : "walked",
-      std::string(name(static_cast<WalkState>(s.final_state))).c_str(), s.duration_s, s.steps,
-      s.velocity_desired_mps, s.mean_velocity_mps, s.velocity_error_mps, s.step_length_mean_m,
-      rms("com_z"), rms("swing_x"), rms("swing_z"), rms("pitch"), s.ik_error_rms, s.ik_failures,
-      s.joint_error_rms_rad, s.energy_J, s.distance_m, s.cot, s.peak_torque_Nm,
-      100.0 * s.voltage_saturation_fraction, s.wall_time_s, s.real_time_factor);
-  return buf;
+  std::string outputs_names, outputs_values;
+  for (const auto& [output, rms] : s.output_rms) {
+    outputs_names += (outputs_names.empty() ? "" : " / ") + output;
+    outputs_values += (outputs_values.empty() ? "" : " / ") + value(rms, "%.4f");
+  }
+  std::string md = "# " + scenario.name + "\n\n" + scenario.description + "\n\n";
+  md += "| metric | value |\n|---|---|\n";
+  const auto row = [&md](const std::string& metric, const std::string& v) {
+    md += "| " + metric + " | " + v + " |\n";
+  };
+  row("outcome", std::string(name(s.outcome)) + ": " + s.outcome_reason);
+  row("final state", std::string(name(static_cast<WalkState>(s.final_state))));
+  row("run time", value(s.duration_s, "%.2f s"));
+  row("steps", std::to_string(s.steps));
+  row("desired speed", value(s.velocity_desired_mps, "%.3f m/s"));
+  row("mean speed, last half", value(s.mean_velocity_mps, "%.4f m/s") + " (error of the mean " +
+                                   value(s.velocity_error_mps, "%.4f m/s") + ", per step " +
+                                   value(s.step_velocity_error_mps, "%.4f m/s") + ")");
+  row("mean step length, last half", value(s.step_length_mean_m, "%.4f m"));
+  if (!s.output_rms.empty()) {
+    row("output RMS while walking, " + outputs_names, outputs_values + " (m, rad)");
+  }
+  row("IK residual RMS",
+      value(s.ik_error_rms, "%.2e") + " (failures: " + std::to_string(s.ik_failures) + ")");
+  row("joint tracking RMS", value(s.joint_error_rms_rad, "%.4f rad"));
+  row("electrical energy, last half", value(s.energy_window_J, "%.1f J", s.electrical) + " over " +
+                                          value(s.distance_window_m, "%.2f m") + " (COT " +
+                                          value(s.cot, "%.2f", s.electrical) + ", mean power " +
+                                          value(s.power_mean_W, "%.2f W", s.electrical) + ")");
+  row("peak motor torque",
+      value(s.peak_torque_Nm, "%.2f N m", s.mechanical) + " (voltage at the limit in " +
+          value(100.0 * s.voltage_saturation_fraction, "%.1f %%") + " of cycles)");
+  row("wall time",
+      value(s.wall_time_s, "%.2f s") + " (" + value(s.real_time_factor, "%.1fx") + " real time)");
+  md +=
+      "\nFiles: `summary.json` (these numbers; docs/metrics.md defines them), `config.yaml` (the "
+      "resolved configuration: `stride sim config.yaml` reruns it), `cycles.csv` (one row per "
+      "control cycle), `log.mcap` (every topic, ROS 2 CDR: `stride log info log.mcap`).\n";
+  return md;
+}
+
+void attribute_backend_fault(Summary& summary, const LoopResult& loop,
+                             const std::string& backend_fault) {
+  if (backend_fault.empty()) return;
+  const bool link_fault = summary.outcome == Outcome::kFault && loop.end != LoopEnd::kStopRequested;
+  if (summary.outcome != Outcome::kWalked && !link_fault) return;
+  summary.outcome = Outcome::kFault;
+  summary.outcome_reason = "the back-end: " + backend_fault;
+  summary.fell = false;
 }
 
 MetricsSetup metrics_setup(const Scenario& s) {
   return {s.robot.total_mass_kg(), s.robot.motor.voltage_limit_V, 1.0 / s.control_rate_hz,
-          s.gravity_mps2};
+          s.gravity_mps2, s.robot.motor};
 }
 
 RunOutput run(const Scenario& scenario, Backend& backend, Controller& controller,
@@ -153,8 +207,8 @@ RunOutput run(const Scenario& scenario, Backend& backend, Controller& controller
   RunOutput out;
   out.loop = run_lockstep(backend, controller, loop, sinks);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.summary =
-      metrics.finish(static_cast<double>(out.loop.cycles) / scenario.control_rate_hz, wall);
+  out.summary = metrics.finish(static_cast<double>(out.loop.cycles) / scenario.control_rate_hz,
+                               wall, out.loop);
   if (options.folder != nullptr)
     out.summary.log_records_dropped = options.folder->dropped_records();
   return out;

@@ -41,9 +41,11 @@ json cell_inputs(const Cell& cell) {
   return {{"scenario_path", cell.scenario->path.string()}, {"overrides", overrides}};
 }
 
-// Scalars of a (nested) summary, keys joined with dots; lists are not table cells.
+// Scalars of a (nested) summary, keys joined with dots; lists are not table cells, nor is
+// `windows`: it says what each family of metrics averages over, the same text in every cell.
 void flatten(const json& j, const std::string& prefix, std::map<std::string, json>& out) {
   for (const auto& [key, value] : j.items()) {
+    if (prefix.empty() && key == "windows") continue;
     const std::string name = prefix.empty() ? key : prefix + "." + key;
     if (value.is_object()) {
       flatten(value, name, out);
@@ -97,9 +99,11 @@ CellStatus cell_status(const Cell& cell, const fs::path& dir) {
   std::string config;
   if (summary.is_object() && read_text(dir / "config.yaml", config) && config == cell.config_yaml) {
     status.state = CellState::kDone;
-    // A folder written by `stride sim` itself has no cell.json: its exit code follows `fell`.
-    status.exit_code =
-        record_matches ? record["exit_code"].get<int>() : (summary.value("fell", false) ? 1 : 0);
+    // A folder written by `stride sim` itself has no cell.json: its exit code follows the
+    // outcome (`fell` in folders written before there was one), as `stride sim`'s does.
+    const bool walked = summary.contains("outcome") ? summary["outcome"] == "walked"
+                                                    : !summary.value("fell", false);
+    status.exit_code = record_matches ? record["exit_code"].get<int>() : (walked ? 0 : 1);
   } else if (record_matches && !summary.is_object()) {
     status.state = CellState::kFailed;
     status.exit_code = record["exit_code"].get<int>();

@@ -207,8 +207,8 @@ TEST(OffscreenRenderTest, RenderingChangesNothingInTheSimulation) {
   });
   EXPECT_EQ(grabber->captures.size(), every_100th.size());
   EXPECT_EQ(plain.loop.cycles, filmed.loop.cycles);
-  EXPECT_EQ(plain.summary.distance_m, filmed.summary.distance_m);
-  EXPECT_EQ(plain.summary.energy_J, filmed.summary.energy_J);
+  EXPECT_EQ(plain.summary.distance_window_m, filmed.summary.distance_window_m);
+  EXPECT_EQ(plain.summary.energy_window_J, filmed.summary.energy_window_J);
   EXPECT_EQ(plain.summary.joint_error_rms_rad, filmed.summary.joint_error_rms_rad);
 }
 

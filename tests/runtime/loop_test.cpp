@@ -414,7 +414,7 @@ TEST(AsyncSink, ADownstreamErrorComesBackFromEnd) {
 }
 
 TEST(Metrics, FindTheOutputPairsAndTheIkOfAnyController) {
-  MetricsAccumulator m({3.0, 12.0, 1e-3, 9.81});
+  MetricsAccumulator m({3.0, 12.0, 1e-3, 9.81, {}});
   const std::array<std::string_view, 5> names = {"y_des_pitch", "other", "y_act_pitch", "ik_error",
                                                  "ik_ok"};
   m.begin({names, {}});
@@ -435,7 +435,7 @@ TEST(Metrics, FindTheOutputPairsAndTheIkOfAnyController) {
 }
 
 TEST(Metrics, WhatAControllerDoesNotReportIsNotMeasured) {
-  MetricsAccumulator m({3.0, 12.0, 1e-3, 9.81});
+  MetricsAccumulator m({3.0, 12.0, 1e-3, 9.81, {}});
   m.begin({});
   CycleRecord r;
   r.state.walk_state = WalkState::kWalking;
