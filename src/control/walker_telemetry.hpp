@@ -1,7 +1,13 @@
 // The telemetry of stride's walking controllers (the H-LIP walker and the examples built from the
 // same pieces): the paper's outputs desired and actual (eq. 4, plus the IK's COM x), the reduced
-// model's state, the planned step and the IK's result. Metrics find the outputs by their
-// y_des_<name> / y_act_<name> pairs and the IK by ik_error / ik_ok.
+// model's state, the planned step and the IK's result. Metrics find the IK by ik_error / ik_ok.
+//
+// The naming convention says which outputs are tracked: a pair y_des_<name> / y_act_<name> is an
+// output the controller tracks -- the metrics report its RMS error while walking (summary.json
+// output_rms) and the report plots it (Fig. 5). COM x is not tracked: while walking the walkers
+// hand the IK the measured COM x as its target (the pendulum moves it; the stance leg holds
+// height and pitch), so its "error" would be zero by construction. Its two values are logged
+// under names that form no pair: com_x_target_m (what the IK was given) and com_x_m (measured).
 #pragma once
 
 #include <array>
@@ -13,8 +19,8 @@
 namespace stride::control {
 
 enum WalkerTelemetryIndex : int {
-  kTelYDes = 0,                        ///< y_des_<output>, kNumOutputs values
-  kTelYAct = kTelYDes + kNumOutputs,   ///< y_act_<output>, kNumOutputs values
+  kTelYDes = 0,                        ///< desired outputs, kNumOutputs values (names above)
+  kTelYAct = kTelYDes + kNumOutputs,   ///< actual outputs, kNumOutputs values
   kTelHlipP = kTelYAct + kNumOutputs,  ///< COM x relative to the stance foot (m)
   kTelHlipV,                           ///< its velocity (m/s)
   kTelHlipPPred,                       ///< predicted pre-impact p of the step in progress (m)
@@ -27,10 +33,10 @@ enum WalkerTelemetryIndex : int {
 };
 
 inline constexpr std::array<std::string_view, kNumWalkerTelemetry> kWalkerTelemetryNames = {
-    "y_des_com_x", "y_des_com_z",   "y_des_swing_x", "y_des_swing_z",   "y_des_pitch",
-    "y_act_com_x", "y_act_com_z",   "y_act_swing_x", "y_act_swing_z",   "y_act_pitch",
-    "hlip_p_m",    "hlip_v_mps",    "hlip_p_pred_m", "hlip_v_pred_mps", "step_length_m",
-    "ik_error",    "ik_iterations", "ik_ok"};
+    "com_x_target_m", "y_des_com_z",   "y_des_swing_x", "y_des_swing_z",   "y_des_pitch",
+    "com_x_m",        "y_act_com_z",   "y_act_swing_x", "y_act_swing_z",   "y_act_pitch",
+    "hlip_p_m",       "hlip_v_mps",    "hlip_p_pred_m", "hlip_v_pred_mps", "step_length_m",
+    "ik_error",       "ik_iterations", "ik_ok"};
 
 /// The values, refreshed by the controller each tick.
 struct WalkerTelemetry {

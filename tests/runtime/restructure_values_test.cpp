@@ -2,8 +2,9 @@
 // the first 2.5 s of rigid_walk and raibert_walk (seed 1), every 25th cycle of cycles.csv as the
 // code before the restructuring wrote it (tests/runtime/data/*_before_restructure.csv), are
 // compared value for value with the same columns of today's cycles.csv. Columns moved (the
-// controller's and the simulation's telemetry now follow the core columns) and one was split
-// (`terrain`, the stance foot's material, is now terrain_right / terrain_left); their values must
+// controller's and the simulation's telemetry now follow the core columns), one was split
+// (`terrain`, the stance foot's material, is now terrain_right / terrain_left) and the COM x pair
+// was renamed (it is not a tracked output: src/control/walker_telemetry.hpp); their values must
 // be the same. MuJoCo reproduces a run only on the same build and machine, which is what CI runs.
 #include <gtest/gtest.h>
 
@@ -64,10 +65,13 @@ void ExpectSameValues(const std::string& scenario) {
   builtin::run_simulation(s, dir);
   const Table now = Read(dir / "cycles.csv");
   ASSERT_EQ(now.rows.size(), 2500u);
+  // The walkers' COM x is logged under names that form no y_des_/y_act_ pair since.
+  const std::map<std::string, std::string> renamed = {{"y_des_com_x", "com_x_target_m"},
+                                                      {"y_act_com_x", "com_x_m"}};
   std::map<std::string, int> where;
   for (const std::string& c : before.header) {
     if (c == "terrain") continue;  // split into terrain_right / terrain_left, checked below
-    where[c] = now.column(c);
+    where[c] = now.column(renamed.count(c) ? renamed.at(c) : c);
     ASSERT_GE(where[c], 0) << scenario << ": column " << c << " is gone";
   }
   const int stance = now.column("stance"), right = now.column("terrain_right"),
