@@ -1,6 +1,10 @@
-# Runtime tests: the loop, pacing, the log ring and the metrics alone (fakes, an injected clock);
-# then whole simulated runs through the builtin registry, their run folder and determinism.
+# Runtime tests: the loop, pacing, the log ring and the metrics alone (fakes, an injected clock,
+# hand-worked series); then whole simulated runs through the builtin registry, their run folder
+# and determinism.
 stride_add_test(runtime_loop_test SOURCES loop_test.cpp LIBS stride_runtime)
+# The metrics against series worked out by hand, and the outcome of a run.
+stride_add_test(runtime_metrics_test SOURCES metrics_test.cpp
+  LIBS stride_runtime nlohmann_json::nlohmann_json)
 stride_add_test(runtime_test SOURCES scenario_run_test.cpp restructure_values_test.cpp
   LIBS stride_builtin nlohmann_json::nlohmann_json)
 target_compile_definitions(runtime_test PRIVATE

@@ -17,6 +17,7 @@
 #include "builtin/builtin.hpp"
 #include "config/config.hpp"
 #include "control/walker_telemetry.hpp"
+#include "cycles_csv.hpp"
 #include "runtime/csv_log.hpp"
 #include "runtime/scenario.hpp"
 #include "sim/mujoco_backend.hpp"
@@ -74,7 +75,30 @@ nlohmann::json WithoutTiming(nlohmann::json j) {
   return j;
 }
 
+/// The outputs the H-LIP walker tracks: its y_des_<name> / y_act_<name> telemetry pairs.
+std::vector<std::string> TrackedOutputs() {
+  std::vector<std::string> out;
+  const auto& names = control::kWalkerTelemetryNames;
+  for (std::string_view n : names) {
+    if (!n.starts_with("y_des_")) continue;
+    const std::string output(n.substr(6));
+    if (std::find(names.begin(), names.end(), "y_act_" + output) != names.end()) {
+      out.push_back(output);
+    }
+  }
+  return out;
+}
+
+TEST(WalkerTelemetry, ComXIsNotATrackedOutput) {
+  // The walkers hand the IK the measured COM x while walking: its error would be zero by
+  // construction, so it is no y_des_/y_act_ pair and has no output_rms.
+  EXPECT_THAT(TrackedOutputs(), ::testing::ElementsAre("com_z", "swing_x", "swing_z", "pitch"));
+  EXPECT_THAT(control::kWalkerTelemetryNames, ::testing::Contains("com_x_target_m"));
+  EXPECT_THAT(control::kWalkerTelemetryNames, ::testing::Contains("com_x_m"));
+}
+
 void ExpectWalked(const Summary& s, double v_des) {
+  EXPECT_EQ(s.outcome, Outcome::kWalked) << s.outcome_reason;
   EXPECT_FALSE(s.fell) << "fault_flags " << s.fault_flags;
   EXPECT_EQ(s.fault_flags, 0u);
   EXPECT_DOUBLE_EQ(s.velocity_desired_mps, v_des);
@@ -84,11 +108,19 @@ void ExpectWalked(const Summary& s, double v_des) {
   EXPECT_LE(s.ik_failures, 5);
   EXPECT_LT(s.ik_error_rms, 1e-4);
   EXPECT_LT(s.joint_error_rms_rad, 0.1);
-  EXPECT_TRUE(std::isfinite(s.energy_J) && s.energy_J > 0.0) << s.energy_J;
-  ASSERT_EQ(s.output_rms.size(), static_cast<std::size_t>(control::kNumOutputs));
-  for (int i = 0; i < control::kNumOutputs; ++i) {
-    EXPECT_EQ(s.output_rms[i].first, control::kOutputNames[i]);
-    EXPECT_TRUE(std::isfinite(s.output_rms[i].second)) << control::kOutputNames[i];
+  // One window for the energy family: the energy is the mean power times the window's time, and
+  // the motors draw at least the positive work they deliver (cycles.csv checks the values).
+  EXPECT_GT(s.power_mean_W, 0.0);
+  EXPECT_NEAR(s.energy_window_J, s.power_mean_W * (s.last_half_end_s - s.last_half_start_s),
+              1e-9 * s.energy_window_J);
+  if (std::isfinite(s.cot)) EXPECT_GT(s.cot, s.cot_mechanical);
+  const std::vector<std::string> tracked = TrackedOutputs();
+  ASSERT_EQ(s.output_rms.size(), tracked.size());
+  for (std::size_t i = 0; i < tracked.size(); ++i) {
+    EXPECT_EQ(s.output_rms[i].first, tracked[i]);
+    // Tracked, so not zero by construction: the swing foot lags its Bezier curve.
+    EXPECT_GT(s.output_rms[i].second, 0.0) << tracked[i];
+    EXPECT_TRUE(std::isfinite(s.output_rms[i].second)) << tracked[i];
   }
 }
 
@@ -106,9 +138,20 @@ TEST(ScenarioRunTest, RigidWalkWalksAtDesiredSpeed) {
   // 0.2 m/s at T = 0.3 s: 0.06 m per step, less what the rolling feet add (docs/controller.md).
   EXPECT_GT(s.step_length_mean_m, 0.02);
   EXPECT_LT(s.step_length_mean_m, 0.08);
-  EXPECT_GT(s.distance_m, 2.0);
-  EXPECT_TRUE(std::isfinite(s.cot) && s.cot > 0.0) << s.cot;
+  // The last half: from the first 10 ms sample at or after 10 s to the last cycle. Tracked to
+  // 2 cm/s, the boom covers 0.2 m/s times that, +- 0.02 m/s times that.
+  EXPECT_GE(s.last_half_start_s, 10.0 - 1e-9);
+  EXPECT_LT(s.last_half_start_s, 10.01);
+  EXPECT_NEAR(s.last_half_end_s, 19.999, 1e-9);
+  const double window_s = s.last_half_end_s - s.last_half_start_s;
+  EXPECT_NEAR(s.distance_window_m, 0.2 * window_s, 0.02 * window_s);
+  // COT: the window's energy over weight times the window's distance.
+  EXPECT_NEAR(s.cot,
+              s.energy_window_J /
+                  (scenario.robot.total_mass_kg() * scenario.gravity_mps2 * s.distance_window_m),
+              1e-12 * s.cot);
   EXPECT_EQ(static_cast<WalkState>(s.final_state), WalkState::kWalking);
+  EXPECT_EQ(s.outcome_reason, "ran its 20.0 s; final state walking");
 }
 
 // (b) The same controller stepping in place and walking faster.
@@ -138,7 +181,9 @@ TEST(ScenarioRunTest, CollapseIsReportedAsFall) {
                                       {"controller.joint_pd.kp_knee_Nm_per_rad", "0"},
                                       {"controller.joint_pd.gravity_compensation", "false"}}),
                      "");
+  EXPECT_EQ(out.summary.outcome, Outcome::kFell);
   EXPECT_TRUE(out.summary.fell);
+  EXPECT_THAT(out.summary.outcome_reason, ::testing::StartsWith("the controller fell at t = "));
   EXPECT_EQ(static_cast<WalkState>(out.summary.final_state), WalkState::kFallen);
   EXPECT_NE(out.summary.fault_flags, 0u);
   EXPECT_LT(out.loop.cycles, 9000) << "the run did not end after the fall";
@@ -210,15 +255,22 @@ class RunFolderTest : public ::testing::Test {
 TEST_F(RunFolderTest, SummaryJsonHasEveryRequiredKey) {
   const nlohmann::json j = ReadJson(dir / "summary.json");
   ASSERT_TRUE(j.is_object()) << "summary.json does not parse";
+  EXPECT_EQ(j["outcome"], "walked");
+  EXPECT_EQ(j["outcome_reason"], "ran its 4.0 s; final state walking");
   ASSERT_TRUE(j.contains("fell"));
   EXPECT_TRUE(j["fell"].is_boolean());
   EXPECT_FALSE(j["fell"].get<bool>());
+  ASSERT_TRUE(j.contains("windows"));
+  EXPECT_EQ(j["windows"]["speed"], "last half of the run");
+  EXPECT_EQ(j["windows"]["energy"], "last half of the run");
   ASSERT_TRUE(j.contains("steps"));
   EXPECT_TRUE(j["steps"].is_number_integer());
   EXPECT_EQ(j["steps"].get<int>(), out.summary.steps);
-  for (const char* key : {"duration_s", "mean_velocity_mps", "velocity_error_mps",
-                          "step_length_mean_m", "ik_error_rms", "joint_error_rms_rad", "energy_J",
-                          "cot", "wall_time_s", "real_time_factor"}) {
+  for (const char* key :
+       {"duration_s", "mean_velocity_mps", "velocity_error_mps", "step_velocity_error_mps",
+        "step_length_mean_m", "ik_error_rms", "joint_error_rms_rad", "energy_window_J",
+        "distance_window_m", "power_mean_W", "cot", "cot_mechanical", "com_velocity_mean_mps",
+        "stance_slip_rms_mps", "peak_torque_Nm", "wall_time_s", "real_time_factor"}) {
     ASSERT_TRUE(j.contains(key)) << key;
     EXPECT_TRUE(j[key].is_number()) << key << " = " << j[key].dump();
   }
@@ -228,9 +280,106 @@ TEST_F(RunFolderTest, SummaryJsonHasEveryRequiredKey) {
     ASSERT_TRUE(j["output_rms"].contains(key)) << "output_rms." << key;
     EXPECT_TRUE(j["output_rms"][key].is_number()) << "output_rms." << key;
   }
+  EXPECT_FALSE(j["output_rms"].contains("com_x")) << "not tracked: no error to report";
+  // Simulation measures everything: no estimates.
+  for (const char* key : {"energy_window_J_estimated", "power_mean_W_estimated", "cot_estimated"}) {
+    EXPECT_FALSE(j.contains(key)) << key;
+  }
   EXPECT_NEAR(j["duration_s"].get<double>(), 4.0, 1e-6);
   EXPECT_GT(j["real_time_factor"].get<double>(), 0.0);
   EXPECT_EQ(j["scenario"], "rigid_walk");
+}
+
+/// Agreement of a summary value with the same number recomputed from cycles.csv (9 significant
+/// digits per value).
+void ExpectSame(double summary, double from_csv, const std::string& what) {
+  EXPECT_NEAR(summary, from_csv, 1e-9 + 1e-6 * std::abs(from_csv))
+      << what << ": summary.json " << summary << ", from cycles.csv " << from_csv;
+}
+
+// (e') Every number of summary.json, recomputed from cycles.csv by its definition over the window
+// summary.json states (docs/metrics.md): the metrics hold to what the logger wrote.
+TEST_F(RunFolderTest, SummaryAgreesWithItsCyclesCsv) {
+  using namespace testing_support;
+  const nlohmann::json j = ReadJson(dir / "summary.json");
+  const CyclesCsv c = ReadCyclesCsv(dir / "cycles.csv");
+  ASSERT_EQ(static_cast<long>(c.rows.size()), out.loop.cycles);
+  const Scenario scenario = RigidWalk(4.0);
+  const double dt = 1.0 / scenario.control_rate_hz;
+  const CycleWindow w = LastHalf(j);
+  EXPECT_GE(w.start_s, 2.0 - 1e-9);
+  EXPECT_LT(w.start_s, 2.01);
+  EXPECT_NEAR(w.end_s, c.at(c.rows.size() - 1, "time_s"), 1e-6);
+
+  // Speed and steps, last half.
+  const double x0 = c.at(RowAt(c, w.start_s), "base_x_m"), x1 = c.at(RowAt(c, w.end_s), "base_x_m");
+  ExpectSame(j["mean_velocity_mps"], (x1 - x0) / w.length_s(), "mean_velocity_mps");
+  ExpectSame(j["velocity_error_mps"], std::abs((x1 - x0) / w.length_s() - 0.2),
+             "velocity_error_mps");
+  ExpectSame(j["distance_window_m"], std::abs(x1 - x0), "distance_window_m");
+  const std::vector<Touchdown> steps = Touchdowns(c);
+  EXPECT_EQ(static_cast<int>(steps.size()), j["steps"].get<int>());
+  const auto in_window = [&](double t) { return w.contains(t); };
+  ExpectSame(j["step_velocity_error_mps"], MeanStepSpeedError(steps, in_window, 0.2),
+             "step_velocity_error_mps");
+  ExpectSame(j["step_length_mean_m"], MeanStepLength(steps, in_window), "step_length_mean_m");
+
+  // Energy, last half: power from V I, COT from it with the robot's mass and the world's g.
+  const double energy_J =
+      SumOver(c, w, [&](std::size_t r) { return ElectricalPower_W(c, r); }) * dt;
+  const double work_J = SumOver(c, w, [&](std::size_t r) { return MechanicalPower_W(c, r); }) * dt;
+  const double weight_N = scenario.robot.total_mass_kg() * scenario.gravity_mps2;
+  ExpectSame(j["energy_window_J"], energy_J, "energy_window_J");
+  ExpectSame(j["power_mean_W"], energy_J / w.length_s(), "power_mean_W");
+  ExpectSame(j["cot"], energy_J / (weight_N * std::abs(x1 - x0)), "cot");
+  ExpectSame(j["cot_mechanical"], work_J / (weight_N * std::abs(x1 - x0)), "cot_mechanical");
+  EXPECT_GT(energy_J, work_J) << "the motors deliver less than they draw";
+  const double n = SumOver(c, w, [](std::size_t) { return 1.0; });
+  ExpectSame(j["com_velocity_mean_mps"],
+             SumOver(c, w, [&](std::size_t r) { return c.at(r, "com_xd_mps"); }) / n,
+             "com_velocity_mean_mps");
+
+  // Tracking, walking cycles of the whole run.
+  const CycleWindow whole{-1.0, w.end_s};
+  const auto walking = [&](std::size_t r) {
+    return c.at(r, "state") == static_cast<double>(WalkState::kWalking);
+  };
+  const double n_walk = SumOver(c, whole, [&](std::size_t r) { return walking(r); });
+  ASSERT_GT(n_walk, 1000.0);
+  for (const std::string& o : TrackedOutputs()) {
+    const double sq = SumOver(c, whole, [&](std::size_t r) {
+      const double e = c.at(r, "y_des_" + o) - c.at(r, "y_act_" + o);
+      return walking(r) ? e * e : 0.0;
+    });
+    ExpectSame(j["output_rms"][o], std::sqrt(sq / n_walk), "output_rms." + o);
+  }
+  const double joint_sq = SumOver(c, whole, [&](std::size_t r) {
+    double sum = 0.0;
+    for (std::string_view jn : kJointNames) {
+      const std::string name(jn);
+      const double e = c.at(r, "q_des_" + name + "_rad") - c.at(r, "q_" + name + "_rad");
+      sum += e * e;
+    }
+    return walking(r) ? sum / kNumJoints : 0.0;
+  });
+  ExpectSame(j["joint_error_rms_rad"], std::sqrt(joint_sq / n_walk), "joint_error_rms_rad");
+
+  // Actuation, the whole run.
+  double peak_Nm = 0.0;
+  double saturated = 0.0;
+  for (std::size_t r = 0; r < c.rows.size(); ++r) {
+    bool at_limit = false;
+    for (std::string_view jn : kJointNames) {
+      const std::string name(jn);
+      peak_Nm = std::max(peak_Nm, std::abs(c.at(r, "torque_" + name + "_Nm")));
+      at_limit |= std::abs(c.at(r, "voltage_" + name + "_V")) >=
+                  0.999 * scenario.robot.motor.voltage_limit_V;
+    }
+    saturated += at_limit;
+  }
+  ExpectSame(j["peak_torque_Nm"], peak_Nm, "peak_torque_Nm");
+  ExpectSame(j["voltage_saturation_fraction"], saturated / static_cast<double>(c.rows.size()),
+             "voltage_saturation_fraction");
 }
 
 // A typo anywhere in the tree -- in the controller's section, the simulation's, or one the run
@@ -268,10 +417,12 @@ TEST_F(RunFolderTest, CsvHasDocumentedColumnsAndOneRowPerCycle) {
                                        "phase_s",       "v_des_mps", "hlip_p_m",   "hlip_v_mps",
                                        "step_length_m", "ik_error",  "pitch_rad",  "contact_right",
                                        "contact_left",  "base_x_m",  "fault_flags"};
-  for (auto o : control::kOutputNames) {
-    expected.push_back("y_des_" + std::string(o));
-    expected.push_back("y_act_" + std::string(o));
+  for (const std::string& o : TrackedOutputs()) {
+    expected.push_back("y_des_" + o);
+    expected.push_back("y_act_" + o);
   }
+  expected.push_back("com_x_target_m");
+  expected.push_back("com_x_m");
   for (auto jn : kJointNames) {
     const std::string j(jn);
     for (const std::string& c :
