@@ -24,8 +24,9 @@ YAML
 python3 - split/summary.json inproc/summary.json <<'PY'
 import json, sys
 split, inproc = (json.load(open(p)) for p in sys.argv[1:3])
-if split["fell"] or split["steps"] < 10:
-    sys.exit(f"split run did not walk: fell={split['fell']} steps={split['steps']}")
+if split["outcome"] != "walked" or split["fell"] or split["steps"] < 10:
+    sys.exit(f"split run did not walk: {split['outcome']} ({split['outcome_reason']}), "
+             f"steps={split['steps']}")
 def flat(d, prefix=""):
     for k, v in d.items():
         if isinstance(v, dict):

@@ -83,7 +83,19 @@ TEST(HwCli, DryRunWritesTheRunFolderAndPrintsTheLinkStatistics) {
   EXPECT_EQ(hwj["fault"].get<std::string>(), "");
   const auto summary = nlohmann::json::parse(ReadFile(dir / "run" / "summary.json"));
   EXPECT_EQ(summary["scenario"], "rigid_walk");
+  EXPECT_EQ(summary["outcome"], "walked") << summary["outcome_reason"];
   EXPECT_FALSE(summary["fell"].get<bool>());
+  EXPECT_NE(r.out.find("rigid_walk: walked, "), std::string::npos) << r.out;
+  // What the hardware does not measure is null (no current or torque sensor, no COM, feet or
+  // push ground truth); power and torque are estimated from the motor model and say so.
+  for (const char* key :
+       {"energy_window_J", "power_mean_W", "cot", "cot_mechanical", "peak_torque_Nm",
+        "com_velocity_mean_mps", "com_velocity_std_mps", "stance_slip_rms_mps"}) {
+    EXPECT_TRUE(summary.contains(key) && summary[key].is_null()) << key << ": " << summary[key];
+  }
+  // Dry run: every command goes out disabled, so the firmware applies no voltage: nothing drawn.
+  EXPECT_EQ(summary["power_mean_W_estimated"].get<double>(), 0.0) << summary.dump(2);
+  EXPECT_FALSE(summary.contains("push"));
   // The logs kept up: on hardware a full log ring drops records (never delays a cycle) and the
   // summary counts them; here none was dropped.
   EXPECT_EQ(summary["log_records_dropped"].get<long>(), 0) << summary.dump();
@@ -135,6 +147,8 @@ TEST(HwCli, CtrlCSendsStopCommandsAndExitsCleanly) {
   const std::string out = ReadFile(dir / "stdout.txt");
   EXPECT_EQ(code, 0) << out << ReadFile(dir / "stderr.txt");
   EXPECT_NE(out.find("stopped: interrupted by the operator (Ctrl-C)"), std::string::npos) << out;
+  EXPECT_NE(out.find("rigid_walk: interrupted (Ctrl-C or SIGTERM, at t = "), std::string::npos)
+      << out;
   EXPECT_NE(out.find("10 stop commands sent"), std::string::npos) << out;
   EXPECT_LT(fake.commands_received(), 10000) << "stopped long before 30 s";
 }

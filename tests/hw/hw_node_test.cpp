@@ -63,9 +63,20 @@ TEST(HwNode, ControllerNodeDrivesTheHardwareNodeInDryRun) {
   EXPECT_EQ(hwj["link"]["lost"].get<long>(), 0);
   EXPECT_EQ(hwj["fault"].get<std::string>(), "");
   const auto ctl = ReadFile(dir / "ctl.out");
-  EXPECT_NE(ctl.find("rigid_walk (node controller): done, " + std::to_string(cycles) + " cycles"),
+  EXPECT_NE(ctl.find("rigid_walk (node controller): walked, " + std::to_string(cycles) + " cycles"),
             std::string::npos)
       << ctl;
+  const auto summary = nlohmann::json::parse(ReadFile(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["outcome"], "walked") << summary["outcome_reason"];
+  // The hardware measures no current, torque, COM or foot velocity: null, not a zero that looks
+  // measured; power and COT are estimated from the motor model (voltage, joint speed).
+  for (const char* key :
+       {"energy_window_J", "power_mean_W", "cot", "cot_mechanical", "peak_torque_Nm",
+        "com_velocity_mean_mps", "com_velocity_std_mps", "stance_slip_rms_mps"}) {
+    EXPECT_TRUE(summary.contains(key) && summary[key].is_null()) << key << ": " << summary[key];
+  }
+  EXPECT_TRUE(summary["power_mean_W_estimated"].is_number()) << summary.dump(2);
+  EXPECT_TRUE(summary["peak_torque_Nm_estimated"].is_number()) << summary.dump(2);
 }
 
 TEST(HwNode, ControllerLossStopsTheRobot) {
@@ -83,7 +94,8 @@ TEST(HwNode, ControllerLossStopsTheRobot) {
   const std::string out = ReadFile(dir / "hw.out"), err = ReadFile(dir / "hw.err");
   EXPECT_EQ(code, 3) << out << err;
   EXPECT_NE(err.find("(bus.command_timeout_s): motors to damping"), std::string::npos) << err;
-  EXPECT_NE(out.find("LINK LOST"), std::string::npos) << out;
+  EXPECT_NE(out.find("rigid_walk (node hardware): FAULT after"), std::string::npos) << out;
+  EXPECT_NE(out.find("(link lost: no joint command"), std::string::npos) << out;
   EXPECT_NE(out.find("stop commands sent (mode disabled)"), std::string::npos) << out;
   EXPECT_EQ(fake.last_mode(), protocol::kCommandDisabled);
   EXPECT_LT(fake.commands_received(), 20000) << "stopped long before 30 s";
@@ -108,7 +120,8 @@ TEST(HwNode, ControllerThatNeverSendsEndsInASafeStop) {
                      "1.50 s (bus.discovery_timeout_s): motors to damping, run ends"),
             std::string::npos)
       << err;
-  EXPECT_NE(out.find("LINK LOST"), std::string::npos) << out;
+  EXPECT_NE(out.find("rigid_walk (node hardware): FAULT after"), std::string::npos) << out;
+  EXPECT_NE(out.find("(link lost: no first joint command"), std::string::npos) << out;
   EXPECT_NE(out.find("stop commands sent (mode disabled)"), std::string::npos) << out;
   EXPECT_EQ(fake.arms_received(), 0);
   EXPECT_EQ(fake.status() & protocol::kStatusFaultLatched, 0);

@@ -293,7 +293,7 @@ TEST(HwLaunch, DryRunLaunchFileRunsHardwarePropellersAndController) {
   EXPECT_NE(err.find("all nodes finished cleanly"), std::string::npos) << err;
   EXPECT_EQ(err.find("killing"), std::string::npos) << "every node stopped by itself\n" << err;
   EXPECT_NE(out.find("rigid_walk (node hardware): walked"), std::string::npos) << out;
-  EXPECT_NE(out.find("rigid_walk (node controller): done"), std::string::npos) << out;
+  EXPECT_NE(out.find("rigid_walk (node controller): walked"), std::string::npos) << out;
   EXPECT_NE(out.find("after stop: throttle 0 0"), std::string::npos) << out;
   EXPECT_EQ(mega.arms_received(), 0);
   EXPECT_EQ(mega.last_mode(), protocol::kCommandDisabled);
