@@ -70,10 +70,23 @@ def shade_stance(ax, t, stance):
             ax.axvspan(t0, t1, color=STANCE_SHADE, alpha=0.6, lw=0, zorder=0)
 
 
+def output_title(output):
+    """An output's name in figures (the telemetry name for outputs this module does not know)."""
+    return OUTPUT_TITLES.get(output, output.replace("_", " "))
+
+
+def output_unit(output):
+    """An output's unit ('–' when unknown)."""
+    return OUTPUT_UNITS.get(output, "–")
+
+
 def fig_output_tracking(run, out_dir, window):
-    """Paper Fig. 5: desired vs actual task-space outputs over a time window."""
+    """Paper Fig. 5: desired vs actual task-space outputs over a time window, for every output
+    the controller tracks (a y_des_/y_act_ pair: COM x, which the walkers do not track, has
+    none)."""
     c = run.cycles
-    outputs = [o for o in rundata.OUTPUTS if c is not None and c.has(f"y_des_{o}", f"y_act_{o}")]
+    outputs = [o for o in (c.outputs if c is not None else [])
+               if c.has(f"y_des_{o}", f"y_act_{o}")]
     if not outputs or not c.has("time_s"):
         return None
     m = window_mask(c, window)
@@ -87,14 +100,14 @@ def fig_output_tracking(run, out_dir, window):
             shade_stance(ax, t, c["stance"][m])
         ax.plot(t, c[f"y_des_{o}"][m], "--", color="C3", lw=1.2, label="desired")
         ax.plot(t, c[f"y_act_{o}"][m], "-", color="C0", lw=1.0, label="actual")
-        ax.set_ylabel(f"{OUTPUT_TITLES[o]} ({OUTPUT_UNITS[o]})")
+        ax.set_ylabel(f"{output_title(o)} ({output_unit(o)})")
     axes[0, 0].legend(loc="upper right", ncol=2)
     axes[-1, 0].set_xlabel("time (s)")
     axes[0, 0].set_title(f"{run.title}: output tracking")
     fig.tight_layout()
     caption = (f"Output tracking of {run.title} (like the paper's Fig. 5), t = {window[0]:.2f}"
                f"–{window[1]:.2f} s: desired (dashed) and actual (solid) "
-               + ", ".join(f"{OUTPUT_TITLES[o]} y_{o} ({OUTPUT_UNITS[o]})" for o in outputs)
+               + ", ".join(f"{output_title(o)} y_{o} ({output_unit(o)})" for o in outputs)
                + "; stance-foot-relative. Grey bands: left leg in stance; white: right leg.")
     return save(fig, out_dir, "fig5_output_tracking", "Output tracking, desired vs actual",
                 caption)
@@ -226,8 +239,8 @@ def push_caption(runs):
         if not isinstance(p, dict):
             continue
         items = [f"{label} {p[k]:.4g} {unit}" for k, label, unit in (
-            ("velocity_error_before_mps", "velocity error before", "m/s"),
-            ("velocity_error_after_mps", "after", "m/s"),
+            ("step_velocity_error_before_mps", "mean per-step speed error before", "m/s"),
+            ("step_velocity_error_after_mps", "after", "m/s"),
             ("step_length_mean_after_m", "mean step length after", "m"))
             if isinstance(p.get(k), (int, float))]
         if items:

@@ -43,9 +43,13 @@ window.addEventListener('load', strideMarkFigures);
 """
 
 
+ESTIMATED_SUFFIX = "_estimated"  # a value from the motor model: its unit is before the suffix
+
+
 def unit_of(key):
     """The unit implied by a key's suffix, or ''."""
     leaf = key.rsplit(".", 1)[-1]
+    leaf = leaf[:-len(ESTIMATED_SUFFIX)] if leaf.endswith(ESTIMATED_SUFFIX) else leaf
     return next((u for suffix, u in UNIT_SUFFIXES if leaf.endswith(suffix)), "")
 
 

@@ -12,14 +12,16 @@ import warnings
 
 import numpy as np
 
-# Columns of cycles.csv the figures may use (read only when present).
-OUTPUTS = ("com_z", "swing_x", "swing_z", "pitch")
+# Columns of cycles.csv the figures may use (read only when present), beside the tracked outputs.
 JOINTS = ("right_hip", "right_knee", "left_hip", "left_knee")
 CYCLE_COLUMNS = (
     ["time_s", "state", "stance", "steps", "v_des_mps", "v_cmd_mps", "last_step_length_m",
      "com_xd_mps", "stance_foot_xd_mps", "push_force_x_N"]
-    + [f"y_des_{o}" for o in OUTPUTS] + [f"y_act_{o}" for o in OUTPUTS]
     + [f"q_des_{j}_rad" for j in JOINTS] + [f"q_{j}_rad" for j in JOINTS])
+# A tracked output is a telemetry pair y_des_<name> / y_act_<name>, the convention the metrics
+# use for summary.json's output_rms (src/control/walker_telemetry.hpp): an output a controller
+# does not track is logged under names that form no pair.
+DESIRED_PREFIX, ACTUAL_PREFIX = "y_des_", "y_act_"
 # The material under the stance foot (built from the simulation's per-foot telemetry columns, or
 # read from an older run folder's `terrain` column, which may hold names instead of numbers).
 TERRAIN_COLUMN = "terrain"
@@ -34,13 +36,22 @@ CELLS_SUBDIR = "cells"
 CELL_SEARCH_DEPTH = 3
 
 
-class Cycles:
-    """The columns of one cycles.csv as numpy arrays (only those present), plus terrain
-    block names when the `terrain` column holds names or config.yaml names the blocks."""
+def tracked_outputs(header):
+    """The names of the output pairs y_des_<name> / y_act_<name> in a header, in its order."""
+    names = set(header)
+    return [c[len(DESIRED_PREFIX):] for c in header if c.startswith(DESIRED_PREFIX)
+            and ACTUAL_PREFIX + c[len(DESIRED_PREFIX):] in names]
 
-    def __init__(self, columns, terrain_names=None):
+
+class Cycles:
+    """The columns of one cycles.csv as numpy arrays (only those present), the tracked outputs
+    (see tracked_outputs), plus terrain block names when the `terrain` column holds names or
+    config.yaml names the blocks."""
+
+    def __init__(self, columns, terrain_names=None, outputs=()):
         self.columns = columns
         self.terrain_names = terrain_names or {}
+        self.outputs = list(outputs)
 
     def has(self, *names):
         """True when every named column exists and has at least one row."""
@@ -142,12 +153,14 @@ def load_cycles(path):
     csv_path = os.path.join(path, "cycles.csv")
     if not os.path.isfile(csv_path):
         return None
-    columns = load_columns(csv_path, CYCLE_COLUMNS)
+    outputs = tracked_outputs(read_header(csv_path))
+    columns = load_columns(csv_path, CYCLE_COLUMNS
+                           + [p + o for o in outputs for p in (DESIRED_PREFIX, ACTUAL_PREFIX)])
     terrain, names = load_terrain(csv_path)
     if terrain is not None:
         columns[TERRAIN_COLUMN] = terrain
         names = names or terrain_names_from_config(os.path.join(path, "config.yaml"))
-    return Cycles(columns, names)
+    return Cycles(columns, names, outputs)
 
 
 def load_run(path, label=None):

@@ -22,9 +22,9 @@ TRACKING_PREFIXES = ("rigid",)
 # A sweep's parameter columns are dotted keys below one of these roots of the scenario tree.
 CONFIG_ROOTS = ("scenario", "robot", "controller", "sim")
 # Sweep table columns shown in the page's table (when present), after the parameter columns.
-SWEEP_COLUMNS = ("fell", "steps", "mean_velocity_mps", "velocity_error_mps",
-                 "com_velocity_mean_mps", "com_velocity_std_mps", "stance_slip_rms_mps",
-                 "power_mean_W", "cot", "cot_mechanical")
+SWEEP_COLUMNS = ("outcome", "fell", "steps", "mean_velocity_mps", "velocity_error_mps",
+                 "step_velocity_error_mps", "com_velocity_mean_mps", "com_velocity_std_mps",
+                 "stance_slip_rms_mps", "power_mean_W", "cot", "cot_mechanical")
 
 
 def parse_args(argv):

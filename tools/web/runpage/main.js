@@ -30,8 +30,12 @@ document.title = `${data.scenario}: stride run page`;
 document.getElementById('rate').textContent = String(data.rate_hz);
 const s = data.summary || {};
 const fmt = (v, d) => (typeof v === 'number' ? v.toFixed(d) : 'n/a');
+// summary.json's outcome (walked, fell, fault, interrupted); older run folders only say `fell`.
+const outcome = s.outcome ?? (s.fell ? 'fell' : 'walked');
+const why = outcome === 'walked' || !s.outcome_reason ? '' : ` (${s.outcome_reason})`;
 document.getElementById('subtitle').textContent =
-  `${data.description ? `${data.description}. ` : ''}${s.fell ? 'FELL' : 'walked'}: ` +
+  `${data.description ? `${data.description}. ` : ''}` +
+  `${outcome === 'walked' || outcome === 'interrupted' ? outcome : outcome.toUpperCase()}${why}: ` +
   `${fmt(s.duration_s, 1)} s, ${s.steps ?? 'n/a'} steps, v = ${fmt(s.mean_velocity_mps, 3)} m/s ` +
   `(desired ${fmt(s.velocity_desired_mps, 3)}), step ${fmt(s.step_length_mean_m, 3)} m`;
 scrub.max = String(n - 1);
