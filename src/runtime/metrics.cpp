@@ -114,12 +114,13 @@ void MetricsAccumulator::write(const CycleRecord& rec) {
     // Power is V I; without a current (or torque) measurement the motor law gives it from the
     // measured voltage and joint speed: tau = k_t N (V - k_e N w) / R, I = tau / (k_t N).
     const bool model_inputs = measured(fields_.voltage) && measured(fields_.joints);
-    const auto provenance = [&](DiagnosticSource s) {
-      if (measured(s) && model_inputs) return Provenance::kMeasured;
+    // Power V I needs the voltage with the current; work tau w the joint speed with the torque.
+    const auto provenance = [&](DiagnosticSource s, DiagnosticSource with) {
+      if (measured(s) && measured(with)) return Provenance::kMeasured;
       return model_inputs ? Provenance::kEstimated : Provenance::kAbsent;
     };
-    electrical_ = provenance(fields_.current);
-    mechanical_ = provenance(fields_.torque);
+    electrical_ = provenance(fields_.current, fields_.voltage);
+    mechanical_ = provenance(fields_.torque, fields_.joints);
   }
   const double x = diag != nullptr ? diag->base_x_m : kNaN;
   if (st.steps > last_steps_) {

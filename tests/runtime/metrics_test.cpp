@@ -292,6 +292,18 @@ TEST(MetricsByHand, WithoutVoltagesNothingElectricalIsEstimated) {
   EXPECT_FALSE(j.contains("power_mean_W_estimated"));
 }
 
+TEST(MetricsByHand, MeasuredTorqueGivesTheWorkWithoutAVoltage) {
+  const Summary s = RunSeries(200, [](int k) {
+    CycleRecord r = WalkCycle(k);
+    r.diag.fields.voltage = DiagnosticSource::kAbsent;
+    return r;
+  });
+  EXPECT_EQ(s.electrical, Provenance::kAbsent);  // V I needs V
+  EXPECT_EQ(s.mechanical, Provenance::kMeasured);
+  EXPECT_NEAR(s.cot_mechanical, 1.98 / (20.0 * 0.217), kTol);
+  EXPECT_TRUE(std::isnan(s.cot));
+}
+
 TEST(MetricsByHand, ABackEndWithoutDiagnosticsMeasuresNone) {
   const Summary s = RunSeries(200, [](int k) {
     CycleRecord r = WalkCycle(k);
