@@ -7,17 +7,21 @@ hlip:
   t_ssp_s: 0.3                 # single-support duration (= step period, no DSP on rigid feet)
   t_dsp_s: 0.0
   gravity_mps2: 9.81
+  # Round feet: the contact point advances by this fraction of the COM's advance relative to it
+  # (p' = v / (1 + rho), steps u* = v T / (1 + rho); docs/controller.md). auto = foot radius x
+  # d(stance shin angle)/dp at the standing pose, from the robot description (0.10 for STRIDE).
+  foot_roll_ratio: auto
   orbit: p1                    # p1 | p2
-  p2_left_stance_step_m: 0.06  # P2 only: step taken at the end of a left-stance step
+  p2_step_asymmetry: 0.3       # P2 only: left-stance step (1 + a) v T, right-stance (1 - a) v T
   gain: deadbeat               # deadbeat | lqr (u = u* + K (x_pre - x*))
   lqr_q_diag: [1.0, 1.0]
   lqr_r: 1.0
   velocity_desired_mps: 0.2
-  velocity_ramp_mps2: 0.5      # the desired speed ramps up from 0 at the first step
+  velocity_ramp_mps2: 0.3      # the desired speed ramps up from 0 after the first step
   step_length_max_m: 0.25      # |step length| clamp
 
-# Once-per-step integral of the speed error. The robot is not a LIP (legs are half its mass,
-# rolling feet), so the nominal H-LIP walks at an offset speed (docs/controller.md); this removes it without touching the S2S gains. Off = the paper's plain controller.
+# Once-per-step integral of the boom speed's error: an extension, not the paper's controller, and
+# it feeds back the signal that velocity_error_mps grades (scenario rigid_walk_integrator).
 velocity_integrator:
   enabled: false
   gain: 0.3
@@ -30,7 +34,10 @@ adaptive:                      # adaptive S2S, paper eq. (2)-(3)
 
 gait:
   swing_height_m: 0.04         # swing-foot apex at mid-step
-  swing_z_end_m: -0.01         # swing target at the end of SSP: below ground so the foot strikes
+  # Swing target height at the end of the SSP. 0: the foot meets the ground at t_ssp, still moving
+  # down (the Bezier's end slope), so the step lasts the H-LIP's T. Below 0 it landed early
+  # (-0.01: after 0.276 s of 0.3) and the robot walked 25 % slow.
+  swing_z_end_m: 0.0
   pitch_desired_rad: 0.0
   touchdown_min_phase: 0.5     # swing contact accepted from this fraction of t_ssp
   step_timeout_phase: 1.5      # stance switches anyway at this fraction (late touchdown)
@@ -42,20 +49,27 @@ ik:
   max_step_rad: 0.5
   damping: 1.0e-4               # Levenberg-Marquardt damping, matters only near straight legs
 
-# H-LIP state [p, v] from encoders + IMU: a steady-state Kalman filter with the LIP as the
-# process model and the kinematic COM position as measurement. The kinematic velocity (from the
-# encoder velocity estimate) lags during steps; fusing it walked the simulated robot backwards.
+# H-LIP state [p, v] from encoders + IMU: a steady-state Kalman filter with the (rolling-foot)
+# LIP as the process model and the kinematic COM position as measurement. The kinematic velocity
+# (from the encoder velocity estimate, 7-8 ms late) is too noisy and late to fuse.
 estimator:
   lip_filter: true
-  # The ratio of these two sets the filter's bandwidth, (q/(r dt))^(1/4): 20 Hz here. At 45 Hz
+  # The velocity state v. angular_momentum: the angular momentum about the stance contact point
+  # over m z0 (ALIP). Gravity alone changes it (v' = lambda^2 p) and the impact keeps it, while the
+  # COM velocity also jumps when the swing leg accelerates; the filter takes the swing leg's
+  # centroidal share as a measured input (p' = (v - c) / (1 + rho)). com: the COM velocity, the
+  # paper's state (p' = v (1 + rho)^-1, no input); it walked 25-38 % slow (docs/controller.md).
+  velocity: angular_momentum
+  # The ratio of these two sets the filter's bandwidth, (q/(r dt))^(1/4): 11 Hz here. At 45 Hz
   # (accel 5.0) the filter passed the mm jumps of the kinematic p on grains (the contact point
   # hops between grains, the stance foot micro-slips) through as +-0.3 m/s velocity spikes that
   # the per-tick step planner turned into +-0.1 m swing-target jumps: the falls of docs/terrain.md.
   # (The real kinematic p noise from encoder counts and IMU pitch is nearer 0.5-1 mm.)
-  accel_noise_mps2: 1.0          # process noise density: how far the robot is from a LIP
+  accel_noise_mps2: 0.3          # process noise density on v': how far the robot is from a LIP
   position_noise_m: 0.002        # kinematic p noise (1 sigma)
   fuse_kinematic_velocity: false
   velocity_noise_mps: 0.15       # kinematic v noise (1 sigma), used only when fused
+  position_rate_noise_mps: 0.0   # process noise density on p' (m/s per sqrt(Hz))
 
 joint_pd:
   kp_hip_Nm_per_rad: 40.0
@@ -66,7 +80,10 @@ joint_pd:
   gravity_compensation: true
 
 startup:
-  settle_s: 0.3                # standing after touchdown before the first step
+  settle_s: 0.3                # standing after touchdown before the weight shift
+  weight_shift_s: 1.0          # COM from between the feet to over the first stance foot
+  start_com_offset_m: 0.0      # where the shift ends: COM x relative to the first stance foot
+  start_trigger_m: 0.005       # the first step starts when the measured COM is this close to it
   stop_speed_mps: 0.1          # after a stop request, stand still at a touchdown slower than this
   first_stance: right
   foot_spacing_m: -0.1         # standing (and the last step of a stop): the other foot's x

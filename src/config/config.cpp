@@ -337,6 +337,13 @@ double Section::number(std::string_view key, double min, double max) const {
   return x;
 }
 
+std::optional<double> Section::number_or_auto(std::string_view key, double min,
+                                              double max) const {
+  const YAML::Node v = get(key, "a number or auto");
+  if (v.IsScalar() && v.Scalar() == "auto") return std::nullopt;
+  return number(key, min, max);
+}
+
 double Section::number_or(std::string_view key, double fallback, double min, double max) const {
   return has(key) ? number(key, min, max) : fallback;
 }

@@ -13,6 +13,7 @@
 #include <initializer_list>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -86,6 +87,8 @@ class Section {
   std::vector<std::string> keys() const;
 
   double number(std::string_view key, double min, double max) const;
+  /// A number in [min, max], or the word `auto` (nullopt): a value the caller derives itself.
+  std::optional<double> number_or_auto(std::string_view key, double min, double max) const;
   /// Like number(), but returns `fallback` when the key is absent.
   double number_or(std::string_view key, double fallback, double min, double max) const;
   int integer(std::string_view key, int min, int max) const;

@@ -23,18 +23,22 @@ HlipModel make_hlip_model(const HlipParams& params) {
           "t_dsp_s must be finite and >= 0");
   require(std::isfinite(params.gravity_mps2) && params.gravity_mps2 > 0.0,
           "gravity_mps2 must be finite and > 0");
+  require(std::isfinite(params.foot_roll_ratio) && params.foot_roll_ratio >= 0.0,
+          "foot_roll_ratio must be finite and >= 0");
 
   HlipModel m;
   m.params = params;
   m.lambda_per_s = std::sqrt(params.gravity_mps2 / params.z0_m);
-  const Eigen::Matrix2d a_ssp = ssp_transition(m.lambda_per_s, params.t_ssp_s);
+  const double roll = 1.0 + params.foot_roll_ratio;
+  m.omega_per_s = m.lambda_per_s / std::sqrt(roll);
+  const Eigen::Matrix2d a_ssp = ssp_transition(m, params.t_ssp_s);
   Eigen::Matrix2d dsp;
-  dsp << 1.0, params.t_dsp_s, 0.0, 1.0;
+  dsp << 1.0, params.t_dsp_s / roll, 0.0, 1.0;
   m.A = a_ssp * dsp;
   m.B = -a_ssp.col(0);
-  const double half = 0.5 * m.lambda_per_s * params.t_ssp_s;
-  m.sigma1_per_s = m.lambda_per_s / std::tanh(half);
-  m.sigma2_per_s = m.lambda_per_s * std::tanh(half);
+  const double half = 0.5 * m.omega_per_s * params.t_ssp_s;
+  m.sigma1_per_s = roll * m.omega_per_s / std::tanh(half);
+  m.sigma2_per_s = roll * m.omega_per_s * std::tanh(half);
   m.step_period_s = params.t_ssp_s + params.t_dsp_s;
   return m;
 }
@@ -50,18 +54,31 @@ Eigen::Matrix2d ssp_transition(double lambda_per_s, double t_s) {
   return m;
 }
 
+Eigen::Matrix2d ssp_transition(double lambda_per_s, double foot_roll_ratio, double t_s) {
+  const double roll = 1.0 + foot_roll_ratio;
+  const double w = lambda_per_s / std::sqrt(roll);
+  const double s = std::sinh(w * t_s), c = std::cosh(w * t_s);
+  Eigen::Matrix2d m;
+  m << c, s / (w * roll), lambda_per_s * lambda_per_s * s / w, c;
+  return m;
+}
+
+Eigen::Matrix2d ssp_transition(const HlipModel& model, double t_s) {
+  return ssp_transition(model.lambda_per_s, model.params.foot_roll_ratio, t_s);
+}
+
 Eigen::Vector2d predict_pre_impact(const HlipModel& model, const Eigen::Vector2d& x_now,
                                    double t_in_ssp_s) {
   double remaining_s = model.params.t_ssp_s - t_in_ssp_s;
   // NaN time maps to "no prediction" rather than poisoning the step law.
   if (!(remaining_s > 0.0)) remaining_s = 0.0;
   remaining_s = std::min(remaining_s, model.params.t_ssp_s);
-  return ssp_transition(model.lambda_per_s, remaining_s) * x_now;
+  return ssp_transition(model, remaining_s) * x_now;
 }
 
 P1Orbit p1_orbit(const HlipModel& model, double v_des_mps) {
   P1Orbit orbit;
-  orbit.u_star_m = v_des_mps * model.step_period_s;
+  orbit.u_star_m = v_des_mps * model.step_period_s / (1.0 + model.params.foot_roll_ratio);
   // I - A is never singular for a valid model: A has real eigenvalues with product 1 and
   // trace > 2, so neither is 1.
   orbit.x_star = (Eigen::Matrix2d::Identity() - model.A).inverse() * (model.B * orbit.u_star_m);
@@ -73,7 +90,8 @@ P2Orbit p2_orbit(const HlipModel& model, double v_des_mps, double u_left_stance_
   constexpr int kL = static_cast<int>(Side::kLeft);
   P2Orbit orbit;
   orbit.u_m[kL] = u_left_stance_m;
-  orbit.u_m[kR] = 2.0 * v_des_mps * model.step_period_s - u_left_stance_m;
+  orbit.u_m[kR] =
+      2.0 * v_des_mps * model.step_period_s / (1.0 + model.params.foot_roll_ratio) - u_left_stance_m;
 
   // Unknowns [x_R; x_L]:  x_R - A x_L = B u_L,  -A x_R + x_L = B u_R.
   // Invertible iff I - A^2 is, i.e. A has no eigenvalue +-1 (true for a valid model, see p1).
@@ -106,8 +124,10 @@ std::optional<Eigen::RowVector2d> deadbeat_gain(const Eigen::Matrix2d& A,
 }
 
 Eigen::RowVector2d analytic_deadbeat_gain(const HlipModel& model) {
-  const double lt = model.lambda_per_s * model.params.t_ssp_s;
-  return {1.0, model.params.t_dsp_s + 1.0 / (std::tanh(lt) * model.lambda_per_s)};
+  // k1 = 1 makes det(A + B K) = 0 and k2 its trace 0 (nilpotent: deadbeat in two steps).
+  const double w = model.omega_per_s, lam2 = model.lambda_per_s * model.lambda_per_s;
+  return {1.0, model.params.t_dsp_s / (1.0 + model.params.foot_roll_ratio) +
+                   w / (std::tanh(w * model.params.t_ssp_s) * lam2)};
 }
 
 LqrResult lqr_gain(const Eigen::Matrix2d& A, const Eigen::Vector2d& B, const Eigen::Matrix2d& Q,

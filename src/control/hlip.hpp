@@ -5,7 +5,14 @@
 // pre-impact (end of SSP). Input u = step length = new stance foot x minus old stance foot x.
 // One step: DSP of t_dsp (COM velocity constant), then the stance foot changes (p -= u), then a
 // passive LIP SSP of t_ssp. Hence x_{k+1} = A x_k + B u_k with
-//   A = A_ssp(t_ssp) [[1, t_dsp], [0, 1]],  B = -A_ssp(t_ssp) [1, 0]^T.
+//   A = A_ssp(t_ssp) [[1, t_dsp / (1 + rho)], [0, 1]],  B = -A_ssp(t_ssp) [1, 0]^T.
+//
+// Rolling feet (rho = foot_roll_ratio >= 0). On a round foot the contact point advances as the
+// stance leg turns, by rho times the COM's advance relative to it, so p' = v / (1 + rho) while
+// the world speed v still obeys v' = lambda^2 p (the pendulum's force passes through the contact
+// point). The SSP is then exp([[0, 1/(1+rho)], [lambda^2, 0]] t), a LIP of frequency
+// omega = lambda / sqrt(1 + rho); a step advances the COM by (1 + rho) u, so walking at v takes
+// steps u* = v T / (1 + rho). rho = 0 is the paper's point-foot H-LIP.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,16 +28,22 @@ struct HlipParams {
   double t_ssp_s = 0.3;        ///< single-support duration [s], > 0
   double t_dsp_s = 0.0;        ///< double-support duration [s], >= 0
   double gravity_mps2 = 9.81;  ///< gravitational acceleration magnitude [m/s^2], > 0
+  /// Contact-point advance per unit of COM advance relative to it on the round feet [-], >= 0
+  /// (see file comment; 0 = point feet).
+  double foot_roll_ratio = 0.0;
 };
 
 /// The S2S map x_{k+1} = A x_k + B u_k of an H-LIP and its derived constants (see file comment).
 struct HlipModel {
   HlipParams params;     ///< the parameters this model was built from
   double lambda_per_s;   ///< LIP natural frequency sqrt(g / z0) [1/s]
+  double omega_per_s;    ///< SSP frequency lambda / sqrt(1 + foot_roll_ratio) [1/s]
   Eigen::Matrix2d A;     ///< S2S state matrix (pre-impact to next pre-impact)
   Eigen::Vector2d B;     ///< S2S input matrix (column) for the step length u [m]
-  double sigma1_per_s;   ///< P1 orbital slope lambda coth(lambda t_ssp / 2): v* = sigma1 p* [1/s]
-  double sigma2_per_s;   ///< P2 orbital slope lambda tanh(lambda t_ssp / 2): v = sigma2 p + d2
+  /// P1 orbital slope (1 + rho) omega coth(omega t_ssp / 2): v* = sigma1 p* [1/s]
+  double sigma1_per_s;
+  /// P2 orbital slope (1 + rho) omega tanh(omega t_ssp / 2): v = sigma2 p + d2 [1/s]
+  double sigma2_per_s;
   double step_period_s;  ///< step period T = t_ssp + t_dsp [s]
 };
 
@@ -40,6 +53,11 @@ HlipModel make_hlip_model(const HlipParams& params);
 /// Passive LIP transition over t_s seconds: [[cosh, sinh/lambda], [lambda sinh, cosh]](lambda t).
 /// Negative t_s propagates backwards; callers predicting a pre-impact state should clamp t_s >= 0.
 Eigen::Matrix2d ssp_transition(double lambda_per_s, double t_s);
+/// SSP transition on rolling feet, exp([[0, 1/(1+rho)], [lambda^2, 0]] t) (see file comment);
+/// rho = 0 is the LIP's. lambda_per_s > 0, foot_roll_ratio >= 0.
+Eigen::Matrix2d ssp_transition(double lambda_per_s, double foot_roll_ratio, double t_s);
+/// The model's SSP transition over t_s seconds.
+Eigen::Matrix2d ssp_transition(const HlipModel& model, double t_s);
 
 /// Predicted pre-impact state A_ssp(t_ssp - t) x from the current stance-relative state x at time
 /// t_in_ssp_s into the SSP; remaining time is clamped to [0, t_ssp] (an overrun step predicts x).
@@ -77,7 +95,8 @@ inline constexpr double kControllabilityTol = 1e-9;
 /// per kControllabilityTol or non-finite. Works for any (A, B), e.g. an adaptive estimate.
 std::optional<Eigen::RowVector2d> deadbeat_gain(const Eigen::Matrix2d& A, const Eigen::Vector2d& B);
 
-/// Closed-form deadbeat gain of the nominal H-LIP: [1, t_dsp + coth(lambda t_ssp) / lambda].
+/// Closed-form deadbeat gain of the nominal H-LIP: [1, t_dsp / (1 + rho) + omega coth(omega t_ssp)
+/// / lambda^2], which is [1, t_dsp + coth(lambda t_ssp) / lambda] for point feet (rho = 0).
 Eigen::RowVector2d analytic_deadbeat_gain(const HlipModel& model);
 
 /// Why lqr_gain stopped.

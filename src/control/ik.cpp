@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 
 namespace stride::control {
 
@@ -33,17 +34,21 @@ IkResult solve_ik(const model::PlanarModel& model, const model::RobotDescription
   Square5 Js;
   Eigen::PartialPivLU<Square5> lu;
   double err = 0.0;
-  bool conditioned = true;
+  // Damped steps near a singularity or a bad seed can climb; the best iterate is what we return.
+  model::Vector7 q_best = q;
+  double err_best = std::numeric_limits<double>::infinity();
+  bool best_is_last = true;
   for (int it = 0;; ++it) {
     model::compute_jacobians(model, q, zero, work);
     walking_outputs(work, stance, y, J);
     const Output5 e = y - y_des;
     err = e.cwiseAbs().maxCoeff();
+    best_is_last = std::isfinite(err) && err < err_best;
+    if (best_is_last) {
+      err_best = err;
+      q_best = q;
+    }
     Js = J.rightCols<kNumOutputs>();
-    lu.compute(Js);
-    // Straight legs make J_y singular; the velocity map then is meaningless (flagged), but the
-    // position solve still moves off the singularity through the damped step below.
-    conditioned = std::abs(lu.determinant()) > 1e-10;
     r.iterations = it;
     if (!std::isfinite(err) || err <= params.tolerance || it >= params.max_iterations) break;
     // Damped (Levenberg-Marquardt) Newton step: Jᵀ (J Jᵀ + mu² I)⁻¹ e. With mu small this is
@@ -54,6 +59,17 @@ IkResult solve_ik(const model::PlanarModel& model, const model::RobotDescription
     if (max_step > params.max_step_rad) step *= params.max_step_rad / max_step;
     q.tail<kNumOutputs>() -= step;
   }
+  if (!best_is_last && std::isfinite(err_best)) {
+    q = q_best;
+    err = err_best;
+    model::compute_jacobians(model, q, zero, work);
+    walking_outputs(work, stance, y, J);
+    Js = J.rightCols<kNumOutputs>();
+  }
+  lu.compute(Js);
+  // Straight legs make J_y singular; the velocity map then is meaningless (flagged), but the
+  // position solve still moves off the singularity through the damped step.
+  const bool conditioned = std::abs(lu.determinant()) > 1e-10;
   r.error = err;
   r.ok = std::isfinite(err) && err <= params.tolerance && conditioned;
   r.q = q;
@@ -65,6 +81,30 @@ IkResult solve_ik(const model::PlanarModel& model, const model::RobotDescription
     if (qj < range.min || qj > range.max) r.within_limits = false;
   }
   return r;
+}
+
+std::optional<double> foot_roll_ratio(const model::PlanarModel& model,
+                                      const model::RobotDescription& robot, Side stance,
+                                      const Output5& y_stand) {
+  model::ModelData work;
+  model::Vector7 seed = model::Vector7::Zero();
+  seed << 0, 0, 0, -0.3, 0.6, -0.3, 0.6;  // bent knees, away from the straight-leg singularity
+  IkParams params;
+  params.max_iterations = 50;
+  const IkResult r = solve_ik(model, robot, stance, y_stand, Output5::Zero(), seed, params, work);
+  if (!r.ok) return std::nullopt;
+  model::compute_jacobians(model, r.q, model::Vector7::Zero(), work);
+  Output5 y;
+  Jy J;
+  walking_outputs(work, stance, y, J);
+  const Square5 Js = J.rightCols<kNumOutputs>();
+  Eigen::PartialPivLU<Square5> lu(Js);
+  if (!(std::abs(lu.determinant()) > 1e-10)) return std::nullopt;
+  // Joint rates per unit p' with the other outputs held; the shin turns with pitch, hip and knee.
+  const Output5 dq_dp = lu.solve(Output5::Unit(kComX));
+  const int hip = 1 + hip_index(stance);  // column of the stance hip (pitch is column 0)
+  const double dphi_dp = dq_dp[0] + dq_dp[hip] + dq_dp[hip + 1];
+  return model.foot_radius_m * dphi_dp;
 }
 
 }  // namespace stride::control

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string_view>
 
 #include "core/interfaces.hpp"
@@ -49,5 +50,13 @@ void walking_outputs(const model::ModelData& data, Side stance, Output5& y,
 IkResult solve_ik(const model::PlanarModel& model, const model::RobotDescription& robot,
                   Side stance, const Output5& y_des, const Output5& yd_des,
                   const model::Vector7& seed, const IkParams& params, model::ModelData& work);
+
+/// Contact-point advance per unit of COM advance on the round feet, rho = r dphi/dp (hlip.hpp):
+/// phi is the stance shin's absolute angle, p the COM x relative to the stance contact point,
+/// the other outputs held at `y_stand` (the standing pose it is taken at). nullopt if the pose
+/// has no IK solution or a singular output Jacobian.
+std::optional<double> foot_roll_ratio(const model::PlanarModel& model,
+                                      const model::RobotDescription& robot, Side stance,
+                                      const Output5& y_stand);
 
 }  // namespace stride::control

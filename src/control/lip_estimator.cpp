@@ -13,10 +13,19 @@ LipStateEstimator::LipStateEstimator(const LipEstimatorParams& p) {
       !(p.position_noise_m > 0) || !(p.velocity_noise_mps > 0)) {
     throw std::invalid_argument("LipStateEstimator: all parameters must be positive");
   }
-  transition_ = ssp_transition(p.lambda_per_s, p.dt_s);
+  if (!(p.foot_roll_ratio >= 0) || !(p.position_rate_noise_mps >= 0) ||
+      !std::isfinite(p.foot_roll_ratio) || !std::isfinite(p.position_rate_noise_mps)) {
+    throw std::invalid_argument(
+        "LipStateEstimator: foot_roll_ratio and position_rate_noise_mps must be finite and >= 0");
+  }
+  transition_ = ssp_transition(p.lambda_per_s, p.foot_roll_ratio, p.dt_s);
+  // Zero-order hold of c over dt, to second order in dt: -[dt, lambda^2 dt^2 / 2] / (1 + rho).
+  input_ = -Eigen::Vector2d(p.dt_s, 0.5 * p.lambda_per_s * p.lambda_per_s * p.dt_s * p.dt_s) /
+           (1.0 + p.foot_roll_ratio);
   const double dt = p.dt_s, q = p.accel_noise_mps2 * p.accel_noise_mps2;
+  const double qp = p.position_rate_noise_mps * p.position_rate_noise_mps;
   Eigen::Matrix2d Q;
-  Q << q * dt * dt * dt / 3.0, q * dt * dt / 2.0, q * dt * dt / 2.0, q * dt;
+  Q << q * dt * dt * dt / 3.0 + qp * dt, q * dt * dt / 2.0, q * dt * dt / 2.0, q * dt;
   const Eigen::Matrix2d R = Eigen::Vector2d(p.position_noise_m * p.position_noise_m,
                                             p.velocity_noise_mps * p.velocity_noise_mps)
                                 .asDiagonal();
@@ -39,8 +48,9 @@ LipStateEstimator::LipStateEstimator(const LipEstimatorParams& p) {
   gain_ = K;
 }
 
-const Eigen::Vector2d& LipStateEstimator::update(const Eigen::Vector2d& z) {
+const Eigen::Vector2d& LipStateEstimator::update(const Eigen::Vector2d& z, double p_rate_offset_mps) {
   x_ = transition_ * x_;
+  if (std::isfinite(p_rate_offset_mps)) x_ += input_ * p_rate_offset_mps;
   if (z.allFinite()) x_ += gain_ * (z - x_);  // unfused v: its gain column is zero
   return x_;
 }

@@ -18,7 +18,12 @@ namespace stride::control {
 struct LipEstimatorParams {
   double lambda_per_s = 5.37;        ///< LIP natural frequency sqrt(g / z0)
   double dt_s = 0.001;               ///< update period
+  double foot_roll_ratio = 0.0;      ///< rolling feet: p' = v / (1 + rho) (see hlip.hpp)
   double accel_noise_mps2 = 3.0;     ///< process noise density (m/s^2 per sqrt(Hz)): non-LIP-ness
+  /// Process noise density on p' (m/s per sqrt(Hz)): how far p' is from v / (1 + rho). 0 for the
+  /// COM velocity (p' = v by definition); with the angular momentum as v, the swing leg's
+  /// centroidal momentum makes them differ while v' = lambda^2 p stays exact.
+  double position_rate_noise_mps = 0.0;
   double position_noise_m = 0.002;   ///< 1-sigma noise of the kinematic p
   double velocity_noise_mps = 0.15;  ///< 1-sigma noise of the kinematic v (if fused)
   bool fuse_kinematic_velocity = false;  ///< also correct with the kinematic v
@@ -31,8 +36,11 @@ class LipStateEstimator {
   /// Restarts at a measured state.
   void reset(const Eigen::Vector2d& x) { x_ = x; }
   /// One predict + correct step with the kinematic measurement z = [p, v]; returns the estimate.
-  /// A non-finite z is ignored (prediction only).
-  const Eigen::Vector2d& update(const Eigen::Vector2d& z);
+  /// `p_rate_offset_mps` is a measured input c of the process model p' = (v - c) / (1 + rho):
+  /// with v the angular momentum about the contact point over m z0, c is the centroidal angular
+  /// momentum over m z0 (the swing leg's share, which v carries and the COM does not). A
+  /// non-finite z or c is ignored (prediction only, c = 0).
+  const Eigen::Vector2d& update(const Eigen::Vector2d& z, double p_rate_offset_mps = 0.0);
   /// Re-expresses the estimate relative to a new stance foot `step_m` ahead of the old one.
   void change_stance(double step_m) { x_[0] -= step_m; }
   const Eigen::Vector2d& state() const { return x_; }
@@ -41,6 +49,7 @@ class LipStateEstimator {
 
  private:
   Eigen::Matrix2d transition_;
+  Eigen::Vector2d input_;  ///< effect of a unit p_rate_offset over one update
   Eigen::Matrix2d gain_;
   Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
 };

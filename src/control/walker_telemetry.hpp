@@ -23,6 +23,9 @@ enum WalkerTelemetryIndex : int {
   kTelIkError,                         ///< residual of the last IK solve (m / rad)
   kTelIkIterations,
   kTelIkOk,  ///< 1 converged, 0 not
+  /// Centroidal angular momentum over m z0 (m/s): the swing leg's share of the H-LIP velocity
+  /// when that is the angular momentum about the contact point (estimator.velocity), else 0.
+  kTelHlipCentroidal,
   kNumWalkerTelemetry,
 };
 
@@ -30,7 +33,7 @@ inline constexpr std::array<std::string_view, kNumWalkerTelemetry> kWalkerTeleme
     "y_des_com_x", "y_des_com_z",   "y_des_swing_x", "y_des_swing_z",   "y_des_pitch",
     "y_act_com_x", "y_act_com_z",   "y_act_swing_x", "y_act_swing_z",   "y_act_pitch",
     "hlip_p_m",    "hlip_v_mps",    "hlip_p_pred_m", "hlip_v_pred_mps", "step_length_m",
-    "ik_error",    "ik_iterations", "ik_ok"};
+    "ik_error",    "ik_iterations", "ik_ok",      "hlip_centroidal_mps"};
 
 /// The values, refreshed by the controller each tick.
 struct WalkerTelemetry {

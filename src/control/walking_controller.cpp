@@ -21,6 +21,23 @@ bool contact_of(const Observation& o, Side s) {
   return s == Side::kRight ? o.contact_right : o.contact_left;
 }
 
+// Fills what the config left to the robot's kinematics (foot_roll_ratio: auto).
+WalkingParams with_derived_values(const model::RobotDescription& robot,
+                                  const model::PlanarModel& model, WalkingParams p) {
+  if (std::isnan(p.hlip.foot_roll_ratio)) {
+    Output5 stand;
+    stand << 0.0, p.hlip.z0_m, p.hold_foot_spacing_m, 0.0, p.pitch_desired_rad;
+    const auto rho = foot_roll_ratio(model, robot, p.first_stance, stand);
+    if (!rho || !(*rho >= 0.0)) {
+      throw std::invalid_argument(
+          "controller.hlip.foot_roll_ratio: auto, but the standing pose (COM over the stance foot "
+          "at z0) gives no roll ratio >= 0; set a number");
+    }
+    p.hlip.foot_roll_ratio = *rho;
+  }
+  return p;
+}
+
 Eigen::RowVector2d nominal_gain(const HlipModel& m, const WalkingParams& p) {
   if (p.gain == GainType::kLqr) {
     const LqrResult r = lqr_gain(m.A, m.B, p.lqr_q, p.lqr_r);
@@ -40,12 +57,13 @@ WalkingController::WalkingController(const model::RobotDescription& robot,
                                      const WalkingParams& params)
     : robot_(robot),
       model_(model::make_planar_model(robot, params.hlip.gravity_mps2)),
-      params_(params),
-      hlip_(make_hlip_model(params.hlip)),
-      gain_nominal_(nominal_gain(hlip_, params)),
+      params_(with_derived_values(robot, model_, params)),
+      hlip_(make_hlip_model(params_.hlip)),
+      gain_nominal_(nominal_gain(hlip_, params_)),
       estimator_([&] {
         LipEstimatorParams e = params.estimator;
         e.lambda_per_s = hlip_.lambda_per_s;
+        e.foot_roll_ratio = params_.hlip.foot_roll_ratio;
         e.dt_s = 1.0 / params.rate_hz;
         return e;
       }()) {
@@ -91,9 +109,20 @@ void WalkingController::estimate(const Observation& obs) {
   model::compute_jacobians(model_, q_, qd_, data_);
 }
 
-Eigen::Vector2d WalkingController::kinematic_hlip_state() const {
+WalkingController::KinematicHlip WalkingController::kinematic_hlip_state() const {
   const auto rel = model::com_relative_to_foot(data_, state_.stance);
-  return {rel.position_m.x(), rel.velocity_mps.x()};
+  KinematicHlip k;
+  if (params_.velocity_from_angular_momentum) {
+    // Centroidal angular momentum: about the contact point minus the COM's orbital share (both
+    // from velocities relative to the contact point, so the reference point's motion cancels).
+    const double l_contact = model::angular_momentum_about_foot(model_, data_, state_.stance);
+    const double orbital = model_.total_mass_kg * (rel.position_m.y() * rel.velocity_mps.x() -
+                                                   rel.position_m.x() * rel.velocity_mps.y());
+    k.centroidal_mps = (l_contact - orbital) / (model_.total_mass_kg * params_.hlip.z0_m);
+  }
+  k.x = {rel.position_m.x(),
+         (1.0 + params_.hlip.foot_roll_ratio) * rel.velocity_mps.x() + k.centroidal_mps};
+  return k;
 }
 
 void WalkingController::begin_step(double t, Side stance) {
@@ -108,17 +137,30 @@ void WalkingController::begin_step(double t, Side stance) {
   plan_step_targets();
 }
 
+bool WalkingController::shift_done(double p_m) const {
+  const double t_shift = t_ - t_state_start_ - params_.settle_s;
+  if (t_shift < 0.0) return false;
+  // The first step starts when the COM is within start_trigger_m of the shift's end, measured:
+  // the legs' tracking lag then does not decide where the walk starts. A shift that never gets
+  // there starts anyway one shift duration late.
+  const double from = 0.5 * params_.hold_foot_spacing_m, to = params_.start_com_offset_m;
+  const double remaining = (to - p_m) * (to >= from ? 1.0 : -1.0);
+  return remaining <= params_.start_trigger_m || t_shift >= 2.0 * params_.weight_shift_s;
+}
+
 void WalkingController::plan_step_targets() {
   const double T = hlip_.step_period_s;
   const double v_goal = stop_requested_ ? 0.0 : params_.velocity_desired_mps;
   if (stop_requested_) v_correction_ = 0.0;  // stepping in place needs no speed correction
-  const double dv = params_.velocity_ramp_mps2 * T;
+  // The first step of a walk is planned at rest; the speed ramps from the second on.
+  const double dv = state_.steps > 0 ? params_.velocity_ramp_mps2 * T : 0.0;
   v_cmd_ += std::clamp(v_goal - v_cmd_, -dv, dv);
   const double v = v_cmd_ + v_correction_;
   state_.velocity_desired_mps = v_goal;
   state_.velocity_command_mps = v;
   if (params_.orbit == Orbit::kP2) {
-    const P2Orbit o = p2_orbit(hlip_, v, params_.p2_left_stance_step_m);
+    const double u_left = (1.0 + params_.p2_step_asymmetry) * p1_orbit(hlip_, v).u_star_m;
+    const P2Orbit o = p2_orbit(hlip_, v, u_left);
     const int s = static_cast<int>(state_.stance);
     u_star_ = o.u_m[s];
     x_star_ = o.x_star[s];
@@ -134,6 +176,12 @@ void WalkingController::plan_step_targets() {
     const AdaptiveStepPlan plan = adaptive_step_plan(*adaptive_, u_star_, x_prev, k_prev);
     x_star_ = plan.x_star;
     gain_ = plan.K;
+    if (params_.gain == GainType::kLqr) {
+      // The LQR of the estimate, as the deadbeat gain is; an estimate whose Riccati iteration
+      // does not converge keeps the previous gain.
+      const LqrResult r = lqr_gain(adaptive_->A(), adaptive_->B(), params_.lqr_q, params_.lqr_r);
+      gain_ = r.status == LqrStatus::kConverged ? r.K : k_prev;
+    }
   } else {
     x_star_ = o.x_star;
     gain_ = gain_nominal_;
@@ -191,11 +239,14 @@ JointCommand WalkingController::update(const Observation& obs) {
   if (!finite(obs) || !obs.link_ok) return fall(kFaultObservation);
   t_ = obs.time_s;
   estimate(obs);
-  const Eigen::Vector2d x_kin = kinematic_hlip_state();
+  const KinematicHlip kin = kinematic_hlip_state();
+  const Eigen::Vector2d& x_kin = kin.x;
+  telemetry_.values[kTelHlipCentroidal] = kin.centroidal_mps;
   // Walking: the filtered state; standing: the filter just follows the measurement.
   const bool walking = state_.walk_state == WalkState::kWalking;
   if (!walking || !params_.lip_estimator) estimator_.reset(x_kin);
-  const Eigen::Vector2d x = walking && params_.lip_estimator ? estimator_.update(x_kin) : x_kin;
+  const Eigen::Vector2d x =
+      walking && params_.lip_estimator ? estimator_.update(x_kin, kin.centroidal_mps) : x_kin;
   telemetry_.values[kTelHlipP] = x[0];
   telemetry_.values[kTelHlipV] = x[1];
 
@@ -221,14 +272,26 @@ JointCommand WalkingController::update(const Observation& obs) {
         y_des << 0.5 * params_.hold_foot_spacing_m, z0, params_.hold_foot_spacing_m, 0.0, pitch;
       }
       yd_des.setZero();
+      if (state_.walk_state == WalkState::kTouchdown) {
+        // Weight shift after settling, on both feet: a smoothstep of the COM from between the
+        // feet to start_com_offset_m from the first stance foot, ending at rest.
+        const double t_shift = t_ - t_state_start_ - params_.settle_s;
+        if (t_shift > 0.0) {
+          const double d = params_.weight_shift_s;
+          const double s = d > 0.0 ? std::min(1.0, t_shift / d) : 1.0;
+          const double from = 0.5 * params_.hold_foot_spacing_m, to = params_.start_com_offset_m;
+          y_des[0] = from + s * s * (3.0 - 2.0 * s) * (to - from);
+          yd_des[0] = d > 0.0 ? 6.0 * s * (1.0 - s) / d * (to - from) : 0.0;
+        }
+      }
       state_.phase_time_s = t_ - t_state_start_;
       const bool down = obs.contact_right || obs.contact_left;
       const bool hold = state_.walk_state == WalkState::kHold;
       if (hold && down) {
         state_.walk_state = WalkState::kTouchdown;
         t_state_start_ = t_;
-      } else if (state_.walk_state == WalkState::kTouchdown &&
-                 t_ - t_state_start_ >= params_.settle_s && !stop_requested_) {
+      } else if (state_.walk_state == WalkState::kTouchdown && !stop_requested_ &&
+                 shift_done(x_kin[0])) {
         state_.walk_state = WalkState::kWalking;
         t_state_start_ = t_;
         begin_step(t_, params_.first_stance);
@@ -284,7 +347,7 @@ JointCommand WalkingController::update(const Observation& obs) {
   boom_speed_sum_ += obs.boom_forward_speed_mps;
   ++boom_speed_count_;
 
-  const Eigen::Vector2d xs = params_.lip_estimator ? estimator_.state() : kinematic_hlip_state();
+  const Eigen::Vector2d xs = params_.lip_estimator ? estimator_.state() : x_kin;
   const Eigen::Vector2d x_pred = predict_pre_impact(hlip_, xs, t_phase);
   const double u_max = params_.step_length_max_m;
   const double u = stop_step_
@@ -303,9 +366,11 @@ JointCommand WalkingController::update(const Observation& obs) {
     swing_zd = -params_.late_descent_mps;
   }
   // COM x follows the measurement: the pendulum moves it; the stance leg holds height and pitch.
-  const double p_kin = kinematic_hlip_state()[0];
+  const double p_kin = x_kin[0];
   y_des << p_kin, g.com_z_m, g.swing_x_m, swing_z, g.pitch_rad;
-  yd_des << xs[1], g.com_z_dot_mps, g.swing_x_dot_mps, swing_zd, g.pitch_dot_radps;
+  // The IK's feed-forward is p' itself: the state's v less the swing leg's share, less the roll.
+  const double p_rate = (xs[1] - kin.centroidal_mps) / (1.0 + params_.hlip.foot_roll_ratio);
+  yd_des << p_rate, g.com_z_dot_mps, g.swing_x_dot_mps, swing_zd, g.pitch_dot_radps;
 
   return track(y_des, yd_des, state_.stance == Side::kRight, state_.stance == Side::kLeft);
 }

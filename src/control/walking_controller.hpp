@@ -28,7 +28,9 @@ struct WalkingParams {
   double rate_hz = 1000.0;
   HlipParams hlip;
   Orbit orbit = Orbit::kP1;
-  double p2_left_stance_step_m = 0.0;  ///< P2: step taken at the end of a left-stance step
+  /// P2: the left-stance step is (1 + a) v T and the right-stance one (1 - a) v T, so the two
+  /// differ at every nonzero speed and shrink together in a ramp or a stop.
+  double p2_step_asymmetry = 0.0;
   GainType gain = GainType::kDeadbeat;
   Eigen::Matrix2d lqr_q = Eigen::Matrix2d::Identity();
   double lqr_r = 1.0;
@@ -51,11 +53,20 @@ struct WalkingParams {
   IkParams ik;
   bool lip_estimator = true;     ///< Kalman-filter [p, v] with the LIP (else kinematic)
   LipEstimatorParams estimator;  ///< (lambda and dt are filled from hlip and rate_hz)
+  /// The H-LIP velocity state: the COM's velocity relative to the stance contact point, or the
+  /// angular momentum about it over m z0 (the ALIP's state; legs' and impacts' effects included).
+  bool velocity_from_angular_momentum = false;
   JointArray kp{};               ///< joint PD gains (JointIndex order)
   JointArray kd{};
   double damping_kd_Nms_per_rad = 1.0;  ///< kd of the safe (damping) state
   bool gravity_compensation = true;
-  double settle_s = 0.3;        ///< standing time between touchdown and the first step
+  double settle_s = 0.3;        ///< standing time between touchdown and the weight shift
+  /// Before the first step the COM moves, on both feet and in this time, from between the feet
+  /// to start_com_offset_m from the first stance foot and comes to rest; the first step then
+  /// starts at rest over its foot (standing behind it instead stepped backwards).
+  double weight_shift_s = 1.0;
+  double start_com_offset_m = 0.0;
+  double start_trigger_m = 0.005;  ///< first step when the measured COM is this close to the end
   double stop_speed_mps = 0.1;  ///< after a stop request: |v| at touchdown to stand still
   Side first_stance = Side::kRight;
   double hold_foot_spacing_m = 0.0;  ///< in hold/standing: swing foot x rel. stance foot
@@ -112,7 +123,15 @@ class WalkingController final : public Controller {
                      bool left_contact);
   JointCommand fall(std::uint32_t fault);
   /// Kinematic H-LIP state [p, v] of the current stance from the measurement.
-  Eigen::Vector2d kinematic_hlip_state() const;
+  /// The H-LIP state [p, v] measured from the kinematics (see estimator.velocity), and the
+  /// centroidal share c of v (0 for the COM velocity), the estimator's input.
+  struct KinematicHlip {
+    Eigen::Vector2d x = Eigen::Vector2d::Zero();
+    double centroidal_mps = 0.0;
+  };
+  KinematicHlip kinematic_hlip_state() const;
+  /// Standing: whether the weight shift has brought the measured COM x (p_m) to the start.
+  bool shift_done(double p_m) const;
 
   model::RobotDescription robot_;
   model::PlanarModel model_;

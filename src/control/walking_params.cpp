@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 
 #include "control/walking_controller.hpp"
 
@@ -13,8 +14,11 @@ WalkingParams parse_walking_params(const config::Section& c) {
   p.hlip.t_ssp_s = h.number("t_ssp_s", 0.1, 2.0);
   p.hlip.t_dsp_s = h.number("t_dsp_s", 0.0, 1.0);
   p.hlip.gravity_mps2 = h.number("gravity_mps2", 0.1, 100.0);
+  // auto: derived from the robot's kinematics by the controller (NaN until then).
+  p.hlip.foot_roll_ratio = h.number_or_auto("foot_roll_ratio", 0.0, 1.0)
+                               .value_or(std::numeric_limits<double>::quiet_NaN());
   p.orbit = h.choice("orbit", {"p1", "p2"}) == "p1" ? Orbit::kP1 : Orbit::kP2;
-  p.p2_left_stance_step_m = h.number("p2_left_stance_step_m", -0.3, 0.3);
+  p.p2_step_asymmetry = h.number("p2_step_asymmetry", -0.9, 0.9);
   p.gain =
       h.choice("gain", {"deadbeat", "lqr"}) == "deadbeat" ? GainType::kDeadbeat : GainType::kLqr;
   const auto q = h.numbers("lqr_q_diag", 2, 0.0, 1e6);
@@ -59,6 +63,9 @@ WalkingParams parse_walking_params(const config::Section& c) {
   p.estimator.position_noise_m = es.number("position_noise_m", 1e-6, 1.0);
   p.estimator.velocity_noise_mps = es.number("velocity_noise_mps", 1e-6, 10.0);
   p.estimator.fuse_kinematic_velocity = es.boolean("fuse_kinematic_velocity");
+  p.estimator.position_rate_noise_mps = es.number("position_rate_noise_mps", 0.0, 10.0);
+  p.velocity_from_angular_momentum =
+      es.choice("velocity", {"com", "angular_momentum"}) == "angular_momentum";
 
   const auto pd = c.child("joint_pd");
   const double kp_hip = pd.number("kp_hip_Nm_per_rad", 0.0, 1000.0);
@@ -72,6 +79,9 @@ WalkingParams parse_walking_params(const config::Section& c) {
 
   const auto st = c.child("startup");
   p.settle_s = st.number("settle_s", 0.0, 10.0);
+  p.weight_shift_s = st.number("weight_shift_s", 0.0, 10.0);
+  p.start_com_offset_m = st.number("start_com_offset_m", -0.05, 0.05);
+  p.start_trigger_m = st.number("start_trigger_m", 0.0, 0.05);
   p.stop_speed_mps = st.number("stop_speed_mps", 0.0, 1.0);
   p.first_stance =
       st.choice("first_stance", {"right", "left"}) == "right" ? Side::kRight : Side::kLeft;

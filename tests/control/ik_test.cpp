@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "model/robot_description.hpp"
@@ -71,6 +72,36 @@ TEST_F(IkTest, UnreachableTargetIsReported) {
   const IkResult r = solve_ik(planar, robot, Side::kRight, y_des, Output5::Zero(), seed, {}, work);
   EXPECT_FALSE(r.ok);
   EXPECT_GT(r.error, 0.1);
+}
+
+// The solver returns its best iterate, not its last: with a budget of n iterations the reported
+// error never exceeds the one reported with fewer, and it is the error at the returned q.
+// Unreachable targets make the damped, step-limited iteration overshoot and climb, so a
+// last-iterate solver fails this for some n.
+TEST_F(IkTest, ReturnsTheBestIterate) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> x(-0.4, 0.4), z(0.1, 0.7), pitch(-0.6, 0.6);
+  for (int trial = 0; trial < 40; ++trial) {
+    Output5 y_des;
+    y_des << x(rng), z(rng), x(rng), z(rng) - 0.3, pitch(rng);
+    model::Vector7 seed = model::Vector7::Zero();
+    seed << 0, 0, 0, -0.3, 0.6, -0.3, 0.6;
+    IkParams params;
+    params.tolerance = 1e-12;
+    double previous = std::numeric_limits<double>::infinity();
+    for (int n = 0; n <= 25; ++n) {
+      params.max_iterations = n;
+      const IkResult r = solve_ik(planar, robot, Side::kRight, y_des, Output5::Zero(), seed,
+                                  params, work);
+      ASSERT_LE(r.error, previous + 1e-15) << "trial " << trial << " budget " << n;
+      model::compute_jacobians(planar, r.q, model::Vector7::Zero(), data);
+      Output5 y;
+      Eigen::Matrix<double, kNumOutputs, model::kNq> J;
+      walking_outputs(data, Side::kRight, y, J);
+      EXPECT_NEAR((y - y_des).cwiseAbs().maxCoeff(), r.error, 1e-12);
+      previous = r.error;
+    }
+  }
 }
 
 }  // namespace
