@@ -71,7 +71,12 @@ joints:
   knee:
     range_rad: [-1.7, 2.2]
   viscous_damping_Nms_per_rad: 0.0   # gearbox friction beyond back-EMF (not measured yet)
-  rotor_inertia_kgm2: 0.0            # motor rotor inertia (x N^2 at the joint); not in datasheet
+  # Motor rotor inertia (kg m^2, motor side; x N^2 = x 5069 at the joint). goBILDA does not
+  # publish it; estimated from the motor class (docs/simulation.md, "Motors"): a 37 mm-can
+  # iron-core brushed motor has an armature of ~24 mm diameter and 60-90 g, J = m r^2 / 2 =
+  # 3.6e-6 .. 8.5e-6 kg m^2, i.e. 0.018 .. 0.043 kg m^2 at the joint -- as much as a whole leg
+  # about its hip (0.018). 5e-6 (70 g at 12 mm radius) gives 0.025 kg m^2 at the joint.
+  rotor_inertia_kgm2: 5.0e-6
 
 # goBILDA 5203-2402-0071 Yellow Jacket planetary gearmotor (71.2:1), datasheet values at 12 V.
 # The electrical constants are derived from these in code (model/robot_description.cpp):
