@@ -70,7 +70,15 @@ joints:
     range_rad: [-1.7, 1.7]
   knee:
     range_rad: [-1.7, 2.2]
-  viscous_damping_Nms_per_rad: 0.0   # gearbox friction beyond back-EMF (not measured yet)
+  # Gearbox and motor friction at the joint, beyond the back-EMF. The datasheet's no-load point
+  # (0.25 A at 84 rpm, 12 V) is friction: with no load the motor's torque k_t N I_nl only
+  # overcomes it, so tau_f(8.80 rad/s) = 0.998 N m/A x 0.25 A = 0.249 N m at the joint (without
+  # it the motor model would run free at 12 / 1.327 = 9.04 rad/s and 0 A, not the datasheet's
+  # 8.80 rad/s and 0.25 A). One voltage point cannot split it into Coulomb and viscous parts;
+  # brush and bearing friction depend little on speed, so all of it is Coulomb (all viscous would
+  # be 0.249 / 8.80 = 0.028 N m s/rad, 3 % of the back-EMF damping). docs/simulation.md, "Motors".
+  viscous_damping_Nms_per_rad: 0.0
+  coulomb_friction_Nm: 0.249
   # Motor rotor inertia (kg m^2, motor side; x N^2 = x 5069 at the joint). goBILDA does not
   # publish it; estimated from the motor class (docs/simulation.md, "Motors"): a 37 mm-can
   # iron-core brushed motor has an armature of ~24 mm diameter and 60-90 g, J = m r^2 / 2 =

@@ -17,6 +17,10 @@
 //    is integrated implicitly by MuJoCo's Euler integrator, which keeps the tiny pitch inertia
 //    stable at 0.5 ms (walking-notes.md item 1). A coasting (open-winding) motor has no back-EMF
 //    damping; a back-end modelling that changes dof_damping at run time.
+//  * Motor and gearbox friction: the viscous part is in the joint damping above, the dry part is
+//    the joint's frictionloss (a constraint MuJoCo's solver keeps within +-friction, so a joint
+//    with less torque than that sticks instead of creeping). The rotor's inertia x N^2 is the
+//    joint's armature, as in the planar model's mass matrix. The planar model has no dry friction.
 #include "model/mjcf.hpp"
 
 #include <cmath>
@@ -94,10 +98,12 @@ void leg(Xml& x, const RobotDescription& r, Side side, const MjcfOptions& o) {
   const double link_radius = kLinkRadiusPerFootRadius * r.foot_radius_m;
   const double damping = r.joint_damping_Nms_per_rad();
   const double armature = r.joint_armature_kgm2();
+  const double friction = r.joint_coulomb_friction_Nm;
   const auto joint = [&](std::string_view indent, const std::string& joint_name, const Range& rg) {
     x << indent << "<joint name=\"" << joint_name << "\" type=\"hinge\" axis=\"0 1 0\"";
     range_attr(x, rg);
-    x << " damping=\"" << damping << "\" armature=\"" << armature << "\"/>\n";
+    x << " damping=\"" << damping << "\" armature=\"" << armature << "\" frictionloss=\""
+      << friction << "\"/>\n";
   };
   x << "      <body name=\"" << s << "_thigh\" pos=\"";
   x.vec(l.hip_position_m) << "\">\n";

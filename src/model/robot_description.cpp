@@ -90,6 +90,7 @@ RobotDescription parse_robot_description(const config::Section& s) {
   r.hip_range_rad = range(joints.child("hip"), "range_rad", -std::numbers::pi, std::numbers::pi);
   r.knee_range_rad = range(joints.child("knee"), "range_rad", -std::numbers::pi, std::numbers::pi);
   r.joint_viscous_damping_Nms_per_rad = joints.number("viscous_damping_Nms_per_rad", 0.0, 100.0);
+  r.joint_coulomb_friction_Nm = joints.number("coulomb_friction_Nm", 0.0, 100.0);
   r.rotor_inertia_kgm2 = joints.number("rotor_inertia_kgm2", 0.0, 1e-3);
 
   const auto motor = s.child("motor");

@@ -107,6 +107,9 @@ struct RobotDescription {
   Range hip_range_rad;
   Range knee_range_rad;
   double joint_viscous_damping_Nms_per_rad = 0.0;
+  /// Dry (Coulomb) friction of motor and gearbox at the joint: a torque of this size opposes
+  /// motion and holds the joint still below it (MuJoCo's joint frictionloss).
+  double joint_coulomb_friction_Nm = 0.0;
   double rotor_inertia_kgm2 = 0.0;
   MotorDatasheet motor_datasheet;
   MotorConstants motor;

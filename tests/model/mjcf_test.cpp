@@ -97,6 +97,10 @@ TEST(Mjcf, NumbersRoundTripExactly) {
   }
   EXPECT_EQ(m->dof_damping[dof_of_joint(kLeftKnee)], robot.joint_damping_Nms_per_rad());
   EXPECT_EQ(m->dof_damping[kDofX], robot.boom.x_damping_Ns_per_m);
+  EXPECT_EQ(m->dof_armature[dof_of_joint(kRightHip)], robot.joint_armature_kgm2());
+  EXPECT_GT(robot.joint_coulomb_friction_Nm, 0.0);
+  EXPECT_EQ(m->dof_frictionloss[dof_of_joint(kLeftKnee)], robot.joint_coulomb_friction_Nm);
+  EXPECT_EQ(m->dof_frictionloss[kDofPitch], 0.0);  // the boom's bearings: viscous only
   EXPECT_EQ(m->actuator_gear[6 * kRightHip], robot.motor.voltage_gain_Nm_per_V());
   EXPECT_EQ(m->actuator_ctrlrange[2 * kLeftHip + 1], robot.motor.voltage_limit_V);
   EXPECT_EQ(m->jnt_range[2 * kDofZ], robot.boom.z_range_m.min);

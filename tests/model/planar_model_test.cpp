@@ -208,8 +208,13 @@ void airborne_state(Vector7& q, Vector7& qd) {
 }
 
 // Forward dynamics round trip: mj_forward's qacc and mj_step's implicit-damping Euler update.
+// Without the joints' dry friction, which the planar model does not have (in MuJoCo it is a
+// constraint row per joint, solved with the contacts).
 TEST(PlanarModel, ForwardDynamicsMatchesMujocoStep) {
-  const RobotDescription robot = default_description();
+  auto cfg = config::Config::load_file(STRIDE_CONFIG_DIR "/robot/stride.yaml");
+  cfg.set("joints.coulomb_friction_Nm", "0.0");
+  const RobotDescription robot = parse_robot_description(cfg.section(""));
+  ASSERT_GT(robot.joint_armature_kgm2(), 0.0);  // the armature is in both
   const PlanarModel model = make_planar_model(robot);
   const Sim sim = make_sim(robot);
   mjModel* m = sim.model.get();
