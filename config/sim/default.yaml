@@ -25,6 +25,9 @@ motors:
   # command is taken and the joints are reported once per link period; in between the servo
   # extrapolates q_des with qd_des. Must divide the control rate.
   link_rate_hz: 500
+  # The firmware's 20 kHz PWM applies the servo's duty in whole 1/800 periods (pwm_duty.h, the
+  # same function): 1.25e-3 duty = 15 mV at 12 V.
+  pwm_duty_quantization: true
   safe_damping_kd_Nms_per_rad: 1.0
 fall_height_m: 0.15               # pitch axis below this height: collapsed
 start:                            # the operator's hands

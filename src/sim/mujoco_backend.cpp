@@ -5,6 +5,7 @@
 #include <string>
 
 #include "control/servo/fixed_servo.h"
+#include "control/servo/pwm_duty.h"
 #include "protocol/host_convert.hpp"
 
 namespace stride::sim {
@@ -187,7 +188,14 @@ void MujocoBackend::physics_step() {
     cmd.q_des_e4 = servo::fixed_extrapolate_q_des(cmd, command_age_, extrapolation_);
     const servo::FixedServoOutput out =
         servo::fixed_servo_update(cmd, q_e4, qd_mradps, fixed_limits_[j], fixed_drive_);
-    d->ctrl[j] = out.duty_e4 * 1e-4 * params_.bus_voltage_V;
+    // The bridge applies what its 20 kHz timer can: whole 1/800 periods (pwm_duty.h; exactly
+    // h / 800, of which telemetry's 1e-4 units are a rounding).
+    double duty = out.duty_e4 * 1e-4;
+    if (params_.pwm_duty_quantization) {
+      const servo::BridgeCommand bridge = servo::bridge_from_duty_e4(out.duty_e4);
+      duty = bridge.direction * static_cast<double>(bridge.high_clocks) / servo::kPwmPeriodClocks;
+    }
+    d->ctrl[j] = duty * params_.bus_voltage_V;
     flags |= out.flags;
   }
   if (servo_tick && command_age_ < 255) ++command_age_;

@@ -65,6 +65,7 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s, do
                                 " Hz) into whole cycles");
   }
   p.link_period_cycles = static_cast<int>(std::round(link_ratio));
+  p.pwm_duty_quantization = mo.boolean("pwm_duty_quantization");
   p.safe_damping_kd_Nms_per_rad = mo.number("safe_damping_kd_Nms_per_rad", 0.0, 50.0);
   p.fall_height_m = s.number("fall_height_m", 0.0, 1.0);
   const auto st = s.child("start");

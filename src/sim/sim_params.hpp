@@ -40,6 +40,9 @@ struct SimParams {
   /// many control periods (`motors.link_rate_hz`, the firmware's STRIDE_FW_LINK_HZ); between two
   /// the servo extrapolates q_des with qd_des and the observation holds the last report.
   int link_period_cycles = 1;
+  /// The firmware's PWM applies the servo's duty in 1/800 steps (20 kHz timer, pwm_duty.h); the
+  /// simulated motors get that quantized duty (`motors.pwm_duty_quantization`).
+  bool pwm_duty_quantization = true;
   double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
   double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
   StartParams start;

@@ -3,6 +3,7 @@
 #include "control/servo/fixed_servo.h"
 #include "control/servo/joint_servo.h"
 #include "control/servo/motor_model.h"
+#include "control/servo/pwm_duty.h"
 #include "control/servo/velocity_estimator.h"
 
 namespace {
@@ -42,6 +43,8 @@ int32_t stride_fixed_servo_freestanding_check(int32_t counts, uint8_t ticks) {
   const servo::FixedServoOutput out =
       servo::fixed_servo_update(cmd, servo::fixed_counts_to_angle_e4(counts, lim),
                                 servo::fixed_velocity_mradps(est), lim, drive);
+  const servo::BridgeCommand bridge = servo::bridge_from_duty_e4(out.duty_e4);
   return out.duty_e4 + out.tau_cmd_uNm + servo::angle_e4_from_rad(0.1f) +
-         servo::velocity_mradps_from_radps(0.2f);
+         servo::velocity_mradps_from_radps(0.2f) + servo::duty_e4(bridge) +
+         servo::pwm_compare_value(bridge.high_clocks);
 }

@@ -75,6 +75,29 @@ TEST(ServoLink, CommandsBetweenLinkSlotsNeverReachTheServo) {
   EXPECT_LT(every.read().joint_position_rad[0], -0.1);
 }
 
+// The motors get the duty the firmware's 20 kHz timer can produce: whole 1/800 periods.
+TEST(ServoLink, MotorVoltagesAreWholePwmSteps) {
+  const double step_V = 12.0 / 800.0;
+  auto off_grid = [&](const Sets& sets) {
+    const World w = LoadWorld(kRigidWalk, sets);
+    MujocoBackend backend(w.robot, w.rig, w.sim, w.seed);
+    int off = 0, driven = 0;
+    for (int i = 0; i < 300; ++i) {  // held in the air, the hip swinging towards 0.4 rad
+      (void)backend.read();
+      backend.write(Hold(0.4));
+      for (double v : backend.diagnostics()->voltage_V) {
+        const double steps = v / step_V;
+        driven += v != 0.0;
+        off += std::abs(steps - std::round(steps)) > 1e-6;
+      }
+    }
+    EXPECT_GT(driven, 300);
+    return off;
+  };
+  EXPECT_EQ(off_grid({}), 0);
+  EXPECT_GT(off_grid({{"sim.motors.pwm_duty_quantization", "false"}}), 100);
+}
+
 TEST(ServoLink, LinkRateMustDivideTheControlRate) {
   try {
     LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "300"}});
