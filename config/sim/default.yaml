@@ -25,6 +25,14 @@ motors:
   # command is taken and the joints are reported once per link period; in between the servo
   # extrapolates q_des with qd_des. Must divide the control rate.
   link_rate_hz: 500
+  # Time from the observation the controller used to the servo applying its command, in whole
+  # control periods: the telemetry frame's transport, the host's wait for its next cycle, the
+  # command's transport, the firmware's wait for its next servo tick. The hardware's command ->
+  # acknowledgement round trip is p50 3.74 ms, p99 4.08 ms (docs/hardware.md, hw_simavr_test);
+  # it also holds the command's wait for the next telemetry slot (0 or 1 ms at the 500 Hz link,
+  # 0.5 ms on average), which is not on this path: 3.74 - 0.5 = 3.2 ms -> 3 periods. Measured in
+  # simavr over a pty, so without the USB-serial bridge: the robot's can only be longer.
+  link_latency_s: 0.003
   # The firmware's 20 kHz PWM applies the servo's duty in whole 1/800 periods (pwm_duty.h, the
   # same function): 1.25e-3 duty = 15 mV at 12 V.
   pwm_duty_quantization: true

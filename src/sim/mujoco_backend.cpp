@@ -292,9 +292,18 @@ Observation MujocoBackend::read() {
 
 void MujocoBackend::write(const JointCommand& command) {
   // The link takes every link_period_cycles-th command (the hardware back-end sends only those);
-  // the physics advances either way.
-  const bool sent = writes_++ % params_.link_period_cycles == 0;
-  if (sent) take_command(command);
+  // it reaches the servo link_latency_cycles later. The physics advances either way.
+  const long k = writes_++;
+  if (k % params_.link_period_cycles == 0) {
+    const int tail = (in_flight_head_ + in_flight_count_) % static_cast<int>(in_flight_.size());
+    in_flight_[tail] = encode_command(command, k + params_.link_latency_cycles);
+    ++in_flight_count_;  // at most one per cycle, and none older than the latency: never full
+  }
+  while (in_flight_count_ > 0 && in_flight_[in_flight_head_].arrives_at_write <= k) {
+    take_command(in_flight_[in_flight_head_]);
+    in_flight_head_ = (in_flight_head_ + 1) % static_cast<int>(in_flight_.size());
+    --in_flight_count_;
+  }
   diag_.servo_flags = 0;
   // Terrain near the robot into the model (moves only pieces no foot can reach yet).
   track_.update(model_.get(), data_->qpos[kDofX]);
@@ -302,21 +311,29 @@ void MujocoBackend::write(const JointCommand& command) {
   update_truth();
 }
 
-void MujocoBackend::take_command(const JointCommand& command) {
+MujocoBackend::InFlightCommand MujocoBackend::encode_command(const JointCommand& command,
+                                                             long arrives_at_write) {
   // Through the wire format, as the hardware back-end sends it: the same quantization.
+  InFlightCommand out;
+  out.arrives_at_write = arrives_at_write;
   protocol::JointCommandMsg wire{};
   const bool invalid = (protocol::to_wire(command, wire) & protocol::kConvertInvalid) != 0;
   for (int j = 0; j < kNumJoints; ++j) {
     const protocol::JointSetpointMsg& w = wire.joint[j];
     // A command the host could not encode (NaN, negative gain) reaches the servo as an invalid
     // mode: duty 0 and kFlagInvalidInput, the fault the firmware would latch.
-    servo_cmd_[j] = {invalid ? std::uint8_t{0xFF} : wire.mode,
+    out.joints[j] = {invalid ? std::uint8_t{0xFF} : wire.mode,
                      w.q_des_100urad,
                      w.qd_des_mradps,
                      w.kp_cNm_per_rad,
                      w.kd_mNms_per_rad,
                      w.tau_ff_mNm};
   }
+  return out;
+}
+
+void MujocoBackend::take_command(const InFlightCommand& command) {
+  servo_cmd_ = command.joints;
   command_age_ = 0;
 }
 
@@ -324,6 +341,7 @@ void MujocoBackend::stop() noexcept {
   const auto kd =
       static_cast<std::uint16_t>(std::lround(params_.safe_damping_kd_Nms_per_rad * 1e3));
   for (auto& c : servo_cmd_) c = {servo::kModeDamping, 0, 0, 0, kd, 0};
+  in_flight_count_ = 0;  // nothing still on the wire may override the safe state
 }
 
 }  // namespace stride::sim

@@ -70,8 +70,16 @@ class MujocoBackend final : public Backend {
   double safe_damping_kd() const { return params_.safe_damping_kd_Nms_per_rad; }
 
  private:
+  /// One link frame's command, as the servo will receive it, and the write() it arrives at.
+  struct InFlightCommand {
+    long arrives_at_write = 0;
+    std::array<servo::FixedServoCommand, kNumJoints> joints{};
+  };
+
   void physics_step();
-  void take_command(const JointCommand& command);
+  /// The command through the wire format, as the hardware back-end sends it.
+  static InFlightCommand encode_command(const JointCommand& command, long arrives_at_write);
+  void take_command(const InFlightCommand& command);
   void update_truth();
   void foot_forces(std::array<double, 2>& out) const;
 
@@ -98,8 +106,12 @@ class MujocoBackend final : public Backend {
   DisturbanceRig rig_;
   std::array<servo::FixedServoCommand, kNumJoints> servo_cmd_{};  // as received over the wire
   std::uint8_t command_age_ = 0;  // servo ticks since the last command (q_des extrapolation)
-  long writes_ = 0;               // write() calls: the link takes every link_period_cycles-th
-  long reads_ = 0;                // read() calls: the joints are reported at the same cadence
+  // Commands on their way to the servo (sim.motors.link_latency_s): a fixed ring, oldest first.
+  std::array<InFlightCommand, kMaxLinkLatencyCycles + 1> in_flight_{};
+  int in_flight_head_ = 0;
+  int in_flight_count_ = 0;
+  long writes_ = 0;  // write() calls: the link takes every link_period_cycles-th
+  long reads_ = 0;   // read() calls: the joints are reported at the same cadence
   std::array<double, kNumJoints> reported_q_rad_{}, reported_qd_radps_{};
   Diagnostics diag_;
   std::array<double, kNumSimTelemetry> telemetry_{-1.0, -1.0, 0.0, 0.0};

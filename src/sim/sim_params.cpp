@@ -66,6 +66,14 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s, do
   }
   p.link_period_cycles = static_cast<int>(std::round(link_ratio));
   p.pwm_duty_quantization = mo.boolean("pwm_duty_quantization");
+  const double latency_s =
+      mo.number("link_latency_s", 0.0, kMaxLinkLatencyCycles * control_period_s);
+  const double latency_cycles = latency_s / control_period_s;
+  if (std::abs(latency_cycles - std::round(latency_cycles)) > 1e-6) {
+    mo.fail("link_latency_s", "must be a whole number of control periods (" +
+                                  std::to_string(control_period_s) + " s)");
+  }
+  p.link_latency_cycles = static_cast<int>(std::round(latency_cycles));
   p.safe_damping_kd_Nms_per_rad = mo.number("safe_damping_kd_Nms_per_rad", 0.0, 50.0);
   p.fall_height_m = s.number("fall_height_m", 0.0, 1.0);
   const auto st = s.child("start");

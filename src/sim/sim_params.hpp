@@ -24,6 +24,9 @@ struct StartParams {
   double release_delay_s = 0.1;  ///< x and pitch are let go this long after the first contact
 };
 
+/// Longest link latency the back-end's command ring holds (control periods).
+inline constexpr int kMaxLinkLatencyCycles = 64;
+
 struct SimParams {
   model::MjcfOptions mjcf;
   double control_period_s = 0.001;
@@ -43,6 +46,10 @@ struct SimParams {
   /// The firmware's PWM applies the servo's duty in 1/800 steps (20 kHz timer, pwm_duty.h); the
   /// simulated motors get that quantized duty (`motors.pwm_duty_quantization`).
   bool pwm_duty_quantization = true;
+  /// A command the controller computes at cycle k reaches the servo at cycle k + this
+  /// (`motors.link_latency_s` in control periods): the link's transport and waits between the
+  /// observation the controller used and the servo applying its command.
+  int link_latency_cycles = 0;
   double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
   double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
   StartParams start;

@@ -98,6 +98,38 @@ TEST(ServoLink, MotorVoltagesAreWholePwmSteps) {
   EXPECT_GT(off_grid({{"sim.motors.pwm_duty_quantization", "false"}}), 100);
 }
 
+// A command reaches the servo link_latency_s after the controller computed it: two identical
+// robots, one of which is sent a new set-point at write 100, drive their motors alike until the
+// latency has passed.
+TEST(ServoLink, CommandsReachTheServoAfterTheLinkLatency) {
+  for (const int latency_cycles : {0, 1, 3}) {
+    const World w = LoadWorld(
+        kRigidWalk, {{"sim.motors.link_latency_s", std::to_string(latency_cycles * 1e-3)}});
+    ASSERT_EQ(w.sim.link_latency_cycles, latency_cycles);
+    MujocoBackend same(w.robot, w.rig, w.sim, w.seed), stepped(w.robot, w.rig, w.sim, w.seed);
+    int first_difference = -1;
+    for (int i = 0; i < 120 && first_difference < 0; ++i) {
+      (void)same.read();
+      (void)stepped.read();
+      same.write(Hold(0.0));
+      stepped.write(Hold(i >= 100 ? 0.4 : 0.0));  // write 100 is a link slot (every 2nd)
+      if (same.diagnostics()->voltage_V[0] != stepped.diagnostics()->voltage_V[0]) {
+        first_difference = i;
+      }
+    }
+    EXPECT_EQ(first_difference, 100 + latency_cycles) << latency_cycles << " cycles";
+  }
+}
+
+TEST(ServoLink, LinkLatencyMustBeWholeControlPeriods) {
+  try {
+    LoadWorld(kRigidWalk, {{"sim.motors.link_latency_s", "0.0025"}});
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("link_latency_s"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ServoLink, LinkRateMustDivideTheControlRate) {
   try {
     LoadWorld(kRigidWalk, {{"sim.motors.link_rate_hz", "300"}});
