@@ -24,15 +24,19 @@ ALLOWED = {
     "config": set(),
     "protocol": {"core"},  # host_convert.hpp only converts to core's structs
     "control/servo": set(),
+    # The host's sensor processing (pitch filter, boom speed, debouncer): plain C++, no layer below
+    # it, so that both back-ends can run it.
+    "sensing": set(),
     "msg": {"core"},
     "model": {"core", "config"},
     "registry": {"core", "config", "model"},
     "control": {"core", "config", "model", "registry"},
     "log": {"core", "msg"},
     "runtime": {"core", "config", "model", "msg", "log"},
-    # The back-ends: siblings that know core, the descriptions and the servo, never each other.
-    "sim": {"core", "config", "model", "registry", "protocol", "control/servo"},
-    "hw": {"core", "config", "model", "registry", "protocol", "control/servo"},
+    # The back-ends: siblings that know core, the descriptions, the servo and the host's sensor
+    # processing, never each other.
+    "sim": {"core", "config", "model", "registry", "protocol", "control/servo", "sensing"},
+    "hw": {"core", "config", "model", "registry", "protocol", "control/servo", "sensing"},
     "bus": {"core", "config", "msg"},
     "render": {"core", "config", "model", "sim"},
     # Above the runtime: the composition root and the tools built on it.
@@ -49,7 +53,7 @@ EXAMPLES_ALLOWED = {"core", "config", "model", "registry", "control"}
 # Libraries that must never reach the heavy dependencies.
 LIGHT_TARGETS = ["stride_core", "stride_config", "stride_model", "stride_registry", "stride_msg",
                  "stride_log", "stride_runtime", "stride_control", "stride_control_s2s",
-                 "stride_servo", "stride_protocol"]
+                 "stride_servo", "stride_protocol", "stride_sensing"]
 HEAVY = re.compile(r"mujoco|OpenGL|EGL|glfw|fastrtps|fastcdr|fastdds", re.IGNORECASE)
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([a-z_]+)/([^"]*)"', re.M)

@@ -1,6 +1,8 @@
 # The real robot (stride hw): devices, drivers and real-time options (docs/hardware.md).
-# Robot geometry (boom radius, encoder counts/rev, joint limits, motor constants, contact-switch
-# debounce) comes from the robot description, not from here; the control rate from the controller.
+# Robot geometry (boom radius, encoder counts/rev, joint limits, motor constants) and what the
+# host makes of its sensors (pitch filter, boom-speed low-pass, contact-switch debounce: the
+# simulation runs the same) come from the robot description, not from here; the control rate
+# from the controller.
 serial:
   device: /dev/ttyACM0       # the Mega's USB serial (16U2 bridge)
   baud: 1000000              # exact at 16 MHz with U2X (docs/protocol.md)
@@ -41,15 +43,10 @@ i2c:
     accel_dlpf: 3
     sample_rate_divider: 0
   boom_speed_sign: 1               # -1 if walking forward reads a negative yaw rate
-  boom_speed_lowpass_hz: 20.0      # low-pass on r * yaw rate
   imu_max_failed_reads: 3          # consecutive failed reads before the IMU counts as lost
 gyro_calibration:                  # at the start of every run, robot held still
   duration_s: 1.0
   max_std_radps: 0.02              # more motion than this: not still, keep the saved bias
-orientation_filter:                # pelvis pitch: planar Mahony (PI complementary) filter
-  kp_per_s: 2.0
-  ki_per_s2: 0.05
-  accel_gate_mps2: 2.0             # use the accelerometer only when | |a| - g | < this
 gpio:
   chip: gpiochip0
   right_foot_line: 16              # BCM 16 (upstream wiringPi 27), HIGH = pressed

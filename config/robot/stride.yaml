@@ -116,3 +116,9 @@ sensors:
     gyro_bias_radps: 0.0
     accel_noise_mps2: 0.03           # 230 ug/sqrt(Hz) over ~200 Hz
   boom_speed_noise_mps: 0.01
+  # What the host makes of the IMUs (sensing/estimators.hpp), on the robot and in the simulation.
+  orientation_filter:              # pelvis pitch: planar Mahony (PI complementary) filter
+    kp_per_s: 2.0
+    ki_per_s2: 0.05
+    accel_gate_mps2: 2.0           # use the accelerometer only when | |a| - g | < this
+  boom_speed_lowpass_hz: 20.0      # low-pass on boom radius x yaw rate

@@ -64,19 +64,4 @@ std::unique_ptr<GpioInput> open_gpiod_line(const GpioLineOptions& options) {
   return std::make_unique<GpiodLine>(options);
 }
 
-bool Debouncer::update(bool raw, double t_s) {
-  if (!started_) {
-    started_ = true;
-    state_ = candidate_ = raw;
-    since_s_ = t_s;
-    return state_;
-  }
-  if (raw != candidate_) {
-    candidate_ = raw;
-    since_s_ = t_s;
-  }
-  if (candidate_ != state_ && t_s - since_s_ >= debounce_s_ - 1e-9) state_ = candidate_;
-  return state_;
-}
-
 }  // namespace stride::hw

@@ -1,5 +1,5 @@
 // Foot contact switches: a digital input behind an interface (libgpiod on the Pi, a fake line in
-// tests), and a debouncer.
+// tests). The debouncer is the host's processing, shared with the simulation (sensing/).
 #pragma once
 
 #include <memory>
@@ -28,21 +28,5 @@ struct GpioLineOptions {
 /// libgpiod v1.6 (libgpiodcxx): requests the line as an input with the given bias.
 /// Throws DeviceError naming chip and line (no chip, line busy, bias unsupported).
 std::unique_ptr<GpioInput> open_gpiod_line(const GpioLineOptions& options);
-
-/// A pressed/released state that changes only after the raw input has held its new value for
-/// debounce_s (both edges). The first sample is taken as is.
-class Debouncer {
- public:
-  explicit Debouncer(double debounce_s) : debounce_s_(debounce_s) {}
-  bool update(bool raw, double t_s);
-  bool state() const { return state_; }
-
- private:
-  double debounce_s_;
-  bool started_ = false;
-  bool state_ = false;
-  bool candidate_ = false;
-  double since_s_ = 0.0;
-};
 
 }  // namespace stride::hw

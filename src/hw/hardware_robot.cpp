@@ -123,8 +123,10 @@ HardwareRobot::HardwareRobot(const HwParams& hw, const model::RobotDescription& 
       options_(options),
       sensors_(std::move(sensors)),
       client_(port_),
-      pitch_filter_(hw.pitch_filter),
-      boom_speed_(robot.boom.radius_m, hw.boom_speed_sign, hw.boom_speed_lowpass_hz),
+      pitch_filter_({robot.sensors.orientation_filter.kp_per_s,
+                     robot.sensors.orientation_filter.ki_per_s2,
+                     robot.sensors.orientation_filter.accel_gate_mps2, hw.gravity_mps2}),
+      boom_speed_(robot.boom.radius_m, hw.boom_speed_sign, robot.sensors.boom_speed_lowpass_hz),
       right_debounce_(robot.sensors.contact_debounce_s),
       left_debounce_(robot.sensors.contact_debounce_s) {
   counts_per_rad_ = robot.sensors.encoder_counts_per_rev / (2.0 * std::numbers::pi);
@@ -325,7 +327,7 @@ bool HardwareRobot::poll_link(double now_s) noexcept {
 }
 
 void HardwareRobot::read_imus(Observation& obs, double dt_s) noexcept {
-  const double g = hw_.pitch_filter.gravity_mps2;
+  const double g = hw_.gravity_mps2;
   if (Icm20948* imu = sensors_.pelvis_imu.get()) {
     ImuSample s;
     if (imu->read(s)) {
@@ -375,7 +377,7 @@ void HardwareRobot::read_imus(Observation& obs, double dt_s) noexcept {
 }
 
 void HardwareRobot::read_switches(Observation& obs, double now_s) noexcept {
-  auto one = [&](GpioInput* in, Debouncer& d, bool last) {
+  auto one = [&](GpioInput* in, sensing::Debouncer& d, bool last) {
     if (in == nullptr) return false;
     bool raw = false;
     if (!in->read(raw)) {

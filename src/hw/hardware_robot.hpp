@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "core/interfaces.hpp"
-#include "hw/estimators.hpp"
 #include "hw/gpio_input.hpp"
 #include "hw/hw_params.hpp"
 #include "hw/i2c_bus.hpp"
@@ -24,6 +23,7 @@
 #include "hw/realtime.hpp"
 #include "hw/serial_port.hpp"
 #include "model/robot_description.hpp"
+#include "sensing/estimators.hpp"
 
 namespace stride::hw {
 
@@ -132,9 +132,9 @@ class HardwareRobot final : public Backend {
   Sensors sensors_;
   SerialPort port_;
   ProtocolClient client_;
-  PitchFilter pitch_filter_;
-  BoomSpeed boom_speed_;
-  Debouncer right_debounce_, left_debounce_;
+  sensing::PitchFilter pitch_filter_;
+  sensing::BoomSpeed boom_speed_;
+  sensing::Debouncer right_debounce_, left_debounce_;
   std::array<std::int32_t, 4> offsets_{};
   double counts_per_rad_ = 0.0;
   HwState state_ = HwState::kIdle;

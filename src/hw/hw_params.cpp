@@ -86,17 +86,20 @@ HwParams parse_hw_params(const config::Section& hw) {
   const double sign = i2c.number("boom_speed_sign", -1.0, 1.0);
   if (sign != 1.0 && sign != -1.0) i2c.fail("boom_speed_sign", "must be 1 or -1");
   p.boom_speed_sign = sign;
-  p.boom_speed_lowpass_hz = i2c.number("boom_speed_lowpass_hz", 0.0, 500.0);
+  // The host's sensor processing is the robot description's (the simulation runs it too); a tree
+  // written before it moved says where it went rather than "unknown key".
+  if (i2c.has("boom_speed_lowpass_hz")) {
+    i2c.fail("boom_speed_lowpass_hz", "moved to robot.sensors.boom_speed_lowpass_hz");
+  }
   p.imu_max_failed_reads = i2c.integer("imu_max_failed_reads", 1, 1000);
 
   const auto gc = hw.child("gyro_calibration");
   p.gyro_calibration_s = gc.number("duration_s", 0.0, 60.0);
   p.gyro_max_std_radps = gc.number("max_std_radps", 0.0, 1.0);
 
-  const auto of = hw.child("orientation_filter");
-  p.pitch_filter.kp_per_s = of.number("kp_per_s", 0.0, 100.0);
-  p.pitch_filter.ki_per_s2 = of.number("ki_per_s2", 0.0, 100.0);
-  p.pitch_filter.accel_gate_mps2 = of.number("accel_gate_mps2", 0.0, 100.0);
+  if (hw.has("orientation_filter")) {
+    hw.fail("orientation_filter", "moved to robot.sensors.orientation_filter");
+  }
 
   const auto gp = hw.child("gpio");
   const std::string chip = gp.string("chip");

@@ -10,7 +10,6 @@
 #include <string>
 
 #include "config/config.hpp"
-#include "hw/estimators.hpp"
 #include "hw/gpio_input.hpp"
 #include "hw/icm20948.hpp"
 #include "hw/realtime.hpp"
@@ -56,11 +55,11 @@ struct HwParams {
   ImuConfig pelvis_imu;
   ImuConfig boom_imu;
   double boom_speed_sign = 1.0;
-  double boom_speed_lowpass_hz = 20.0;
   int imu_max_failed_reads = 3;
   double gyro_calibration_s = 1.0;
   double gyro_max_std_radps = 0.02;
-  PitchFilterParams pitch_filter;
+  /// The world's gravity (not from `hw`): the pitch filter's gate, the absent IMU's stand-in.
+  double gravity_mps2 = 9.81;
 
   GpioLineOptions right_foot;
   GpioLineOptions left_foot;

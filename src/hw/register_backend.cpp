@@ -4,7 +4,7 @@ namespace stride::hw {
 
 HwParams hw_params_of(const registry::BackendContext& c) {
   HwParams p = parse_hw_params(c.config.section("hw"));
-  p.pitch_filter.gravity_mps2 = c.gravity_mps2;
+  p.gravity_mps2 = c.gravity_mps2;
   return p;
 }
 

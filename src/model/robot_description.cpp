@@ -117,6 +117,11 @@ RobotDescription parse_robot_description(const config::Section& s) {
   r.sensors.pelvis_imu.gyro_bias_radps = imu.number("gyro_bias_radps", -5.0, 5.0);
   r.sensors.pelvis_imu.accel_noise_mps2 = imu.number("accel_noise_mps2", 0.0, 50.0);
   r.sensors.boom_speed_noise_mps = sensors.number("boom_speed_noise_mps", 0.0, 5.0);
+  const auto of = sensors.child("orientation_filter");
+  r.sensors.orientation_filter.kp_per_s = of.number("kp_per_s", 0.0, 100.0);
+  r.sensors.orientation_filter.ki_per_s2 = of.number("ki_per_s2", 0.0, 100.0);
+  r.sensors.orientation_filter.accel_gate_mps2 = of.number("accel_gate_mps2", 0.0, 100.0);
+  r.sensors.boom_speed_lowpass_hz = sensors.number("boom_speed_lowpass_hz", 0.0, 500.0);
   return r;
 }
 

@@ -76,12 +76,23 @@ struct ImuNoise {
   double accel_noise_mps2 = 0.0;
 };
 
+/// The host's pelvis pitch filter (sensing::PitchFilter, a planar Mahony filter): hardware and
+/// simulation run it with these gains.
+struct OrientationFilterSpec {
+  double kp_per_s = 0.0;         ///< proportional gain on the accelerometer's pitch error
+  double ki_per_s2 = 0.0;        ///< integral gain (tracks the residual gyro bias)
+  double accel_gate_mps2 = 0.0;  ///< accelerometer used only when | |a| - g | is below this
+};
+
 struct SensorSpec {
   double encoder_counts_per_rev = 0.0;
   double contact_force_threshold_N = 0.0;
   double contact_debounce_s = 0.0;
   ImuNoise pelvis_imu;
   double boom_speed_noise_mps = 0.0;
+  OrientationFilterSpec orientation_filter;
+  /// Cutoff of the first-order low-pass on boom radius x yaw rate (Hz; 0: none).
+  double boom_speed_lowpass_hz = 0.0;
 };
 
 struct BoomDescription {

@@ -13,5 +13,5 @@ target_link_libraries(stride_sim_loader PUBLIC stride_core mujoco::mujoco)
 add_library(stride_sim STATIC mujoco_backend.cpp sim_params.cpp terrain.cpp propellers.cpp
             register_backend.cpp)
 target_link_libraries(stride_sim PUBLIC stride_sim_loader stride_sim_sensors stride_model
-                      stride_servo stride_config stride_protocol stride_registry)
+                      stride_servo stride_config stride_protocol stride_registry stride_sensing)
 # ---- end stride_sim ----------------------------------------------------------------------------

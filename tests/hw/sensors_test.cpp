@@ -1,12 +1,11 @@
-// ICM-20948 driver against the register-level fake chip, the pitch filter, boom speed, the
-// contact-switch debouncer against a fake line, and the Linux devices' errors when absent.
+// ICM-20948 driver against the register-level fake chip, and the Linux devices' errors when
+// absent. (The pitch filter, boom speed and debouncer are sensing/'s: tests/sensing.)
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "fake_devices.hpp"
-#include "hw/estimators.hpp"
 #include "hw/gpio_input.hpp"
 #include "hw/icm20948.hpp"
 #include "hw/serial_port.hpp"
@@ -16,7 +15,6 @@ namespace {
 
 using testing::FakeI2cBus;
 using testing::FakeIcm20948;
-using testing::FakeLine;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kG = icm20948::kStandardGravity;
 
@@ -172,77 +170,6 @@ TEST(Icm20948, ReadFailsCleanlyWhenTheBusFails) {
   ImuSample s;
   EXPECT_FALSE(imu.read(s));
   EXPECT_FALSE(imu.last_error().empty());
-}
-
-std::array<double, 3> AccelAtPitch(double pitch) {
-  return {-kG * std::sin(pitch), 0.0, kG * std::cos(pitch)};
-}
-
-TEST(PitchFilter, StartsFromGravityAndRemovesAGyroBias) {
-  PitchFilterParams p;
-  p.gravity_mps2 = kG;
-  p.kp_per_s = 2.0;
-  p.ki_per_s2 = 1.0;  // error dynamics s^2 + 2 s + 1: critically damped, 1 s time constant
-  PitchFilter f(p);
-  f.reset(AccelAtPitch(0.1));
-  EXPECT_NEAR(f.pitch_rad(), 0.1, 1e-12) << "nose down-forward is positive";
-  // A residual gyro bias of 0.02 rad/s: pure integration would drift 1.2 rad in a minute.
-  for (int k = 0; k < 20000; ++k) f.update(AccelAtPitch(0.1), 0.02, 0.001);
-  EXPECT_NEAR(f.pitch_rad(), 0.1, 1e-4);
-  EXPECT_NEAR(f.bias_radps(), 0.02, 1e-4);
-}
-
-TEST(PitchFilter, FollowsTheGyroThroughImpacts) {
-  PitchFilterParams p;
-  p.gravity_mps2 = kG;
-  PitchFilter f(p);
-  f.reset(AccelAtPitch(0.0));
-  // 0.1 s of 1 rad/s rotation while the accelerometer reads an impact (2 g): gated out.
-  for (int k = 0; k < 100; ++k) f.update({0.0, 0.0, 2.0 * kG}, 1.0, 0.001);
-  EXPECT_NEAR(f.pitch_rad(), 0.1, 1e-9);
-}
-
-TEST(BoomSpeed, YawRateTimesRadiusWithSignAndLowPass) {
-  BoomSpeed b(1.3, -1.0, 20.0);
-  EXPECT_NEAR(b.update(0.2, 0.001), -0.26, 1e-12) << "first sample passes through";
-  for (int k = 0; k < 500; ++k) b.update(0.1, 0.001);
-  EXPECT_NEAR(b.speed_mps(), -0.13, 1e-6);
-  BoomSpeed step(1.3, 1.0, 20.0);
-  step.update(0.0, 0.001);
-  step.update(0.1, 0.001);
-  EXPECT_GT(step.speed_mps(), 0.0);
-  EXPECT_LT(step.speed_mps(), 0.13 * 0.2) << "low-pass: one 1 ms step moves ~12 %";
-}
-
-TEST(Debouncer, IgnoresBouncesShorterThanTheDebounceTime) {
-  FakeLine line("right foot");
-  Debouncer d(0.004);
-  double t = 0.0;
-  auto tick = [&](bool level) {
-    line.set(level);
-    bool raw = false;
-    EXPECT_TRUE(line.read(raw));
-    t += 0.001;
-    return d.update(raw, t);
-  };
-  EXPECT_FALSE(tick(false));
-  // Bouncing contact: 2 ms high, 1 ms low, 2 ms high ...: never 4 ms stable.
-  for (int k = 0; k < 5; ++k) {
-    EXPECT_FALSE(tick(true));
-    EXPECT_FALSE(tick(true));
-    EXPECT_FALSE(tick(false));
-  }
-  // Held: pressed exactly 4 ms after the last edge.
-  EXPECT_FALSE(tick(true));
-  EXPECT_FALSE(tick(true));
-  EXPECT_FALSE(tick(true));
-  EXPECT_FALSE(tick(true));
-  EXPECT_TRUE(tick(true));
-  // A 1 ms release glitch is ignored; a real release is debounced too.
-  EXPECT_TRUE(tick(false));
-  EXPECT_TRUE(tick(true));
-  for (int k = 0; k < 4; ++k) EXPECT_TRUE(tick(false));
-  EXPECT_FALSE(tick(false));
 }
 
 TEST(LinuxDevices, AbsentI2cBusAndGpioChipAreNamed) {

@@ -1,10 +1,14 @@
-// Sensor fusion of the hardware back-end: the pelvis pitch from the pelvis IMU, and the forward
-// speed from the boom IMU's yaw rate.
+// What the host computes from its raw sensors, shared by both back-ends: the pelvis pitch from
+// the pelvis IMU's gyro and accelerometer, the forward speed from the boom IMU's yaw rate, and the
+// foot switches' debouncer. HardwareRobot feeds them the real IMUs and GPIO lines, the simulation
+// simulated ones, in the same order and at the same rate (once per control cycle), so a simulated
+// run sees the filter's lag, the low-pass and the debounce delay the robot sees.
+// Plain C++ (no devices, no MuJoCo); nothing allocates.
 #pragma once
 
 #include <array>
 
-namespace stride::hw {
+namespace stride::sensing {
 
 struct PitchFilterParams {
   double kp_per_s = 2.0;         ///< proportional gain on the accelerometer's pitch error
@@ -49,4 +53,20 @@ class BoomSpeed {
   bool first_ = true;
 };
 
-}  // namespace stride::hw
+/// A pressed/released state that changes only after the raw input has held its new value for
+/// debounce_s (both edges). The first sample is taken as is.
+class Debouncer {
+ public:
+  explicit Debouncer(double debounce_s) : debounce_s_(debounce_s) {}
+  bool update(bool raw, double t_s);
+  bool state() const { return state_; }
+
+ private:
+  double debounce_s_;
+  bool started_ = false;
+  bool state_ = false;
+  bool candidate_ = false;
+  double since_s_ = 0.0;
+};
+
+}  // namespace stride::sensing

@@ -1,9 +1,9 @@
-#include "hw/estimators.hpp"
+#include "sensing/estimators.hpp"
 
 #include <cmath>
 #include <numbers>
 
-namespace stride::hw {
+namespace stride::sensing {
 
 double PitchFilter::accel_pitch(const std::array<double, 3>& a) {
   // At rest the accelerometer reads R^T (0, 0, g) = (-g sin(pitch), 0, g cos(pitch)).
@@ -39,4 +39,20 @@ double BoomSpeed::update(double yaw_rate_radps, double dt_s) {
   return speed_;
 }
 
-}  // namespace stride::hw
+bool Debouncer::update(bool raw, double t_s) {
+  if (!started_) {
+    started_ = true;
+    state_ = candidate_ = raw;
+    since_s_ = t_s;
+    return state_;
+  }
+  if (raw != candidate_) {
+    candidate_ = raw;
+    since_s_ = t_s;
+  }
+  // Times are sums of a fixed period: absorb their rounding at the boundary.
+  if (candidate_ != state_ && t_s - since_s_ >= debounce_s_ - 1e-9) state_ = candidate_;
+  return state_;
+}
+
+}  // namespace stride::sensing
