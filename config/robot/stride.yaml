@@ -69,8 +69,21 @@ joints:
     range_rad: [-1.7, 1.7]
   knee:
     range_rad: [-1.7, 2.2]
-  viscous_damping_Nms_per_rad: 0.0   # gearbox friction beyond back-EMF (not measured yet)
-  rotor_inertia_kgm2: 0.0            # motor rotor inertia (x N^2 at the joint); not in datasheet
+  # Gearbox and motor friction at the joint, beyond the back-EMF. The datasheet's no-load point
+  # (0.25 A at 84 rpm, 12 V) is friction: with no load the motor's torque k_t N I_nl only
+  # overcomes it, so tau_f(8.80 rad/s) = 0.998 N m/A x 0.25 A = 0.249 N m at the joint (without
+  # it the motor model would run free at 12 / 1.327 = 9.04 rad/s and 0 A, not the datasheet's
+  # 8.80 rad/s and 0.25 A). One voltage point cannot split it into Coulomb and viscous parts;
+  # brush and bearing friction depend little on speed, so all of it is Coulomb (all viscous would
+  # be 0.249 / 8.80 = 0.028 N m s/rad, 3 % of the back-EMF damping). docs/simulation.md, "Motors".
+  viscous_damping_Nms_per_rad: 0.0
+  coulomb_friction_Nm: 0.249
+  # Motor rotor inertia (kg m^2, motor side; x N^2 = x 5069 at the joint). goBILDA does not
+  # publish it; estimated from the motor class (docs/simulation.md, "Motors"): a 37 mm-can
+  # iron-core brushed motor has an armature of ~24 mm diameter and 60-90 g, J = m r^2 / 2 =
+  # 3.6e-6 .. 8.5e-6 kg m^2, i.e. 0.018 .. 0.043 kg m^2 at the joint -- as much as a whole leg
+  # about its hip (0.018). 5e-6 (70 g at 12 mm radius) gives 0.025 kg m^2 at the joint.
+  rotor_inertia_kgm2: 5.0e-6
 
 # goBILDA 5203-2402-0071 Yellow Jacket planetary gearmotor (71.2:1), datasheet values at 12 V.
 # The electrical constants are derived from these in code (model/robot_description.cpp):
@@ -102,3 +115,9 @@ sensors:
     gyro_bias_radps: 0.0
     accel_noise_mps2: 0.03           # 230 ug/sqrt(Hz) over ~200 Hz
   boom_speed_noise_mps: 0.01
+  # What the host makes of the IMUs (sensing/estimators.hpp), on the robot and in the simulation.
+  orientation_filter:              # pelvis pitch: planar Mahony (PI complementary) filter
+    kp_per_s: 2.0
+    ki_per_s2: 0.05
+    accel_gate_mps2: 2.0           # use the accelerometer only when | |a| - g | < this
+  boom_speed_lowpass_hz: 20.0      # low-pass on boom radius x yaw rate
