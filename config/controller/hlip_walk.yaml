@@ -78,6 +78,8 @@ joint_pd:
   kd_knee_Nms_per_rad: 1.0
   safe_damping_kd_Nms_per_rad: 1.0   # damping gain of the safe state
   gravity_compensation: true
+  # Feed forward each motor rotor's inertia torque, J_r N^2 q̈_des (robot.joints.rotor_inertia_kgm2).
+  armature_feedforward: true
 
 startup:
   settle_s: 0.3                # standing after touchdown before the weight shift

@@ -60,6 +60,8 @@ struct WalkingParams {
   JointArray kd{};
   double damping_kd_Nms_per_rad = 1.0;  ///< kd of the safe (damping) state
   bool gravity_compensation = true;
+  /// Feed forward the reflected rotor inertia's torque, J_r N^2 q̈_des, at every joint.
+  bool armature_feedforward = true;
   double settle_s = 0.3;        ///< standing time between touchdown and the weight shift
   /// Before the first step the COM moves, on both feet and in this time, from between the feet
   /// to start_com_offset_m from the first stance foot and comes to rest; the first step then
@@ -147,6 +149,8 @@ class WalkingController final : public Controller {
   model::Vector7 q_ = model::Vector7::Zero(), qd_ = model::Vector7::Zero();
   model::Vector7 ik_seed_ = model::Vector7::Zero();
   bool have_ik_seed_ = false;
+  JointArray qd_des_prev_{};   // last tick's joint velocity targets (armature feed-forward)
+  bool have_qd_des_prev_ = false;
   int ik_failures_ = 0;
 
   ControllerState state_;

@@ -76,6 +76,7 @@ WalkingParams parse_walking_params(const config::Section& c) {
   p.kd = {kd_hip, kd_knee, kd_hip, kd_knee};
   p.damping_kd_Nms_per_rad = pd.number("safe_damping_kd_Nms_per_rad", 0.0, 50.0);
   p.gravity_compensation = pd.boolean("gravity_compensation");
+  p.armature_feedforward = pd.boolean("armature_feedforward");
 
   const auto st = c.child("startup");
   p.settle_s = st.number("settle_s", 0.0, 10.0);
