@@ -104,21 +104,26 @@ motor:
   stall_current_A: 9.2
   duty_max: 1.0                      # VNH5019 duty limit used by the servo
 
+# Sensors. Noise is 1 sigma per sample.
 sensors:
   encoder_counts_per_rev: 1993.6     # goBILDA: 28 counts/motor rev x 71.2, quadrature 4x
   contact_switch:
     force_threshold_N: 2.0           # upstream sim used touch > 2 N
     debounce_s: 0.004
   pelvis_imu:
-    pitch_noise_rad: 0.002           # orientation-filter output noise (1 sigma)
-    pitch_bias_rad: 0.0
     gyro_noise_radps: 0.005          # ICM-20948 0.015 dps/sqrt(Hz) over ~200 Hz bandwidth
-    gyro_bias_radps: 0.0
     accel_noise_mps2: 0.03           # 230 ug/sqrt(Hz) over ~200 Hz
-  boom_speed_noise_mps: 0.01
+  boom_imu:                          # the same chip; its gyro z is the yaw rate
+    gyro_noise_radps: 0.005
   # What the host makes of the IMUs (sensing/estimators.hpp), on the robot and in the simulation.
+  # kp: the accelerometer's weight (crossover kp / 2 pi = 0.08 Hz). While walking the gate keeps
+  # more of the stride's forward-accelerating part than of its impacts, so the accelerometer's
+  # pitch is biased and noisy; a lower kp trusts the gyro longer. Measured on the simulated IMU
+  # through this filter (rigid_walk, 20 s, seeds 1 and 2, pitch minus the true pitch after 2 s):
+  # kp 2.0: RMS 0.060 rad, max 0.13 rad, velocity error 0.05 m/s; kp 0.5: RMS 0.043 rad, max
+  # 0.067 rad, velocity error 0.008 m/s. Both have a mean of about -0.04 rad (the gate's bias).
   orientation_filter:              # pelvis pitch: planar Mahony (PI complementary) filter
-    kp_per_s: 2.0
+    kp_per_s: 0.5
     ki_per_s2: 0.05
     accel_gate_mps2: 2.0           # use the accelerometer only when | |a| - g | < this
   boom_speed_lowpass_hz: 20.0      # low-pass on boom radius x yaw rate

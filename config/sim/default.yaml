@@ -10,7 +10,7 @@ floor:
   solref: [0.02, 1.0]             # MuJoCo defaults: contact time constant (s), damping ratio
   solimp: [0.9, 0.95, 0.001, 0.5, 2.0]
 sensors:
-  noise: true                     # IMU/boom noise and bias from the robot description
+  noise: true                     # false: exact sensors (no noise); still quantized and filtered
   ideal_joint_sensing: false      # true: exact joint angles/velocities (debugging, teaching)
   # Firmware joint velocity: difference over a window of servo samples, then a low-pass.
   encoder_velocity_window_samples: 10   # 10 ms at 1 kHz: one encoder count is 0.3 rad/s

@@ -111,12 +111,21 @@ RobotDescription parse_robot_description(const config::Section& s) {
   r.sensors.contact_force_threshold_N = contact.number("force_threshold_N", 0.0, 1000.0);
   r.sensors.contact_debounce_s = contact.number("debounce_s", 0.0, 0.1);
   const auto imu = sensors.child("pelvis_imu");
-  r.sensors.pelvis_imu.pitch_noise_rad = imu.number("pitch_noise_rad", 0.0, 0.5);
-  r.sensors.pelvis_imu.pitch_bias_rad = imu.number("pitch_bias_rad", -0.5, 0.5);
+  // The pitch is the orientation filter's output now, not a noisy truth (docs/simulation.md).
+  for (const char* gone : {"pitch_noise_rad", "pitch_bias_rad", "gyro_bias_radps"}) {
+    if (imu.has(gone)) {
+      imu.fail(gone, "gone: the pitch comes from the orientation filter (docs/simulation.md)");
+    }
+  }
   r.sensors.pelvis_imu.gyro_noise_radps = imu.number("gyro_noise_radps", 0.0, 5.0);
-  r.sensors.pelvis_imu.gyro_bias_radps = imu.number("gyro_bias_radps", -5.0, 5.0);
   r.sensors.pelvis_imu.accel_noise_mps2 = imu.number("accel_noise_mps2", 0.0, 50.0);
-  r.sensors.boom_speed_noise_mps = sensors.number("boom_speed_noise_mps", 0.0, 5.0);
+  if (sensors.has("boom_speed_noise_mps")) {
+    sensors.fail("boom_speed_noise_mps",
+                 "replaced by boom_imu.gyro_noise_radps (the boom IMU's "
+                 "yaw rate goes through the host's low-pass)");
+  }
+  const auto boom_imu = sensors.child("boom_imu");
+  r.sensors.boom_imu.gyro_noise_radps = boom_imu.number("gyro_noise_radps", 0.0, 5.0);
   const auto of = sensors.child("orientation_filter");
   r.sensors.orientation_filter.kp_per_s = of.number("kp_per_s", 0.0, 100.0);
   r.sensors.orientation_filter.ki_per_s2 = of.number("ki_per_s2", 0.0, 100.0);

@@ -68,11 +68,10 @@ struct MotorConstants {
 /// R = V/I_stall, k_t N = tau_stall/I_stall, k_e N = (V - I_noload R)/omega_noload.
 MotorConstants derive_motor_constants(const MotorDatasheet& d, double duty_max);
 
+/// An IMU's errors as the host sees them after its start-up gyro calibration: white noise (1
+/// sigma per sample).
 struct ImuNoise {
-  double pitch_noise_rad = 0.0;
-  double pitch_bias_rad = 0.0;
   double gyro_noise_radps = 0.0;
-  double gyro_bias_radps = 0.0;
   double accel_noise_mps2 = 0.0;
 };
 
@@ -89,7 +88,7 @@ struct SensorSpec {
   double contact_force_threshold_N = 0.0;
   double contact_debounce_s = 0.0;
   ImuNoise pelvis_imu;
-  double boom_speed_noise_mps = 0.0;
+  ImuNoise boom_imu;  ///< only its gyro z (the yaw rate) is used
   OrientationFilterSpec orientation_filter;
   /// Cutoff of the first-order low-pass on boom radius x yaw rate (Hz; 0: none).
   double boom_speed_lowpass_hz = 0.0;

@@ -26,22 +26,25 @@ std::array<EncoderModel, kNumJoints> make_encoders(const model::RobotDescription
 ImuNoiseParams imu_noise(const model::RobotDescription& r, bool noise) {
   ImuNoiseParams n;
   if (!noise) return n;
-  n.pitch_bias_rad = r.sensors.pelvis_imu.pitch_bias_rad;
-  n.pitch_noise_std_rad = r.sensors.pelvis_imu.pitch_noise_rad;
-  n.gyro_bias_radps = r.sensors.pelvis_imu.gyro_bias_radps;
   n.gyro_noise_std_radps = r.sensors.pelvis_imu.gyro_noise_radps;
   n.accel_noise_std_mps2 = r.sensors.pelvis_imu.accel_noise_mps2;
   return n;
 }
 
-BoomSpeedNoiseParams boom_noise(const model::RobotDescription& r, bool noise) {
-  BoomSpeedNoiseParams n;
-  if (noise) n.noise_std_mps = r.sensors.boom_speed_noise_mps;
+BoomImuParams boom_imu(const model::RobotDescription& r, bool noise) {
+  BoomImuParams n;
+  n.radius_m = r.boom.radius_m;
+  if (noise) n.gyro_noise_std_radps = r.sensors.boom_imu.gyro_noise_radps;
   return n;
 }
 
 ContactSwitchParams switch_params(const model::RobotDescription& r) {
-  return {r.sensors.contact_force_threshold_N, r.sensors.contact_debounce_s};
+  return {r.sensors.contact_force_threshold_N};
+}
+
+sensing::PitchFilterParams pitch_filter_params(const model::RobotDescription& r, double g) {
+  const model::OrientationFilterSpec& f = r.sensors.orientation_filter;
+  return {f.kp_per_s, f.ki_per_s2, f.accel_gate_mps2, g};
 }
 
 // The track's rigid pieces behave like the floor they replace.
@@ -73,9 +76,13 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const model::
       data_(make_data(model_.get())),
       encoders_(make_encoders(robot, params)),
       imu_(imu_noise(robot, params.sensor_noise), stream_seed(seed, SeedStream::kPelvisImu)),
-      boom_speed_(boom_noise(robot, params.sensor_noise),
-                  stream_seed(seed, SeedStream::kBoomSpeed)),
+      boom_imu_(boom_imu(robot, params.sensor_noise), stream_seed(seed, SeedStream::kBoomImu)),
       switches_{ContactSwitchModel(switch_params(robot)), ContactSwitchModel(switch_params(robot))},
+      pitch_filter_(pitch_filter_params(robot, params.mjcf.gravity_mps2)),
+      // The simulated boom IMU is mounted the right way round: sign +1 (hw.i2c.boom_speed_sign).
+      boom_speed_(robot.boom.radius_m, 1.0, robot.sensors.boom_speed_lowpass_hz),
+      debouncers_{sensing::Debouncer(robot.sensors.contact_debounce_s),
+                  sensing::Debouncer(robot.sensors.contact_debounce_s)},
       rig_(rig, params.disturbances, stream_seed(seed, SeedStream::kDisturbanceRig)) {
   track_.bind(model_.get());
   substeps_ = static_cast<int>(std::lround(params_.control_period_s / model_->opt.timestep));
@@ -206,7 +213,7 @@ void MujocoBackend::physics_step() {
   d->qfrc_applied[kDofX] = pelvis_force_[0] + rig_.state(model::PropellerAxis::kHorizontal).force_N;
   d->qfrc_applied[kDofZ] = pelvis_force_[1] + rig_.state(model::PropellerAxis::kVertical).force_N;
   mj_step(m, d);
-  // Contact switches see every physics step.
+  // The switches' contacts see every physics step.
   foot_forces(diag_.foot_force_N);
   switches_[0].update(d->time, diag_.foot_force_N[0]);
   switches_[1].update(d->time, diag_.foot_force_N[1]);
@@ -274,17 +281,34 @@ Observation MujocoBackend::read() {
     o.joint_position_rad[j] = reported_q_rad_[j];
     o.joint_velocity_radps[j] = reported_qd_radps_[j];
   }
+  // The IMUs and switches as HardwareRobot reads them, once per control cycle, through the same
+  // pitch filter, boom-speed low-pass and debouncer (sensing/).
+  const double dt = params_.control_period_s;
   ImuTruth truth;
-  truth.pitch_rad = d->qpos[kDofPitch];
   truth.pitch_rate_radps = d->qvel[kDofPitch];
-  for (int k = 0; k < 3; ++k) truth.accel_mps2[k] = d->sensordata[accel_adr_ + k];
+  if (released_) {
+    for (int k = 0; k < 3; ++k) truth.accel_mps2[k] = d->sensordata[accel_adr_ + k];
+  } else {
+    // Held by the operator, the robot is still: the IMU feels gravity only. (MuJoCo's
+    // accelerometer would read the unsupported model's free fall: the hold overwrites the state
+    // each step rather than constraining it.)
+    const double g = params_.mjcf.gravity_mps2, pitch = d->qpos[kDofPitch];
+    truth.accel_mps2 = {-g * std::sin(pitch), 0.0, g * std::cos(pitch)};
+  }
   const ImuReading imu = imu_.sample(truth);
-  o.pelvis_pitch_rad = imu.pitch_rad;
+  if (!pitch_started_) {  // the filter starts from the accelerometer's pitch, as on the robot
+    pitch_filter_.reset(imu.accel_mps2);
+    pitch_started_ = true;
+  }
+  o.pelvis_pitch_rad = pitch_filter_.update(imu.accel_mps2, imu.pitch_rate_radps, dt);
   o.pelvis_pitch_rate_radps = imu.pitch_rate_radps;
   o.pelvis_accel_mps2 = imu.accel_mps2;
-  o.boom_forward_speed_mps = boom_speed_.sample(d->qvel[kDofX]);
-  o.contact_right = switches_[static_cast<int>(Side::kRight)].pressed();
-  o.contact_left = switches_[static_cast<int>(Side::kLeft)].pressed();
+  o.boom_forward_speed_mps = boom_speed_.update(boom_imu_.sample(d->qvel[kDofX]), dt);
+  for (const Side s : {Side::kRight, Side::kLeft}) {
+    const int i = static_cast<int>(s);
+    const bool pressed = debouncers_[i].update(switches_[i].read(o.time_s), o.time_s);
+    (s == Side::kRight ? o.contact_right : o.contact_left) = pressed;
+  }
   o.bus_voltage_V = params_.bus_voltage_V;
   o.link_ok = true;
   return o;

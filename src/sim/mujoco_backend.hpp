@@ -6,8 +6,10 @@
 // motor law is the actuator (ctrl = terminal voltage), the back-EMF part is joint damping that
 // MuJoCo integrates implicitly. The joint servo (control/servo, the firmware's source) turns each
 // JointCommand into voltages at every physics step from encoder-quantized positions. Sensors are
-// reported as the hardware reports them (encoder counts, IMU noise and bias, debounced contact
-// switches). write() advances one control period: the loop is lockstep and deterministic.
+// reported as the hardware reports them: encoder counts; the IMUs' raw gyro and accelerometer
+// samples and the switches' lines, through the host's own pitch filter, boom-speed low-pass and
+// debouncer (sensing/). write() advances one control period: the loop is lockstep and
+// deterministic.
 #pragma once
 
 #include <array>
@@ -19,6 +21,7 @@
 #include "model/planar_model.hpp"
 #include "model/rig_description.hpp"
 #include "model/robot_description.hpp"
+#include "sensing/estimators.hpp"
 #include "sim/mujoco_loader.hpp"
 #include "sim/propellers.hpp"
 #include "sim/sensor_models.hpp"
@@ -101,8 +104,13 @@ class MujocoBackend final : public Backend {
   servo::FixedVelocityParams extrapolation_{};  // the servo period's q_des extrapolation scale
   std::array<EncoderModel, kNumJoints> encoders_;
   PelvisImuModel imu_;
-  BoomSpeedModel boom_speed_;
+  BoomImuModel boom_imu_;
   std::array<ContactSwitchModel, 2> switches_;
+  // The host's processing of the IMUs and switches, as HardwareRobot runs it (sensing/).
+  sensing::PitchFilter pitch_filter_;
+  bool pitch_started_ = false;
+  sensing::BoomSpeed boom_speed_;
+  std::array<sensing::Debouncer, 2> debouncers_;
   DisturbanceRig rig_;
   std::array<servo::FixedServoCommand, kNumJoints> servo_cmd_{};  // as received over the wire
   std::uint8_t command_age_ = 0;  // servo ticks since the last command (q_des extrapolation)

@@ -110,7 +110,6 @@ PelvisImuModel::PelvisImuModel(const ImuNoiseParams& params, std::uint64_t seed)
 
 ImuReading PelvisImuModel::sample(const ImuTruth& truth) {
   ImuReading r;
-  r.pitch_rad = truth.pitch_rad + params_.pitch_bias_rad + noise_.next(params_.pitch_noise_std_rad);
   r.pitch_rate_radps =
       truth.pitch_rate_radps + params_.gyro_bias_radps + noise_.next(params_.gyro_noise_std_radps);
   for (int i = 0; i < 3; ++i) {
@@ -122,42 +121,22 @@ ImuReading PelvisImuModel::sample(const ImuTruth& truth) {
 
 // ---------------------------------------------------------------------------------------------
 
-BoomSpeedModel::BoomSpeedModel(const BoomSpeedNoiseParams& params, std::uint64_t seed)
-    : params_(params), noise_(seed) {}
+BoomImuModel::BoomImuModel(const BoomImuParams& params, std::uint64_t seed)
+    : params_(params), noise_(seed) {
+  if (!(params.radius_m > 0.0)) throw std::invalid_argument("boom IMU: radius must be positive");
+}
 
-double BoomSpeedModel::sample(double true_speed_mps) {
-  return true_speed_mps + params_.bias_mps + noise_.next(params_.noise_std_mps);
+double BoomImuModel::sample(double true_speed_mps) {
+  return true_speed_mps / params_.radius_m + params_.gyro_bias_radps +
+         noise_.next(params_.gyro_noise_std_radps);
 }
 
 // ---------------------------------------------------------------------------------------------
 
-ContactSwitchModel::ContactSwitchModel(const ContactSwitchParams& params, bool initially_pressed)
-    : params_(params) {
-  reset(initially_pressed);
+void ContactSwitchModel::update(double /*time_s*/, double normal_force_N) {
+  closed_ = normal_force_N > params_.threshold_N;  // NaN force reads as open
 }
 
-void ContactSwitchModel::reset(bool pressed) {
-  reported_ = pressed;
-  raw_ = pressed;
-  pending_ = false;
-  pending_since_s_ = 0.0;
-}
-
-bool ContactSwitchModel::update(double time_s, double normal_force_N) {
-  raw_ = normal_force_N > params_.threshold_N;  // NaN force reads as open
-  if (raw_ == reported_) {
-    pending_ = false;  // a bounce shorter than debounce_s: nothing reported
-    return reported_;
-  }
-  if (!pending_) {
-    pending_ = true;
-    pending_since_s_ = time_s;
-  }
-  if (time_s - pending_since_s_ + kTimeTolerance_s >= params_.debounce_s) {
-    reported_ = raw_;
-    pending_ = false;
-  }
-  return reported_;
-}
+bool ContactSwitchModel::read(double /*time_s*/) { return closed_; }
 
 }  // namespace stride::sim

@@ -1,9 +1,12 @@
-// Sensor models for the simulation back-end: true values in, what the hardware reports out.
-// Pure C++ (no MuJoCo): the back-end feeds them with true joint angles, pelvis motion, boom speed
-// and foot normal forces. Every model is deterministic: noise comes from a std::mt19937_64 per
-// sensor seeded by the caller, and Gaussian samples are drawn with an in-house Box-Muller so the
-// sequence does not depend on the standard library's unspecified std::normal_distribution.
-// Zero noise parameters give exact outputs (truth + bias, or the quantized value).
+// Sensor models for the simulation back-end: true values in, what the hardware's devices report
+// out, before the host's own processing (the pitch filter, the boom-speed low-pass and the
+// debouncer of sensing/, which the back-end runs on these as HardwareRobot runs them on the real
+// devices). Pure C++ (no MuJoCo): the back-end feeds them with true joint angles, pelvis motion,
+// boom speed and foot normal forces. Every model is deterministic: noise comes from a
+// std::mt19937_64 per sensor seeded by the caller, and Gaussian samples are drawn with an in-house
+// Box-Muller so the sequence does not depend on the standard library's unspecified
+// std::normal_distribution. Zero noise parameters give exact outputs (truth + bias, or the
+// quantized value).
 #pragma once
 
 #include <array>
@@ -92,12 +95,12 @@ class EncoderModel {
 // ---------------------------------------------------------------------------------------------
 // Pelvis IMU
 
-/// Pelvis IMU error model: constant bias + white noise per channel (standard deviations per
-/// sample).
+/// Pelvis IMU error model, after the host's start-up gyro calibration: constant bias + white
+/// noise per channel (standard deviations per sample). The pitch is not here: the host computes it
+/// from these two sensors with its orientation filter (sensing::PitchFilter), and so does the
+/// simulation.
 struct ImuNoiseParams {
-  double pitch_bias_rad = 0.0;              ///< orientation-filter pitch bias (rad)
-  double pitch_noise_std_rad = 0.0;         ///< orientation-filter pitch noise std (rad)
-  double gyro_bias_radps = 0.0;             ///< gyro y bias (rad/s)
+  double gyro_bias_radps = 0.0;             ///< gyro y bias left after calibration (rad/s)
   double gyro_noise_std_radps = 0.0;        ///< gyro y noise std (rad/s)
   std::array<double, 3> accel_bias_mps2{};  ///< accelerometer bias per pelvis axis (m/s^2)
   double accel_noise_std_mps2 = 0.0;        ///< accelerometer noise std, each axis (m/s^2)
@@ -105,26 +108,24 @@ struct ImuNoiseParams {
 
 /// True pelvis motion the IMU senses.
 struct ImuTruth {
-  double pitch_rad = 0.0;              ///< pelvis pitch, +y rotation (rad)
   double pitch_rate_radps = 0.0;       ///< pelvis angular rate about y (rad/s)
   std::array<double, 3> accel_mps2{};  ///< specific force (a - g) in the pelvis frame (m/s^2)
 };
 
 /// What the pelvis IMU reports (same fields and frames as ImuTruth).
 struct ImuReading {
-  double pitch_rad = 0.0;              ///< orientation-filter pitch (rad)
   double pitch_rate_radps = 0.0;       ///< gyro y (rad/s)
   std::array<double, 3> accel_mps2{};  ///< accelerometer, pelvis frame (m/s^2)
 };
 
-/// Pelvis IMU: pitch from the orientation filter, gyro y and accelerometer, each truth + bias +
-/// white noise. One call is one IMU sample; the caller holds it between sensor ticks.
+/// Pelvis IMU: gyro y and accelerometer, each truth + bias + white noise. One call is one IMU
+/// sample (the host reads it once per control cycle).
 class PelvisImuModel {
  public:
   PelvisImuModel(const ImuNoiseParams& params, std::uint64_t seed);
   /// Restarts the noise sequence.
   void reseed(std::uint64_t seed) { noise_.reseed(seed); }
-  /// One IMU sample of truth. Draws exactly 5 normals (pitch, gyro, accel x/y/z) per call.
+  /// One IMU sample of truth. Draws exactly 4 normals (gyro, accel x/y/z) per call.
   ImuReading sample(const ImuTruth& truth);
 
  private:
@@ -133,58 +134,52 @@ class PelvisImuModel {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Boom forward speed
+// Boom IMU
 
-/// Boom IMU forward-speed error model.
-struct BoomSpeedNoiseParams {
-  double bias_mps = 0.0;       ///< forward-speed bias (m/s)
-  double noise_std_mps = 0.0;  ///< forward-speed white noise std (m/s)
+/// The boom IMU's yaw-rate channel (the robot's forward speed divided by the boom radius).
+struct BoomImuParams {
+  double radius_m = 1.0;              ///< boom radius: yaw rate = forward speed / radius (> 0)
+  double gyro_bias_radps = 0.0;       ///< yaw-rate bias left after calibration (rad/s)
+  double gyro_noise_std_radps = 0.0;  ///< yaw-rate white noise std (rad/s)
 };
 
-/// Boom IMU forward speed (yaw rate x boom radius): true boom x velocity + bias + noise.
-class BoomSpeedModel {
+/// Boom IMU gyro z: true forward speed / radius + bias + noise. The host turns it back into a
+/// forward speed with its low-pass (sensing::BoomSpeed), and so does the simulation.
+class BoomImuModel {
  public:
-  BoomSpeedModel(const BoomSpeedNoiseParams& params, std::uint64_t seed);
+  BoomImuModel(const BoomImuParams& params, std::uint64_t seed);
   /// Restarts the noise sequence.
   void reseed(std::uint64_t seed) { noise_.reseed(seed); }
-  /// One sample (m/s) of the true forward speed true_speed_mps (m/s); draws one normal.
+  /// One yaw-rate sample (rad/s) at forward speed true_speed_mps (m/s); draws one normal.
   double sample(double true_speed_mps);
 
  private:
-  BoomSpeedNoiseParams params_;
+  BoomImuParams params_;
   GaussianNoise noise_;
 };
 
 // ---------------------------------------------------------------------------------------------
 // Foot contact switch
 
-/// Foot contact switch threshold and debounce.
+/// A foot switch's contact: closed above a force threshold.
 struct ContactSwitchParams {
-  double threshold_N = 0.0;  ///< raw switch closes when the foot normal force exceeds this (N)
-  double debounce_s = 0.0;   ///< a raw state must persist this long before it is reported (s)
+  double threshold_N = 0.0;  ///< the contact closes when the foot normal force exceeds this (N)
 };
 
-/// Debounced foot contact switch. The reported state changes at the first update() whose time is
-/// >= (time the raw state changed) + debounce_s, so the latency is debounce_s rounded up to the
-/// caller's update grid; a raw state that flips back sooner is never reported.
+/// The switch's line as the host reads it, before its debouncer (sensing::Debouncer).
 class ContactSwitchModel {
  public:
-  explicit ContactSwitchModel(const ContactSwitchParams& params, bool initially_pressed = false);
-  /// Forgets any pending change and reports pressed from now on.
-  void reset(bool pressed);
-  /// Advances to time_s (s) with foot normal force normal_force_N (N); returns the reported state.
-  bool update(double time_s, double normal_force_N);
-  /// Reported (debounced) state.
-  bool pressed() const { return reported_; }
-  /// Raw switch state at the last update (force > threshold).
-  bool raw_pressed() const { return raw_; }
+  explicit ContactSwitchModel(const ContactSwitchParams& params) : params_(params) {}
+  /// Advances to time_s (s) with foot normal force normal_force_N (N). Call every physics step.
+  void update(double time_s, double normal_force_N);
+  /// The line's level read at time_s (s), no earlier than the last update.
+  bool read(double time_s);
+  /// The contact itself (force > threshold at the last update), without bounce.
+  bool closed() const { return closed_; }
 
  private:
   ContactSwitchParams params_;
-  bool reported_ = false;
-  bool raw_ = false;
-  bool pending_ = false;  // raw differs from reported since pending_since_s_
-  double pending_since_s_ = 0.0;
+  bool closed_ = false;
 };
 
 }  // namespace stride::sim

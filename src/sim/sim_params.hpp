@@ -30,7 +30,8 @@ inline constexpr int kMaxLinkLatencyCycles = 64;
 struct SimParams {
   model::MjcfOptions mjcf;
   double control_period_s = 0.001;
-  bool sensor_noise = true;          ///< false: exact (but still quantized) sensors
+  /// false: exact sensors -- no noise (still quantized, and still through the host's filters).
+  bool sensor_noise = true;
   bool ideal_joint_sensing = false;  ///< true: true joint angles and velocities (no encoder)
   double encoder_velocity_cutoff_hz = 200.0;  ///< firmware velocity low-pass
   int encoder_velocity_window_samples = 20;   ///< firmware velocity difference window
@@ -67,7 +68,7 @@ SimParams parse_sim_params(const config::Section& sim, double control_period_s,
 /// e.g., a terrain change leaves the sensor noise as it was).
 enum class SeedStream : std::uint64_t {
   kPelvisImu = 1,
-  kBoomSpeed = 2,
+  kBoomImu = 2,
   kDisturbanceRig = 3,
   kTerrain = 4,
 };

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -108,16 +110,13 @@ TEST(EncoderModel, PeriodTheIntegerEstimatorCannotUseIsRefused) {
 
 ImuTruth some_truth(int i) {
   ImuTruth t;
-  t.pitch_rad = 0.01 * i;
   t.pitch_rate_radps = -0.2 + 0.001 * i;
   t.accel_mps2 = {0.1 * i, 0.0, 9.81 - 0.01 * i};
   return t;
 }
 
 ImuNoiseParams noisy_imu() {
-  return ImuNoiseParams{.pitch_bias_rad = 0.01,
-                        .pitch_noise_std_rad = 0.002,
-                        .gyro_bias_radps = -0.02,
+  return ImuNoiseParams{.gyro_bias_radps = -0.02,
                         .gyro_noise_std_radps = 0.01,
                         .accel_bias_mps2 = {0.05, -0.05, 0.1},
                         .accel_noise_std_mps2 = 0.08};
@@ -128,7 +127,6 @@ TEST(PelvisImuModel, ZeroNoiseIsExact) {
   for (int i = 0; i < 100; ++i) {
     const ImuTruth t = some_truth(i);
     const ImuReading r = imu.sample(t);
-    EXPECT_EQ(r.pitch_rad, t.pitch_rad);
     EXPECT_EQ(r.pitch_rate_radps, t.pitch_rate_radps);
     EXPECT_EQ(r.accel_mps2, t.accel_mps2);
   }
@@ -141,26 +139,25 @@ TEST(PelvisImuModel, SameSeedIsBitIdenticalDifferentSeedDiffers) {
     const ImuReading ra = a.sample(some_truth(i));
     const ImuReading rb = b.sample(some_truth(i));
     const ImuReading rc = c.sample(some_truth(i));
-    ASSERT_EQ(ra.pitch_rad, rb.pitch_rad);
     ASSERT_EQ(ra.pitch_rate_radps, rb.pitch_rate_radps);
     ASSERT_EQ(ra.accel_mps2, rb.accel_mps2);
-    differ += ra.pitch_rad != rc.pitch_rad;
+    differ += ra.pitch_rate_radps != rc.pitch_rate_radps;
   }
   EXPECT_EQ(differ, 1000);
   // Reseeding restarts the sequence.
   a.reseed(7);
   PelvisImuModel fresh(noisy_imu(), 7);
-  EXPECT_EQ(a.sample(some_truth(0)).pitch_rad, fresh.sample(some_truth(0)).pitch_rad);
+  EXPECT_EQ(a.sample(some_truth(0)).pitch_rate_radps, fresh.sample(some_truth(0)).pitch_rate_radps);
 }
 
 TEST(PelvisImuModel, ChannelStreamsDoNotDependOnOtherChannelsNoise) {
-  ImuNoiseParams pitch_only{};
-  pitch_only.pitch_noise_std_rad = 0.002;
+  ImuNoiseParams gyro_only{};
+  gyro_only.gyro_noise_std_radps = 0.01;
   ImuNoiseParams all = noisy_imu();
-  all.pitch_bias_rad = 0.0;
-  PelvisImuModel a(pitch_only, 3), b(all, 3);
+  all.gyro_bias_radps = 0.0;
+  PelvisImuModel a(gyro_only, 3), b(all, 3);
   for (int i = 0; i < 100; ++i) {
-    ASSERT_EQ(a.sample(some_truth(i)).pitch_rad, b.sample(some_truth(i)).pitch_rad);
+    ASSERT_EQ(a.sample(some_truth(i)).pitch_rate_radps, b.sample(some_truth(i)).pitch_rate_radps);
   }
 }
 
@@ -182,11 +179,10 @@ TEST(PelvisImuModel, NoiseStatistics) {
   const ImuNoiseParams p = noisy_imu();
   PelvisImuModel imu(p, 12345);
   const int n = 200000;
-  std::vector<double> pitch, gyro, ax, az;
+  std::vector<double> gyro, ax, az;
   for (int i = 0; i < n; ++i) {
-    const ImuReading r = imu.sample(
-        ImuTruth{.pitch_rad = 0.3, .pitch_rate_radps = 1.0, .accel_mps2 = {0.0, 0.0, 9.81}});
-    pitch.push_back(r.pitch_rad - 0.3);
+    const ImuReading r =
+        imu.sample(ImuTruth{.pitch_rate_radps = 1.0, .accel_mps2 = {0.0, 0.0, 9.81}});
     gyro.push_back(r.pitch_rate_radps - 1.0);
     ax.push_back(r.accel_mps2[0]);
     az.push_back(r.accel_mps2[2] - 9.81);
@@ -196,7 +192,6 @@ TEST(PelvisImuModel, NoiseStatistics) {
     EXPECT_NEAR(s.mean, bias, 5.0 * sigma / std::sqrt(static_cast<double>(x.size())));
     EXPECT_NEAR(s.std, sigma, 0.01 * sigma);  // ~6 sigma of the std estimate
   };
-  check(pitch, p.pitch_bias_rad, p.pitch_noise_std_rad);
   check(gyro, p.gyro_bias_radps, p.gyro_noise_std_radps);
   check(ax, p.accel_bias_mps2[0], p.accel_noise_std_mps2);
   check(az, p.accel_bias_mps2[2], p.accel_noise_std_mps2);
@@ -206,75 +201,37 @@ TEST(PelvisImuModel, NoiseStatistics) {
   EXPECT_NEAR(inside / static_cast<double>(n), 0.6827, 0.005);
 }
 
-TEST(BoomSpeedModel, NoiseAndDeterminism) {
-  BoomSpeedModel exact(BoomSpeedNoiseParams{}, 1);
-  EXPECT_EQ(exact.sample(0.2345), 0.2345);
-  const BoomSpeedNoiseParams p{.bias_mps = 0.003, .noise_std_mps = 0.02};
-  BoomSpeedModel a(p, 99), b(p, 99), c(p, 100);
+TEST(BoomImuModel, YawRateIsSpeedOverRadiusPlusBiasAndNoise) {
+  BoomImuModel exact(BoomImuParams{.radius_m = 1.3}, 1);
+  EXPECT_DOUBLE_EQ(exact.sample(0.26), 0.2);
+  const BoomImuParams p{.radius_m = 1.3, .gyro_bias_radps = 0.003, .gyro_noise_std_radps = 0.02};
+  BoomImuModel a(p, 99), b(p, 99), c(p, 100);
   std::vector<double> x;
   int differ = 0;
   for (int i = 0; i < 100000; ++i) {
-    const double va = a.sample(0.2);
-    ASSERT_EQ(va, b.sample(0.2));
-    differ += va != c.sample(0.2);
+    const double va = a.sample(0.26);
+    ASSERT_EQ(va, b.sample(0.26));
+    differ += va != c.sample(0.26);
     x.push_back(va - 0.2);
   }
   EXPECT_EQ(differ, 100000);
   const Stats s = stats(x);
   EXPECT_NEAR(s.mean, 0.003, 5.0 * 0.02 / std::sqrt(100000.0));
   EXPECT_NEAR(s.std, 0.02, 0.015 * 0.02);
+  EXPECT_THROW(BoomImuModel(BoomImuParams{.radius_m = 0.0}, 1), std::invalid_argument);
 }
 
 // --- Contact switch --------------------------------------------------------------------------
 
-TEST(ContactSwitchModel, ThresholdIsStrict) {
-  ContactSwitchModel sw({.threshold_N = 5.0, .debounce_s = 0.0});
-  EXPECT_FALSE(sw.update(0.0, 5.0));
-  EXPECT_TRUE(sw.update(0.001, 5.0001));
-  EXPECT_FALSE(sw.update(0.002, 4.9));
-  EXPECT_FALSE(sw.update(0.003, std::nan("")));
-}
-
-TEST(ContactSwitchModel, DebounceLatencyIsExact) {
-  ContactSwitchModel sw({.threshold_N = 5.0, .debounce_s = 0.010});
-  // Force rises at step 200 (t = 0.1 s); reported pressed exactly 20 steps (10 ms) later.
-  int pressed_at = -1, released_at = -1;
-  for (int i = 0; i <= 1000; ++i) {
-    const double t = i * kPhysicsDt_s;
-    const double force = (i >= 200 && i < 600) ? 20.0 : 0.0;
-    const bool p = sw.update(t, force);
-    if (p && pressed_at < 0) pressed_at = i;
-    if (!p && pressed_at >= 0 && released_at < 0) released_at = i;
-    EXPECT_EQ(sw.raw_pressed(), force > 5.0);
+TEST(ContactSwitchModel, ThresholdIsStrictAndWithoutBounceTheLineIsTheContact) {
+  ContactSwitchModel sw({.threshold_N = 5.0});
+  const double forces[] = {5.0, 5.0001, 4.9, std::nan(""), 20.0};
+  const bool closed[] = {false, true, false, false, true};
+  for (int i = 0; i < 5; ++i) {
+    sw.update(i * kPhysicsDt_s, forces[i]);
+    EXPECT_EQ(sw.closed(), closed[i]) << i;
+    EXPECT_EQ(sw.read(i * kPhysicsDt_s), closed[i]) << i;
   }
-  EXPECT_EQ(pressed_at, 220);
-  EXPECT_EQ(released_at, 620);
-}
-
-TEST(ContactSwitchModel, BouncesShorterThanDebounceAreIgnored) {
-  ContactSwitchModel sw({.threshold_N = 5.0, .debounce_s = 0.010});
-  // 9.5 ms on, 0.5 ms off, repeated: never 10 ms stable, never reported.
-  for (int i = 0; i <= 2000; ++i) {
-    const bool on = (i % 20) != 19;
-    EXPECT_FALSE(sw.update(i * kPhysicsDt_s, on ? 20.0 : 0.0)) << i;
-  }
-  // Pressed at start, a 5 ms lift is not reported as a release.
-  ContactSwitchModel stance({.threshold_N = 5.0, .debounce_s = 0.010}, true);
-  for (int i = 0; i <= 100; ++i) {
-    EXPECT_TRUE(stance.update(i * kPhysicsDt_s, (i >= 10 && i < 20) ? 0.0 : 20.0)) << i;
-  }
-}
-
-TEST(ContactSwitchModel, CoarseUpdatesReportAtTheFirstDueTick) {
-  // Updated at 200 Hz with a 12 ms debounce: 12 ms rounds up to the next 5 ms tick, 15 ms.
-  ContactSwitchModel sw({.threshold_N = 1.0, .debounce_s = 0.012});
-  EXPECT_FALSE(sw.update(0.000, 0.0));
-  EXPECT_FALSE(sw.update(0.005, 3.0));
-  EXPECT_FALSE(sw.update(0.010, 3.0));
-  EXPECT_FALSE(sw.update(0.015, 3.0));
-  EXPECT_TRUE(sw.update(0.020, 3.0));
-  sw.reset(false);
-  EXPECT_FALSE(sw.pressed());
 }
 
 }  // namespace
