@@ -31,8 +31,10 @@ i2c:
     axes: [x, y, z]                # robot x, y, z = these chip axes ('-x' flips one)
     gyro_range_dps: 500            # 250 | 500 | 1000 | 2000
     accel_range_g: 4               # 2 | 4 | 8 | 16
-    gyro_dlpf: 3                   # GYRO_DLPFCFG 3: 51 Hz bandwidth (datasheet table 16)
-    accel_dlpf: 3                  # ACCEL_DLPFCFG 3: 50 Hz bandwidth (datasheet table 18)
+    # GYRO_DLPFCFG 7: 361.4 Hz bandwidth (datasheet table 16); the pitch filter integrates it, and
+    # a narrower one delays the pitch (robot.sensors.pelvis_imu.gyro_lowpass_hz says the same).
+    gyro_dlpf: 7
+    accel_dlpf: 3                  # ACCEL_DLPFCFG 3: 50.4 Hz bandwidth (datasheet table 18)
     sample_rate_divider: 0         # ODR = 1125 Hz / (1 + divider)
   boom_imu:                        # ICM-20948 on the boom (upstream: 0x68); its z is the yaw
     address: 0x68

@@ -112,6 +112,12 @@ sensors:
   pelvis_imu:
     gyro_noise_radps: 0.005          # ICM-20948 0.015 dps/sqrt(Hz) over ~200 Hz bandwidth
     accel_noise_mps2: 0.03           # 230 ug/sqrt(Hz) over ~200 Hz
+    # The chip's digital low-passes as hw.i2c.pelvis_imu configures them (ICM-20948 datasheet,
+    # tables 16 and 18): GYRO_DLPFCFG 7, 361.4 Hz; ACCEL_DLPFCFG 3, 50.4 Hz. The gyro's is the
+    # widest because the pitch follows it: at 196.6 Hz (0.8 ms lag) the H-LIP walked 0.015 m/s
+    # off in place, at 51 Hz 0.05 m/s (docs/simulation.md).
+    gyro_lowpass_hz: 361.4
+    accel_lowpass_hz: 50.4
   boom_imu:                          # the same chip; its gyro z is the yaw rate
     gyro_noise_radps: 0.005
   # What the host makes of the IMUs (sensing/estimators.hpp), on the robot and in the simulation.
@@ -122,7 +128,15 @@ sensors:
   # kp 2.0: RMS 0.060 rad, max 0.13 rad, velocity error 0.05 m/s; kp 0.5: RMS 0.043 rad, max
   # 0.067 rad, velocity error 0.008 m/s. Both have a mean of about -0.04 rad (the gate's bias).
   orientation_filter:              # pelvis pitch: planar Mahony (PI complementary) filter
-    kp_per_s: 0.5
-    ki_per_s2: 0.05
-    accel_gate_mps2: 2.0           # use the accelerometer only when | |a| - g | < this
+    # The accelerometer corrects slowly (20 s time constant): walking shakes the pelvis at the
+    # step rate, and the correction's share of that is pitch error (kp / (2 pi 3.3 Hz) x a_x / g:
+    # +-0.005 rad at kp 0.5), which the H-LIP turned into 0.04 m/s of speed error. The gyro, whose
+    # bias the start-up calibration removes, carries the rest; ki = kp^2 / 4 (critically damped)
+    # tracks what is left of that bias.
+    kp_per_s: 0.05
+    ki_per_s2: 0.000625
+    # Use the accelerometer only when | |a| - g | < this: against saturated (the 4 g range) or
+    # broken samples. A tight gate (2.0) kept some phases of each step and biased the pitch by
+    # -0.039 rad while walking (docs/simulation.md).
+    accel_gate_mps2: 20.0
   boom_speed_lowpass_hz: 20.0      # low-pass on boom radius x yaw rate

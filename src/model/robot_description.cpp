@@ -119,6 +119,8 @@ RobotDescription parse_robot_description(const config::Section& s) {
   }
   r.sensors.pelvis_imu.gyro_noise_radps = imu.number("gyro_noise_radps", 0.0, 5.0);
   r.sensors.pelvis_imu.accel_noise_mps2 = imu.number("accel_noise_mps2", 0.0, 50.0);
+  r.sensors.pelvis_imu.gyro_lowpass_hz = imu.number("gyro_lowpass_hz", 0.0, 10000.0);
+  r.sensors.pelvis_imu.accel_lowpass_hz = imu.number("accel_lowpass_hz", 0.0, 10000.0);
   if (sensors.has("boom_speed_noise_mps")) {
     sensors.fail("boom_speed_noise_mps",
                  "replaced by boom_imu.gyro_noise_radps (the boom IMU's "

@@ -73,6 +73,9 @@ MotorConstants derive_motor_constants(const MotorDatasheet& d, double duty_max);
 struct ImuNoise {
   double gyro_noise_radps = 0.0;
   double accel_noise_mps2 = 0.0;
+  /// Bandwidths of the chip's digital low-passes on gyro and accelerometer (Hz; 0: none).
+  double gyro_lowpass_hz = 0.0;
+  double accel_lowpass_hz = 0.0;
 };
 
 /// The host's pelvis pitch filter (sensing::PitchFilter, a planar Mahony filter): hardware and

@@ -19,7 +19,13 @@ double PitchFilter::update(const std::array<double, 3>& a, double gyro_y, double
   const double norm = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
   double correction = 0.0;
   if (std::abs(norm - p_.gravity_mps2) < p_.accel_gate_mps2) {
-    const double err = std::remainder(accel_pitch(a) - pitch_, 2.0 * std::numbers::pi);
+    // Mahony's error, the cross product of the estimated and the measured gravity direction,
+    // over g: |a| sin(angle between them) / g, linear in a. Its time average is the error to the
+    // mean specific force, whose direction is gravity's over a periodic gait: unbiased. The angle
+    // itself, or a gate on |a| that keeps some phases of the step and drops others, averages to
+    // a bias (0.024 and -0.039 rad while walking: docs/simulation.md).
+    const double err =
+        (-a[0] * std::cos(pitch_) - a[2] * std::sin(pitch_)) / p_.gravity_mps2;
     correction = p_.kp_per_s * err;
     bias_ -= p_.ki_per_s2 * err * dt_s;
   }

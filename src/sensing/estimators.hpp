@@ -13,14 +13,17 @@ namespace stride::sensing {
 struct PitchFilterParams {
   double kp_per_s = 2.0;         ///< proportional gain on the accelerometer's pitch error
   double ki_per_s2 = 0.05;       ///< integral gain: tracks the residual gyro bias
-  double accel_gate_mps2 = 2.0;  ///< accelerometer trusted only when | |a| - g | is below this
+  /// Accelerometer samples are used only when | |a| - g | is below this: it drops saturated or
+  /// broken samples, not the accelerations of walking (dropping those biases the pitch).
+  double accel_gate_mps2 = 20.0;
   double gravity_mps2 = 9.81;
 };
 
 /// A planar Mahony filter (a complementary filter with integral action) for the pitch about +y
 /// (positive = nose down-forward, as MuJoCo's +y rotation): the gyro y is integrated, and the
-/// error to the accelerometer's gravity direction, atan2(-a_x, a_z), corrects it through a PI
-/// term. Impacts while walking are kept out by gating on the accelerometer's magnitude.
+/// error to the accelerometer's gravity direction (the cross product of the two directions, in
+/// units of g) corrects it through a PI term. Walking's accelerations are not gated out: they
+/// average to zero over a step, and the low proportional gain averages them.
 class PitchFilter {
  public:
   explicit PitchFilter(const PitchFilterParams& p) : p_(p) {}

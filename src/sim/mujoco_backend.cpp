@@ -1,6 +1,7 @@
 #include "sim/mujoco_backend.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -86,6 +87,11 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const model::
       rig_(rig, params.disturbances, stream_seed(seed, SeedStream::kDisturbanceRig)) {
   track_.bind(model_.get());
   substeps_ = static_cast<int>(std::lround(params_.control_period_s / model_->opt.timestep));
+  const auto alpha = [&](double hz) {
+    return hz > 0.0 ? 1.0 - std::exp(-2.0 * std::numbers::pi * hz * model_->opt.timestep) : 1.0;
+  };
+  imu_gyro_alpha_ = alpha(robot.sensors.pelvis_imu.gyro_lowpass_hz);
+  imu_accel_alpha_ = alpha(robot.sensors.pelvis_imu.accel_lowpass_hz);
   for (int s = 0; s < 2; ++s) {
     foot_geom_[s] = mj_name2id(model_.get(), mjOBJ_GEOM, model::kMjcfFootGeoms[s].data());
     if (foot_geom_[s] < 0) throw std::runtime_error("generated MJCF has no foot geom");
@@ -213,6 +219,16 @@ void MujocoBackend::physics_step() {
   d->qfrc_applied[kDofX] = pelvis_force_[0] + rig_.state(model::PropellerAxis::kHorizontal).force_N;
   d->qfrc_applied[kDofZ] = pelvis_force_[1] + rig_.state(model::PropellerAxis::kVertical).force_N;
   mj_step(m, d);
+  // The pelvis IMU's digital low-pass (the ICM-20948's DLPFs, robot.sensors.pelvis_imu.*_lowpass_hz)
+  // runs on every physics step: a contact impulse reaches the reading smoothed and delayed, as on
+  // the chip, not caught or missed depending on which physics step a read falls on.
+  if (released_) {
+    for (int k = 0; k < 3; ++k) {
+      imu_accel_lp_mps2_[k] +=
+          imu_accel_alpha_ * (d->sensordata[accel_adr_ + k] - imu_accel_lp_mps2_[k]);
+    }
+    imu_rate_lp_radps_ += imu_gyro_alpha_ * (d->qvel[kDofPitch] - imu_rate_lp_radps_);
+  }
   // The switches' contacts see every physics step.
   foot_forces(diag_.foot_force_N);
   switches_[0].update(d->time, diag_.foot_force_N[0]);
@@ -287,13 +303,18 @@ Observation MujocoBackend::read() {
   ImuTruth truth;
   truth.pitch_rate_radps = d->qvel[kDofPitch];
   if (released_) {
-    for (int k = 0; k < 3; ++k) truth.accel_mps2[k] = d->sensordata[accel_adr_ + k];
+    truth.pitch_rate_radps = imu_rate_lp_radps_;
+    truth.accel_mps2 = imu_accel_lp_mps2_;
   } else {
     // Held by the operator, the robot is still: the IMU feels gravity only. (MuJoCo's
     // accelerometer would read the unsupported model's free fall: the hold overwrites the state
     // each step rather than constraining it.)
     const double g = params_.mjcf.gravity_mps2, pitch = d->qpos[kDofPitch];
     truth.accel_mps2 = {-g * std::sin(pitch), 0.0, g * std::cos(pitch)};
+  }
+  if (!released_) {  // the low-pass starts from the still robot's reading at the release
+    imu_accel_lp_mps2_ = truth.accel_mps2;
+    imu_rate_lp_radps_ = truth.pitch_rate_radps;
   }
   const ImuReading imu = imu_.sample(truth);
   if (!pitch_started_) {  // the filter starts from the accelerometer's pitch, as on the robot

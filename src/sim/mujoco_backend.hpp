@@ -104,6 +104,10 @@ class MujocoBackend final : public Backend {
   servo::FixedVelocityParams extrapolation_{};  // the servo period's q_des extrapolation scale
   std::array<EncoderModel, kNumJoints> encoders_;
   PelvisImuModel imu_;
+  // The pelvis IMU's low-pass state, updated every physics step while released.
+  double imu_gyro_alpha_ = 1.0, imu_accel_alpha_ = 1.0;  // per physics step
+  std::array<double, 3> imu_accel_lp_mps2_{};
+  double imu_rate_lp_radps_ = 0.0;
   BoomImuModel boom_imu_;
   std::array<ContactSwitchModel, 2> switches_;
   // The host's processing of the IMUs and switches, as HardwareRobot runs it (sensing/).

@@ -35,9 +35,42 @@ TEST(PitchFilter, FollowsTheGyroThroughImpacts) {
   p.gravity_mps2 = kG;
   PitchFilter f(p);
   f.reset(AccelAtPitch(0.0));
-  // 0.1 s of 1 rad/s rotation while the accelerometer reads an impact (2 g): gated out.
-  for (int k = 0; k < 100; ++k) f.update({0.0, 0.0, 2.0 * kG}, 1.0, 0.001);
+  // 0.1 s of 1 rad/s rotation while the accelerometer reads a saturated impact (3 g): gated out.
+  for (int k = 0; k < 100; ++k) f.update({0.0, 0.0, 3.0 * kG}, 1.0, 0.001);
   EXPECT_NEAR(f.pitch_rad(), 0.1, 1e-9);
+}
+
+// Walking shakes the pelvis: here a periodic acceleration whose horizontal part comes with a
+// strong vertical one (as at push-off), zero mean over its period. The mean specific force is
+// gravity, so the filter must end at the true pitch; the angle of each sample does not average
+// to it (atan2 is not linear), nor does a gate on |a| that drops the large samples.
+TEST(PitchFilter, ShakingThatAveragesToGravityLeavesNoBias) {
+  PitchFilterParams p;
+  p.gravity_mps2 = kG;
+  p.kp_per_s = 0.5;
+  p.ki_per_s2 = 0.05;
+  const double pitch = 0.03, w = 2.0 * 3.14159265358979 / 0.3;  // a 0.3 s step
+  auto shaken = [&](double t) {
+    // World specific force: gravity + (a_x, a_z), a_x = 3 sin(wt), a_z = 6 sin(wt).
+    const double fx = 3.0 * std::sin(w * t), fz = kG + 6.0 * std::sin(w * t);
+    return std::array<double, 3>{fx * std::cos(pitch) - fz * std::sin(pitch), 0.0,
+                                 fx * std::sin(pitch) + fz * std::cos(pitch)};
+  };
+  PitchFilter f(p);
+  f.reset(AccelAtPitch(pitch));
+  double sum = 0.0, sum_angle = 0.0;
+  const int n = 60000, last = 30000;
+  for (int k = 0; k < n; ++k) {
+    const auto a = shaken(k * 0.001);
+    f.update(a, 0.0, 0.001);
+    if (k >= n - last) {
+      sum += f.pitch_rad();
+      sum_angle += PitchFilter::accel_pitch(a);
+    }
+  }
+  EXPECT_NEAR(sum / last, pitch, 5e-4);
+  // What a filter on the per-sample angle would converge to instead.
+  EXPECT_GT(std::abs(sum_angle / last - pitch), 0.01);
 }
 
 TEST(BoomSpeed, YawRateTimesRadiusWithSignAndLowPass) {
