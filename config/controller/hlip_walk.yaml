@@ -84,7 +84,10 @@ joint_pd:
 startup:
   settle_s: 0.3                # standing after touchdown before the weight shift
   weight_shift_s: 1.0          # COM from between the feet to over the first stance foot
-  start_com_offset_m: 0.0      # where the shift ends: COM x relative to the first stance foot
+  # Where the shift ends: COM x relative to the first stance foot. A little ahead, so that the
+  # pendulum starts falling forward: at 0 the swing leg's first swing pushed the pelvis back to
+  # -0.057 m/s; at 0.005, -0.021 m/s (rigid_walk, v_des 0.1-0.3).
+  start_com_offset_m: 0.005
   start_trigger_m: 0.005       # the first step starts when the measured COM is this close to it
   stop_speed_mps: 0.1          # after a stop request, stand still at a touchdown slower than this
   first_stance: right
