@@ -104,17 +104,35 @@ motor:
   stall_current_A: 9.2
   duty_max: 1.0                      # VNH5019 duty limit used by the servo
 
-# Sensors. Noise is 1 sigma per sample.
+# Sensors. Noise is 1 sigma per sample; a *_bias_std / *_offset_std is the 1-sigma spread of a
+# constant error the simulation draws once per seed (docs/simulation.md, "Fidelity").
 sensors:
   encoder_counts_per_rev: 1993.6     # goBILDA: 28 counts/motor rev x 71.2, quadrature 4x
+  # Zero after `stride hw calibrate` (docs/hardware.md: legs held straight down by hand, then
+  # SetZero): lining a 0.168 m thigh or shin up by eye to about 1 mm is 6 mrad; the counter's
+  # quantization (1 count = 2 pi / 1993.6 = 3.15 mrad, uniform: 0.9 mrad) adds little.
+  # Gearbox backlash between the motor-side encoder and the output is not included.
+  encoder_zero_offset_std_rad: 0.006
   contact_switch:
     force_threshold_N: 2.0           # upstream sim used touch > 2 N
     debounce_s: 0.004
+    # Chatter after each make and break. Microswitch datasheets (e.g. Omron D2F, SS) give bounce
+    # up to 5 ms; a snap-action switch pressed by a foot is typically 1-3 ms: 2 ms assumed.
+    bounce_s: 0.002
   pelvis_imu:
     gyro_noise_radps: 0.005          # ICM-20948 0.015 dps/sqrt(Hz) over ~200 Hz bandwidth
     accel_noise_mps2: 0.03           # 230 ug/sqrt(Hz) over ~200 Hz
+    # Left after the host's start-up calibration (hw.gyro_calibration: the mean of 200 samples
+    # over 1 s, robot still): 0.005 / sqrt(200) = 3.5e-4 rad/s. The datasheet's +-5 dps initial
+    # zero-rate offset is what the calibration removes; its drift over temperature during a run
+    # is not included.
+    gyro_bias_std_radps: 3.5e-4
+    # Nobody calibrates the accelerometer: the ICM-20948 datasheet's zero-g initial tolerance,
+    # +-50 mg on x and y, +-80 mg on z (typical values, taken as 1 sigma).
+    accel_bias_std_mps2: [0.49, 0.49, 0.78]
   boom_imu:                          # the same chip; its gyro z is the yaw rate
     gyro_noise_radps: 0.005
+    gyro_bias_std_radps: 3.5e-4      # the same start-up calibration as the pelvis IMU's
   # What the host makes of the IMUs (sensing/estimators.hpp), on the robot and in the simulation.
   # kp: the accelerometer's weight (crossover kp / 2 pi = 0.08 Hz). While walking the gate keeps
   # more of the stride's forward-accelerating part than of its impacts, so the accelerometer's

@@ -107,18 +107,27 @@ RobotDescription parse_robot_description(const config::Section& s) {
 
   const auto sensors = s.child("sensors");
   r.sensors.encoder_counts_per_rev = sensors.number("encoder_counts_per_rev", 1.0, 1e7);
+  r.sensors.encoder_zero_offset_std_rad = sensors.number("encoder_zero_offset_std_rad", 0.0, 0.1);
   const auto contact = sensors.child("contact_switch");
   r.sensors.contact_force_threshold_N = contact.number("force_threshold_N", 0.0, 1000.0);
   r.sensors.contact_debounce_s = contact.number("debounce_s", 0.0, 0.1);
+  r.sensors.contact_bounce_s = contact.number("bounce_s", 0.0, 0.05);
   const auto imu = sensors.child("pelvis_imu");
   // The pitch is the orientation filter's output now, not a noisy truth (docs/simulation.md).
-  for (const char* gone : {"pitch_noise_rad", "pitch_bias_rad", "gyro_bias_radps"}) {
+  for (const char* gone : {"pitch_noise_rad", "pitch_bias_rad"}) {
     if (imu.has(gone)) {
       imu.fail(gone, "gone: the pitch comes from the orientation filter (docs/simulation.md)");
     }
   }
+  if (imu.has("gyro_bias_radps")) {
+    imu.fail("gyro_bias_radps",
+             "gone: the simulation draws the bias per seed with spread gyro_bias_std_radps");
+  }
   r.sensors.pelvis_imu.gyro_noise_radps = imu.number("gyro_noise_radps", 0.0, 5.0);
   r.sensors.pelvis_imu.accel_noise_mps2 = imu.number("accel_noise_mps2", 0.0, 50.0);
+  r.sensors.pelvis_imu.gyro_bias_std_radps = imu.number("gyro_bias_std_radps", 0.0, 0.5);
+  const auto accel_bias = imu.numbers("accel_bias_std_mps2", 3, 0.0, 5.0);
+  for (std::size_t k = 0; k < 3; ++k) r.sensors.pelvis_imu.accel_bias_std_mps2[k] = accel_bias[k];
   if (sensors.has("boom_speed_noise_mps")) {
     sensors.fail("boom_speed_noise_mps",
                  "replaced by boom_imu.gyro_noise_radps (the boom IMU's "
@@ -126,6 +135,7 @@ RobotDescription parse_robot_description(const config::Section& s) {
   }
   const auto boom_imu = sensors.child("boom_imu");
   r.sensors.boom_imu.gyro_noise_radps = boom_imu.number("gyro_noise_radps", 0.0, 5.0);
+  r.sensors.boom_imu.gyro_bias_std_radps = boom_imu.number("gyro_bias_std_radps", 0.0, 0.5);
   const auto of = sensors.child("orientation_filter");
   r.sensors.orientation_filter.kp_per_s = of.number("kp_per_s", 0.0, 100.0);
   r.sensors.orientation_filter.ki_per_s2 = of.number("ki_per_s2", 0.0, 100.0);

@@ -69,10 +69,13 @@ struct MotorConstants {
 MotorConstants derive_motor_constants(const MotorDatasheet& d, double duty_max);
 
 /// An IMU's errors as the host sees them after its start-up gyro calibration: white noise (1
-/// sigma per sample).
+/// sigma per sample) and the spread (1 sigma) of the constant biases the simulation draws once per
+/// seed.
 struct ImuNoise {
   double gyro_noise_radps = 0.0;
   double accel_noise_mps2 = 0.0;
+  double gyro_bias_std_radps = 0.0;             ///< gyro bias left after the calibration
+  std::array<double, 3> accel_bias_std_mps2{};  ///< accelerometer zero-g offset per axis (x, y, z)
 };
 
 /// The host's pelvis pitch filter (sensing::PitchFilter, a planar Mahony filter): hardware and
@@ -85,8 +88,12 @@ struct OrientationFilterSpec {
 
 struct SensorSpec {
   double encoder_counts_per_rev = 0.0;
+  /// Spread (1 sigma) of each joint encoder's zero after `stride hw calibrate` (rad).
+  double encoder_zero_offset_std_rad = 0.0;
   double contact_force_threshold_N = 0.0;
   double contact_debounce_s = 0.0;
+  /// How long a switch's line chatters after each make and break (s; 0: a clean edge).
+  double contact_bounce_s = 0.0;
   ImuNoise pelvis_imu;
   ImuNoise boom_imu;  ///< only its gyro z (the yaw rate) is used
   OrientationFilterSpec orientation_filter;

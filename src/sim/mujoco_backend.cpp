@@ -13,33 +13,54 @@ namespace {
 
 constexpr int kDofX = model::kDofX, kDofZ = model::kDofZ, kDofPitch = model::kDofPitch;
 
+// What `stride hw calibrate` and the start-up gyro calibration leave, one draw per seed; exact
+// sensors have none.
+SensorErrors draw_errors(const model::RobotDescription& r, bool noise, std::uint64_t seed) {
+  SensorErrorSpread sigma;
+  if (noise) {
+    sigma.encoder_zero_rad = r.sensors.encoder_zero_offset_std_rad;
+    sigma.pelvis_gyro_bias_radps = r.sensors.pelvis_imu.gyro_bias_std_radps;
+    sigma.pelvis_accel_bias_mps2 = r.sensors.pelvis_imu.accel_bias_std_mps2;
+    sigma.boom_gyro_bias_radps = r.sensors.boom_imu.gyro_bias_std_radps;
+  }
+  return draw_sensor_errors(sigma, stream_seed(seed, SeedStream::kSensorErrors));
+}
+
 std::array<EncoderModel, kNumJoints> make_encoders(const model::RobotDescription& r,
-                                                   const SimParams& p) {
+                                                   const SimParams& p, const SensorErrors& err) {
   EncoderParams e;
   e.counts_per_rev = r.sensors.encoder_counts_per_rev;
   e.sample_period_s = p.mjcf.timestep_s * p.servo_period_steps;  // sampled by the servo
   e.velocity_cutoff_hz = p.encoder_velocity_cutoff_hz;
   e.velocity_window_samples = p.encoder_velocity_window_samples;
-  return {EncoderModel(e), EncoderModel(e), EncoderModel(e), EncoderModel(e)};
+  auto at = [&](int j) {
+    EncoderParams ej = e;
+    ej.zero_offset_rad = err.encoder_zero_rad[j];
+    return EncoderModel(ej);
+  };
+  return {at(0), at(1), at(2), at(3)};
 }
 
-ImuNoiseParams imu_noise(const model::RobotDescription& r, bool noise) {
+ImuNoiseParams imu_noise(const model::RobotDescription& r, bool noise, const SensorErrors& err) {
   ImuNoiseParams n;
+  n.gyro_bias_radps = err.pelvis_gyro_bias_radps;
+  n.accel_bias_mps2 = err.pelvis_accel_bias_mps2;
   if (!noise) return n;
   n.gyro_noise_std_radps = r.sensors.pelvis_imu.gyro_noise_radps;
   n.accel_noise_std_mps2 = r.sensors.pelvis_imu.accel_noise_mps2;
   return n;
 }
 
-BoomImuParams boom_imu(const model::RobotDescription& r, bool noise) {
+BoomImuParams boom_imu(const model::RobotDescription& r, bool noise, const SensorErrors& err) {
   BoomImuParams n;
   n.radius_m = r.boom.radius_m;
+  n.gyro_bias_radps = err.boom_gyro_bias_radps;
   if (noise) n.gyro_noise_std_radps = r.sensors.boom_imu.gyro_noise_radps;
   return n;
 }
 
-ContactSwitchParams switch_params(const model::RobotDescription& r) {
-  return {r.sensors.contact_force_threshold_N};
+ContactSwitchParams switch_params(const model::RobotDescription& r, bool noise) {
+  return {r.sensors.contact_force_threshold_N, noise ? r.sensors.contact_bounce_s : 0.0};
 }
 
 sensing::PitchFilterParams pitch_filter_params(const model::RobotDescription& r, double g) {
@@ -74,10 +95,16 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const model::
                                                      return o;
                                                    }()))),
       data_(make_data(model_.get())),
-      encoders_(make_encoders(robot, params)),
-      imu_(imu_noise(robot, params.sensor_noise), stream_seed(seed, SeedStream::kPelvisImu)),
-      boom_imu_(boom_imu(robot, params.sensor_noise), stream_seed(seed, SeedStream::kBoomImu)),
-      switches_{ContactSwitchModel(switch_params(robot)), ContactSwitchModel(switch_params(robot))},
+      sensor_errors_(draw_errors(robot, params.sensor_noise, seed)),
+      encoders_(make_encoders(robot, params, sensor_errors_)),
+      imu_(imu_noise(robot, params.sensor_noise, sensor_errors_),
+           stream_seed(seed, SeedStream::kPelvisImu)),
+      boom_imu_(boom_imu(robot, params.sensor_noise, sensor_errors_),
+                stream_seed(seed, SeedStream::kBoomImu)),
+      switches_{ContactSwitchModel(switch_params(robot, params.sensor_noise),
+                                   stream_seed(seed, SeedStream::kContactBounceRight)),
+                ContactSwitchModel(switch_params(robot, params.sensor_noise),
+                                   stream_seed(seed, SeedStream::kContactBounceLeft))},
       pitch_filter_(pitch_filter_params(robot, params.mjcf.gravity_mps2)),
       // The simulated boom IMU is mounted the right way round: sign +1 (hw.i2c.boom_speed_sign).
       boom_speed_(robot.boom.radius_m, 1.0, robot.sensors.boom_speed_lowpass_hz),
@@ -85,6 +112,14 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const model::
                   sensing::Debouncer(robot.sensors.contact_debounce_s)},
       rig_(rig, params.disturbances, stream_seed(seed, SeedStream::kDisturbanceRig)) {
   track_.bind(model_.get());
+  for (int j = 0; j < kNumJoints; ++j) {
+    telemetry_[kTelEncoderZero + j] = sensor_errors_.encoder_zero_rad[j];
+  }
+  telemetry_[kTelPelvisGyroBias] = sensor_errors_.pelvis_gyro_bias_radps;
+  for (int k = 0; k < 3; ++k) {
+    telemetry_[kTelPelvisAccelBias + k] = sensor_errors_.pelvis_accel_bias_mps2[k];
+  }
+  telemetry_[kTelBoomGyroBias] = sensor_errors_.boom_gyro_bias_radps;
   substeps_ = static_cast<int>(std::lround(params_.control_period_s / model_->opt.timestep));
   for (int s = 0; s < 2; ++s) {
     foot_geom_[s] = mj_name2id(model_.get(), mjOBJ_GEOM, model::kMjcfFootGeoms[s].data());

@@ -31,16 +31,33 @@
 namespace stride::sim {
 
 /// The simulation's telemetry (beyond Diagnostics): the terrain material under each foot (index
-/// into sim.terrain.materials, -1 the rigid floor) and the DShot throttle each propeller is sent.
+/// into sim.terrain.materials, -1 the rigid floor), the DShot throttle each propeller is sent, and
+/// the run's constant sensor errors drawn from its seed (SensorErrors), so a run folder shows them.
 enum SimTelemetryIndex : int {
   kTelTerrainRight = 0,
   kTelTerrainLeft,
   kTelThrottleX,
   kTelThrottleZ,
+  kTelEncoderZero,  // 4 joints, kJointNames order
+  kTelPelvisGyroBias = kTelEncoderZero + kNumJoints,
+  kTelPelvisAccelBias,  // x, y, z
+  kTelBoomGyroBias = kTelPelvisAccelBias + 3,
   kNumSimTelemetry,
 };
 inline constexpr std::array<std::string_view, kNumSimTelemetry> kSimTelemetryNames = {
-    "terrain_right", "terrain_left", "push_throttle_x", "push_throttle_z"};
+    "terrain_right",
+    "terrain_left",
+    "push_throttle_x",
+    "push_throttle_z",
+    "encoder_zero_right_hip_rad",
+    "encoder_zero_right_knee_rad",
+    "encoder_zero_left_hip_rad",
+    "encoder_zero_left_knee_rad",
+    "pelvis_gyro_bias_radps",
+    "pelvis_accel_bias_x_mps2",
+    "pelvis_accel_bias_y_mps2",
+    "pelvis_accel_bias_z_mps2",
+    "boom_gyro_bias_radps"};
 
 class MujocoBackend final : public Backend {
  public:
@@ -71,6 +88,9 @@ class MujocoBackend final : public Backend {
   int substeps() const { return substeps_; }
   /// kd of stop()'s damping command (sim.motors.safe_damping_kd_Nms_per_rad).
   double safe_damping_kd() const { return params_.safe_damping_kd_Nms_per_rad; }
+  /// The constant encoder zero and IMU bias errors of this run, drawn from its seed
+  /// (SeedStream::kSensorErrors, spreads robot.sensors.*_std_*); all 0 without sensor noise.
+  const SensorErrors& sensor_errors() const { return sensor_errors_; }
 
  private:
   /// One link frame's command, as the servo will receive it, and the write() it arrives at.
@@ -102,6 +122,7 @@ class MujocoBackend final : public Backend {
   std::array<servo::FixedJointLimits, kNumJoints> fixed_limits_{};
   servo::FixedMotorDrive fixed_drive_{};
   servo::FixedVelocityParams extrapolation_{};  // the servo period's q_des extrapolation scale
+  SensorErrors sensor_errors_;                  // before the sensor models built from it
   std::array<EncoderModel, kNumJoints> encoders_;
   PelvisImuModel imu_;
   BoomImuModel boom_imu_;
@@ -122,7 +143,7 @@ class MujocoBackend final : public Backend {
   long reads_ = 0;   // read() calls: the joints are reported at the same cadence
   std::array<double, kNumJoints> reported_q_rad_{}, reported_qd_radps_{};
   Diagnostics diag_;
-  std::array<double, kNumSimTelemetry> telemetry_{-1.0, -1.0, 0.0, 0.0};
+  std::array<double, kNumSimTelemetry> telemetry_{-1.0, -1.0};  // the rest set by the constructor
   std::array<double, 2> pelvis_force_{};
   // Start sequence state.
   double hold_z_m_ = 0.0;

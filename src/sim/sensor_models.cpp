@@ -32,6 +32,20 @@ double GaussianNoise::next() {
 
 // ---------------------------------------------------------------------------------------------
 
+SensorErrors draw_sensor_errors(const SensorErrorSpread& sigma, std::uint64_t seed) {
+  GaussianNoise n(seed);
+  SensorErrors e;
+  for (double& z : e.encoder_zero_rad) z = n.next(sigma.encoder_zero_rad);
+  e.pelvis_gyro_bias_radps = n.next(sigma.pelvis_gyro_bias_radps);
+  for (std::size_t k = 0; k < 3; ++k) {
+    e.pelvis_accel_bias_mps2[k] = n.next(sigma.pelvis_accel_bias_mps2[k]);
+  }
+  e.boom_gyro_bias_radps = n.next(sigma.boom_gyro_bias_radps);
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------------
+
 namespace {
 // Physics times are sums of a fixed step; absorb their rounding when comparing against schedules.
 constexpr double kTimeTolerance_s = 1e-9;
@@ -133,10 +147,39 @@ double BoomImuModel::sample(double true_speed_mps) {
 
 // ---------------------------------------------------------------------------------------------
 
-void ContactSwitchModel::update(double /*time_s*/, double normal_force_N) {
-  closed_ = normal_force_N > params_.threshold_N;  // NaN force reads as open
+ContactSwitchModel::ContactSwitchModel(const ContactSwitchParams& params, std::uint64_t seed)
+    : params_(params), engine_(seed), changed_at_s_(-std::numeric_limits<double>::infinity()) {
+  if (!(params.bounce_s >= 0.0)) throw std::invalid_argument("contact switch: bounce_s < 0");
 }
 
-bool ContactSwitchModel::read(double /*time_s*/) { return closed_; }
+double ContactSwitchModel::uniform() {
+  return static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0);
+}
+
+void ContactSwitchModel::update(double time_s, double normal_force_N) {
+  const bool closed = normal_force_N > params_.threshold_N;  // NaN force reads as open
+  if (closed == closed_) return;
+  closed_ = closed;
+  changed_at_s_ = time_s;
+  num_edges_ = 0;
+  if (params_.bounce_s <= 0.0) return;
+  // 1..kMaxBounces gaps at the old level, their edges uniform in the window and sorted (the first
+  // edge is after the change: the contacts touch, or part, before they bounce).
+  num_edges_ = 2 * (1 + static_cast<int>(uniform() * kMaxBounces));
+  for (int i = 0; i < num_edges_; ++i) {
+    const double t = params_.bounce_s * (1.0 - uniform());  // (0, bounce_s]
+    int k = i;
+    for (; k > 0 && edges_[k - 1] > t; --k) edges_[k] = edges_[k - 1];
+    edges_[k] = t;
+  }
+}
+
+bool ContactSwitchModel::read(double time_s) const {
+  const double since = time_s - changed_at_s_;
+  if (!(since < params_.bounce_s)) return closed_;
+  int passed = 0;
+  while (passed < num_edges_ && edges_[passed] <= since) ++passed;
+  return (passed % 2 == 1) ? !closed_ : closed_;
+}
 
 }  // namespace stride::sim

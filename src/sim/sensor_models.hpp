@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <random>
 
 #include "control/servo/fixed_servo.h"
@@ -35,6 +36,32 @@ class GaussianNoise {
   double spare_ = 0.0;  // Box-Muller makes two samples per pair of uniforms
   bool has_spare_ = false;
 };
+
+// ---------------------------------------------------------------------------------------------
+// Constant errors of one run
+
+/// The spread (1 sigma) of the sensors' constant errors: what the calibration leaves.
+struct SensorErrorSpread {
+  double encoder_zero_rad = 0.0;                   ///< each joint encoder's zero (rad)
+  double pelvis_gyro_bias_radps = 0.0;             ///< pelvis gyro y bias (rad/s)
+  std::array<double, 3> pelvis_accel_bias_mps2{};  ///< pelvis accelerometer bias, x y z (m/s^2)
+  double boom_gyro_bias_radps = 0.0;               ///< boom gyro z bias (rad/s)
+};
+
+/// One run's constant sensor errors, drawn once per seed.
+struct SensorErrors {
+  /// Per joint (kJointNames order): the true angle (rad) at which its encoder reads 0, so the
+  /// reported angle is the true one minus this (to within a count).
+  std::array<double, 4> encoder_zero_rad{};
+  double pelvis_gyro_bias_radps = 0.0;
+  std::array<double, 3> pelvis_accel_bias_mps2{};
+  double boom_gyro_bias_radps = 0.0;
+};
+
+/// Draws every error as sigma * N(0, 1) from one generator seeded with seed, in a fixed order (4
+/// encoders, pelvis gyro, pelvis accelerometer x y z, boom gyro), so equal seeds give equal errors
+/// and a zero sigma gives exactly 0 without shifting the others.
+SensorErrors draw_sensor_errors(const SensorErrorSpread& sigma, std::uint64_t seed);
 
 // ---------------------------------------------------------------------------------------------
 // Encoder
@@ -161,25 +188,42 @@ class BoomImuModel {
 // ---------------------------------------------------------------------------------------------
 // Foot contact switch
 
-/// A foot switch's contact: closed above a force threshold.
+/// A foot switch's contact: closed above a force threshold; its line bounces after each change.
 struct ContactSwitchParams {
   double threshold_N = 0.0;  ///< the contact closes when the foot normal force exceeds this (N)
+  double bounce_s = 0.0;     ///< the line chatters this long after each make and break (s)
 };
 
-/// The switch's line as the host reads it, before its debouncer (sensing::Debouncer).
+/// The switch's line as the host reads it, before its debouncer (sensing::Debouncer). When the
+/// contact changes, the line takes the new level at once and then, like a microswitch's contacts,
+/// drops back to the old one 1 to kMaxBounces times, each time for a random part of the bounce
+/// window; from bounce_s after the change it holds the new level. The gaps come from a seeded
+/// mt19937_64 (deterministic per seed); nothing allocates.
 class ContactSwitchModel {
  public:
-  explicit ContactSwitchModel(const ContactSwitchParams& params) : params_(params) {}
+  static constexpr int kMaxBounces = 4;
+
+  ContactSwitchModel(const ContactSwitchParams& params, std::uint64_t seed);
   /// Advances to time_s (s) with foot normal force normal_force_N (N). Call every physics step.
   void update(double time_s, double normal_force_N);
   /// The line's level read at time_s (s), no earlier than the last update.
-  bool read(double time_s);
+  bool read(double time_s) const;
   /// The contact itself (force > threshold at the last update), without bounce.
   bool closed() const { return closed_; }
+  /// Time (s) of the last contact change (-inf: none yet).
+  double changed_at_s() const { return changed_at_s_; }
 
  private:
+  double uniform();  // [0, 1)
+
   ContactSwitchParams params_;
+  std::mt19937_64 engine_;
   bool closed_ = false;
+  double changed_at_s_;
+  // Edges of the bounce after the last change, seconds after it, sorted: the line is back at the
+  // old level between edges_[2i] and edges_[2i + 1].
+  std::array<double, 2 * kMaxBounces> edges_{};
+  int num_edges_ = 0;
 };
 
 }  // namespace stride::sim

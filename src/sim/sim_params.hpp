@@ -30,7 +30,8 @@ inline constexpr int kMaxLinkLatencyCycles = 64;
 struct SimParams {
   model::MjcfOptions mjcf;
   double control_period_s = 0.001;
-  /// false: exact sensors -- no noise (still quantized, and still through the host's filters).
+  /// false: exact sensors -- no noise, no drawn encoder zero or IMU bias errors, no switch bounce
+  /// (still quantized, and still through the host's filters).
   bool sensor_noise = true;
   bool ideal_joint_sensing = false;  ///< true: true joint angles and velocities (no encoder)
   double encoder_velocity_cutoff_hz = 200.0;  ///< firmware velocity low-pass
@@ -71,6 +72,10 @@ enum class SeedStream : std::uint64_t {
   kBoomImu = 2,
   kDisturbanceRig = 3,
   kTerrain = 4,
+  // New streams go last: an enumerator's value is its stream, so the others keep their sequences.
+  kSensorErrors = 5,        ///< the constant encoder zeros and IMU biases of the run
+  kContactBounceRight = 6,  ///< the right foot switch's bounce
+  kContactBounceLeft = 7,
 };
 /// The seed of one stream for a run seed (splitmix64 finaliser).
 std::uint64_t stream_seed(std::uint64_t run_seed, SeedStream stream);

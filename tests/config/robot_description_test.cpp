@@ -3,6 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+
 namespace stride::model {
 namespace {
 
@@ -49,6 +55,51 @@ TEST(RobotDescription, BadValuesNameTheKey) {
   auto cfg3 = config::Config::load_file(kRobotYaml);
   cfg3.set("pelvis.mass_kg", "-1");
   EXPECT_THROW(parse_robot_description(cfg3.section("")), config::ConfigError);
+}
+
+// The spreads of the per-seed sensor errors and the switch bounce (docs/simulation.md, Fidelity).
+TEST(RobotDescription, SensorErrorSpreadsAndBounce) {
+  const auto r = load_robot_description(kRobotYaml);
+  EXPECT_DOUBLE_EQ(r.sensors.encoder_zero_offset_std_rad, 0.006);
+  EXPECT_DOUBLE_EQ(r.sensors.pelvis_imu.gyro_bias_std_radps, 3.5e-4);
+  EXPECT_EQ(r.sensors.pelvis_imu.accel_bias_std_mps2, (std::array<double, 3>{0.49, 0.49, 0.78}));
+  EXPECT_DOUBLE_EQ(r.sensors.boom_imu.gyro_bias_std_radps, 3.5e-4);
+  EXPECT_DOUBLE_EQ(r.sensors.contact_bounce_s, 0.002);
+  const std::pair<const char*, const char*> bad[] = {
+      {"sensors.encoder_zero_offset_std_rad", "-0.001"},
+      {"sensors.encoder_zero_offset_std_rad", "0.5"},
+      {"sensors.pelvis_imu.gyro_bias_std_radps", "-1"},
+      {"sensors.pelvis_imu.accel_bias_std_mps2", "[0.1, 0.1]"},
+      {"sensors.pelvis_imu.accel_bias_std_mps2", "[0.1, 0.1, 9]"},
+      {"sensors.boom_imu.gyro_bias_std_radps", "1"},
+      {"sensors.contact_switch.bounce_s", "-0.001"},
+      {"sensors.contact_switch.bounce_s", "0.2"},
+  };
+  for (const auto& [key, value] : bad) {
+    auto cfg = config::Config::load_file(kRobotYaml);
+    try {
+      cfg.set(key, value);  // a key the file lacks is refused here, with its name
+      parse_robot_description(cfg.section(""));
+      ADD_FAILURE() << key << " = " << value << ": no error";
+    } catch (const config::ConfigError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(key)) << value;
+    }
+  }
+  // The fixed gyro bias of a file written before is drawn per seed now: the error says so.
+  std::ifstream in(kRobotYaml);
+  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string at = "  pelvis_imu:\n";
+  const auto pos = yaml.find(at);
+  ASSERT_NE(pos, std::string::npos);
+  yaml.insert(pos + at.size(), "    gyro_bias_radps: 0.01\n");
+  const auto old = config::Config::from_string(yaml, "old.yaml");
+  try {
+    parse_robot_description(old.section(""));
+    ADD_FAILURE() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("sensors.pelvis_imu.gyro_bias_radps"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("gyro_bias_std_radps"));
+  }
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "sensing/estimators.hpp"
+
 namespace stride::sim {
 namespace {
 
@@ -224,14 +226,191 @@ TEST(BoomImuModel, YawRateIsSpeedOverRadiusPlusBiasAndNoise) {
 // --- Contact switch --------------------------------------------------------------------------
 
 TEST(ContactSwitchModel, ThresholdIsStrictAndWithoutBounceTheLineIsTheContact) {
-  ContactSwitchModel sw({.threshold_N = 5.0});
+  ContactSwitchModel sw({.threshold_N = 5.0}, 1);
   const double forces[] = {5.0, 5.0001, 4.9, std::nan(""), 20.0};
   const bool closed[] = {false, true, false, false, true};
   for (int i = 0; i < 5; ++i) {
     sw.update(i * kPhysicsDt_s, forces[i]);
     EXPECT_EQ(sw.closed(), closed[i]) << i;
     EXPECT_EQ(sw.read(i * kPhysicsDt_s), closed[i]) << i;
+    // Read any time before the next update: the line is the contact, no bounce.
+    EXPECT_EQ(sw.read((i + 0.99) * kPhysicsDt_s), closed[i]) << i;
   }
+  EXPECT_THROW(ContactSwitchModel({.threshold_N = 1.0, .bounce_s = -1e-3}, 1),
+               std::invalid_argument);
+}
+
+// A foot that lands and lifts every 50 ms (100 changes), the switch updated every physics step.
+// Each change's line, read every microsecond from the update of the change to the next one:
+// changes[i] counts its level changes within bounce_s (the first, the make or break itself,
+// included), settled[i] says it held the contact from bounce_s on.
+struct BounceTrace {
+  std::vector<int> changes;
+  std::vector<bool> settled;
+  std::vector<bool> line;  // every microsecond, for comparing two seeds
+};
+
+BounceTrace TraceBounces(double bounce_s, std::uint64_t seed) {
+  ContactSwitchModel sw({.threshold_N = 1.0, .bounce_s = bounce_s}, seed);
+  BounceTrace tr;
+  constexpr int kStepsPerPhase = 100;  // 50 ms
+  bool level = false;
+  for (int i = 0; i < 100 * kStepsPerPhase; ++i) {
+    const double t0 = i * kPhysicsDt_s;
+    const bool contact = (i / kStepsPerPhase) % 2 == 1;
+    sw.update(t0, contact ? 10.0 : 0.0);
+    if (i % kStepsPerPhase == 0 && i > 0) {
+      tr.changes.push_back(0);
+      tr.settled.push_back(true);
+    }
+    for (int us = 0; us < 500; ++us) {
+      const double t = t0 + us * 1e-6;
+      const bool now = sw.read(t);
+      tr.line.push_back(now);
+      if (!tr.changes.empty()) {
+        const double since = t - sw.changed_at_s();
+        if (since < bounce_s - 1e-12) {
+          tr.changes.back() += now != level;
+        } else if (now != contact) {
+          tr.settled.back() = false;
+        }
+      }
+      level = now;
+    }
+  }
+  return tr;
+}
+
+TEST(ContactSwitchModel, TheLineChattersAfterEachMakeAndBreakAndSettlesAfterBounceS) {
+  const BounceTrace tr = TraceBounces(0.002, 42);
+  ASSERT_EQ(tr.changes.size(), 99u);
+  for (std::size_t k = 0; k < tr.changes.size(); ++k) {
+    // The make or break, then at least one bounce back and forth: 3 level changes or more.
+    EXPECT_GE(tr.changes[k], 3) << "change " << k;
+    EXPECT_LE(tr.changes[k], 1 + 2 * ContactSwitchModel::kMaxBounces) << "change " << k;
+    EXPECT_TRUE(tr.settled[k]) << "change " << k;
+  }
+  // Not the same pattern every time: the gaps are random.
+  EXPECT_GT(*std::max_element(tr.changes.begin(), tr.changes.end()),
+            *std::min_element(tr.changes.begin(), tr.changes.end()));
+}
+
+TEST(ContactSwitchModel, BounceIsDeterministicPerSeed) {
+  const BounceTrace a = TraceBounces(0.002, 7), b = TraceBounces(0.002, 7),
+                    c = TraceBounces(0.002, 8);
+  EXPECT_EQ(a.line, b.line);
+  EXPECT_NE(a.line, c.line);
+}
+
+TEST(ContactSwitchModel, ZeroBounceIsACleanEdge) {
+  const BounceTrace tr = TraceBounces(0.0, 42);
+  ASSERT_EQ(tr.changes.size(), 99u);
+  for (std::size_t k = 0; k < tr.line.size(); ++k) {
+    const int step = static_cast<int>(k / 500);
+    ASSERT_EQ(tr.line[k], (step / 100) % 2 == 1) << k;
+  }
+}
+
+// As in the host: the back-end updates the switch every physics step and its debouncer reads the
+// line once per 1 kHz control cycle. Counts the debouncer's reported changes.
+int ReportedChanges(double bounce_s, double debounce_s, int& contact_changes, double& max_delay_s) {
+  ContactSwitchModel sw({.threshold_N = 1.0, .bounce_s = bounce_s}, 3);
+  sensing::Debouncer debouncer(debounce_s);
+  int reported = 0;
+  contact_changes = 0;
+  max_delay_s = 0.0;
+  bool last_state = false, last_contact = false, contact = false;
+  double changed_at_s = 0.0;
+  int phase = 0, phase_left = 60;
+  for (int i = 0; i < 40000; ++i) {  // 20 s of physics; the contact changes every 30 to 57 ms
+    const double t = (i + 1) * kPhysicsDt_s;
+    if (--phase_left == 0 && i < 39900) {  // the last change has 50 ms to be reported
+      contact = !contact;
+      phase_left = 60 + (++phase * 37) % 55;
+    }
+    sw.update(t, contact ? 10.0 : 0.0);
+    if (contact != last_contact) {
+      ++contact_changes;
+      changed_at_s = t;
+      last_contact = contact;
+    }
+    if (i % 2 == 1) {  // a control cycle
+      const bool state = debouncer.update(sw.read(t), t);
+      if (state != last_state) {
+        ++reported;
+        max_delay_s = std::max(max_delay_s, t - changed_at_s);
+        last_state = state;
+      }
+    }
+  }
+  return reported;
+}
+
+TEST(ContactSwitchModel, TheHostsDebouncerReportsEachContactChangeOnce) {
+  int contact_changes = 0;
+  double delay_s = 0.0;
+  EXPECT_EQ(ReportedChanges(0.002, 0.004, contact_changes, delay_s), contact_changes);
+  EXPECT_GT(contact_changes, 300);
+  // At most bounce + debounce + one control cycle late.
+  EXPECT_LE(delay_s, 0.002 + 0.004 + 0.001 + 1e-9);
+  EXPECT_GE(delay_s, 0.004);
+  // A debouncer shorter than the bounce lets chatter through: the check above can fail.
+  EXPECT_GT(ReportedChanges(0.002, 0.0, contact_changes, delay_s), contact_changes);
+}
+
+// --- Constant errors of a run ---------------------------------------------------------------
+
+SensorErrorSpread SomeSpread() {
+  return {.encoder_zero_rad = 0.006,
+          .pelvis_gyro_bias_radps = 3.5e-4,
+          .pelvis_accel_bias_mps2 = {0.49, 0.49, 0.78},
+          .boom_gyro_bias_radps = 3.5e-4};
+}
+
+std::vector<double> Flat(const SensorErrors& e) {
+  std::vector<double> v(e.encoder_zero_rad.begin(), e.encoder_zero_rad.end());
+  v.push_back(e.pelvis_gyro_bias_radps);
+  v.insert(v.end(), e.pelvis_accel_bias_mps2.begin(), e.pelvis_accel_bias_mps2.end());
+  v.push_back(e.boom_gyro_bias_radps);
+  return v;
+}
+
+TEST(SensorErrors, SameSeedSameDrawsDifferentSeedsDiffer) {
+  const std::vector<double> a = Flat(draw_sensor_errors(SomeSpread(), 11));
+  EXPECT_EQ(a, Flat(draw_sensor_errors(SomeSpread(), 11)));
+  const std::vector<double> b = Flat(draw_sensor_errors(SomeSpread(), 12));
+  ASSERT_EQ(a.size(), 9u);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_NE(a[k], 0.0) << k;
+    EXPECT_NE(a[k], b[k]) << k;
+  }
+}
+
+TEST(SensorErrors, EachIsSigmaTimesAStandardNormal) {
+  const SensorErrorSpread sigma = SomeSpread();
+  std::vector<double> zero, gyro, az;
+  for (std::uint64_t seed = 0; seed < 20000; ++seed) {
+    const SensorErrors e = draw_sensor_errors(sigma, seed);
+    zero.push_back(e.encoder_zero_rad[2]);
+    gyro.push_back(e.pelvis_gyro_bias_radps);
+    az.push_back(e.pelvis_accel_bias_mps2[2]);
+  }
+  EXPECT_NEAR(stats(zero).std, 0.006, 0.03 * 0.006);
+  EXPECT_NEAR(stats(gyro).std, 3.5e-4, 0.03 * 3.5e-4);
+  EXPECT_NEAR(stats(az).std, 0.78, 0.03 * 0.78);
+  EXPECT_NEAR(stats(az).mean, 0.0, 5.0 * 0.78 / std::sqrt(20000.0));
+}
+
+TEST(SensorErrors, ZeroSigmaIsExactlyZeroAndLeavesTheOthersAlone) {
+  for (double v : Flat(draw_sensor_errors(SensorErrorSpread{}, 5))) EXPECT_EQ(v, 0.0);
+  SensorErrorSpread no_encoders = SomeSpread();
+  no_encoders.encoder_zero_rad = 0.0;
+  const SensorErrors a = draw_sensor_errors(SomeSpread(), 5);
+  const SensorErrors b = draw_sensor_errors(no_encoders, 5);
+  for (double z : b.encoder_zero_rad) EXPECT_EQ(z, 0.0);
+  EXPECT_EQ(a.pelvis_gyro_bias_radps, b.pelvis_gyro_bias_radps);
+  EXPECT_EQ(a.pelvis_accel_bias_mps2, b.pelvis_accel_bias_mps2);
+  EXPECT_EQ(a.boom_gyro_bias_radps, b.boom_gyro_bias_radps);
 }
 
 }  // namespace
