@@ -190,6 +190,18 @@ TEST_F(SweepTest, DryRunListsCellsAndRunsNothing) {
   EXPECT_FALSE(fs::exists(work / "out"));
 }
 
+// The shipped fidelity sensitivity sweep (docs/simulation.md, "Sensitivity") still names keys
+// the scenario has: its 27 settings x 2 seeds load, in grid order.
+TEST_F(SweepTest, ShippedFidelitySweepExpands) {
+  const CliRun r = Stride("sweep " + std::string(STRIDE_CONFIG_DIR) +
+                          "/sweeps/fidelity_sensitivity.yaml --dry-run --out out");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(CountLines(r.out), 54) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("0\trigid_walk__rotor_inertia_kgm2=0.0__coulomb_friction_Nm=0.0__"
+                               "link_latency_s=0.0__seed1\tto run\n"));
+  EXPECT_FALSE(fs::exists(work / "out"));
+}
+
 // Two shards into one folder, then --collect: the same table as one unsharded sweep.
 TEST_F(SweepTest, ShardsPlusCollectEqualTheUnshardedTable) {
   WriteSweep("    controller.hlip.velocity_desired_mps: [0.0, 0.1, 0.2]\n",
