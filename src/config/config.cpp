@@ -337,8 +337,7 @@ double Section::number(std::string_view key, double min, double max) const {
   return x;
 }
 
-std::optional<double> Section::number_or_auto(std::string_view key, double min,
-                                              double max) const {
+std::optional<double> Section::number_or_auto(std::string_view key, double min, double max) const {
   const YAML::Node v = get(key, "a number or auto");
   if (v.IsScalar() && v.Scalar() == "auto") return std::nullopt;
   return number(key, min, max);

@@ -90,8 +90,8 @@ P2Orbit p2_orbit(const HlipModel& model, double v_des_mps, double u_left_stance_
   constexpr int kL = static_cast<int>(Side::kLeft);
   P2Orbit orbit;
   orbit.u_m[kL] = u_left_stance_m;
-  orbit.u_m[kR] =
-      2.0 * v_des_mps * model.step_period_s / (1.0 + model.params.foot_roll_ratio) - u_left_stance_m;
+  orbit.u_m[kR] = 2.0 * v_des_mps * model.step_period_s / (1.0 + model.params.foot_roll_ratio) -
+                  u_left_stance_m;
 
   // Unknowns [x_R; x_L]:  x_R - A x_L = B u_L,  -A x_R + x_L = B u_R.
   // Invertible iff I - A^2 is, i.e. A has no eigenvalue +-1 (true for a valid model, see p1).

@@ -35,11 +35,11 @@ struct HlipParams {
 
 /// The S2S map x_{k+1} = A x_k + B u_k of an H-LIP and its derived constants (see file comment).
 struct HlipModel {
-  HlipParams params;     ///< the parameters this model was built from
-  double lambda_per_s;   ///< LIP natural frequency sqrt(g / z0) [1/s]
-  double omega_per_s;    ///< SSP frequency lambda / sqrt(1 + foot_roll_ratio) [1/s]
-  Eigen::Matrix2d A;     ///< S2S state matrix (pre-impact to next pre-impact)
-  Eigen::Vector2d B;     ///< S2S input matrix (column) for the step length u [m]
+  HlipParams params;    ///< the parameters this model was built from
+  double lambda_per_s;  ///< LIP natural frequency sqrt(g / z0) [1/s]
+  double omega_per_s;   ///< SSP frequency lambda / sqrt(1 + foot_roll_ratio) [1/s]
+  Eigen::Matrix2d A;    ///< S2S state matrix (pre-impact to next pre-impact)
+  Eigen::Vector2d B;    ///< S2S input matrix (column) for the step length u [m]
   /// P1 orbital slope (1 + rho) omega coth(omega t_ssp / 2): v* = sigma1 p* [1/s]
   double sigma1_per_s;
   /// P2 orbital slope (1 + rho) omega tanh(omega t_ssp / 2): v = sigma2 p + d2 [1/s]

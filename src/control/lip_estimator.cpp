@@ -48,7 +48,8 @@ LipStateEstimator::LipStateEstimator(const LipEstimatorParams& p) {
   gain_ = K;
 }
 
-const Eigen::Vector2d& LipStateEstimator::update(const Eigen::Vector2d& z, double p_rate_offset_mps) {
+const Eigen::Vector2d& LipStateEstimator::update(const Eigen::Vector2d& z,
+                                                 double p_rate_offset_mps) {
   x_ = transition_ * x_;
   if (std::isfinite(p_rate_offset_mps)) x_ += input_ * p_rate_offset_mps;
   if (z.allFinite()) x_ += gain_ * (z - x_);  // unfused v: its gain column is zero

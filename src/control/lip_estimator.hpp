@@ -16,16 +16,16 @@
 namespace stride::control {
 
 struct LipEstimatorParams {
-  double lambda_per_s = 5.37;        ///< LIP natural frequency sqrt(g / z0)
-  double dt_s = 0.001;               ///< update period
-  double foot_roll_ratio = 0.0;      ///< rolling feet: p' = v / (1 + rho) (see hlip.hpp)
-  double accel_noise_mps2 = 3.0;     ///< process noise density (m/s^2 per sqrt(Hz)): non-LIP-ness
+  double lambda_per_s = 5.37;     ///< LIP natural frequency sqrt(g / z0)
+  double dt_s = 0.001;            ///< update period
+  double foot_roll_ratio = 0.0;   ///< rolling feet: p' = v / (1 + rho) (see hlip.hpp)
+  double accel_noise_mps2 = 3.0;  ///< process noise density (m/s^2 per sqrt(Hz)): non-LIP-ness
   /// Process noise density on p' (m/s per sqrt(Hz)): how far p' is from v / (1 + rho). 0 for the
   /// COM velocity (p' = v by definition); with the angular momentum as v, the swing leg's
   /// centroidal momentum makes them differ while v' = lambda^2 p stays exact.
   double position_rate_noise_mps = 0.0;
-  double position_noise_m = 0.002;   ///< 1-sigma noise of the kinematic p
-  double velocity_noise_mps = 0.15;  ///< 1-sigma noise of the kinematic v (if fused)
+  double position_noise_m = 0.002;       ///< 1-sigma noise of the kinematic p
+  double velocity_noise_mps = 0.15;      ///< 1-sigma noise of the kinematic v (if fused)
   bool fuse_kinematic_velocity = false;  ///< also correct with the kinematic v
 };
 

@@ -36,9 +36,9 @@ enum WalkerTelemetryIndex : int {
 };
 
 inline constexpr std::array<std::string_view, kNumWalkerTelemetry> kWalkerTelemetryNames = {
-    "com_x_target_m", "y_des_com_z",   "y_des_swing_x", "y_des_swing_z",   "y_des_pitch",
-    "com_x_m",        "y_act_com_z",   "y_act_swing_x", "y_act_swing_z",   "y_act_pitch",
-    "hlip_p_m",       "hlip_v_mps",    "hlip_p_pred_m", "hlip_v_pred_mps", "step_length_m",
+    "com_x_target_m", "y_des_com_z",   "y_des_swing_x", "y_des_swing_z",      "y_des_pitch",
+    "com_x_m",        "y_act_com_z",   "y_act_swing_x", "y_act_swing_z",      "y_act_pitch",
+    "hlip_p_m",       "hlip_v_mps",    "hlip_p_pred_m", "hlip_v_pred_mps",    "step_length_m",
     "ik_error",       "ik_iterations", "ik_ok",         "hlip_centroidal_mps"};
 
 /// The values, refreshed by the controller each tick.

@@ -56,20 +56,20 @@ struct WalkingParams {
   /// The H-LIP velocity state: the COM's velocity relative to the stance contact point, or the
   /// angular momentum about it over m z0 (the ALIP's state; legs' and impacts' effects included).
   bool velocity_from_angular_momentum = false;
-  JointArray kp{};               ///< joint PD gains (JointIndex order)
+  JointArray kp{};  ///< joint PD gains (JointIndex order)
   JointArray kd{};
   double damping_kd_Nms_per_rad = 1.0;  ///< kd of the safe (damping) state
   bool gravity_compensation = true;
   /// Feed forward the reflected rotor inertia's torque, J_r N^2 q̈_des, at every joint.
   bool armature_feedforward = true;
-  double settle_s = 0.3;        ///< standing time between touchdown and the weight shift
+  double settle_s = 0.3;  ///< standing time between touchdown and the weight shift
   /// Before the first step the COM moves, on both feet and in this time, from between the feet
   /// to start_com_offset_m from the first stance foot and comes to rest; the first step then
   /// starts at rest over its foot (standing behind it instead stepped backwards).
   double weight_shift_s = 1.0;
   double start_com_offset_m = 0.0;
   double start_trigger_m = 0.005;  ///< first step when the measured COM is this close to the end
-  double stop_speed_mps = 0.1;  ///< after a stop request: |v| at touchdown to stand still
+  double stop_speed_mps = 0.1;     ///< after a stop request: |v| at touchdown to stand still
   Side first_stance = Side::kRight;
   double hold_foot_spacing_m = 0.0;  ///< in hold/standing: swing foot x rel. stance foot
   double pitch_limit_rad = 0.7;
@@ -149,7 +149,7 @@ class WalkingController final : public Controller {
   model::Vector7 q_ = model::Vector7::Zero(), qd_ = model::Vector7::Zero();
   model::Vector7 ik_seed_ = model::Vector7::Zero();
   bool have_ik_seed_ = false;
-  JointArray qd_des_prev_{};   // last tick's joint velocity targets (armature feed-forward)
+  JointArray qd_des_prev_{};  // last tick's joint velocity targets (armature feed-forward)
   bool have_qd_des_prev_ = false;
   int ik_failures_ = 0;
 

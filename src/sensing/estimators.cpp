@@ -24,8 +24,7 @@ double PitchFilter::update(const std::array<double, 3>& a, double gyro_y, double
     // mean specific force, whose direction is gravity's over a periodic gait: unbiased. The angle
     // itself, or a gate on |a| that keeps some phases of the step and drops others, averages to
     // a bias (0.024 and -0.039 rad while walking: docs/simulation.md).
-    const double err =
-        (-a[0] * std::cos(pitch_) - a[2] * std::sin(pitch_)) / p_.gravity_mps2;
+    const double err = (-a[0] * std::cos(pitch_) - a[2] * std::sin(pitch_)) / p_.gravity_mps2;
     correction = p_.kp_per_s * err;
     bias_ -= p_.ki_per_s2 * err * dt_s;
   }

@@ -11,8 +11,8 @@
 namespace stride::sensing {
 
 struct PitchFilterParams {
-  double kp_per_s = 2.0;         ///< proportional gain on the accelerometer's pitch error
-  double ki_per_s2 = 0.05;       ///< integral gain: tracks the residual gyro bias
+  double kp_per_s = 2.0;    ///< proportional gain on the accelerometer's pitch error
+  double ki_per_s2 = 0.05;  ///< integral gain: tracks the residual gyro bias
   /// Accelerometer samples are used only when | |a| - g | is below this: it drops saturated or
   /// broken samples, not the accelerations of walking (dropping those biases the pitch).
   double accel_gate_mps2 = 20.0;

@@ -254,9 +254,10 @@ void MujocoBackend::physics_step() {
   d->qfrc_applied[kDofX] = pelvis_force_[0] + rig_.state(model::PropellerAxis::kHorizontal).force_N;
   d->qfrc_applied[kDofZ] = pelvis_force_[1] + rig_.state(model::PropellerAxis::kVertical).force_N;
   mj_step(m, d);
-  // The pelvis IMU's digital low-pass (the ICM-20948's DLPFs, robot.sensors.pelvis_imu.*_lowpass_hz)
-  // runs on every physics step: a contact impulse reaches the reading smoothed and delayed, as on
-  // the chip, not caught or missed depending on which physics step a read falls on.
+  // The pelvis IMU's digital low-pass (the ICM-20948's DLPFs,
+  // robot.sensors.pelvis_imu.*_lowpass_hz) runs on every physics step: a contact impulse reaches
+  // the reading smoothed and delayed, as on the chip, not caught or missed depending on which
+  // physics step a read falls on.
   if (released_) {
     for (int k = 0; k < 3; ++k) {
       imu_accel_lp_mps2_[k] +=

@@ -62,7 +62,7 @@ TEST(RobotDescription, SensorErrorSpreadsAndBounce) {
   const auto r = load_robot_description(kRobotYaml);
   EXPECT_DOUBLE_EQ(r.sensors.encoder_zero_offset_std_rad, 0.006);
   EXPECT_DOUBLE_EQ(r.sensors.pelvis_imu.gyro_bias_std_radps, 3.5e-4);
-  EXPECT_EQ(r.sensors.pelvis_imu.accel_bias_std_mps2, (std::array<double, 3>{0.49, 0.49, 0.78}));
+  EXPECT_EQ(r.sensors.pelvis_imu.accel_bias_std_mps2, (std::array<double, 3>{0.049, 0.049, 0.078}));
   EXPECT_DOUBLE_EQ(r.sensors.boom_imu.gyro_bias_std_radps, 3.5e-4);
   EXPECT_DOUBLE_EQ(r.sensors.contact_bounce_s, 0.002);
   const std::pair<const char*, const char*> bad[] = {

@@ -91,8 +91,8 @@ TEST_F(IkTest, ReturnsTheBestIterate) {
     double previous = std::numeric_limits<double>::infinity();
     for (int n = 0; n <= 25; ++n) {
       params.max_iterations = n;
-      const IkResult r = solve_ik(planar, robot, Side::kRight, y_des, Output5::Zero(), seed,
-                                  params, work);
+      const IkResult r =
+          solve_ik(planar, robot, Side::kRight, y_des, Output5::Zero(), seed, params, work);
       ASSERT_LE(r.error, previous + 1e-15) << "trial " << trial << " budget " << n;
       model::compute_jacobians(planar, r.q, model::Vector7::Zero(), data);
       Output5 y;

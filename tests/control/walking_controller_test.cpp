@@ -127,18 +127,23 @@ TEST_F(WalkingControllerTest, FootContactMovesHoldToTouchdown) {
   EXPECT_EQ(State().walk_state, WalkState::kTouchdown);
 }
 
-TEST_F(WalkingControllerTest, WalksAfterSettleTime) {
+// Standing: settle_s, then the weight shift over the first stance foot; the walk starts when
+// the measured COM reaches the shift's end or, as here where the measurement never moves, one
+// shift duration late.
+TEST_F(WalkingControllerTest, WalksAfterSettleTimeAndWeightShift) {
+  ASSERT_GT(params.weight_shift_s, 0.0);
   for (int i = 0; i < 50; ++i) Tick(false, false);
   Tick(true, true);
   ASSERT_EQ(State().walk_state, WalkState::kTouchdown);
   const double t_touchdown = T();
-  while (T() < t_touchdown + params.settle_s - 2.5 * dt) {
+  const double t_start = params.settle_s + 2.0 * params.weight_shift_s;
+  while (T() < t_touchdown + t_start - 2.5 * dt) {
     Tick(true, true);
     ASSERT_EQ(State().walk_state, WalkState::kTouchdown) << "walked early at t = " << T();
   }
   for (int i = 0; i < 5 && State().walk_state != WalkState::kWalking; ++i) Tick(true, true);
   EXPECT_EQ(State().walk_state, WalkState::kWalking);
-  EXPECT_NEAR(T() - t_touchdown, params.settle_s, 1.5 * dt);
+  EXPECT_NEAR(T() - t_touchdown, t_start, 1.5 * dt);
   EXPECT_EQ(State().stance, params.first_stance);
   EXPECT_EQ(State().steps, 0);
 }
@@ -255,6 +260,7 @@ TEST_F(WalkingControllerTest, EarlySwingContactDoesNotSwitchStance) {
 // the stance straight back (no chatter).
 TEST_F(WalkingControllerTest, SwingContactAfterMinPhaseSwitchesStanceOnce) {
   TouchDownAndWalk();
+  const double t_walk = T();
   const double t_min = params.touchdown_min_phase * params.hlip.t_ssp_s;
   // Swing switch closed all the time from 0.8 t_min on: the switch happens at the first tick
   // at or past t_min.
@@ -262,7 +268,7 @@ TEST_F(WalkingControllerTest, SwingContactAfterMinPhaseSwitchesStanceOnce) {
   while (State().steps == 0) {
     last_phase = State().phase_time_s;
     Tick(true, last_phase > 0.8 * t_min);
-    ASSERT_LT(T(), 1.0) << "never switched";
+    ASSERT_LT(T() - t_walk, 1.0) << "never switched";
   }
   EXPECT_GE(last_phase + dt, t_min - 1e-9);
   EXPECT_LT(last_phase, t_min + 1e-9);

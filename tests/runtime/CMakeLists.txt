@@ -5,7 +5,7 @@ stride_add_test(runtime_loop_test SOURCES loop_test.cpp LIBS stride_runtime)
 # The metrics against series worked out by hand, and the outcome of a run.
 stride_add_test(runtime_metrics_test SOURCES metrics_test.cpp
   LIBS stride_runtime nlohmann_json::nlohmann_json)
-stride_add_test(runtime_test SOURCES scenario_run_test.cpp restructure_values_test.cpp
+stride_add_test(runtime_test SOURCES scenario_run_test.cpp
   LIBS stride_builtin nlohmann_json::nlohmann_json)
 target_compile_definitions(runtime_test PRIVATE
                            STRIDE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -317,8 +317,14 @@ INSTANTIATE_TEST_SUITE_P(FormerFalls, RoughTerrainWalk,
 // --- Stepping in place -------------------------------------------------------------------------
 
 TEST(SteppingInPlace, CostOfTransportIsNull) {
+  // Without the per-seed sensor biases: with them the plain H-LIP drifts at a few cm/s (seed 1:
+  // 0.44 m in the window, docs/controller.md), and this test is about the metric in place.
   const RunResult r =
-      RunScenario("rigid_walk", 15.0, {{"controller.hlip.velocity_desired_mps", "0"}});
+      RunScenario("rigid_walk", 15.0,
+                  {{"controller.hlip.velocity_desired_mps", "0"},
+                   {"robot.sensors.encoder_zero_offset_std_rad", "0"},
+                   {"robot.sensors.pelvis_imu.gyro_bias_std_radps", "0"},
+                   {"robot.sensors.pelvis_imu.accel_bias_std_mps2", "[0, 0, 0]"}});
   const Summary& s = r.summary;
   EXPECT_EQ(s.outcome, Outcome::kWalked) << s.outcome_reason;
   EXPECT_DOUBLE_EQ(s.velocity_desired_mps, 0.0);

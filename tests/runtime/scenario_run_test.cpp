@@ -97,13 +97,21 @@ TEST(WalkerTelemetry, ComXIsNotATrackedOutput) {
   EXPECT_THAT(control::kWalkerTelemetryNames, ::testing::Contains("com_x_m"));
 }
 
-void ExpectWalked(const Summary& s, double v_des) {
+// The per-seed sensor biases switched off (docs/simulation.md, Fidelity).
+const Sets kNoSensorBiases = {{"robot.sensors.encoder_zero_offset_std_rad", "0"},
+                              {"robot.sensors.pelvis_imu.gyro_bias_std_radps", "0"},
+                              {"robot.sensors.pelvis_imu.accel_bias_std_mps2", "[0, 0, 0]"},
+                              {"robot.sensors.boom_imu.gyro_bias_std_radps", "0"}};
+
+// speed_tolerance_mps: the plain H-LIP tracks to 1 cm/s with exact sensor calibration; seed 1's
+// encoder zero offsets and IMU biases shift it by a few cm/s (docs/controller.md).
+void ExpectWalked(const Summary& s, double v_des, double speed_tolerance_mps = 0.02) {
   EXPECT_EQ(s.outcome, Outcome::kWalked) << s.outcome_reason;
   EXPECT_FALSE(s.fell) << "fault_flags " << s.fault_flags;
   EXPECT_EQ(s.fault_flags, 0u);
   EXPECT_DOUBLE_EQ(s.velocity_desired_mps, v_des);
-  EXPECT_LE(s.velocity_error_mps, 0.02) << "mean " << s.mean_velocity_mps;
-  EXPECT_NEAR(s.mean_velocity_mps, v_des, 0.02);
+  EXPECT_LE(s.velocity_error_mps, speed_tolerance_mps) << "mean " << s.mean_velocity_mps;
+  EXPECT_NEAR(s.mean_velocity_mps, v_des, speed_tolerance_mps);
   EXPECT_GE(s.ik_failures, 0) << "the H-LIP walker reports its IK";
   EXPECT_LE(s.ik_failures, 5);
   EXPECT_LT(s.ik_error_rms, 1e-4);

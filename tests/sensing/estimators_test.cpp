@@ -35,8 +35,9 @@ TEST(PitchFilter, FollowsTheGyroThroughImpacts) {
   p.gravity_mps2 = kG;
   PitchFilter f(p);
   f.reset(AccelAtPitch(0.0));
-  // 0.1 s of 1 rad/s rotation while the accelerometer reads a saturated impact (3 g): gated out.
-  for (int k = 0; k < 100; ++k) f.update({0.0, 0.0, 3.0 * kG}, 1.0, 0.001);
+  // 0.1 s of 1 rad/s rotation while the accelerometer reads a saturated impact (4 g): gated out.
+  ASSERT_LT(p.accel_gate_mps2, 3.0 * kG);
+  for (int k = 0; k < 100; ++k) f.update({0.0, 0.0, 4.0 * kG}, 1.0, 0.001);
   EXPECT_NEAR(f.pitch_rad(), 0.1, 1e-9);
 }
 

@@ -114,7 +114,9 @@ TEST(HostSensing, ZeroSpreadOrExactSensorsGiveNoErrors) {
 TEST(HostSensing, TheObservationShowsTheDrawnErrors) {
   const World w = LoadWorld(kRigidWalk, {{"robot.sensors.encoder_zero_offset_std_rad", "0.05"},
                                          {"robot.sensors.pelvis_imu.gyro_bias_std_radps", "0.05"},
-                                         {"robot.sensors.boom_imu.gyro_bias_std_radps", "0.05"}});
+                                         {"robot.sensors.boom_imu.gyro_bias_std_radps", "0.05"},
+                                         {"robot.sensors.pelvis_imu.accel_bias_std_mps2",
+                                          "[0.49, 0.49, 0.78]"}});
   MujocoBackend backend(w.robot, w.rig, w.sim, w.seed);
   const SensorErrors e = backend.sensor_errors();
   const double count_rad = 2.0 * std::numbers::pi / w.robot.sensors.encoder_counts_per_rev;
@@ -157,7 +159,8 @@ TEST(HostSensing, TheObservationShowsTheDrawnErrors) {
   // The filter started from the biased accelerometer's pitch: the level robot looked tilted.
   EXPECT_NEAR(first_pitch_rad,
               std::atan2(-e.pelvis_accel_bias_mps2[0], g + e.pelvis_accel_bias_mps2[2]), 0.01);
-  // Seed 1 draws 0.14 m/s^2 on x: 0.014 rad, several times the noise (0.03 / 9.81 = 0.003 rad).
+  // Seed 1 draws 0.14 m/s^2 on x at this spread: 0.014 rad, several times the noise
+  // (0.03 / 9.81 = 0.003 rad).
   EXPECT_GT(std::abs(first_pitch_rad), 0.009);
 }
 
