@@ -61,7 +61,8 @@ RaibertWalker::RaibertWalker(const model::RobotDescription& robot, const Raibert
         e.position_noise_m = params.estimator_position_noise_m;
         return e;
       }()),
-      lambda_per_s_(std::sqrt(model_.gravity_mps2 / params.com_height_m)) {}
+      lambda_per_s_(std::sqrt(model_.gravity_mps2 / params.com_height_m)),
+      armature_ff_(robot.joint_armature_kgm2(), params.rate_hz) {}
 
 void RaibertWalker::reset(const Observation& first) {
   state_ = ControllerState{};
@@ -82,6 +83,7 @@ JointCommand RaibertWalker::fall() {
 
 void RaibertWalker::begin_step(Side stance) {
   state_.stance = stance;
+  armature_ff_.restart();  // the legs swap roles: the joint targets jump
   t_step_start_ = t_;
   const Eigen::Vector2d swing = model::foot_relative_to_foot(data_, other(stance), stance);
   x_sw_plus_ = swing.x();
@@ -116,6 +118,7 @@ JointCommand RaibertWalker::track(const control::Output5& y_des, const control::
     cmd.qd_des_radps[j] = ik.qd[model::dof_of_joint(j)];
     cmd.tau_ff_Nm[j] = gc.tau_Nm[j];
   }
+  armature_ff_.add_to(cmd, ik.ok);
   telemetry_.set_outputs(y_des, y);
   return cmd;
 }

@@ -13,6 +13,7 @@
 #pragma once
 
 #include "config/config.hpp"
+#include "control/armature_feedforward.hpp"
 #include "control/bezier.hpp"
 #include "control/ik.hpp"
 #include "control/lip_estimator.hpp"
@@ -92,9 +93,10 @@ class RaibertWalker final : public Controller {
   bool stop_requested_ = false;
   double t_ = 0.0, t_state_start_ = 0.0, t_step_start_ = 0.0;
   control::LipStateEstimator estimator_;
-  double lambda_per_s_ = 0.0;  // LIP natural frequency sqrt(g / z0)
-  double v_goal_ = 0.0;        // ramped desired speed
-  double v_correction_ = 0.0;  // speed integral
+  double lambda_per_s_ = 0.0;                 // LIP natural frequency sqrt(g / z0)
+  control::ArmatureFeedforward armature_ff_;  // the rotors' inertia torque (same as the H-LIP's)
+  double v_goal_ = 0.0;                       // ramped desired speed
+  double v_correction_ = 0.0;                 // speed integral
   double step_speed_sum_ = 0.0;
   long step_speed_count_ = 0;
   double x_sw_plus_ = 0.0, z_sw_plus_ = 0.0, z_com_plus_ = 0.0;  // at the start of the step

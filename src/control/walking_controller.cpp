@@ -66,7 +66,9 @@ WalkingController::WalkingController(const model::RobotDescription& robot,
         e.foot_roll_ratio = params_.hlip.foot_roll_ratio;
         e.dt_s = 1.0 / params.rate_hz;
         return e;
-      }()) {
+      }()),
+      armature_ff_(params_.armature_feedforward ? robot.joint_armature_kgm2() : 0.0,
+                   params_.rate_hz) {
   validate_gait_params(params_.gait);
   if (params_.adaptive) {
     AdaptiveS2SParams ap;
@@ -127,7 +129,7 @@ WalkingController::KinematicHlip WalkingController::kinematic_hlip_state() const
 
 void WalkingController::begin_step(double t, Side stance) {
   state_.stance = stance;
-  have_qd_des_prev_ = false;
+  armature_ff_.restart();  // the legs swap roles: the joint targets jump
   boom_speed_sum_ = 0.0;
   boom_speed_count_ = 0;
   t_step_start_ = t;
@@ -225,25 +227,13 @@ JointCommand WalkingController::track(const Output5& y_des, const Output5& yd_de
   if (params_.gravity_compensation) {
     gc = gravity_compensation(model_, q_des, right_contact, left_contact, ik_work_);
   }
-  // Each joint also drives its motor's rotor, J_r N^2 (0.025 kg m^2 on STRIDE, more than a leg
-  // about its hip): without its torque the swing leg lags its target and the steps fall short
-  // (docs/controller.md). The acceleration is the change of the velocity target over one tick,
-  // which the step planner and the IK keep smooth within a step; the legs' swap at a stance switch
-  // makes q̇_des jump, and that tick is skipped.
-  const double armature_kgm2 = params_.armature_feedforward ? robot_.joint_armature_kgm2() : 0.0;
-  const bool have_accel = have_qd_des_prev_ && ik.ok;
   for (int j = 0; j < kNumJoints; ++j) {
     const auto range = robot_.joint_range(j);
     cmd.q_des_rad[j] = std::clamp(q_des[model::dof_of_joint(j)], range.min, range.max);
     cmd.qd_des_radps[j] = ik.qd[model::dof_of_joint(j)];
     cmd.tau_ff_Nm[j] = params_.gravity_compensation ? gc.tau_Nm[j] : 0.0;
-    if (have_accel) {
-      const double qdd_des = (cmd.qd_des_radps[j] - qd_des_prev_[j]) * params_.rate_hz;
-      cmd.tau_ff_Nm[j] += armature_kgm2 * qdd_des;
-    }
-    qd_des_prev_[j] = cmd.qd_des_radps[j];
   }
-  have_qd_des_prev_ = ik.ok;
+  armature_ff_.add_to(cmd, ik.ok);
   if (ik_failures_ > params_.ik_failures_max) return fall(kFaultIk);
   return cmd;
 }

@@ -8,6 +8,7 @@
 
 #include "config/config.hpp"
 #include "control/adaptive_s2s.hpp"
+#include "control/armature_feedforward.hpp"
 #include "control/bezier.hpp"
 #include "control/gravity_compensation.hpp"
 #include "control/hlip.hpp"
@@ -149,8 +150,7 @@ class WalkingController final : public Controller {
   model::Vector7 q_ = model::Vector7::Zero(), qd_ = model::Vector7::Zero();
   model::Vector7 ik_seed_ = model::Vector7::Zero();
   bool have_ik_seed_ = false;
-  JointArray qd_des_prev_{};  // last tick's joint velocity targets (armature feed-forward)
-  bool have_qd_des_prev_ = false;
+  ArmatureFeedforward armature_ff_;
   int ik_failures_ = 0;
 
   ControllerState state_;

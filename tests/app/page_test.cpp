@@ -42,7 +42,7 @@ TEST(PageCommand, GeometryFromTheRunsModelAndLog) {
   const fs::path work = FreshTestDir("page_test");
   // A longer right thigh in this run's robot description: the page must draw it.
   ASSERT_EQ(RunStride(work,
-                      "sim rigid_walk --duration 3 --out run "
+                      "sim rigid_walk --duration 4 --out run "
                       "--set 'robot.legs.right.knee_position_m=[0.0, -0.0153, -0.178]'")
                 .exit_code,
             0);
@@ -53,7 +53,7 @@ TEST(PageCommand, GeometryFromTheRunsModelAndLog) {
   EXPECT_EQ(d["scenario"], "rigid_walk");
   EXPECT_EQ(d["rate_hz"], 100);
   const std::size_t n = d["t"].size();
-  EXPECT_NEAR(static_cast<double>(n), 300, 2);
+  EXPECT_NEAR(static_cast<double>(n), 400, 2);
   EXPECT_EQ(d["legs"]["right"]["foot_z"].size(), n);
   EXPECT_EQ(d["v_act"].size(), n);
   EXPECT_EQ(d["q"]["left_knee"].size(), n);

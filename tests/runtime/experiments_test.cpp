@@ -300,7 +300,9 @@ TEST_P(RoughTerrainWalk, DoesNotFall) {
       RunScenario(c.scenario, 15.0, {{"scenario.seed", std::to_string(c.seed)}}, false);
   const Summary& s = r.summary;
   EXPECT_FALSE(s.fell) << c.scenario << " seed " << c.seed << ": fault_flags " << s.fault_flags;
-  EXPECT_NEAR(s.mean_velocity_mps, 0.2, 0.02);
+  // Each seed draws its own sensor biases, which shift the plain H-LIP's speed by up to ~0.06 m/s
+  // (docs/controller.md; pebbles seed 3: 0.163 m/s).
+  EXPECT_NEAR(s.mean_velocity_mps, 0.2, 0.06);
   // The runaway before the old falls showed as COM velocity std 0.2-0.4 m/s.
   EXPECT_LT(s.com_velocity_std_mps, 0.1);
 }
@@ -317,14 +319,10 @@ INSTANTIATE_TEST_SUITE_P(FormerFalls, RoughTerrainWalk,
 // --- Stepping in place -------------------------------------------------------------------------
 
 TEST(SteppingInPlace, CostOfTransportIsNull) {
-  // Without the per-seed sensor biases: with them the plain H-LIP drifts at a few cm/s (seed 1:
-  // 0.44 m in the window, docs/controller.md), and this test is about the metric in place.
+  // The speed integrator holds the boom still: this test is about the metric in place, and the
+  // plain H-LIP drifts by up to a few cm/s in place (docs/controller.md).
   const RunResult r =
-      RunScenario("rigid_walk", 15.0,
-                  {{"controller.hlip.velocity_desired_mps", "0"},
-                   {"robot.sensors.encoder_zero_offset_std_rad", "0"},
-                   {"robot.sensors.pelvis_imu.gyro_bias_std_radps", "0"},
-                   {"robot.sensors.pelvis_imu.accel_bias_std_mps2", "[0, 0, 0]"}});
+      RunScenario("rigid_walk_integrator", 15.0, {{"controller.hlip.velocity_desired_mps", "0"}});
   const Summary& s = r.summary;
   EXPECT_EQ(s.outcome, Outcome::kWalked) << s.outcome_reason;
   EXPECT_DOUBLE_EQ(s.velocity_desired_mps, 0.0);

@@ -112,11 +112,11 @@ TEST(HostSensing, ZeroSpreadOrExactSensorsGiveNoErrors) {
 // angle minus its drawn zero (to within a count), and the IMUs' means are truth plus the biases.
 // Spreads large enough that every error is many counts and many noise sigmas.
 TEST(HostSensing, TheObservationShowsTheDrawnErrors) {
-  const World w = LoadWorld(kRigidWalk, {{"robot.sensors.encoder_zero_offset_std_rad", "0.05"},
-                                         {"robot.sensors.pelvis_imu.gyro_bias_std_radps", "0.05"},
-                                         {"robot.sensors.boom_imu.gyro_bias_std_radps", "0.05"},
-                                         {"robot.sensors.pelvis_imu.accel_bias_std_mps2",
-                                          "[0.49, 0.49, 0.78]"}});
+  const World w = LoadWorld(
+      kRigidWalk, {{"robot.sensors.encoder_zero_offset_std_rad", "0.05"},
+                   {"robot.sensors.pelvis_imu.gyro_bias_std_radps", "0.05"},
+                   {"robot.sensors.boom_imu.gyro_bias_std_radps", "0.05"},
+                   {"robot.sensors.pelvis_imu.accel_bias_std_mps2", "[0.49, 0.49, 0.78]"}});
   MujocoBackend backend(w.robot, w.rig, w.sim, w.seed);
   const SensorErrors e = backend.sensor_errors();
   const double count_rad = 2.0 * std::numbers::pi / w.robot.sensors.encoder_counts_per_rev;
