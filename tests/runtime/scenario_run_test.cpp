@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -192,6 +193,29 @@ TEST(ScenarioRunTest, WalksAtPointThreeMetresPerSecond) {
   EXPECT_GT(out.summary.steps, 25);
   EXPECT_GT(out.summary.step_length_mean_m, 0.04);
   EXPECT_TRUE(std::isfinite(out.summary.cot) && out.summary.cot > 0.0);
+}
+
+// P2 and LQR are options README advertises: both walk -0.3 ... 0.3 m/s, and the speed follows the
+// command. The tolerance is the plain H-LIP's with seed 1's sensor biases (measured, 20 s: P2
+// errors 0.004-0.061, LQR 0.002-0.063 m/s, all offset the same way as deadbeat P1).
+TEST(ScenarioRunTest, P2AndLqrWalkFromMinusPointThreeToPointThree) {
+  for (const char* option : {"controller.hlip.orbit=p2", "controller.hlip.gain=lqr"}) {
+    const std::string key(option, std::strchr(option, '=') - option);
+    const std::string value(std::strchr(option, '=') + 1);
+    double last_speed = -1.0;
+    for (const double v : {-0.3, -0.1, 0.0, 0.1, 0.2, 0.3}) {
+      SCOPED_TRACE(std::string(option) + " at " + std::to_string(v));
+      const Summary s =
+          run_simulation(
+              RigidWalk(12.0, {{key, value},
+                               {"controller.hlip.velocity_desired_mps", std::to_string(v)}}),
+              "")
+              .summary;
+      ExpectWalked(s, v, 0.08);
+      EXPECT_GT(s.mean_velocity_mps, last_speed + 0.05) << "the speed follows the command";
+      last_speed = s.mean_velocity_mps;
+    }
+  }
 }
 
 // A robot that cannot stand (no joint stiffness, no feed-forward) is reported as fallen, with the
