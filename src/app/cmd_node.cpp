@@ -128,12 +128,9 @@ ServeResult serve(Backend& backend, const JointCommand& safe, const runtime::Sce
 void print_result(const char* node, const runtime::Scenario& scenario, const ServeResult& r,
                   const fs::path& out_dir) {
   const runtime::Summary& s = r.out.summary;
-  const std::string_view outcome = runtime::headline(s.outcome);
-  std::printf(
-      "%s (node %s): %.*s after %.1f s%s, %d steps, v = %.3f m/s (desired %.3f), RTF %.1fx%s%s\n",
-      scenario.name.c_str(), node, static_cast<int>(outcome.size()), outcome.data(), s.duration_s,
-      runtime::outcome_note(s).c_str(), s.steps, s.mean_velocity_mps, s.velocity_desired_mps,
-      s.real_time_factor, out_dir.empty() ? "" : " -> ", out_dir.string().c_str());
+  const std::string label = scenario.name + " (node " + node + ")";
+  std::printf("%s, RTF %.1fx%s%s\n", runtime::result_line(label, s).c_str(), s.real_time_factor,
+              out_dir.empty() ? "" : " -> ", out_dir.string().c_str());
 }
 
 JointCommand damping(double kd) {

@@ -1,4 +1,5 @@
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -31,14 +32,12 @@ int cmd_sim(const std::vector<std::string>& args) {
         pictures.video.empty() ? builtin::run_simulation(scenario, run_dir)
                                : run_with_video(scenario, run_dir, pics.render, pictures.video);
     const auto& s = out.summary;
-    const std::string_view outcome = runtime::headline(s.outcome);
-    std::printf(
-        "%s: %.*s after %.1f s%s, %d steps, v = %.3f m/s (desired %.3f, error %.3f), step %.3f "
-        "m, RTF %.1fx%s%s\n",
-        scenario.name.c_str(), static_cast<int>(outcome.size()), outcome.data(), s.duration_s,
-        runtime::outcome_note(s).c_str(), s.steps, s.mean_velocity_mps, s.velocity_desired_mps,
-        s.velocity_error_mps, s.step_length_mean_m, s.real_time_factor, log ? " -> " : "",
-        log ? out_dir.c_str() : "");
+    // A run without a step has no step length to print.
+    const std::string step = std::isfinite(s.step_length_mean_m)
+                                 ? ", step " + runtime::fixed3(s.step_length_mean_m) + " m"
+                                 : std::string();
+    std::printf("%s%s, RTF %.1fx%s%s\n", runtime::result_line(scenario.name, s).c_str(),
+                step.c_str(), s.real_time_factor, log ? " -> " : "", log ? out_dir.c_str() : "");
     return s.outcome == runtime::Outcome::kWalked ? 0 : 1;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "stride sim: %s\n", e.what());

@@ -42,11 +42,7 @@ int run_cell(const std::vector<std::string>& args) {
     const runtime::RunOutput out = runtime::run(scenario, *run.backend, *run.controller, options);
     const auto& s = out.summary;
     folder.finish(s);  // a summary.json means the run finished
-    const std::string_view outcome = runtime::headline(s.outcome);
-    std::printf("%s: %.*s after %.1f s%s, %d steps, v = %.3f m/s (desired %.3f) -> %s\n",
-                scenario.name.c_str(), static_cast<int>(outcome.size()), outcome.data(),
-                s.duration_s, runtime::outcome_note(s).c_str(), s.steps, s.mean_velocity_mps,
-                s.velocity_desired_mps, out_dir.c_str());
+    std::printf("%s -> %s\n", runtime::result_line(scenario.name, s).c_str(), out_dir.c_str());
     return s.outcome == runtime::Outcome::kWalked ? 0 : 1;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "stride sweep --run-cell: %s\n", e.what());

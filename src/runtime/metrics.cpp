@@ -42,6 +42,29 @@ std::string outcome_note(const Summary& summary) {
   return summary.outcome == Outcome::kWalked ? std::string() : " (" + summary.outcome_reason + ")";
 }
 
+std::string fixed3(double value) {
+  if (!std::isfinite(value)) return std::isnan(value) ? "none" : (value > 0 ? "inf" : "-inf");
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", value);
+  const std::string text(buf);
+  return text == "-0.000" ? "0.000" : text;
+}
+
+std::string result_line(std::string_view label, const Summary& s) {
+  const std::string_view outcome = headline(s.outcome);
+  char duration[32];
+  std::snprintf(duration, sizeof duration, "%.1f", s.duration_s);
+  std::string line;
+  line.reserve(160);
+  line.append(label).append(": ").append(outcome).append(" after ").append(duration).append(" s");
+  line.append(outcome_note(s)).append(", ").append(std::to_string(s.steps));
+  line.append(s.steps == 1 ? " step" : " steps");
+  line.append(", v = ").append(fixed3(s.mean_velocity_mps)).append(" m/s (desired ");
+  line.append(fixed3(s.velocity_desired_mps)).append(", error ");
+  line.append(fixed3(s.velocity_error_mps)).append(")");
+  return line;
+}
+
 MetricsAccumulator::MetricsAccumulator(const MetricsSetup& setup)
     : mass_kg_(setup.total_mass_kg),
       v_limit_V_(setup.voltage_limit_V),

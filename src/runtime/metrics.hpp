@@ -97,6 +97,14 @@ struct Summary {
 /// " (<outcome_reason>)".
 std::string outcome_note(const Summary& summary);
 
+/// The commands' one result line, without its end: "<label>: walked after 20.0 s, 57 steps,
+/// v = 0.231 m/s (desired 0.200, error 0.031)", with outcome_note() after the duration. A value
+/// that rounds to zero prints as 0.000 (never -0.000), and a count of one as "1 step".
+std::string result_line(std::string_view label, const Summary& summary);
+
+/// "%.3f" of value_m without a negative zero; "none" for a value that was not measured (NaN).
+std::string fixed3(double value);
+
 /// What the metrics need to know of the robot and its world (set up once per run).
 struct MetricsSetup {
   double total_mass_kg = 0.0;

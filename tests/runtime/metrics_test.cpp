@@ -406,3 +406,37 @@ TEST(Outcome, TheBackEndsOwnFaultNamesAFaultAndTurnsAWalkIntoOne) {
 
 }  // namespace
 }  // namespace stride::runtime
+
+namespace stride::runtime {
+namespace {
+
+// The commands' result line: what a user reads first. No negative zero, "1 step", and a value
+// that was not measured says so instead of printing nan.
+TEST(ResultLine, ReadsAsASentence) {
+  Summary s;
+  s.outcome = Outcome::kWalked;
+  s.duration_s = 20.0;
+  s.steps = 57;
+  s.mean_velocity_mps = 0.2314;
+  s.velocity_desired_mps = 0.2;
+  s.velocity_error_mps = 0.0314;
+  EXPECT_EQ(
+      result_line("rigid_walk", s),
+      "rigid_walk: walked after 20.0 s, 57 steps, v = 0.231 m/s (desired 0.200, error 0.031)");
+  s.steps = 1;
+  s.mean_velocity_mps = -0.0001;
+  s.velocity_desired_mps = 0.0;
+  s.velocity_error_mps = 0.0001;
+  EXPECT_EQ(result_line("x", s),
+            "x: walked after 20.0 s, 1 step, v = 0.000 m/s (desired 0.000, error 0.000)");
+  EXPECT_EQ(fixed3(-0.0004), "0.000");
+  EXPECT_EQ(fixed3(-0.0006), "-0.001");
+  EXPECT_EQ(fixed3(NAN), "none");
+  s.outcome = Outcome::kFell;
+  s.outcome_reason = "pitch";
+  EXPECT_NE(result_line("x", s).find(" after 20.0 s (pitch), 1 step"), std::string::npos)
+      << result_line("x", s);
+}
+
+}  // namespace
+}  // namespace stride::runtime
