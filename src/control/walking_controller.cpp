@@ -321,7 +321,12 @@ JointCommand WalkingController::update(const Observation& obs) {
     const double u_real = model::foot_relative_to_foot(data_, swing, state_.stance).x();
     if (params_.adaptive && have_prev_impact_) adaptive_->update(x_prev_impact_, u_prev_impact_, x);
     x_prev_impact_ = x;
-    u_prev_impact_ = u_real;
+    // The S2S model maps the step the controller commands, not the one the contact points show:
+    // the controller can only choose the former, and the rolling feet and the swing leg's
+    // tracking put the realised step ~5 % off it. Adapted on realised steps, the estimated map
+    // placed its target x* for u* off the orbit the commands produce: 0.28 m/s at 0.2 before the
+    // push (docs/disturbances.md).
+    u_prev_impact_ = u_commanded_;
     have_prev_impact_ = true;
     if (params_.velocity_integrator && boom_speed_count_ > 0) {
       const double v_step = boom_speed_sum_ / static_cast<double>(boom_speed_count_);
@@ -360,6 +365,7 @@ JointCommand WalkingController::update(const Observation& obs) {
   telemetry_.values[kTelHlipPPred] = x_pred[0];
   telemetry_.values[kTelHlipVPred] = x_pred[1];
   telemetry_.values[kTelStepLength] = u;
+  u_commanded_ = u;
 
   const OutputTargets g =
       gait_outputs(params_.gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_, u, pitch);

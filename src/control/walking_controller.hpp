@@ -168,10 +168,11 @@ class WalkingController final : public Controller {
   double u_star_ = 0.0;
   Eigen::Vector2d x_star_ = Eigen::Vector2d::Zero();
   Eigen::RowVector2d gain_ = Eigen::RowVector2d::Zero();
-  // Adaptive S2S bookkeeping: the previous pre-impact state and realised step.
+  // Adaptive S2S bookkeeping: the previous pre-impact state and commanded step.
   bool have_prev_impact_ = false;
   Eigen::Vector2d x_prev_impact_ = Eigen::Vector2d::Zero();
   double u_prev_impact_ = 0.0;
+  double u_commanded_ = 0.0;  // the step planned at the last tick (the adaptation's input)
   // Standing after a stop: the feet stay where they landed, the COM between them.
   double stopped_swing_x_ = 0.0;
   bool stop_step_ = false;  // the step in progress is the last one, to the standing spacing
