@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/exact_calibration.hpp"
 #include "builtin/builtin.hpp"
 #include "config/config.hpp"
 #include "runtime/scenario.hpp"
@@ -38,13 +39,11 @@ runtime::Scenario LoadChecked(const fs::path& file, const Sets& sets) {
 // Without the per-seed sensor biases (seed 1's cost the example 0.05 m/s: it walks 0.151 m/s, and
 // 0.188 / 0.197 m/s with seeds 2 / 3's).
 TEST(RaibertWalker, WalksTenSecondsAtItsTargetSpeed) {
-  const runtime::Scenario s =
-      runtime::load_scenario(kScenarios / "raibert_walk.yaml",
-                             Sets{{"scenario.duration_s", "10"},
-                                  {"robot.sensors.encoder_zero_offset_std_rad", "0"},
-                                  {"robot.sensors.pelvis_imu.gyro_bias_std_radps", "0"},
-                                  {"robot.sensors.pelvis_imu.accel_bias_std_mps2", "[0, 0, 0]"},
-                                  {"robot.sensors.boom_imu.gyro_bias_std_radps", "0"}});
+  const runtime::Scenario s = runtime::load_scenario(kScenarios / "raibert_walk.yaml", [] {
+    Sets sets = test::ExactCalibrationSets();
+    sets.push_back({"scenario.duration_s", "10"});
+    return sets;
+  }());
   ASSERT_EQ(s.controller_type, "raibert");
   EXPECT_NE(dynamic_cast<RaibertWalker*>(Make(s).get()), nullptr);
   const runtime::RunOutput out = builtin::run_simulation(s, "");

@@ -93,25 +93,30 @@ double SumOver(const CyclesCsv& c, const CycleWindow& w, F&& f) {
   return sum;
 }
 
-/// Electrical power drawn in row r: sum over the motors of max(V I, 0), from the logged
-/// terminal voltages and currents.
-inline double ElectricalPower_W(const CyclesCsv& c, std::size_t r) {
+/// Sum over the motors of max(a b, 0) in row r, a and b the columns <a_prefix><joint><a_suffix>
+/// and <b_prefix><joint><b_suffix>.
+inline double PositivePowerSum_W(const CyclesCsv& c, std::size_t r, std::string_view a_prefix,
+                                 std::string_view a_suffix, std::string_view b_prefix,
+                                 std::string_view b_suffix) {
   double p = 0.0;
   for (std::string_view j : kJointNames) {
-    const std::string name(j);
-    p += std::max(0.0, c.at(r, "voltage_" + name + "_V") * c.at(r, "current_" + name + "_A"));
+    const auto col = [&](std::string_view pre, std::string_view suf) {
+      return std::string(pre).append(j).append(suf);
+    };
+    p += std::max(0.0, c.at(r, col(a_prefix, a_suffix)) * c.at(r, col(b_prefix, b_suffix)));
   }
   return p;
 }
 
+/// Electrical power drawn in row r: sum over the motors of max(V I, 0), from the logged
+/// terminal voltages and currents.
+inline double ElectricalPower_W(const CyclesCsv& c, std::size_t r) {
+  return PositivePowerSum_W(c, r, "voltage_", "_V", "current_", "_A");
+}
+
 /// Positive mechanical power in row r: sum of max(tau w, 0), w the true joint speed.
 inline double MechanicalPower_W(const CyclesCsv& c, std::size_t r) {
-  double p = 0.0;
-  for (std::string_view j : kJointNames) {
-    const std::string name(j);
-    p += std::max(0.0, c.at(r, "torque_" + name + "_Nm") * c.at(r, "qd_true_" + name + "_radps"));
-  }
-  return p;
+  return PositivePowerSum_W(c, r, "torque_", "_Nm", "qd_true_", "_radps");
 }
 
 /// A touchdown: the row where the step count went up.

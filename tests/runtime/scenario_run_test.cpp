@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/exact_calibration.hpp"
 #include "builtin/builtin.hpp"
 #include "config/config.hpp"
 #include "control/walker_telemetry.hpp"
@@ -99,10 +100,7 @@ TEST(WalkerTelemetry, ComXIsNotATrackedOutput) {
 }
 
 // The per-seed sensor biases switched off (docs/simulation.md, Fidelity).
-const Sets kNoSensorBiases = {{"robot.sensors.encoder_zero_offset_std_rad", "0"},
-                              {"robot.sensors.pelvis_imu.gyro_bias_std_radps", "0"},
-                              {"robot.sensors.pelvis_imu.accel_bias_std_mps2", "[0, 0, 0]"},
-                              {"robot.sensors.boom_imu.gyro_bias_std_radps", "0"}};
+const Sets& kNoSensorBiases = test::ExactCalibrationSets();
 
 // speed_tolerance_mps: the plain H-LIP tracks to 1 cm/s with exact sensor calibration; seed 1's
 // encoder zero offsets and IMU biases shift it by a few cm/s (docs/controller.md).

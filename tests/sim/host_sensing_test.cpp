@@ -9,6 +9,7 @@
 #include <numbers>
 #include <vector>
 
+#include "../support/exact_calibration.hpp"
 #include "sensing/estimators.hpp"
 #include "sim/mujoco_backend.hpp"
 #include "world.hpp"
@@ -97,11 +98,7 @@ TEST(HostSensing, SensorErrorsAreDrawnPerSeed) {
 }
 
 TEST(HostSensing, ZeroSpreadOrExactSensorsGiveNoErrors) {
-  const World zero =
-      LoadWorld(kRigidWalk, {{"robot.sensors.encoder_zero_offset_std_rad", "0"},
-                             {"robot.sensors.pelvis_imu.gyro_bias_std_radps", "0"},
-                             {"robot.sensors.pelvis_imu.accel_bias_std_mps2", "[0, 0, 0]"},
-                             {"robot.sensors.boom_imu.gyro_bias_std_radps", "0"}});
+  const World zero = LoadWorld(kRigidWalk, test::ExactCalibrationSets());
   for (double v : Errors(MujocoBackend(zero.robot, zero.rig, zero.sim, 3))) EXPECT_EQ(v, 0.0);
   const World exact = LoadWorld(kRigidWalk, {{"sim.sensors.noise", "false"}});
   ASSERT_GT(exact.robot.sensors.encoder_zero_offset_std_rad, 0.0);
