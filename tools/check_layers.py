@@ -43,6 +43,8 @@ ALLOWED = {
     "builtin": {"core", "config", "model", "registry", "runtime", "control", "controllers", "sim",
                 "hw"},
     "sweep": {"core", "config", "runtime", "builtin"},
+    # The benchmark: conditions expanded into sweep cells, their summaries scored.
+    "evaluate": {"core", "config", "runtime", "builtin", "sweep"},
     "bench": {"core", "config", "model", "msg", "log", "runtime", "builtin", "sim"},
     "web": {"core", "config", "model", "runtime", "sim"},
     "app": None,  # the command-line tool may use everything

@@ -60,3 +60,20 @@ terrain:
 # docs/disturbances.md): {propeller: horizontal|vertical, type: step|ramp|pulse|random, start_s,
 # magnitude_N, + end_s (ramp, random), duration_s (pulse), period_s (random)}.
 disturbances: []
+
+# How the simulated robot differs from the `robot` section, which the controller and the firmware's
+# servo constants keep (docs/benchmark.md, model mismatch): per body a mass and inertia factor and
+# a COM offset (m, body frame); link-length factors of both legs; the motors' torque/back-EMF
+# constant, rotor inertia and gearbox friction factors. The defaults make the plant the description.
+model_error:
+  bodies:
+    pelvis: {mass_scale: 1.0, inertia_scale: 1.0, com_offset_m: [0.0, 0.0, 0.0]}
+    right_thigh: {mass_scale: 1.0, inertia_scale: 1.0, com_offset_m: [0.0, 0.0, 0.0]}
+    right_shin: {mass_scale: 1.0, inertia_scale: 1.0, com_offset_m: [0.0, 0.0, 0.0]}
+    left_thigh: {mass_scale: 1.0, inertia_scale: 1.0, com_offset_m: [0.0, 0.0, 0.0]}
+    left_shin: {mass_scale: 1.0, inertia_scale: 1.0, com_offset_m: [0.0, 0.0, 0.0]}
+  thigh_length_scale: 1.0
+  shin_length_scale: 1.0
+  motor_constant_scale: 1.0
+  rotor_inertia_scale: 1.0
+  coulomb_friction_scale: 1.0

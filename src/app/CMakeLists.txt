@@ -7,9 +7,9 @@ target_include_directories(stride_cli PUBLIC ${STRIDE_SRC})
 # The argument structs hold runtime::Override; render::is_picture_key routes --set render.*.
 target_link_libraries(stride_cli PUBLIC CLI11::CLI11 stride_runtime PRIVATE stride_render)
 target_compile_definitions(stride_cli PRIVATE STRIDE_VERSION="${PROJECT_VERSION}")
-add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp cmd_sweep.cpp cmd_report.cpp cmd_log.cpp
+add_executable(stride main.cpp cmd_sim.cpp cmd_bench.cpp cmd_sweep.cpp cmd_evaluate.cpp cmd_report.cpp cmd_log.cpp
                cmd_hw.cpp cmd_view.cpp cmd_render.cpp pictures.cpp cmd_page.cpp)
-target_link_libraries(stride PRIVATE stride_cli stride_runtime stride_hw stride_sweep stride_bench
+target_link_libraries(stride PRIVATE stride_cli stride_runtime stride_hw stride_sweep stride_evaluate stride_bench
                       stride_web stride_viewer stride_render)
 # DDS nodes and tools (src/bus)
 target_sources(stride PRIVATE node_support.cpp cmd_node.cpp cmd_launch.cpp cmd_topic.cpp

@@ -320,6 +320,31 @@ BenchDdsArgs parse_bench_dds_args(const std::vector<std::string>& args) {
 
 // ---- stride sweep ----
 
+// --shard I/N of sweep and evaluate.
+static void parse_shard(const ParsedCommand& p, int& shard_index, int& shard_count) {
+  if (!p.has("--shard")) return;
+  const std::string shard = p.value("--shard");
+  const auto slash = shard.find('/');
+  const auto whole = [&](std::size_t from, std::size_t to, int& out) {
+    const auto [end, ec] = std::from_chars(shard.data() + from, shard.data() + to, out);
+    return from < to && ec == std::errc() && end == shard.data() + to;
+  };
+  int index = -1, count = 0;
+  if (slash == std::string::npos || !whole(0, slash, index) ||
+      !whole(slash + 1, shard.size(), count) || count < 1 || count > 1000000 || index < 0 ||
+      index >= count) {
+    throw cli::UsageError(
+        p.path, "--shard " + shard + ": expected I/N, shard I of N with 0 <= I < N <= 1000000");
+  }
+  shard_index = index;
+  shard_count = count;
+}
+
+static int jobs_or_threads(const ParsedCommand& p) {
+  const int jobs = static_cast<int>(p.number("--jobs", 0.0));
+  return jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 CommandSpec sweep_command() {
   CommandSpec c;
   c.name = "sweep";
@@ -343,26 +368,59 @@ SweepArgs parse_sweep_args(const std::vector<std::string>& args) {
   SweepArgs a;
   a.sweep_file = p.positional("sweep.yaml");
   a.out_dir = p.value("--out");
-  a.jobs = static_cast<int>(p.number("--jobs", 0.0));
-  if (a.jobs == 0) a.jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  if (p.has("--shard")) {
-    const std::string shard = p.value("--shard");
-    const auto slash = shard.find('/');
-    const auto whole = [&](std::size_t from, std::size_t to, int& out) {
-      const auto [end, ec] = std::from_chars(shard.data() + from, shard.data() + to, out);
-      return from < to && ec == std::errc() && end == shard.data() + to;
-    };
-    int index = -1, count = 0;
-    if (slash == std::string::npos || !whole(0, slash, index) ||
-        !whole(slash + 1, shard.size(), count) || count < 1 || count > 1000000 || index < 0 ||
-        index >= count) {
-      throw cli::UsageError(
-          p.path, "--shard " + shard + ": expected I/N, shard I of N with 0 <= I < N <= 1000000");
-    }
-    a.shard_index = index;
-    a.shard_count = count;
-  }
+  a.jobs = jobs_or_threads(p);
+  parse_shard(p, a.shard_index, a.shard_count);
   a.log = !p.has("--no-log");
+  a.dry_run = p.has("--dry-run");
+  a.collect = p.has("--collect");
+  return a;
+}
+
+// ---- stride evaluate ----
+
+CommandSpec evaluate_command() {
+  CommandSpec c;
+  c.name = "evaluate";
+  c.summary = "score controllers on a benchmark: seeded trials, success rates with intervals";
+  c.positionals = {{"benchmark.yaml", "the benchmark file (config/benchmarks/stride.yaml)"}};
+  c.options = {
+      cli::text("--controllers", "A,B", "controllers of the file, or scenarios to add"),
+      cli::integer("--trials", "N", "trials per cell (default: the file's trials)", 1, 100000),
+      cli::flag("--quick", "the file's quick battery: fewer cells and trials"),
+      cli::text("--out", "DIR", "evaluation folder (default: runs/evaluations/<name>)"),
+      cli::integer("--jobs", "N", "runs at once (default: one per hardware thread)", 1, 4096),
+      cli::text("--shard", "I/N", "run only trials I, I+N, ... (0 <= I < N)"),
+      cli::flag("--log", "keep each trial's cycles.csv and log.mcap"),
+      cli::flag("--dry-run", "list the trials and whether they are up to date"),
+      cli::flag("--collect", "only score the trials already run")};
+  c.notes =
+      "Writes DIR/cells/<trial>/, DIR/scorecard.json and DIR/scorecard.md (docs/benchmark.md).\n"
+      "Exit codes: 0 scored, 1 a trial's run failed, 2 bad input, 130 interrupted.";
+  return c;
+}
+
+EvaluateArgs parse_evaluate_args(const std::vector<std::string>& args) {
+  const ParsedCommand p = cli::parse(evaluate_command(), "evaluate", args);
+  EvaluateArgs a;
+  a.benchmark_file = p.positional("benchmark.yaml");
+  a.out_dir = p.value("--out");
+  if (p.has("--out") && a.out_dir.empty()) throw cli::UsageError(p.path, "--out: empty folder");
+  if (p.has("--controllers")) {
+    const std::string list = p.value("--controllers");
+    std::size_t from = 0;
+    while (from <= list.size()) {
+      const std::size_t comma = std::min(list.find(',', from), list.size());
+      const std::string name = list.substr(from, comma - from);
+      if (name.empty()) throw cli::UsageError(p.path, "--controllers " + list + ": an empty name");
+      a.controllers.push_back(name);
+      from = comma + 1;
+    }
+  }
+  if (p.has("--trials")) a.trials = static_cast<int>(p.number("--trials", 1.0));
+  a.quick = p.has("--quick");
+  a.jobs = jobs_or_threads(p);
+  parse_shard(p, a.shard_index, a.shard_count);
+  a.log = p.has("--log");
   a.dry_run = p.has("--dry-run");
   a.collect = p.has("--collect");
   return a;

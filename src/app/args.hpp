@@ -109,6 +109,23 @@ struct SweepArgs {
 cli::CommandSpec sweep_command();
 SweepArgs parse_sweep_args(const std::vector<std::string>& args);
 
+// ---- stride evaluate <benchmark.yaml> ----
+struct EvaluateArgs {
+  std::string benchmark_file;
+  std::string out_dir;
+  std::vector<std::string> controllers;  ///< --controllers a,b (empty: the file's)
+  std::optional<int> trials;
+  bool quick = false;
+  int jobs = 0;  ///< after parsing: --jobs, else one per hardware thread
+  int shard_index = 0;
+  int shard_count = 1;
+  bool log = false;
+  bool dry_run = false;
+  bool collect = false;
+};
+cli::CommandSpec evaluate_command();
+EvaluateArgs parse_evaluate_args(const std::vector<std::string>& args);
+
 /// `stride sweep --run-cell <scenario.yaml> [--set key=value]... --out DIR`: one cell of a
 /// --no-log sweep (a child process of the sweep, not for users).
 struct SweepCellArgs {

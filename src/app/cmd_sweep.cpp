@@ -53,19 +53,6 @@ int run_cell(const std::vector<std::string>& args) {
   }
 }
 
-std::vector<std::string> child_args(const sweep::Cell& cell, const fs::path& dir, bool log) {
-  std::vector<std::string> args;
-  if (log) {
-    args = {"sim", cell.scenario->path.string()};
-  } else {
-    args = {"sweep", "--run-cell", cell.scenario->path.string()};
-  }
-  for (auto& a : sweep::override_args(cell)) args.push_back(std::move(a));
-  args.push_back("--out");
-  args.push_back(dir.string());
-  return args;
-}
-
 int run_sweep(const SweepArgs& opt) {
   const sweep::Spec spec = sweep::load_spec(opt.sweep_file);
   // Every cell is loaded here, so a typo in any of them stops the sweep before the first run.
@@ -101,7 +88,7 @@ int run_sweep(const SweepArgs& opt) {
     if (done) {
       ++skipped;
     } else {
-      jobs.push_back({cell.id, cdir, child_args(cell, cdir, opt.log)});
+      jobs.push_back({cell.id, cdir, sweep::child_args(cell, cdir, opt.log)});
     }
   }
   if (opt.dry_run) {

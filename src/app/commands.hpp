@@ -25,5 +25,9 @@ int cmd_hw(const std::vector<std::string>& args);
 /// [--collect]`; exit code 0 all cells have a result, 1 some cell's child failed, 2 bad input,
 /// 130 interrupted. See docs/sweep.md.
 int cmd_sweep(const std::vector<std::string>& args);
+/// `stride evaluate <benchmark.yaml> [--controllers a,b] [--trials N] [--quick] [--out DIR]
+/// [--jobs N] [--shard I/N] [--log] [--dry-run] [--collect]`: the benchmark's trials and its
+/// scorecard; exit 0 scored, 1 a trial's child failed, 2 bad input, 130 interrupted.
+int cmd_evaluate(const std::vector<std::string>& args);
 
 }  // namespace stride::app

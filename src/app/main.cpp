@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       {"bench", bench_command(), cmd_bench},
       {"bench dds", bench_dds_command(), cmd_bench_dds},
       {"sweep", sweep_command(), cmd_sweep},
+      {"evaluate", evaluate_command(), cmd_evaluate},
       {"report", report_command(), cmd_report},
       {"page", page_command(), cmd_page},
       {"serve", serve_command(), cmd_serve},

@@ -85,9 +85,10 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const model::
                              const SimParams& params, std::uint64_t seed)
     : robot_(robot),
       params_(params),
-      planar_(model::make_planar_model(robot, params.mjcf.gravity_mps2)),
-      track_(with_rigid_floor(params.terrain, robot, params.mjcf), terrain_seed(seed)),
-      model_(load_mjcf_string(model::generate_mjcf(robot,
+      plant_(apply_model_error(robot, params.model_error)),
+      planar_(model::make_planar_model(plant_, params.mjcf.gravity_mps2)),
+      track_(with_rigid_floor(params.terrain, plant_, params.mjcf), terrain_seed(seed)),
+      model_(load_mjcf_string(model::generate_mjcf(plant_,
                                                    [&] {
                                                      model::MjcfOptions o = params.mjcf;
                                                      if (!track_.empty())
@@ -136,9 +137,14 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const model::
   accel_adr_ = model_->sensor_adr[accel];
 
   const auto& m = robot_.motor;
-  motor_ = {static_cast<float>(m.resistance_ohm), static_cast<float>(m.torque_constant_Nm_per_A),
-            static_cast<float>(m.back_emf_constant_Vs_per_rad), static_cast<float>(m.gear_ratio),
-            static_cast<float>(m.voltage_limit_V)};
+  const auto motor_params = [](const model::MotorConstants& c) {
+    return servo::MotorParams{
+        static_cast<float>(c.resistance_ohm), static_cast<float>(c.torque_constant_Nm_per_A),
+        static_cast<float>(c.back_emf_constant_Vs_per_rad), static_cast<float>(c.gear_ratio),
+        static_cast<float>(c.voltage_limit_V)};
+  };
+  motor_ = motor_params(m);
+  plant_motor_ = motor_params(plant_.motor);
   // The constants the firmware derives from its Config, from the same description.
   const servo::EncoderConfig encoder{static_cast<float>(robot_.sensors.encoder_counts_per_rev)};
   for (int j = 0; j < kNumJoints; ++j) {
@@ -311,8 +317,9 @@ void MujocoBackend::update_truth() {
     diag_.qd_radps[j] = w;
     diag_.voltage_V[j] = v;
     diag_.torque_Nm[j] =
-        servo::voltage_to_torque(motor_, static_cast<float>(v), static_cast<float>(w));
-    diag_.current_A[j] = servo::current_A(motor_, static_cast<float>(v), static_cast<float>(w));
+        servo::voltage_to_torque(plant_motor_, static_cast<float>(v), static_cast<float>(w));
+    diag_.current_A[j] =
+        servo::current_A(plant_motor_, static_cast<float>(v), static_cast<float>(w));
   }
 }
 

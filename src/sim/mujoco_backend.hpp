@@ -106,8 +106,9 @@ class MujocoBackend final : public Backend {
   void update_truth();
   void foot_forces(std::array<double, 2>& out) const;
 
-  model::RobotDescription robot_;
+  model::RobotDescription robot_;  // what the firmware's constants and the sensors assume
   SimParams params_;
+  model::RobotDescription plant_;  // what is simulated: robot_ with sim.model_error applied
   model::PlanarModel planar_;
   model::ModelData planar_data_;
   TerrainTrack track_;  // before model_: the model is built from its XML
@@ -117,7 +118,8 @@ class MujocoBackend final : public Backend {
   long physics_steps_ = 0;  // since construction: the servo's sampling phase
   std::array<int, 2> foot_geom_{};
   int accel_adr_ = -1;
-  servo::MotorParams motor_{};
+  servo::MotorParams motor_{};        // the firmware's (robot_), for the servo's constants
+  servo::MotorParams plant_motor_{};  // the plant's, for the reported torque and current
   // The firmware's integer servo constants, derived once (as the firmware does per Config).
   std::array<servo::FixedJointLimits, kNumJoints> fixed_limits_{};
   servo::FixedMotorDrive fixed_drive_{};

@@ -88,6 +88,7 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s, do
     s.fail("propellers", "moved to the top-level `rig` section (config/rig/default.yaml)");
   }
   p.disturbances = parse_disturbance_schedules(s);
+  p.model_error = parse_model_error(s);
   return p;
 }
 

@@ -10,6 +10,7 @@
 
 #include "config/config.hpp"
 #include "model/mjcf.hpp"
+#include "sim/model_error.hpp"
 #include "sim/propellers.hpp"
 #include "sim/terrain.hpp"
 
@@ -58,6 +59,9 @@ struct SimParams {
   TerrainParams terrain;
   /// `disturbances`: the pushes this run schedules on the rig's propellers.
   std::vector<DisturbanceSchedule> disturbances;
+  /// `model_error`: how the simulated robot differs from the `robot` section the controller and
+  /// the servo's constants are given (identity by default).
+  ModelError model_error;
 };
 
 /// Reads `sim` (physics, sensors, start, terrain, disturbances) given the controller's period and

@@ -21,39 +21,6 @@ constexpr std::int64_t kMaxSeed = 2147483647;  // scenario.seed's range
 // Cell ids are folder names; keep well under the usual 255-byte limit.
 constexpr std::size_t kMaxIdLength = 180;
 
-// A YAML value as the text `--set` parses back into the same node (flow style for lists).
-std::string yaml_text(const YAML::Node& node) {
-  if (node.IsScalar()) return node.Scalar();
-  YAML::Emitter out;
-  out.SetSeqFormat(YAML::Flow);
-  out.SetMapFormat(YAML::Flow);
-  out << node;
-  return out.c_str();
-}
-
-// Letters, digits and ._+- stay; anything else (spaces, slashes, brackets) becomes '_'.
-std::string filesystem_safe(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                      c == '.' || c == '_' || c == '+' || c == '-';
-    out += keep ? c : '_';
-  }
-  // Strip brackets' leftovers at the ends ("[1, 2]" -> "1__2", not "_1__2_").
-  const auto first = out.find_first_not_of('_');
-  if (first == std::string::npos) return "_";
-  return out.substr(first, out.find_last_not_of('_') - first + 1);
-}
-
-std::uint64_t fnv1a(std::string_view text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 // A scalar or a list of scalars/lists, as a list of YAML texts; fails on maps and empty lists.
 std::vector<std::string> value_list(const Section& sweep, const std::string& key,
                                     const YAML::Node& node, const char* what) {
@@ -126,6 +93,39 @@ ScenarioRef resolve_ref(const Section& sweep, const fs::path& sweep_file, const 
 }
 
 }  // namespace
+
+// A YAML value as the text `--set` parses back into the same node (flow style for lists).
+std::string yaml_text(const YAML::Node& node) {
+  if (node.IsScalar()) return node.Scalar();
+  YAML::Emitter out;
+  out.SetSeqFormat(YAML::Flow);
+  out.SetMapFormat(YAML::Flow);
+  out << node;
+  return out.c_str();
+}
+
+// Letters, digits and ._+- stay; anything else (spaces, slashes, brackets) becomes '_'.
+std::string filesystem_safe(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '.' || c == '_' || c == '+' || c == '-';
+    out += keep ? c : '_';
+  }
+  // Strip brackets' leftovers at the ends ("[1, 2]" -> "1__2", not "_1__2_").
+  const auto first = out.find_first_not_of('_');
+  if (first == std::string::npos) return "_";
+  return out.substr(first, out.find_last_not_of('_') - first + 1);
+}
+
+std::uint64_t fnv1a(std::string_view text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
 
 Spec load_spec(const fs::path& file) {
   Spec spec;
@@ -275,6 +275,19 @@ std::vector<std::string> override_args(const Cell& cell) {
     args.push_back("--set");
     args.push_back(o.key + "=" + o.value);
   }
+  return args;
+}
+
+std::vector<std::string> child_args(const Cell& cell, const fs::path& dir, bool log) {
+  std::vector<std::string> args;
+  if (log) {
+    args = {"sim", cell.scenario->path.string()};
+  } else {
+    args = {"sweep", "--run-cell", cell.scenario->path.string()};
+  }
+  for (auto& a : override_args(cell)) args.push_back(std::move(a));
+  args.push_back("--out");
+  args.push_back(dir.string());
   return args;
 }
 

@@ -6,9 +6,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string_view>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "runtime/scenario.hpp"
 
@@ -48,6 +51,13 @@ struct Cell {
   std::string config_yaml;  ///< the resolved config.yaml the child will write
 };
 
+/// A YAML value as the text `--set` parses back into the same node (flow style for lists).
+std::string yaml_text(const YAML::Node& node);
+/// Letters, digits and ._+- stay; anything else becomes '_' (leading/trailing '_' stripped).
+std::string filesystem_safe(std::string_view text);
+/// 64-bit FNV-1a of the text (stable across platforms and runs: ids, derived seeds).
+std::uint64_t fnv1a(std::string_view text);
+
 /// Loads and validates a sweep file. Throws config::ConfigError (one line: file, key, allowed).
 Spec load_spec(const std::filesystem::path& file);
 
@@ -58,5 +68,9 @@ std::vector<Cell> expand_cells(const Spec& spec);
 
 /// `--set key=value`, `--seed N`, `--duration S` arguments reproducing `cell.overrides`.
 std::vector<std::string> override_args(const Cell& cell);
+
+/// argv[1..] of the stride child that runs `cell` into `dir`: `sim` (cycles.csv and log.mcap)
+/// when `log`, else `sweep --run-cell` (config.yaml and summary.json only).
+std::vector<std::string> child_args(const Cell& cell, const std::filesystem::path& dir, bool log);
 
 }  // namespace stride::sweep

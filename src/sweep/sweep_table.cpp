@@ -71,6 +71,8 @@ std::string csv_field(const json& v) {
   return quoted + "\"";
 }
 
+}  // namespace
+
 void write_atomically(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp" + std::to_string(getpid());
   {
@@ -80,8 +82,6 @@ void write_atomically(const fs::path& path, const std::string& text) {
   }
   fs::rename(tmp, path);
 }
-
-}  // namespace
 
 fs::path cell_dir(const fs::path& sweep_dir, const Cell& cell) {
   return sweep_dir / "cells" / cell.id;

@@ -22,6 +22,10 @@ struct CellStatus {
   int exit_code = -1;  ///< for kDone and kFailed
 };
 
+/// Writes `text` to a temporary file beside `path` and renames it over `path`, so a reader (or a
+/// shard finishing at the same time) never sees a torn file. Throws std::runtime_error.
+void write_atomically(const std::filesystem::path& path, const std::string& text);
+
 /// DIR/cells/<id>
 std::filesystem::path cell_dir(const std::filesystem::path& sweep_dir, const Cell& cell);
 
