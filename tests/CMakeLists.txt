@@ -7,7 +7,7 @@ function(stride_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir config protocol msg model control servo sensing sim render log bus hw runtime app firmware simavr
+foreach(dir config protocol msg model control servo sensing sim render log bus hw runtime evaluate app firmware simavr
             examples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

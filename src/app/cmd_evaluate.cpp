@@ -82,15 +82,14 @@ int run_evaluate(const EvaluateArgs& opt, const std::vector<std::string>& raw_ar
   const evaluate::Spec spec = evaluate::load_benchmark(opt.benchmark_file, load);
   // Every trial's scenario is loaded here, so a bad override stops before the first run.
   const std::vector<evaluate::Trial> trials = evaluate::expand_trials(spec);
-  const fs::path dir = fs::absolute(
-      opt.out_dir.empty()
-          ? fs::path("runs") / "evaluations" / (spec.name + (spec.quick ? "-quick" : ""))
-          : fs::path(opt.out_dir));
+  const fs::path dir =
+      fs::absolute(opt.out_dir.empty() ? fs::path("runs") / "evaluations" /
+                                             (spec.name + (spec.quick ? "-quick" : ""))
+                                       : fs::path(opt.out_dir));
   const bool sharded = opt.shard_count > 1;
-  const std::string label =
-      spec.name + (sharded ? " shard " + std::to_string(opt.shard_index) + "/" +
-                                 std::to_string(opt.shard_count)
-                           : "");
+  const std::string label = spec.name + (sharded ? " shard " + std::to_string(opt.shard_index) +
+                                                       "/" + std::to_string(opt.shard_count)
+                                                 : "");
 
   std::size_t failed = 0;
   bool interrupted = false;
@@ -118,13 +117,15 @@ int run_evaluate(const EvaluateArgs& opt, const std::vector<std::string>& raw_ar
       by_id[t.cell.id] = &t;
     }
     if (opt.dry_run) {
-      std::fprintf(stderr, "%s: %zu controllers x %zu conditions x %d trials; %zu of %zu trials "
+      std::fprintf(stderr,
+                   "%s: %zu controllers x %zu conditions x %d trials; %zu of %zu trials "
                    "in this shard, %zu to run, %zu up to date -> %s\n",
                    label.c_str(), spec.controllers.size(), spec.conditions.size(), spec.trials,
                    mine, trials.size(), jobs.size(), skipped, dir.c_str());
       return 0;
     }
-    std::fprintf(stderr, "evaluate %s: %zu trials, %zu to run, skipped %zu (up to date), %d jobs "
+    std::fprintf(stderr,
+                 "evaluate %s: %zu trials, %zu to run, skipped %zu (up to date), %d jobs "
                  "-> %s\n",
                  label.c_str(), mine, jobs.size(), skipped, opt.jobs, dir.c_str());
     sweep::RunOptions run_options;

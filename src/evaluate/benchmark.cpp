@@ -82,8 +82,8 @@ std::vector<std::string> number_words(const BatteryView& b, const std::string& k
     if (t.empty() || *end != '\0' || !std::isfinite(v) || v < min || v > max) {
       std::string w;
       for (const auto& x : words) w += " or '" + x + "'";
-      s.fail(key, "'" + t + "' is not a number in [" + number_text(min) + ", " +
-                      number_text(max) + "]" + w);
+      s.fail(key, "'" + t + "' is not a number in [" + number_text(min) + ", " + number_text(max) +
+                      "]" + w);
     }
   }
   return out;
@@ -114,9 +114,8 @@ std::string speed_key_of(const fs::path& scenario) {
   const runtime::Scenario s = runtime::load_scenario(scenario, std::vector<runtime::Override>{});
   const std::string key = "controller." + s.controller_type + ".velocity_desired_mps";
   if (!s.config.has(key)) {
-    throw ConfigError(scenario.string() + ": controller type '" + s.controller_type +
-                      "' has no " + key +
-                      "; add it to a benchmark file's controllers with its speed_key");
+    throw ConfigError(scenario.string() + ": controller type '" + s.controller_type + "' has no " +
+                      key + "; add it to a benchmark file's controllers with its speed_key");
   }
   return key;
 }
@@ -261,9 +260,9 @@ void add_mismatch(Spec& spec, const BatteryView& b) {
   c.success.max_velocity_error_mps = b.number("max_velocity_error_mps", 0.0, 10.0);
   c.draw = Condition::Draw::kModel;
   const Section r = b.at("ranges").child("ranges");
-  check_keys(r, {"mass_scale", "inertia_scale", "com_offset_m", "link_length_scale",
-                 "motor_constant_scale", "rotor_inertia_scale", "coulomb_friction_scale",
-                 "latency_s"});
+  check_keys(
+      r, {"mass_scale", "inertia_scale", "com_offset_m", "link_length_scale",
+          "motor_constant_scale", "rotor_inertia_scale", "coulomb_friction_scale", "latency_s"});
   ModelRanges& m = spec.model_ranges;
   m.mass_scale = range2(r, "mass_scale", 0.1, 10.0);
   m.inertia_scale = range2(r, "inertia_scale", 0.1, 10.0);
@@ -328,8 +327,8 @@ Spec load_benchmark(const fs::path& file, const LoadOptions& options) {
     if (k != "benchmark") root.fail(k, "unknown key (a benchmark file has one section: benchmark)");
   }
   const Section bench = cfg.section("benchmark");
-  check_keys(bench, {"name", "description", "trials", "seed_base", "quick", "controllers",
-                     "speed", "push", "terrain", "mismatch", "faults"});
+  check_keys(bench, {"name", "description", "trials", "seed_base", "quick", "controllers", "speed",
+                     "push", "terrain", "mismatch", "faults"});
   const YAML::Node raw = YAML::Load(cfg.to_yaml())["benchmark"];
   spec.name = bench.string("name");
   if (spec.name.empty() || sweep::filesystem_safe(spec.name) != spec.name) {
@@ -400,10 +399,10 @@ Spec load_benchmark(const fs::path& file, const LoadOptions& options) {
                                  {"duration_s", "speeds_mps", "max_velocity_error_mps"}));
   }
   if (bench.has("push")) {
-    add_push(spec, battery_view(bench, "push", options.quick,
-                                {"duration_s", "speed_mps", "start_s", "phase_window_s",
-                                 "directions", "durations_s", "forces_N",
-                                 "max_velocity_error_mps"}));
+    add_push(spec,
+             battery_view(bench, "push", options.quick,
+                          {"duration_s", "speed_mps", "start_s", "phase_window_s", "directions",
+                           "durations_s", "forces_N", "max_velocity_error_mps"}));
   }
   if (bench.has("terrain")) {
     add_terrain(spec, battery_view(bench, "terrain", options.quick,
@@ -411,9 +410,9 @@ Spec load_benchmark(const fs::path& file, const LoadOptions& options) {
                                     "max_velocity_error_mps"}));
   }
   if (bench.has("mismatch")) {
-    add_mismatch(spec, battery_view(bench, "mismatch", options.quick,
-                                    {"duration_s", "speed_mps", "max_velocity_error_mps",
-                                     "ranges"}));
+    add_mismatch(spec,
+                 battery_view(bench, "mismatch", options.quick,
+                              {"duration_s", "speed_mps", "max_velocity_error_mps", "ranges"}));
   }
   if (bench.has("faults")) {
     add_faults(spec,
@@ -448,7 +447,8 @@ std::vector<Trial> expand_trials(const Spec& spec) {
         // meets the same pushes and the same robots (common random numbers).
         std::mt19937_64 rng(sweep::fnv1a(spec.name + "/" + cond.id + "/" + std::to_string(k)));
         if (cond.draw == Condition::Draw::kPushPhase) {
-          const double start = uniform(rng, {cond.push_start_s, cond.push_start_s + cond.push_window_s});
+          const double start =
+              uniform(rng, {cond.push_start_s, cond.push_start_s + cond.push_window_s});
           const double rounded = std::round(start * 1e4) / 1e4;
           t.draws["push_start_s"] = rounded;
           cell.overrides.push_back({"sim.disturbances", push_disturbance(cond, rounded),
@@ -460,8 +460,8 @@ std::vector<Trial> expand_trials(const Spec& spec) {
             t.draws[name] = v;
             cell.overrides.push_back({me + key, number_text(v), src + ".mismatch (drawn)"});
           };
-          for (const char* body : {"pelvis", "right_thigh", "right_shin", "left_thigh",
-                                   "left_shin"}) {
+          for (const char* body :
+               {"pelvis", "right_thigh", "right_shin", "left_thigh", "left_shin"}) {
             const std::string b = std::string("bodies.") + body + ".";
             put(b + "mass_scale", uniform(rng, m.mass_scale), std::string(body) + ".mass_scale");
             put(b + "inertia_scale", uniform(rng, m.inertia_scale),
@@ -476,8 +476,7 @@ std::vector<Trial> expand_trials(const Spec& spec) {
           }
           put("thigh_length_scale", uniform(rng, m.link_length_scale), "thigh_length_scale");
           put("shin_length_scale", uniform(rng, m.link_length_scale), "shin_length_scale");
-          put("motor_constant_scale", uniform(rng, m.motor_constant_scale),
-              "motor_constant_scale");
+          put("motor_constant_scale", uniform(rng, m.motor_constant_scale), "motor_constant_scale");
           put("rotor_inertia_scale", uniform(rng, m.rotor_inertia_scale), "rotor_inertia_scale");
           put("coulomb_friction_scale", uniform(rng, m.coulomb_friction_scale),
               "coulomb_friction_scale");

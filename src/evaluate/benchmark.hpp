@@ -50,9 +50,9 @@ struct Condition {
   /// Per-trial draws (seeded by condition and trial, the same for every controller).
   enum class Draw : std::uint8_t { kNone, kPushPhase, kModel };
   Draw draw = Draw::kNone;
-  double push_start_s = 0.0;      ///< kPushPhase: the push starts in [start, start + window)
+  double push_start_s = 0.0;  ///< kPushPhase: the push starts in [start, start + window)
   double push_window_s = 0.0;
-  std::string push_template;      ///< kPushPhase: the disturbance with "{start}" for the time
+  std::string push_template;  ///< kPushPhase: the disturbance with "{start}" for the time
 };
 
 /// Ranges the randomized-model battery draws from, each uniform (docs/benchmark.md).
@@ -80,8 +80,8 @@ struct Spec {
 };
 
 struct LoadOptions {
-  bool quick = false;           ///< apply each battery's `quick:` replacements and quick.trials
-  std::optional<int> trials;    ///< --trials
+  bool quick = false;         ///< apply each battery's `quick:` replacements and quick.trials
+  std::optional<int> trials;  ///< --trials
   /// --controllers: names of the file's controllers, or scenario names/paths to add as
   /// controllers (speed key `controller.<type>.velocity_desired_mps`). Empty: the file's.
   std::vector<std::string> controllers;

@@ -361,7 +361,8 @@ std::string scorecard_markdown(const ordered_json& card) {
   std::ostringstream md;
   const auto& ctrls = card.at("controllers");
   md << "# Scorecard: benchmark " << card.at("benchmark").get<std::string>() << "\n\n";
-  md << "`" << card.at("command").get<std::string>() << "` on " << card.at("date").get<std::string>()
+  md << "`" << card.at("command").get<std::string>() << "` on "
+     << card.at("date").get<std::string>()
      << (card.at("quick").get<bool>() ? " (quick battery)" : "") << ", "
      << card.at("trials_per_cell").get<int>() << " trials per cell, seeds "
      << card.at("seeds")[0].get<std::uint64_t>() << "–" << card.at("seeds")[1].get<std::uint64_t>()
@@ -379,16 +380,13 @@ std::string scorecard_markdown(const ordered_json& card) {
     for (const auto& c : ctrls) md << value(c.at("headline")) << " | ";
     md << "\n";
   };
-  row("largest held push, ≥ 95 %, fore / aft (N)",
-      [](const auto& h) {
-        return md_value(h["held_push_95_N"]["fore"], 0) + " / " +
-               md_value(h["held_push_95_N"]["aft"], 0);
-      });
-  row("largest 1 s pulse, ≥ 95 %, fore / aft (N)",
-      [](const auto& h) {
-        return md_value(h["pulse_1s_95_N"]["fore"], 0) + " / " +
-               md_value(h["pulse_1s_95_N"]["aft"], 0);
-      });
+  row("largest held push, ≥ 95 %, fore / aft (N)", [](const auto& h) {
+    return md_value(h["held_push_95_N"]["fore"], 0) + " / " +
+           md_value(h["held_push_95_N"]["aft"], 0);
+  });
+  row("largest 1 s pulse, ≥ 95 %, fore / aft (N)", [](const auto& h) {
+    return md_value(h["pulse_1s_95_N"]["fore"], 0) + " / " + md_value(h["pulse_1s_95_N"]["aft"], 0);
+  });
   for (const auto& [key, label] : std::vector<std::pair<std::string, std::string>>{
            {"terrain_success", "terrain success rate"},
            {"randomized_success", "randomized-model success rate"},

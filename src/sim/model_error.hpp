@@ -31,7 +31,7 @@ struct ModelError {
   /// Motor torque constant and back-EMF constant together (k_t = k_e in SI): the plant's motors
   /// give this factor times the torque per amp the servo's constants assume.
   double motor_constant_scale = 1.0;
-  double rotor_inertia_scale = 1.0;    ///< reflected rotor inertia (MuJoCo armature)
+  double rotor_inertia_scale = 1.0;     ///< reflected rotor inertia (MuJoCo armature)
   double coulomb_friction_scale = 1.0;  ///< gearbox dry friction
   bool identity() const;
 };

@@ -41,3 +41,10 @@ add_test(NAME runpage_browser_test
                  $<TARGET_FILE:stride> ${CMAKE_SOURCE_DIR}/tools/web/node_modules)
 set_tests_properties(runpage_browser_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 # --- end page and serve ---
+# --- evaluate_cli_test: `stride evaluate` end to end (scorecard, resume, shards, bad input, and the
+# shipped benchmark's --quick battery, which CI runs this way) ---
+stride_add_test(evaluate_cli_test SOURCES evaluate_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(evaluate_cli_test PRIVATE STRIDE_EXE="$<TARGET_FILE:stride>"
+                                                     STRIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(evaluate_cli_test stride)
+# --- end evaluate_cli_test ---
