@@ -58,7 +58,13 @@ void record_leaves(const YAML::Node& node, const std::string& path, const std::s
   } else if (node.IsSequence() && node.size() > 0 && node[0].IsMap()) {
     // A list of sections (e.g. disturbance schedules): its entries are addressed as path.0, ...
     for (std::size_t i = 0; i < node.size(); ++i) {
-      record_leaves(node[i], join(path, std::to_string(i)), source, out);
+      const std::string item = join(path, std::to_string(i));
+      // An empty entry has no leaf to carry its source: it is one itself (Section::list reads it).
+      if (node[i].IsMap() && node[i].size() == 0) {
+        out[item] = source;
+      } else {
+        record_leaves(node[i], item, source, out);
+      }
     }
   } else {
     out[path] = source;
@@ -156,6 +162,29 @@ YAML::Node find(const YAML::Node& root, std::string_view dotted) {
   return cur;
 }
 
+// " (sim.disturbances has 0 items; ...)" when `dotted` goes into a list past its end: an entry
+// that is not there cannot be set key by key, only the whole list can.
+std::string missing_item_hint(const YAML::Node& root, const std::string& dotted) {
+  std::size_t start = 0;
+  while (start < dotted.size()) {
+    const std::size_t dot = dotted.find('.', start);
+    if (dot == std::string::npos) break;
+    const std::string prefix = dotted.substr(0, dot);
+    const YAML::Node node = find(root, prefix);
+    if (!node) break;
+    const std::size_t next_dot = dotted.find('.', dot + 1);
+    const std::string key = dotted.substr(
+        dot + 1, next_dot == std::string::npos ? std::string::npos : next_dot - dot - 1);
+    if (node.IsSequence() && is_index(key) && std::stoul(key) >= node.size()) {
+      return " (" + prefix + " has " + std::to_string(node.size()) +
+             (node.size() == 1 ? " item" : " items") + ": give the whole list, " + prefix +
+             "=[{...}, ...])";
+    }
+    start = dot + 1;
+  }
+  return "";
+}
+
 std::string closest_key(const YAML::Node& map, std::string_view key) {
   std::string best;
   std::size_t best_d = 4;
@@ -201,6 +230,7 @@ void Config::set(std::string_view dotted_path, std::string_view value, std::stri
     const std::string leaf = dot == std::string::npos ? path : path.substr(dot + 1);
     std::string msg = source + ": " + path + ": ";
     msg += target ? "is a section, not a value" : "unknown key";
+    if (!target) msg += missing_item_hint(state_->root, path);
     const YAML::Node parent_node = parent.empty() ? state_->root : find(state_->root, parent);
     const std::string near = closest_key(parent_node, leaf);
     if (!target && !near.empty()) msg += " (did you mean " + join(parent, near) + "?)";
@@ -218,8 +248,10 @@ void Config::set(std::string_view dotted_path, std::string_view value, std::stri
   } else {
     parent[leaf] = parsed;
   }
+  // Leaf by leaf, as a file's value would be: the entries of a list of sections are then read,
+  // range-checked and checked for unknown keys like a file's, and their errors name `source`.
   erase_below(state_->leaf_source, path);
-  state_->leaf_source[path] = std::move(source);
+  record_leaves(parsed, path, source, state_->leaf_source);
 }
 
 void Config::add_default_section(std::string_view key, const fs::path& file) {
@@ -412,9 +444,10 @@ std::vector<Section> Section::list(std::string_view key) const {
   std::vector<Section> out;
   if (v.size() == 0) mark_used(key);
   for (std::size_t i = 0; i < v.size(); ++i) {
-    if (!v[i].IsMap())
-      fail(std::string(key) + "." + std::to_string(i), "must be a section (a map)");
-    out.push_back(Section(state_, v[i], key_path(key) + "." + std::to_string(i)));
+    const std::string item = std::string(key) + "." + std::to_string(i);
+    if (!v[i].IsMap()) fail(item, "must be a section (a map)");
+    mark_used(item);  // an empty entry is a leaf of its own (record_leaves)
+    out.push_back(Section(state_, v[i], key_path(item)));
   }
   return out;
 }

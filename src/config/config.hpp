@@ -47,7 +47,11 @@ class Config {
                             const std::filesystem::path& base_dir = ".");
 
   /// Replaces the scalar or sequence at a dotted path (e.g. "controller.hlip.z0_m") by `value`
-  /// (parsed as YAML). Throws ConfigError naming the path if it does not exist in the tree.
+  /// (parsed as YAML). A list replaces the list whole, and a list of sections
+  /// (`sim.disturbances=[{propeller: horizontal, ...}]`) is then read like one in a file: every
+  /// entry's keys range-checked and checked for typos, errors naming `source`. Single entries stay
+  /// addressable (`sim.disturbances.0.magnitude_N`). Throws ConfigError naming the path if it
+  /// does not exist in the tree (and, for an entry past a list's end, how many it has).
   void set(std::string_view dotted_path, std::string_view value, std::string source = "--set");
 
   /// Adds the top-level section `key` from `file` (includes resolved, sources recorded) if the

@@ -1,6 +1,7 @@
 #include "model/rig_description.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
 namespace stride::model {
@@ -75,6 +76,52 @@ double ThrustCurve::throttle_for(double thrust_value) const {
     }
   }
   return throttle.back();
+}
+
+double ThrustCurve::reachable_N() const {
+  const std::size_t n = thrust_N.size();
+  if (n < 2) return n == 1 ? thrust_N.back() : 0.0;
+  const double per_count =
+      (thrust_N[n - 1] - thrust_N[n - 2]) / (throttle[n - 1] - throttle[n - 2]);
+  return thrust_N.back() + 0.5 * per_count;
+}
+
+std::string ThrustCurve::describe_top() const {
+  char buf[96];
+  // A curve measured below full throttle ends where it was measured: the rig stops there too.
+  if (throttle.back() >= kDshotThrottleMax) {
+    std::snprintf(buf, sizeof buf, "%.4g N at full throttle, rig.thrust_curve", max_thrust_N());
+  } else {
+    std::snprintf(buf, sizeof buf, "%.4g N at throttle %.0f, the top of rig.thrust_curve",
+                  max_thrust_N(), throttle.back());
+  }
+  return buf;
+}
+
+const char* propeller_name(PropellerAxis a) {
+  return a == PropellerAxis::kHorizontal ? "horizontal" : "vertical";
+}
+
+std::string RigDescription::request_problem(PropellerAxis a, double force_N) const {
+  const std::string name = propeller_name(a);
+  const char* axis = a == PropellerAxis::kHorizontal ? "x" : "z";
+  const double direction = propeller(a).direction;
+  char force[32];
+  std::snprintf(force, sizeof force, "%g N", force_N);
+  const double along = force_N * direction;
+  if (along < 0.0) {
+    const char* with = direction > 0.0 ? "+" : "-";
+    const char* against = direction > 0.0 ? "-" : "+";
+    return std::string(force) + " pushes against the " + name + " propeller's mounting (rig." +
+           name + ".direction " + (direction > 0.0 ? "1" : "-1") + " thrusts " + with + axis +
+           " only); mount it the other way round (rig." + name +
+           ".direction: " + (direction > 0.0 ? "-1" : "1") + ") to push " + against + axis;
+  }
+  if (!(along <= thrust_curve.reachable_N())) {
+    return std::string(force) + " is beyond the " + name + " propeller's thrust (" +
+           thrust_curve.describe_top() + ")";
+  }
+  return "";
 }
 
 RigDescription parse_rig_description(const config::Section& rig) {

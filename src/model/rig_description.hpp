@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "config/config.hpp"
@@ -28,11 +29,19 @@ struct ThrustCurve {
   /// Smallest throttle (real-valued) that gives `thrust_N` (clamped to the curve's range).
   double throttle_for(double thrust_N) const;
   double max_thrust_N() const { return thrust_N.back(); }
+  /// The largest request the rig meets: the curve's top plus the half throttle count every request
+  /// is rounded by (a request is sent as a whole DShot value), so the top itself as printed
+  /// (12.47 N for 12.4693) is still a request the rig can meet.
+  double reachable_N() const;
+  /// "12.47 N at full throttle, rig.thrust_curve": the top of the curve for messages.
+  std::string describe_top() const;
 };
 
 /// The rig's propellers, as indices into RigDescription::propellers.
 enum class PropellerAxis : std::uint8_t { kHorizontal = 0, kVertical = 1 };
 inline constexpr int kNumPropellers = 2;
+/// "horizontal" / "vertical": the propeller's key under `rig`, and its name in messages.
+const char* propeller_name(PropellerAxis a);
 
 struct PropellerDescription {
   double direction = 1.0;         ///< +1: thrust along +x (+z), -1: mounted the other way
@@ -48,6 +57,11 @@ struct RigDescription {
   const PropellerDescription& propeller(PropellerAxis a) const {
     return propellers[static_cast<int>(a)];
   }
+  /// Why the rig cannot push `force_N` (signed along the axis: +x, +z) with propeller `a`, or ""
+  /// if it can: a force against the propeller's mounting, or beyond its thrust curve. One clause
+  /// naming the rig's limit and the key that sets it, for the config errors of the scheduled
+  /// pushes (sim/propellers) and the propeller node's report of a request it cannot meet.
+  std::string request_problem(PropellerAxis a, double force_N) const;
 };
 
 /// Reads and validates the `rig` section of a config (thrust curve: at least two points, throttle

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 #include <utility>
 
 namespace stride::sim {
@@ -26,7 +28,86 @@ double DisturbanceSchedule::request_N(double t, const std::vector<double>& level
   return 0.0;
 }
 
-std::vector<DisturbanceSchedule> parse_disturbance_schedules(const config::Section& sim) {
+namespace {
+
+// The most a schedule may ask at t (just before t with `before`): its level, a random one's
+// maximum. Piecewise linear in t, with jumps only at its start and at a pulse's or random
+// stretch's end.
+double peak_at(const DisturbanceSchedule& s, double t, bool before) {
+  if (before ? t <= s.start_s : t < s.start_s) return 0.0;
+  using Type = DisturbanceSchedule::Type;
+  switch (s.type) {
+    case Type::kStep:
+      return s.magnitude_N;
+    case Type::kRamp:
+      return s.request_N(t, {});  // continuous after the start
+    case Type::kPulse: {
+      const double end = s.start_s + s.duration_s;
+      return (before ? t <= end : t < end) ? s.magnitude_N : 0.0;
+    }
+    case Type::kRandom:
+      return (before ? t <= s.end_s : t < s.end_s) ? s.magnitude_N : 0.0;
+  }
+  return 0.0;
+}
+
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", t);
+  return buf;
+}
+
+// The schedules of one propeller add up (DisturbanceRig::step). Each alone was checked against
+// the rig; their sum is piecewise linear between the instants where one starts or ends, so its
+// largest value is at one of them or just before one: checking those finds every overlap the
+// rig cannot push. A random schedule counts with its maximum, which a level may reach in any
+// period.
+void check_overlaps(const config::Section& sim, const std::vector<DisturbanceSchedule>& all,
+                    const model::RigDescription& rig, model::PropellerAxis axis) {
+  std::vector<std::size_t> mine;
+  std::vector<double> instants;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (all[i].axis != axis) continue;
+    mine.push_back(i);
+    const DisturbanceSchedule& s = all[i];
+    instants.push_back(s.start_s);
+    if (s.type == DisturbanceSchedule::Type::kRamp || s.type == DisturbanceSchedule::Type::kRandom)
+      instants.push_back(s.end_s);
+    if (s.type == DisturbanceSchedule::Type::kPulse) instants.push_back(s.start_s + s.duration_s);
+  }
+  if (mine.size() < 2) return;
+  std::sort(instants.begin(), instants.end());
+  const double direction = rig.propeller(axis).direction;
+  for (const double t : instants) {
+    for (const bool before : {true, false}) {
+      double sum = 0.0;
+      std::string items;
+      bool random = false;
+      int count = 0;
+      for (const std::size_t i : mine) {
+        const double f = peak_at(all[i], t, before);
+        if (f == 0.0) continue;
+        sum += f;
+        ++count;
+        items += (items.empty() ? "" : " + ") + std::to_string(i);
+        random = random || all[i].type == DisturbanceSchedule::Type::kRandom;
+      }
+      if (count < 2 || sum * direction <= rig.thrust_curve.reachable_N()) continue;
+      char total[32];
+      std::snprintf(total, sizeof total, "%g N", sum);
+      sim.fail("disturbances", "schedules " + items + " on the " + model::propeller_name(axis) +
+                                   " propeller add up to " + (random ? "as much as " : "") + total +
+                                   (before ? " just before t = " : " at t = ") + seconds(t) +
+                                   (random ? " (a random schedule at its maximum)" : "") +
+                                   ", beyond its thrust (" + rig.thrust_curve.describe_top() + ")");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<DisturbanceSchedule> parse_disturbance_schedules(const config::Section& sim,
+                                                             const model::RigDescription& rig) {
   std::vector<DisturbanceSchedule> schedules;
   for (const auto& d : sim.list("disturbances")) {
     DisturbanceSchedule sc;
@@ -35,7 +116,10 @@ std::vector<DisturbanceSchedule> parse_disturbance_schedules(const config::Secti
                   : model::PropellerAxis::kVertical;
     const std::string type = d.choice("type", {"step", "ramp", "pulse", "random"});
     sc.start_s = d.number("start_s", 0.0, 36000.0);
-    sc.magnitude_N = d.number("magnitude_N", -50.0, 50.0);
+    // The range only keeps nonsense out; what the rig can push is checked below against the rig.
+    sc.magnitude_N = d.number("magnitude_N", -10000.0, 10000.0);
+    const std::string problem = rig.request_problem(sc.axis, sc.magnitude_N);
+    if (!problem.empty()) d.fail("magnitude_N", problem);
     if (type == "step") {
       sc.type = DisturbanceSchedule::Type::kStep;
     } else if (type == "ramp") {
@@ -50,6 +134,9 @@ std::vector<DisturbanceSchedule> parse_disturbance_schedules(const config::Secti
       sc.period_s = d.number("period_s", 0.01, 60.0);
     }
     schedules.push_back(sc);
+  }
+  for (int a = 0; a < model::kNumPropellers; ++a) {
+    check_overlaps(sim, schedules, rig, static_cast<model::PropellerAxis>(a));
   }
   return schedules;
 }

@@ -31,8 +31,13 @@ struct DisturbanceSchedule {
   double request_N(double t_s, const std::vector<double>& levels) const;
 };
 
-/// Reads `sim.disturbances` (the pushes a simulated run schedules).
-std::vector<DisturbanceSchedule> parse_disturbance_schedules(const config::Section& sim);
+/// Reads `sim.disturbances` (the pushes a simulated run schedules) and checks them against the
+/// rig that pushes them: each schedule's magnitude (a ramp's end level, a random one's maximum)
+/// must push the way its propeller is mounted and stay within the thrust curve, and so must the
+/// schedules of one propeller where they overlap (a random one counted at its maximum). Throws
+/// config::ConfigError naming the key and the rig's limit (model::RigDescription::request_problem).
+std::vector<DisturbanceSchedule> parse_disturbance_schedules(const config::Section& sim,
+                                                             const model::RigDescription& rig);
 
 /// What the rig does this instant.
 struct PropellerState {

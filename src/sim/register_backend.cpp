@@ -5,19 +5,20 @@
 namespace stride::sim {
 namespace {
 
-SimParams params_of(const registry::BackendContext& c) {
-  return parse_sim_params(c.config.section("sim"), c.control_period_s, c.gravity_mps2);
-}
-
 // The propellers the simulation pushes with are the real rig's (the top-level `rig`).
 model::RigDescription rig_of(const registry::BackendContext& c) {
   return model::parse_rig_description(c.config.section("rig"));
 }
 
+SimParams params_of(const registry::BackendContext& c, const model::RigDescription& rig) {
+  return parse_sim_params(c.config.section("sim"), rig, c.control_period_s, c.gravity_mps2);
+}
+
 }  // namespace
 
 std::unique_ptr<MujocoBackend> make_mujoco_backend(const registry::BackendContext& c) {
-  return std::make_unique<MujocoBackend>(c.robot, rig_of(c), params_of(c), c.seed);
+  const model::RigDescription rig = rig_of(c);
+  return std::make_unique<MujocoBackend>(c.robot, rig, params_of(c, rig), c.seed);
 }
 
 void register_backend(registry::Registry& registry) {
@@ -26,10 +27,7 @@ void register_backend(registry::Registry& registry) {
       [](const registry::BackendContext& c) -> std::unique_ptr<Backend> {
         return make_mujoco_backend(c);
       },
-      [](const registry::BackendContext& c) {
-        params_of(c);
-        rig_of(c);
-      });
+      [](const registry::BackendContext& c) { params_of(c, rig_of(c)); });
 }
 
 }  // namespace stride::sim

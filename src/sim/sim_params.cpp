@@ -18,7 +18,8 @@ std::uint64_t terrain_seed(std::uint64_t run_seed) {
   return stream_seed(run_seed, SeedStream::kTerrain);
 }
 
-SimParams parse_sim_params(const config::Section& s, double control_period_s, double gravity_mps2) {
+SimParams parse_sim_params(const config::Section& s, const model::RigDescription& rig,
+                           double control_period_s, double gravity_mps2) {
   SimParams p;
   p.control_period_s = control_period_s;
   p.mjcf.gravity_mps2 = gravity_mps2;
@@ -87,7 +88,7 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s, do
   if (s.has("propellers")) {
     s.fail("propellers", "moved to the top-level `rig` section (config/rig/default.yaml)");
   }
-  p.disturbances = parse_disturbance_schedules(s);
+  p.disturbances = parse_disturbance_schedules(s, rig);
   return p;
 }
 

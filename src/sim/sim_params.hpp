@@ -60,10 +60,11 @@ struct SimParams {
   std::vector<DisturbanceSchedule> disturbances;
 };
 
-/// Reads `sim` (physics, sensors, start, terrain, disturbances) given the controller's period and
-/// the world's gravity.
-SimParams parse_sim_params(const config::Section& sim, double control_period_s,
-                           double gravity_mps2);
+/// Reads `sim` (physics, sensors, start, terrain, disturbances) given the rig that pushes (the
+/// top-level `rig`: the scheduled pushes are checked against it), the controller's period and the
+/// world's gravity.
+SimParams parse_sim_params(const config::Section& sim, const model::RigDescription& rig,
+                           double control_period_s, double gravity_mps2);
 
 /// The simulation's random parts, each its own reproducible stream of one run seed (so that,
 /// e.g., a terrain change leaves the sensor noise as it was).

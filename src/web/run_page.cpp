@@ -13,6 +13,7 @@
 
 #include "config/config.hpp"
 #include "model/planar_model.hpp"
+#include "model/rig_description.hpp"
 #include "runtime/scenario.hpp"
 #include "sim/mujoco_backend.hpp"
 #include "sim/terrain.hpp"
@@ -102,7 +103,8 @@ std::string run_page_json(const fs::path& run_dir, const RunPageOptions& options
   const runtime::Scenario scenario =
       runtime::scenario_from_config(config::Config::load_file(config_file));
   const sim::SimParams sim_params = sim::parse_sim_params(
-      scenario.config.section("sim"), 1.0 / scenario.control_rate_hz, scenario.gravity_mps2);
+      scenario.config.section("sim"), model::parse_rig_description(scenario.config.section("rig")),
+      1.0 / scenario.control_rate_hz, scenario.gravity_mps2);
   const model::PlanarModel model = model::make_planar_model(scenario.robot, scenario.gravity_mps2);
   const CycleTable table = read_cycles(cycles_file);
   const std::size_t rows = table.rows();

@@ -149,5 +149,68 @@ TEST(Config, ListsOfSectionsAreAddressableAndChecked) {
               HasSubstr("--set: d.items.0.f"));
 }
 
+// `--set key=[...]` replaces a list of sections whole, and its entries are then read like a
+// file's: range-checked, checked for unknown keys, their errors naming the option.
+TEST(Config, SetReplacesAListOfSectionsWhole) {
+  auto c =
+      Config::from_string("d: {items: [{type: step, f: 3.0}, {type: pulse, f: 1.0}]}", "t.yaml");
+  c.set("d.items", "[{type: ramp, f: 4.0}]", "--set");
+  auto items = c.section("d").list("items");
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].choice("type", {"step", "ramp"}), "ramp");
+  EXPECT_DOUBLE_EQ(items[0].number("f", 0, 10), 4.0);
+  EXPECT_NO_THROW(c.check_all_used());
+  EXPECT_EQ(c.source_of("d.items.0.f"), "--set");
+  // Its entries stay addressable one key at a time, and the dump holds the new list.
+  c.set("d.items.0.f", "5");
+  EXPECT_DOUBLE_EQ(c.section("d").list("items")[0].number("f", 0, 10), 5.0);
+  auto again = Config::from_string(c.to_yaml(), "config.yaml");
+  EXPECT_DOUBLE_EQ(again.section("d").list("items")[0].number("f", 0, 10), 5.0);
+  EXPECT_EQ(again.section("d").list("items").size(), 1u);
+
+  // An empty list becomes a list of sections the same way (the shipped `disturbances: []`).
+  auto e = Config::from_string("d: {items: []}", "t.yaml");
+  e.set("d.items", "[{type: step, f: 1.0}, {type: pulse, f: 2.0}]", "--push x");
+  for (const auto& item : e.section("d").list("items")) {
+    item.choice("type", {"step", "pulse"});
+    item.number("f", 0, 10);
+  }
+  EXPECT_NO_THROW(e.check_all_used());
+}
+
+TEST(Config, SetListEntriesAreCheckedAsIfInTheFile) {
+  auto c = Config::from_string("d: {items: []}", "t.yaml");
+  c.set("d.items", "[{type: step, f: 3.0, ff: 1}]");
+  EXPECT_EQ(error_of([&] {
+              for (const auto& item : c.section("d").list("items")) {
+                item.string("type");
+                item.number("f", 0, 10);
+              }
+              c.check_all_used();
+            }),
+            "--set: d.items.0.ff: unknown key (did you mean d.items.0.f?)");
+  c.set("d.items", "[{type: step, f: 30}]");
+  EXPECT_EQ(error_of([&] { c.section("d").list("items")[0].number("f", 0, 10); }),
+            "--set: d.items.0.f: 30 out of range, must be a number in [0, 10]");
+  // An empty entry is named against the option too, not against the file the list was in.
+  c.set("d.items", "[{}]");
+  EXPECT_EQ(error_of([&] { c.section("d").list("items")[0].number("f", 0, 10); }),
+            "--set: d.items.0.f: missing (expected a number in [0, 10])");
+  c.set("d.items", "[3]");
+  EXPECT_EQ(error_of([&] { c.section("d").list("items"); }),
+            "--set: d.items.0: must be a section (a map)");
+}
+
+// An entry past the end of a list cannot be set key by key: the message says how many there are
+// and that the whole list is what can be given.
+TEST(Config, SetPastTheEndOfAListSaysHowLongItIs) {
+  auto c = Config::from_string("d: {items: [], two: [{f: 1}, {f: 2}]}", "t.yaml");
+  EXPECT_EQ(error_of([&] { c.set("d.items.0.f", "4"); }),
+            "--set: d.items.0.f: unknown key (d.items has 0 items: give the whole list, "
+            "d.items=[{...}, ...])");
+  EXPECT_THAT(error_of([&] { c.set("d.two.2.f", "4"); }), HasSubstr("(d.two has 2 items"));
+  EXPECT_NO_THROW(c.set("d.two.1.f", "4"));
+}
+
 }  // namespace
 }  // namespace stride::config

@@ -19,6 +19,7 @@
 
 #include "builtin/builtin.hpp"
 #include "cycles_csv.hpp"
+#include "model/rig_description.hpp"
 #include "runtime/run_folder.hpp"
 #include "runtime/scenario.hpp"
 #include "sim/mujoco_backend.hpp"
@@ -238,9 +239,11 @@ TEST(TerrainExperiment, ReportsTheWalkingMetrics) {
   const RunResult& r = Chickpeas();
   EXPECT_EQ(r.summary.outcome, Outcome::kWalked) << r.summary.outcome_reason;
   EXPECT_FALSE(r.summary.fell) << "fault_flags " << r.summary.fault_flags;
-  ASSERT_EQ(
-      sim::parse_sim_params(r.scenario.config.section("sim"), 1e-3, 9.81).terrain.blocks.size(),
-      12u);
+  ASSERT_EQ(sim::parse_sim_params(r.scenario.config.section("sim"),
+                                  model::parse_rig_description(r.scenario.config.section("rig")),
+                                  1e-3, 9.81)
+                .terrain.blocks.size(),
+            12u);
   for (const char* key : {"stance_slip_rms_mps", "com_velocity_mean_mps", "com_velocity_std_mps",
                           "power_mean_W", "cot", "cot_mechanical", "energy_window_J",
                           "distance_window_m", "step_velocity_error_mps"}) {

@@ -20,6 +20,7 @@
 #include "config/config.hpp"
 #include "control/walker_telemetry.hpp"
 #include "cycles_csv.hpp"
+#include "model/rig_description.hpp"
 #include "runtime/csv_log.hpp"
 #include "runtime/scenario.hpp"
 #include "sim/mujoco_backend.hpp"
@@ -530,7 +531,9 @@ TEST(ScenarioLoadTest, ScenarioWithoutRigGetsTheShippedOne) {
 }
 
 sim::SimParams SimOf(const Scenario& s) {
-  return sim::parse_sim_params(s.config.section("sim"), 1.0 / s.control_rate_hz, s.gravity_mps2);
+  return sim::parse_sim_params(s.config.section("sim"),
+                               model::parse_rig_description(s.config.section("rig")),
+                               1.0 / s.control_rate_hz, s.gravity_mps2);
 }
 
 TEST(ScenarioLoadTest, ServoRateMustDivideThePhysicsRate) {

@@ -40,12 +40,24 @@ struct RigSetup {
 
 /// config/rig/default.yaml, and the schedules of config/sim/default.yaml (the sim tree at the
 /// root) with `disturbances` replaced.
+model::RigDescription DefaultRig() {
+  return model::parse_rig_description(config::Config::load_file(kRigDefault).section(""));
+}
+
 RigSetup DefaultWith(const std::string& disturbances) {
-  const config::Config rig = config::Config::load_file(kRigDefault);
   config::Config sim = config::Config::load_file(kSimDefault);
   sim.set("disturbances", disturbances);
-  return {model::parse_rig_description(rig.section("")),
-          parse_disturbance_schedules(sim.section(""))};
+  const model::RigDescription rig = DefaultRig();
+  return {rig, parse_disturbance_schedules(sim.section(""), rig)};
+}
+
+/// One step schedule built directly, past the parser's checks against the rig: what the rig does
+/// with a request it cannot meet.
+DisturbanceSchedule Step(PropellerAxis axis, double magnitude_N) {
+  DisturbanceSchedule s;
+  s.axis = axis;
+  s.magnitude_N = magnitude_N;
+  return s;
 }
 
 /// A small `sim:` tree: one schedule given as a YAML flow map body.
@@ -55,12 +67,12 @@ std::string SimYaml(const std::string& schedule) {
          (schedule.empty() ? std::string("    []\n") : "    - {" + schedule + "}\n");
 }
 
-/// Parses SimYaml(...) and then rejects unread keys, as load_scenario does; returns the message
-/// of the ConfigError (empty if none was thrown).
-std::string ParseError(const std::string& yaml) {
+/// Parses SimYaml(...) against `rig` (default: the shipped one) and then rejects unread keys, as
+/// load_scenario does; returns the message of the ConfigError (empty if none was thrown).
+std::string ParseError(const std::string& yaml, const model::RigDescription& rig = DefaultRig()) {
   try {
     config::Config c = config::Config::from_string(yaml, "test.yaml");
-    (void)parse_disturbance_schedules(c.section("sim"));
+    (void)parse_disturbance_schedules(c.section("sim"), rig);
     c.check_all_used();
   } catch (const config::ConfigError& e) {
     return e.what();
@@ -145,11 +157,11 @@ TEST(DisturbanceRig, ZeroTimeConstantIsInstantaneous) {
   EXPECT_DOUBLE_EQ(v.thrust_N, p.rig.thrust_curve.thrust(v.throttle));
 }
 
+// The parser refuses such schedules (ParseDisturbances below); the rig itself still gives no
+// thrust against a mounting, whatever reaches it.
 TEST(DisturbanceRig, RequestAgainstTheMountingGivesNothing) {
   {
-    const RigSetup p =
-        DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: -3.0}]");
-    DisturbanceRig rig(p.rig, p.schedules, 1);
+    DisturbanceRig rig(DefaultRig(), {Step(PropellerAxis::kHorizontal, -3.0)}, 1);
     for (const auto& s : StepRig(rig, 200, PropellerAxis::kHorizontal)) {
       EXPECT_DOUBLE_EQ(s.request_N, -3.0);
       EXPECT_EQ(s.throttle, 0);
@@ -158,7 +170,7 @@ TEST(DisturbanceRig, RequestAgainstTheMountingGivesNothing) {
     }
   }
   // Mounted backwards (direction -1): a push along -x works, one along +x does not.
-  RigSetup p = DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 3.0}]");
+  RigSetup p{DefaultRig(), {Step(PropellerAxis::kHorizontal, 3.0)}};
   p.rig.propellers[0].direction = -1.0;
   DisturbanceRig forward(p.rig, p.schedules, 1);
   for (const auto& s : StepRig(forward, 200, PropellerAxis::kHorizontal)) {
@@ -174,9 +186,7 @@ TEST(DisturbanceRig, RequestAgainstTheMountingGivesNothing) {
 }
 
 TEST(DisturbanceRig, RequestsAboveTheCurveSaturate) {
-  const RigSetup p =
-      DefaultWith("[{propeller: horizontal, type: step, start_s: 0.0, magnitude_N: 40.0}]");
-  DisturbanceRig rig(p.rig, p.schedules, 1);
+  DisturbanceRig rig(DefaultRig(), {Step(PropellerAxis::kHorizontal, 40.0)}, 1);
   rig.step(0.0, kDt);
   EXPECT_EQ(rig.state(PropellerAxis::kHorizontal).throttle, model::kDshotThrottleMax);
 }
@@ -314,11 +324,14 @@ TEST(ParseDisturbances, ReadsEveryType) {
       "  disturbances:\n"
       "    - {propeller: horizontal, type: step, start_s: 1, magnitude_N: -3}\n"
       "    - {propeller: vertical, type: ramp, start_s: 2, end_s: 4, magnitude_N: 1}\n"
-      "    - {propeller: horizontal, type: pulse, start_s: 3, duration_s: 0.2, magnitude_N: 2}\n"
+      "    - {propeller: horizontal, type: pulse, start_s: 3, duration_s: 0.2, magnitude_N: -2}\n"
       "    - {propeller: vertical, type: random, start_s: 5, end_s: 6, period_s: 0.1,"
       " magnitude_N: 1.5}\n";
   config::Config c = config::Config::from_string(yaml, "test.yaml");
-  const std::vector<DisturbanceSchedule> schedules = parse_disturbance_schedules(c.section("sim"));
+  model::RigDescription rig = DefaultRig();
+  rig.propellers[0].direction = -1.0;  // the -3 N step pushes -x
+  const std::vector<DisturbanceSchedule> schedules =
+      parse_disturbance_schedules(c.section("sim"), rig);
   EXPECT_NO_THROW(c.check_all_used());
   ASSERT_EQ(schedules.size(), 4u);
   using T = DisturbanceSchedule::Type;
@@ -394,13 +407,174 @@ TEST(ParseDisturbances, PropellersInSimSayWhereTheyMoved) {
           "\n  propellers:\n    horizontal: {direction: 1, time_constant_s: 0.05}\n",
       "old_scenario.yaml");
   try {
-    (void)parse_sim_params(c.section("sim"), 1e-3, 9.81);
+    (void)parse_sim_params(c.section("sim"), DefaultRig(), 1e-3, 9.81);
     FAIL() << "no ConfigError";
   } catch (const config::ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("old_scenario.yaml"));
     EXPECT_THAT(e.what(), HasSubstr("sim.propellers"));
     EXPECT_THAT(e.what(), HasSubstr("config/rig/default.yaml"));
   }
+}
+
+// --- What the rig can push ----------------------------------------------------------------------
+
+/// A `sim:` tree with several schedules, each a YAML flow map body.
+std::string SimYamlList(const std::vector<std::string>& schedules) {
+  std::string y = "sim:\n  disturbances:\n";
+  for (const auto& s : schedules) y += "    - {" + s + "}\n";
+  return y;
+}
+
+TEST(RigLimits, BeyondTheThrustCurveNamesTheRigsLimit) {
+  EXPECT_EQ(ParseError(SimYaml("propeller: horizontal, type: step, start_s: 1, magnitude_N: 40")),
+            "test.yaml: sim.disturbances.0.magnitude_N: 40 N is beyond the horizontal "
+            "propeller's thrust (12.47 N at full throttle, rig.thrust_curve)");
+  // Every shape: a ramp's end level, a pulse's level, a random schedule's maximum.
+  EXPECT_EQ(
+      ParseError(SimYaml("propeller: vertical, type: ramp, start_s: 1, end_s: 2, magnitude_N: 13")),
+      "test.yaml: sim.disturbances.0.magnitude_N: 13 N is beyond the vertical propeller's "
+      "thrust (12.47 N at full throttle, rig.thrust_curve)");
+  EXPECT_THAT(ParseError(SimYaml("propeller: horizontal, type: pulse, start_s: 0.5, "
+                                 "duration_s: 0.2, magnitude_N: 20")),
+              HasSubstr("sim.disturbances.0.magnitude_N: 20 N is beyond"));
+  EXPECT_THAT(ParseError(SimYaml("propeller: horizontal, type: random, start_s: 1, end_s: 2, "
+                                 "period_s: 0.1, magnitude_N: 12.5")),
+              HasSubstr("sim.disturbances.0.magnitude_N: 12.5 N is beyond"));
+}
+
+// A request is sent as a whole DShot value: the top of the curve as the message prints it
+// (12.47 N for 12.4693 N) is within half a count (3 mN) and reachable; 12.48 N is not.
+TEST(RigLimits, TheTopAsPrintedIsReachable) {
+  EXPECT_EQ(
+      ParseError(SimYaml("propeller: horizontal, type: step, start_s: 1, magnitude_N: 12.47")), "");
+  EXPECT_THAT(
+      ParseError(SimYaml("propeller: horizontal, type: step, start_s: 1, magnitude_N: 12.48")),
+      HasSubstr("12.48 N is beyond"));
+  const model::RigDescription rig = DefaultRig();
+  const double per_count = rig.thrust_curve.max_thrust_N() / (2047 - 48);
+  EXPECT_NEAR(rig.thrust_curve.reachable_N(), rig.thrust_curve.max_thrust_N() + per_count / 2,
+              1e-12);
+  // What the rig sends for the largest reachable request: full throttle, not beyond.
+  DisturbanceRig at_top(rig, {Step(PropellerAxis::kHorizontal, rig.thrust_curve.reachable_N())}, 1);
+  at_top.step(0.0, kDt);
+  EXPECT_EQ(at_top.state(PropellerAxis::kHorizontal).throttle, model::kDshotThrottleMax);
+}
+
+TEST(RigLimits, AgainstTheMountingSaysHowToMountIt) {
+  EXPECT_EQ(ParseError(SimYaml("propeller: horizontal, type: step, start_s: 1, magnitude_N: -3")),
+            "test.yaml: sim.disturbances.0.magnitude_N: -3 N pushes against the horizontal "
+            "propeller's mounting (rig.horizontal.direction 1 thrusts +x only); mount it the "
+            "other way round (rig.horizontal.direction: -1) to push -x");
+  model::RigDescription down = DefaultRig();
+  down.propellers[1].direction = -1.0;
+  EXPECT_EQ(ParseError(SimYaml("propeller: vertical, type: pulse, start_s: 1, duration_s: 0.1, "
+                               "magnitude_N: 2"),
+                       down),
+            "test.yaml: sim.disturbances.0.magnitude_N: 2 N pushes against the vertical "
+            "propeller's mounting (rig.vertical.direction -1 thrusts -z only); mount it the other "
+            "way round (rig.vertical.direction: 1) to push +z");
+  EXPECT_EQ(
+      ParseError(SimYaml("propeller: vertical, type: step, start_s: 1, magnitude_N: -2"), down),
+      "");
+  EXPECT_THAT(
+      ParseError(SimYaml("propeller: vertical, type: step, start_s: 1, magnitude_N: -13"), down),
+      HasSubstr("-13 N is beyond the vertical propeller's thrust"));
+  // No push at all pushes against nothing.
+  EXPECT_EQ(ParseError(SimYaml("propeller: horizontal, type: step, start_s: 1, magnitude_N: 0")),
+            "");
+}
+
+// A curve measured below full throttle: the rig's top is where it ends.
+TEST(RigLimits, ACurveEndingBelowFullThrottleNamesItsTop) {
+  model::RigDescription rig = DefaultRig();
+  rig.thrust_curve = {{48.0, 1500.0}, {0.0, 8.0}};
+  EXPECT_EQ(
+      ParseError(SimYaml("propeller: horizontal, type: step, start_s: 1, magnitude_N: 9"), rig),
+      "test.yaml: sim.disturbances.0.magnitude_N: 9 N is beyond the horizontal propeller's "
+      "thrust (8 N at throttle 1500, the top of rig.thrust_curve)");
+}
+
+TEST(RigLimits, OverlappingSchedulesOnOnePropellerMustFitTogether) {
+  // 8 N held from 1 s and a 6 N pulse at 2 s: 14 N while both push.
+  EXPECT_EQ(
+      ParseError(SimYamlList({"propeller: horizontal, type: step, start_s: 1, magnitude_N: 8",
+                              "propeller: vertical, type: step, start_s: 0, magnitude_N: 12",
+                              "propeller: horizontal, type: pulse, start_s: 2, duration_s: 0.5, "
+                              "magnitude_N: 6"})),
+      "test.yaml: sim.disturbances: schedules 0 + 2 on the horizontal propeller add up to "
+      "14 N at t = 2 s, beyond its thrust (12.47 N at full throttle, rig.thrust_curve)");
+  // The same pulse after the step has ended (a pulse too), and on the other propeller: fine.
+  EXPECT_EQ(ParseError(SimYamlList(
+                {"propeller: horizontal, type: pulse, start_s: 1, duration_s: 1, magnitude_N: 8",
+                 "propeller: horizontal, type: pulse, start_s: 2, duration_s: 0.5, "
+                 "magnitude_N: 6",
+                 "propeller: vertical, type: step, start_s: 0, magnitude_N: 6"})),
+            "");
+  // A ramp reaching 10 N at 5 s under a 3 N pulse ending then: 12 N when the pulse starts,
+  // 13 N just before 5 s, 10 N from 5 s.
+  EXPECT_EQ(ParseError(SimYamlList(
+                {"propeller: vertical, type: ramp, start_s: 0, end_s: 5, magnitude_N: 10",
+                 "propeller: vertical, type: pulse, start_s: 4.5, duration_s: 0.5, "
+                 "magnitude_N: 3"})),
+            "test.yaml: sim.disturbances: schedules 0 + 1 on the vertical propeller add up to "
+            "13 N just before t = 5 s, beyond its thrust (12.47 N at full throttle, "
+            "rig.thrust_curve)");
+  // Below the limit together: fine.
+  EXPECT_EQ(ParseError(SimYamlList(
+                {"propeller: vertical, type: ramp, start_s: 0, end_s: 5, magnitude_N: 10",
+                 "propeller: vertical, type: pulse, start_s: 4.5, duration_s: 0.5, "
+                 "magnitude_N: 2"})),
+            "");
+}
+
+// A random schedule's levels may reach its magnitude in any period: it counts at its maximum.
+TEST(RigLimits, RandomCountsAtItsMaximumInASum) {
+  EXPECT_EQ(ParseError(SimYamlList(
+                {"propeller: horizontal, type: random, start_s: 1, end_s: 3, period_s: 0.1, "
+                 "magnitude_N: 10",
+                 "propeller: horizontal, type: step, start_s: 2, magnitude_N: 3"})),
+            "test.yaml: sim.disturbances: schedules 0 + 1 on the horizontal propeller add up to "
+            "as much as 13 N at t = 2 s (a random schedule at its maximum), beyond its thrust "
+            "(12.47 N at full throttle, rig.thrust_curve)");
+  // After its end_s the random schedule asks nothing.
+  EXPECT_EQ(ParseError(SimYamlList(
+                {"propeller: horizontal, type: random, start_s: 1, end_s: 3, period_s: 0.1, "
+                 "magnitude_N: 10",
+                 "propeller: horizontal, type: step, start_s: 3, magnitude_N: 3"})),
+            "");
+}
+
+// A push written with --set, the whole list as a YAML flow sequence: read and checked like a
+// file's, its errors naming --set.
+TEST(RigLimits, ListSetOnTheCommandLineIsCheckedAndNamed) {
+  auto parse = [&](const std::string& list) {
+    config::Config c = config::Config::from_string(SimYaml(""), "test.yaml");
+    c.set("sim.disturbances", list);
+    std::vector<DisturbanceSchedule> out =
+        parse_disturbance_schedules(c.section("sim"), DefaultRig());
+    c.check_all_used();
+    return out;
+  };
+  const auto ok = parse(
+      "[{propeller: horizontal, type: pulse, start_s: 0.5, magnitude_N: 3, duration_s: 0.2}]");
+  ASSERT_EQ(ok.size(), 1u);
+  EXPECT_EQ(ok[0].type, DisturbanceSchedule::Type::kPulse);
+  EXPECT_DOUBLE_EQ(ok[0].duration_s, 0.2);
+  auto error = [&](const std::string& list) {
+    try {
+      parse(list);
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(
+      error("[{propeller: horizontal, type: step, start_s: 0.5, magnitude_N: 40}]"),
+      "--set: sim.disturbances.0.magnitude_N: 40 N is beyond the horizontal propeller's thrust "
+      "(12.47 N at full throttle, rig.thrust_curve)");
+  EXPECT_EQ(error("[{propeller: horizontal, type: step, start_s: 0.5, magnitude_N: 3, "
+                  "duration_s: 1}]"),
+            "--set: sim.disturbances.0.duration_s: unknown key");
 }
 
 }  // namespace

@@ -35,7 +35,7 @@ inline World LoadWorld(const std::filesystem::path& scenario, const Sets& sets =
   w.robot = model::parse_robot_description(c.section("robot"));
   w.rig = model::parse_rig_description(c.section("rig"));
   const double rate_hz = c.section("controller").number("rate_hz", 50.0, 10000.0);
-  w.sim = parse_sim_params(c.section("sim"), 1.0 / rate_hz,
+  w.sim = parse_sim_params(c.section("sim"), w.rig, 1.0 / rate_hz,
                            c.section("world").number("gravity_mps2", 0.1, 100.0));
   w.seed = static_cast<std::uint64_t>(c.section("scenario").integer("seed", 0, 2147483647));
   return w;
