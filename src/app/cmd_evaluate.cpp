@@ -129,6 +129,7 @@ int run_evaluate(const EvaluateArgs& opt, const std::vector<std::string>& raw_ar
                  "-> %s\n",
                  label.c_str(), mine, jobs.size(), skipped, opt.jobs, dir.c_str());
     sweep::RunOptions run_options;
+    run_options.label = "evaluate";
     run_options.jobs = opt.jobs;
     run_options.total = mine;
     run_options.skipped = skipped;
@@ -155,9 +156,9 @@ int run_evaluate(const EvaluateArgs& opt, const std::vector<std::string>& raw_ar
     missing += v.state == evaluate::TrialVerdict::State::kMissing;
     errors += v.state == evaluate::TrialVerdict::State::kError;
   }
-  std::printf("%s: %zu of %zu trials scored (%zu not run, %zu errors)%s -> %s\n", label.c_str(),
-              judged, trials.size(), missing, errors, interrupted ? ", INTERRUPTED" : "",
-              (dir / "scorecard.json").c_str());
+  std::printf("evaluate %s: %zu of %zu trials scored (%zu not run, %zu errors)%s -> %s\n",
+              label.c_str(), judged, trials.size(), missing, errors,
+              interrupted ? ", INTERRUPTED" : "", (dir / "scorecard.json").c_str());
   print_headlines(card);
   if (interrupted) return 130;
   return failed > 0 || errors > 0 ? 1 : 0;

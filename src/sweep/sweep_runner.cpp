@@ -67,8 +67,12 @@ std::string format_duration(double seconds) {
 // cluster job's log) one plain line per finished cell, since carriage returns garble logs.
 class Progress {
  public:
-  Progress(std::size_t total, std::size_t done)
-      : total_(total), done_(done), start_done_(done), tty_(isatty(STDERR_FILENO) == 1) {}
+  Progress(std::string label, std::size_t total, std::size_t done)
+      : label_(std::move(label)),
+        total_(total),
+        done_(done),
+        start_done_(done),
+        tty_(isatty(STDERR_FILENO) == 1) {}
 
   void finished(const std::string& id, int exit_code, std::size_t running) {
     ++done_;
@@ -78,7 +82,8 @@ class Progress {
     if (tty_) {
       draw();
     } else {
-      std::fprintf(stderr, "sweep: %s  (%s: exit %d)\n", status().c_str(), id.c_str(), exit_code);
+      std::fprintf(stderr, "%s: %s  (%s: exit %d)\n", label_.c_str(), status().c_str(), id.c_str(),
+                   exit_code);
     }
   }
   void set_running(std::size_t running) {
@@ -117,12 +122,13 @@ class Progress {
         total_ == 0 ? kWidth : static_cast<int>(kWidth * done_ / std::max<std::size_t>(total_, 1));
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
-    std::fprintf(stderr, "\rsweep [%s] %s\033[K", bar.c_str(), status().c_str());
+    std::fprintf(stderr, "\r%s [%s] %s\033[K", label_.c_str(), bar.c_str(), status().c_str());
     std::fflush(stderr);
     drawn_ = true;
     last_draw_ = std::chrono::steady_clock::now();
   }
 
+  std::string label_;
   std::size_t total_, done_, start_done_;
   std::size_t running_ = 0, fell_ = 0, failed_ = 0;
   bool tty_;
@@ -180,7 +186,7 @@ int exit_code_of(int status) {
 RunReport run_jobs(const std::vector<Job>& jobs, const RunOptions& options,
                    const std::function<void(const Job&, const JobResult&)>& on_finished) {
   const StopSignals stop_signals;
-  Progress progress(options.total, options.skipped);
+  Progress progress(options.label, options.total, options.skipped);
   RunReport report;
   std::map<pid_t, const Job*> running;
   std::size_t next = 0;

@@ -33,9 +33,10 @@ struct RunReport {
 };
 
 struct RunOptions {
-  int jobs = 1;             ///< children at a time
-  std::size_t total = 0;    ///< cells in this shard, for the progress display
-  std::size_t skipped = 0;  ///< of those, already up to date (counted as done)
+  std::string label = "sweep";  ///< what the progress lines start with
+  int jobs = 1;                 ///< children at a time
+  std::size_t total = 0;        ///< cells in this shard, for the progress display
+  std::size_t skipped = 0;      ///< of those, already up to date (counted as done)
 };
 
 /// Runs the jobs in order, at most `options.jobs` at a time. On SIGINT or SIGTERM it stops

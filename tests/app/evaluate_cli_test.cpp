@@ -73,7 +73,7 @@ TEST_F(EvaluateCliTest, TinyBenchmarkScoresEveryControllerAndAResumeRunsNothing)
   WriteTiny();
   const CliRun r = Stride("evaluate bench.yaml --out ev --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_THAT(r.out, HasSubstr("8 of 8 trials scored (0 not run, 0 errors)"));
+  EXPECT_THAT(r.out, HasSubstr("tiny: 8 of 8 trials scored (0 not run, 0 errors)"));
   const json card = Card("ev");
   ASSERT_TRUE(card.is_object());
   EXPECT_EQ(card["benchmark"], "tiny");

@@ -4,5 +4,5 @@ stride_add_test(sim_sensors_test SOURCES sensor_models_test.cpp LIBS stride_sim_
 # --- end sim_sensors_test ---
 # --- sim_world_test: terrain track and disturbance rig (stride_sim, MuJoCo) ---
 stride_add_test(sim_world_test SOURCES terrain_test.cpp propellers_test.cpp servo_link_test.cpp
-  host_sensing_test.cpp LIBS stride_sim)
+  host_sensing_test.cpp model_error_test.cpp LIBS stride_sim)
 # --- end sim_world_test ---
