@@ -149,7 +149,24 @@ int run_evaluate(const EvaluateArgs& opt, const std::vector<std::string>& raw_ar
       evaluate::scorecard_json(spec, trials, verdicts, {command_line(raw_args), utc_now()});
   fs::create_directories(dir);
   sweep::write_atomically(dir / "scorecard.json", card.dump(2) + "\n");
-  sweep::write_atomically(dir / "scorecard.md", evaluate::scorecard_markdown(card));
+  // The figures (stride report on this folder: success against impulse, terrain bars, the fault
+  // table); the scorecard stands without them where matplotlib is missing.
+  std::string markdown = evaluate::scorecard_markdown(card);
+  if (!opt.dry_run && cmd_report({dir.string()}) == 0) {
+    markdown +=
+        "## Figures\n\nDrawn by `stride report` into report/ (index.html has the fault "
+        "table).\n\n";
+    for (const char* stem : {"eval_push_success", "eval_terrain"}) {
+      if (fs::exists(dir / "report" / (std::string(stem) + ".png"))) {
+        markdown += std::string("![") + stem + "](report/" + stem + ".png)\n\n";
+      }
+    }
+  } else {
+    std::fprintf(stderr,
+                 "evaluate: no figures (stride report failed); the scorecard is "
+                 "complete without them\n");
+  }
+  sweep::write_atomically(dir / "scorecard.md", markdown);
   std::size_t judged = 0, missing = 0, errors = 0;
   for (const auto& v : verdicts) {
     judged += v.state == evaluate::TrialVerdict::State::kJudged;

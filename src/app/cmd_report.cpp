@@ -84,9 +84,11 @@ int cmd_report(const std::vector<std::string>& args) {
   try {
     if (!fs::is_directory(a.dir)) throw config::ConfigError(a.dir + ": no such directory");
     if (!fs::is_regular_file(fs::path(a.dir) / "summary.json") &&
-        !fs::is_regular_file(fs::path(a.dir) / "table.csv")) {
+        !fs::is_regular_file(fs::path(a.dir) / "table.csv") &&
+        !fs::is_regular_file(fs::path(a.dir) / "scorecard.json")) {
       throw config::ConfigError(a.dir +
-                                ": no summary.json (run folder) or table.csv (sweep folder)");
+                                ": no summary.json (run folder), table.csv (sweep folder) or "
+                                "scorecard.json (evaluation folder)");
     }
     if (run_process({kPython, "-c", "import matplotlib, numpy"}, true) != 0) {
       throw config::ConfigError(std::string(kPython) +

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """stride report: figures (PNG + SVG) and a self-contained index.html for a run folder
-(summary.json, cycles.csv) or a sweep folder (table.csv, optional cell run folders).
+(summary.json, cycles.csv), a sweep folder (table.csv, optional cell run folders) or an
+evaluation folder (scorecard.json of `stride evaluate`).
 
 usage: stride_report.py DIR [--out OUT] [--window-start S] [--window S]
 
@@ -123,16 +124,42 @@ def report_sweep(path, out_dir, args):
     return index, len(figs)
 
 
+def report_evaluation(path, out_dir, args):  # pylint: disable=unused-argument
+    """Figures and page of an evaluation folder (scorecard.json); returns page and count."""
+    import json  # pylint: disable=import-outside-toplevel
+    import_plotting()
+    import page  # pylint: disable=import-outside-toplevel
+    import scorecard_figures  # pylint: disable=import-outside-toplevel
+    try:
+        with open(os.path.join(path, "scorecard.json"), encoding="utf-8") as f:
+            card = json.load(f)
+        card["controllers"][0]["cells"]  # pylint: disable=pointless-statement
+    except (ValueError, KeyError, IndexError, TypeError) as e:
+        fail(f"stride report: {path}/scorecard.json: not a scorecard ({e})")
+    figs = [f for f in (scorecard_figures.fig_push_success(card, out_dir),
+                        scorecard_figures.fig_terrain(card, out_dir)) if f]
+    notes = [f"{card['command']} on {card['date']}; {card['trials_per_cell']} trials per cell"
+             + (" (quick battery)" if card.get("quick") else "") + ".",
+             "Success: " + card["method"]["success"] + "."]
+    table = scorecard_figures.headline_table(card) + scorecard_figures.fault_table(card)
+    index = page.write_index(out_dir, f"stride report: evaluation {card['benchmark']}",
+                             os.path.abspath(path), "Headline (scorecard.json)", table, figs,
+                             notes)
+    return index, len(figs)
+
+
 def main(argv):
     """Entry point: checks the folder, writes the report, prints one line."""
     args = parse_args(argv)
+    is_evaluation = os.path.isfile(os.path.join(args.dir, "scorecard.json"))
     is_sweep = os.path.isfile(os.path.join(args.dir, "table.csv"))
-    if not is_sweep and not os.path.isfile(os.path.join(args.dir, "summary.json")):
-        fail(f"stride report: {args.dir}: no summary.json (run folder) or table.csv "
-             "(sweep folder)")
+    if not (is_evaluation or is_sweep or os.path.isfile(os.path.join(args.dir, "summary.json"))):
+        fail(f"stride report: {args.dir}: no summary.json (run folder), table.csv (sweep folder) "
+             "or scorecard.json (evaluation folder)")
     out_dir = args.out or os.path.join(args.dir, "report")
     os.makedirs(out_dir, exist_ok=True)
-    index, count = (report_sweep if is_sweep else report_run)(args.dir, out_dir, args)
+    generate = report_evaluation if is_evaluation else report_sweep if is_sweep else report_run
+    index, count = generate(args.dir, out_dir, args)
     print(f"report: {count} figures -> {index}")
     return 0
 
