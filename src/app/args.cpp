@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -31,18 +33,139 @@ OptionSpec duration_option() {
 }
 OptionSpec seed_option() { return cli::text("--seed", "N", "random seed (sets scenario.seed)"); }
 
-// The scenario overrides of --duration, --seed and --set in command-line order, each naming its
-// option as the source of its value. A --set whose key `divert` accepts goes to `diverted`
-// instead (picture keys in sim and view, bus keys in the nodes).
+// --push DIR:FORCE_N[@START_S][/DURATION_S]: a push as a user would write it with --set.
+constexpr const char* kPushGrammar = "DIR:FORCE_N[@START_S][/DURATION_S]";
+
+// What --push stands for, in the help of the commands that take it.
+constexpr const char* kPushNotes =
+    "--push fore:3@15 is --set rig.horizontal.direction=1\n"
+    "  --set 'sim.disturbances=[{propeller: horizontal, type: step, start_s: 15, magnitude_N: "
+    "3}]';\n"
+    "--push aft:3@15/0.2 mounts it the other way round (direction=-1) for a -3 N pulse of 0.2 s.\n"
+    "A push beyond the rig's thrust curve is refused (docs/disturbances.md).\n";
+
+OptionSpec push_option() {
+  return cli::repeatable(cli::text(
+      "--push", kPushGrammar,
+      "a push by the rig's propellers: DIR fore, aft, up or down, FORCE_N > 0 from START_S "
+      "(default 0), for DURATION_S (a pulse; none: held); all --push together replace "
+      "sim.disturbances; aft and down mount the propeller the other way round "
+      "(rig.<propeller>.direction=-1)"));
+}
+
+// One --push, read.
+struct Push {
+  std::string text;                              // as given, for messages and the override's source
+  std::string propeller;                         // "horizontal" / "vertical"
+  int direction = 1;                             // the mounting it needs
+  std::string magnitude, start = "0", duration;  // YAML numbers; duration "" = held
+};
+
+// A number of a --push as YAML writes it back ("15", "0.2"): the shortest text that reads back as
+// the same double, so config.yaml shows what was given.
+std::optional<std::string> push_number(std::string_view text) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
+    return std::nullopt;
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+Push parse_push(const std::string& text, const std::string& path) {
+  const auto fail = [&](const std::string& what) {
+    return cli::UsageError(path, "--push " + text + ": " + what + " (expected " + kPushGrammar +
+                                     ", e.g. fore:3@15/0.2)");
+  };
+  Push p;
+  p.text = text;
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) throw fail("no ':' between the direction and the force");
+  const std::string dir = text.substr(0, colon);
+  if (dir == "fore" || dir == "aft") {
+    p.propeller = "horizontal";
+  } else if (dir == "up" || dir == "down") {
+    p.propeller = "vertical";
+  } else {
+    throw fail("'" + dir + "' is not a direction: fore, aft, up or down");
+  }
+  p.direction = dir == "aft" || dir == "down" ? -1 : 1;
+  std::string rest = text.substr(colon + 1);
+  const auto slash = rest.find('/');
+  if (slash != std::string::npos) {
+    const auto d = push_number(std::string_view(rest).substr(slash + 1));
+    if (!d) throw fail("the duration '" + rest.substr(slash + 1) + "' is not a number (s)");
+    p.duration = *d;
+    rest.resize(slash);
+  }
+  const auto at = rest.find('@');
+  if (at != std::string::npos) {
+    const auto t = push_number(std::string_view(rest).substr(at + 1));
+    if (!t) throw fail("the start '" + rest.substr(at + 1) + "' is not a number (s)");
+    p.start = *t;
+    rest.resize(at);
+  }
+  const auto f = push_number(rest);
+  if (!f) throw fail("the force '" + rest + "' is not a number (N)");
+  // The direction word gives the sign: a signed force would say the direction twice.
+  if (!(std::stod(*f) > 0.0)) throw fail("the force must be > 0 N; " + dir + " gives its sign");
+  p.magnitude = p.direction < 0 ? "-" + *f : *f;
+  return p;
+}
+
+// Every --push of a command line as the --set overrides it stands for: the propellers' mounting
+// and the whole sim.disturbances list, in the order the pushes were given. A propeller pushes one
+// way only, so one run cannot push it both ways.
+std::vector<runtime::Override> push_overrides(const std::vector<std::string>& texts,
+                                              const std::string& path) {
+  std::vector<Push> pushes;
+  std::string source;
+  for (const auto& t : texts) {
+    pushes.push_back(parse_push(t, path));
+    source += (source.empty() ? "--push " : " --push ") + t;
+  }
+  std::vector<runtime::Override> sets;
+  std::string list;
+  for (std::size_t i = 0; i < pushes.size(); ++i) {
+    const Push& p = pushes[i];
+    const auto first = std::find_if(pushes.begin(), pushes.begin() + static_cast<long>(i),
+                                    [&](const Push& q) { return q.propeller == p.propeller; });
+    if (first == pushes.begin() + static_cast<long>(i)) {
+      sets.push_back({"rig." + p.propeller + ".direction", std::to_string(p.direction), source});
+    } else if (first->direction != p.direction) {
+      throw cli::UsageError(path, "--push " + p.text + ": the " + p.propeller +
+                                      " propeller pushes one way only, and --push " + first->text +
+                                      " mounts it the other way (rig." + p.propeller +
+                                      ".direction: " + std::to_string(first->direction) + ")");
+    }
+    list += std::string(list.empty() ? "" : ", ") + "{propeller: " + p.propeller +
+            ", type: " + (p.duration.empty() ? "step" : "pulse") + ", start_s: " + p.start +
+            ", magnitude_N: " + p.magnitude +
+            (p.duration.empty() ? "" : ", duration_s: " + p.duration) + "}";
+  }
+  sets.push_back({"sim.disturbances", "[" + list + "]", source});
+  return sets;
+}
+
+// The scenario overrides of --duration, --seed, --set and --push in command-line order, each
+// naming its option as the source of its value (all --push together where the first one is).
+// A --set whose key `divert` accepts goes to `diverted` instead (picture keys in sim and view,
+// bus keys in the nodes).
 std::vector<runtime::Override> scenario_overrides(
     const ParsedCommand& p, const std::function<bool(const std::string&)>& divert = {},
     KeyValues* diverted = nullptr) {
   std::vector<runtime::Override> sets;
+  bool pushed = false;
   for (const auto& o : p.occurrences) {
     if (o.option == "--duration") {
       sets.push_back({"scenario.duration_s", o.value, "--duration"});
     } else if (o.option == "--seed") {
       sets.push_back({"scenario.seed", o.value, "--seed"});
+    } else if (o.option == "--push") {
+      if (pushed) continue;
+      pushed = true;
+      for (auto& s : push_overrides(p.values("--push"), p.path)) sets.push_back(std::move(s));
     } else if (o.option == "--set") {
       auto [key, value] = cli::split_key_value(o.value);
       if (divert && divert(key)) {
@@ -105,6 +228,12 @@ CommandSpec node_kind_command(const std::string& kind) {
   c.options = {duration_option(), seed_option()};
   const auto bus = bus_options(set_help);
   c.options.insert(c.options.end(), bus.begin(), bus.end());
+  // The pushes are the simulation's; the controller node takes them too, so that both halves
+  // can be given the same overrides and resolve the same tree.
+  if (kind == "sim" || kind == "controller") {
+    c.options.push_back(push_option());
+    c.notes = kPushNotes;
+  }
   if (kind == "sim") {
     c.summary = "the simulation half of a lockstep run on DDS; writes the run folder";
     c.options.push_back(cli::text("--out", "DIR", "run folder (default: runs/<scenario name>)"));
@@ -152,15 +281,17 @@ CommandSpec sim_command() {
   c.name = "sim";
   c.summary = "run a scenario headless in MuJoCo";
   c.positionals = {{"scenario", "scenario file (.yaml) or name under config/scenarios/"}};
-  c.options = {duration_option(), seed_option(),
+  c.options = {duration_option(),
+               seed_option(),
                cli::text("--out", "DIR", "run folder (default: runs/<scenario name>)"),
                cli::flag("--no-log", "write no run folder"),
-               cli::key_value("--set", "override a scenario key (render.*, viewer.*: --video's)")};
+               cli::key_value("--set", "override a scenario key (render.*, viewer.*: --video's)"),
+               push_option()};
   const auto video = video_options();
   c.options.insert(c.options.end(), video.begin(), video.end());
-  c.notes =
-      "Writes DIR/summary.json, config.yaml, cycles.csv and log.mcap.\n"
-      "Exit codes: 0 walked, 1 the robot fell, 2 bad input.";
+  c.notes = std::string(kPushNotes) +
+            "Writes DIR/summary.json, config.yaml, cycles.csv and log.mcap.\n"
+            "Exit codes: 0 walked, 1 the robot fell, 2 bad input.";
   return c;
 }
 
@@ -189,13 +320,16 @@ CommandSpec view_command() {
   c.name = "view";
   c.summary = "the scenario live in a window, in real time (docs/viewer.md)";
   c.positionals = {{"scenario", "scenario file (.yaml) or name under config/scenarios/"}};
-  c.options = {duration_option(), seed_option(),
+  c.options = {duration_option(),
+               seed_option(),
                cli::key_value("--set",
                               "override a scenario key; render.* and viewer.* keys go to the "
                               "window's picture settings"),
                cli::text("--render-config", "FILE",
                          "picture settings (default: config/render/default.yaml)"),
-               cli::number("--exit-after", "S", "quit after S seconds of wall-clock time", 0.0)};
+               cli::number("--exit-after", "S", "quit after S seconds of wall-clock time", 0.0),
+               push_option()};
+  c.notes = kPushNotes;
   return c;
 }
 
@@ -373,7 +507,7 @@ CommandSpec sweep_cell_command() {
   c.name = "--run-cell";
   c.summary = "one cell of a --no-log sweep (started by stride sweep)";
   c.positionals = {{"scenario.yaml", "the cell's scenario file"}};
-  c.options = {cli::key_value("--set", "override a scenario key"),
+  c.options = {cli::key_value("--set", "override a scenario key"), push_option(),
                cli::text("--out", "DIR", "the cell's folder")};
   return c;
 }

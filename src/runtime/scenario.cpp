@@ -13,13 +13,21 @@
 
 namespace stride::runtime {
 
+namespace {
+
+// A scenario that names no world or rig walks in the shipped ones (config/world/default.yaml,
+// config/rig/default.yaml: the rig the propeller node drives).
+void add_shared_sections(config::Config& c) {
+  c.add_default_section("world", config::find_config_file("world/default.yaml"));
+  c.add_default_section("rig", config::find_config_file("rig/default.yaml"));
+}
+
+}  // namespace
+
 Scenario scenario_from_config(config::Config config) {
   Scenario s;
   s.config = std::move(config);
-  // A scenario that names no world or rig walks in the shipped ones (config/world/default.yaml,
-  // config/rig/default.yaml: the rig the propeller node drives).
-  s.config.add_default_section("world", config::find_config_file("world/default.yaml"));
-  s.config.add_default_section("rig", config::find_config_file("rig/default.yaml"));
+  add_shared_sections(s.config);
   const auto run = s.config.section("scenario");
   s.name = run.string("name");
   s.description = run.has("description") ? run.string("description") : "";
@@ -69,6 +77,9 @@ std::filesystem::path resolve_scenario(const std::string& arg) {
 
 Scenario load_scenario(const std::filesystem::path& path, const std::vector<Override>& overrides) {
   config::Config cfg = config::Config::load_file(path);
+  // Before the overrides: `--set rig.horizontal.direction=-1` (and --push aft) must find the
+  // rig a scenario runs with even when its file does not name one.
+  add_shared_sections(cfg);
   for (const auto& o : overrides) cfg.set(o.key, o.value, o.source);
   return scenario_from_config(std::move(cfg));
 }

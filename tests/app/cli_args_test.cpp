@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -332,6 +333,124 @@ TEST(SweepArgs, DefaultsOptionsAndShards) {
   EXPECT_EQ(UsageMessage(parse_sweep_args, {"s.yaml", "--jobs", "0"}),
             "--jobs 0: expected an integer in [1, 4096]");
   EXPECT_EQ(UsageMessage(parse_sweep_args, {}), "missing <sweep.yaml>");
+}
+
+// ---- --push ----
+
+// --push is shorthand for the --set overrides a user could write: the propeller's mounting and the
+// whole sim.disturbances list, each naming the --push options as their source.
+TEST(PushArgs, ExpandsToTheSetOverridesItStandsFor) {
+  const SimArgs held = parse_sim_args({"rigid_walk", "--push", "fore:3@15"});
+  ASSERT_EQ(held.sets.size(), 2u);
+  EXPECT_TRUE(SameOverride(held.sets[0], "rig.horizontal.direction", "1", "--push fore:3@15"));
+  EXPECT_TRUE(SameOverride(held.sets[1], "sim.disturbances",
+                           "[{propeller: horizontal, type: step, start_s: 15, magnitude_N: 3}]",
+                           "--push fore:3@15"));
+  // aft: the propeller mounted the other way round, pushing -x; with a duration, a pulse.
+  const SimArgs pulse = parse_sim_args({"rigid_walk", "--push", "aft:2.5@15/0.2"});
+  ASSERT_EQ(pulse.sets.size(), 2u);
+  EXPECT_TRUE(
+      SameOverride(pulse.sets[0], "rig.horizontal.direction", "-1", "--push aft:2.5@15/0.2"));
+  EXPECT_TRUE(SameOverride(
+      pulse.sets[1], "sim.disturbances",
+      "[{propeller: horizontal, type: pulse, start_s: 15, magnitude_N: -2.5, duration_s: 0.2}]",
+      "--push aft:2.5@15/0.2"));
+  // No start: from the beginning of the run.
+  const SimArgs now = parse_sim_args({"rigid_walk", "--push", "up:1"});
+  ASSERT_EQ(now.sets.size(), 2u);
+  EXPECT_EQ(now.sets[1].value, "[{propeller: vertical, type: step, start_s: 0, magnitude_N: 1}]");
+}
+
+// Repeated, the pushes go into one list in their order, where the first --push stands; the
+// other overrides keep their places around it.
+TEST(PushArgs, RepeatedPushesFormOneListInOrder) {
+  const SimArgs a =
+      parse_sim_args({"rigid_walk", "--set", "controller.hlip.z0_m=0.3", "--push", "fore:2@1",
+                      "--seed", "3", "--push", "down:1.5@2/0.1", "--push", "fore:1@4/1"});
+  const std::string source = "--push fore:2@1 --push down:1.5@2/0.1 --push fore:1@4/1";
+  ASSERT_EQ(a.sets.size(), 5u);
+  EXPECT_TRUE(SameOverride(a.sets[0], "controller.hlip.z0_m", "0.3", "--set"));
+  EXPECT_TRUE(SameOverride(a.sets[1], "rig.horizontal.direction", "1", source));
+  EXPECT_TRUE(SameOverride(a.sets[2], "rig.vertical.direction", "-1", source));
+  EXPECT_TRUE(SameOverride(a.sets[3], "sim.disturbances",
+                           "[{propeller: horizontal, type: step, start_s: 1, magnitude_N: 2}, "
+                           "{propeller: vertical, type: pulse, start_s: 2, magnitude_N: -1.5, "
+                           "duration_s: 0.1}, "
+                           "{propeller: horizontal, type: pulse, start_s: 4, magnitude_N: 1, "
+                           "duration_s: 1}]",
+                           source));
+  EXPECT_TRUE(SameOverride(a.sets[4], "scenario.seed", "3", "--seed"));
+}
+
+TEST(PushArgs, BadShorthandIsOneLineNamingIt) {
+  const std::string grammar = " (expected DIR:FORCE_N[@START_S][/DURATION_S], e.g. fore:3@15/0.2)";
+  auto message = [](const std::string& push) {
+    return UsageMessage(parse_sim_args, {"rigid_walk", "--push", push});
+  };
+  EXPECT_EQ(message("fore"), "--push fore: no ':' between the direction and the force" + grammar);
+  EXPECT_EQ(message("left:3"),
+            "--push left:3: 'left' is not a direction: fore, aft, up or down" + grammar);
+  EXPECT_EQ(message("fore:3N"), "--push fore:3N: the force '3N' is not a number (N)" + grammar);
+  EXPECT_EQ(message("aft:-3"),
+            "--push aft:-3: the force must be > 0 N; aft gives its sign" + grammar);
+  EXPECT_EQ(message("up:0"), "--push up:0: the force must be > 0 N; up gives its sign" + grammar);
+  EXPECT_EQ(message("fore:3@soon"),
+            "--push fore:3@soon: the start 'soon' is not a number (s)" + grammar);
+  EXPECT_EQ(message("fore:3@1/"),
+            "--push fore:3@1/: the duration '' is not a number (s)" + grammar);
+  // The duration comes last.
+  EXPECT_EQ(message("fore:3/0.2@1"),
+            "--push fore:3/0.2@1: the duration '0.2@1' is not a number (s)" + grammar);
+  // One propeller, one mounting per run.
+  EXPECT_EQ(UsageMessage(parse_sim_args, {"rigid_walk", "--push", "fore:3@1", "--push", "aft:2@5"}),
+            "--push aft:2@5: the horizontal propeller pushes one way only, and --push fore:3@1 "
+            "mounts it the other way (rig.horizontal.direction: 1)");
+}
+
+// Wherever a simulated scenario's overrides are taken: stride view, the sim and controller
+// nodes, a sweep's cells. Not where nothing would push (the real robot, the propeller node).
+TEST(PushArgs, EveryCommandThatSimulatesTakesIt) {
+  const Words push = {"--push", "up:2@1"};
+  auto with = [&](Words w) {
+    w.insert(w.end(), push.begin(), push.end());
+    return w;
+  };
+  EXPECT_EQ(parse_view_args(with({"rigid_walk"})).sets.size(), 2u);
+  EXPECT_EQ(parse_node_args(with({"sim", "rigid_walk"})).sets.size(), 2u);
+  EXPECT_EQ(parse_node_args(with({"controller", "rigid_walk"})).sets.size(), 2u);
+  const SweepCellArgs cell = parse_sweep_cell_args(with({"s.yaml", "--out", "c"}));
+  ASSERT_EQ(cell.sets.size(), 2u);
+  EXPECT_EQ(cell.sets[1].key, "sim.disturbances");
+  EXPECT_THAT(UsageMessage(parse_node_args, with({"hardware", "rigid_walk"})),
+              StartsWith("--push: unknown option"));
+  EXPECT_THAT(UsageMessage(parse_node_args, with({"propellers"})),
+              StartsWith("--push: unknown option"));
+  EXPECT_THAT(UsageMessage(parse_hw_args, with({"rigid_walk"})),
+              StartsWith("--push: unknown option"));
+  EXPECT_THAT(cli::help_text(sim_command(), "sim"), HasSubstr("--push"));
+  EXPECT_THAT(cli::help_text(sim_command(), "sim"), HasSubstr("rig.horizontal.direction=1"));
+}
+
+// The resolved tree of a --push is the tree of the --set overrides it stands for: config.yaml
+// shows exactly what ran.
+TEST(PushArgs, ResolvesToTheTreeOfItsSets) {
+  const std::filesystem::path scenario =
+      std::filesystem::path(STRIDE_CONFIG_DIR) / "scenarios" / "push_3N_adaptive.yaml";
+  const runtime::Scenario pushed =
+      runtime::load_scenario(scenario, parse_sim_args({"x", "--push", "aft:3@15/0.2"}).sets);
+  const std::vector<runtime::Override> sets = {
+      {"rig.horizontal.direction", "-1"},
+      {"sim.disturbances",
+       "[{propeller: horizontal, type: pulse, start_s: 15, magnitude_N: -3, duration_s: 0.2}]"}};
+  const runtime::Scenario written = runtime::load_scenario(scenario, sets);
+  EXPECT_EQ(pushed.config.to_yaml(), written.config.to_yaml());
+  const auto d = pushed.config.section("sim").list("disturbances");
+  ASSERT_EQ(d.size(), 1u);  // the scenario's own 3 N step is replaced
+  EXPECT_EQ(d[0].string("type"), "pulse");
+  EXPECT_DOUBLE_EQ(d[0].number("magnitude_N", -10, 10), -3.0);
+  EXPECT_DOUBLE_EQ(d[0].number("duration_s", 0, 10), 0.2);
+  EXPECT_DOUBLE_EQ(pushed.config.section("rig.horizontal").number("direction", -1, 1), -1.0);
+  EXPECT_EQ(pushed.config.source_of("sim.disturbances.0.magnitude_N"), "--push aft:3@15/0.2");
 }
 
 TEST(SweepCellArgs, ScenarioOverridesAndFolder) {

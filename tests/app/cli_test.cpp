@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -220,6 +221,77 @@ TEST_F(CliTest, TwoScenariosAreRejected) {
   const CliRun r = Stride("sim rigid_walk rigid_walk");
   ExpectBadInput(r);
   EXPECT_THAT(r.err, HasSubstr("unexpected argument"));
+}
+
+// ---- pushes the rig cannot make, lists through --set, --push ----
+
+// A push beyond the rig's thrust is bad input: one line naming the option, the key and the rig's
+// limit, and nothing is run or written.
+TEST_F(CliTest, PushBeyondTheRigsThrustIsRefused) {
+  const CliRun r = Stride("sim rigid_walk --push fore:40");
+  ExpectBadInput(r);
+  EXPECT_EQ(r.err,
+            "stride sim: --push fore:40: sim.disturbances.0.magnitude_N: 40 N is beyond the "
+            "horizontal propeller's thrust (12.47 N at full throttle, rig.thrust_curve)\n");
+  EXPECT_FALSE(fs::exists(work / "runs"));
+}
+
+TEST_F(CliTest, ListSetAgainstThePropellersMountingIsRefused) {
+  const CliRun r = Stride(
+      "sim rigid_walk --set 'sim.disturbances=[{propeller: horizontal, type: step, start_s: 0.5, "
+      "magnitude_N: -3}]'");
+  ExpectBadInput(r);
+  EXPECT_EQ(r.err,
+            "stride sim: --set: sim.disturbances.0.magnitude_N: -3 N pushes against the horizontal "
+            "propeller's mounting (rig.horizontal.direction 1 thrusts +x only); mount it the other "
+            "way round (rig.horizontal.direction: -1) to push -x\n");
+}
+
+TEST_F(CliTest, BadPushShorthandIsOneLine) {
+  const CliRun r = Stride("sim rigid_walk --push sideways:3");
+  ExpectBadInput(r);
+  EXPECT_THAT(r.err, StartsWith("stride sim: --push sideways:3: 'sideways' is not a direction"));
+}
+
+// The one run: a pulse from --push is what the run pushes and what its config.yaml shows.
+TEST_F(CliTest, PushRunsThePulseItNames) {
+  const CliRun r = Stride("sim rigid_walk --duration 1 --push aft:3@0.5/0.2 --out out");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string config = ReadFile(work / "out" / "config.yaml");
+  EXPECT_THAT(config, HasSubstr("disturbances: [{propeller: horizontal, type: pulse, start_s: "
+                                "0.5, magnitude_N: -3, duration_s: 0.2}]"));
+  EXPECT_THAT(config, HasSubstr("horizontal:\n    direction: -1\n"));
+  std::istringstream csv(ReadFile(work / "out" / "cycles.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  std::vector<std::string> names;
+  for (std::istringstream h(line); std::getline(h, line, ',');) names.push_back(line);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(it, names.end()) << name;
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t t_col = column("time_s"), request_col = column("push_request_x_N"),
+                    force_col = column("push_force_x_N");
+  int during = 0;
+  double strongest = 0.0;
+  while (std::getline(csv, line)) {
+    std::vector<double> row;
+    for (std::istringstream cells(line); std::getline(cells, line, ',');)
+      row.push_back(std::atof(line.c_str()));
+    const double t = row[t_col];
+    const bool on = t >= 0.5 + 1e-6 && t < 0.7 - 1e-6;
+    const bool off = t < 0.5 - 1e-6 || t >= 0.7 + 1e-6;
+    if (on) {
+      EXPECT_DOUBLE_EQ(row[request_col], -3.0) << "t " << t;
+      ++during;
+    }
+    if (off) EXPECT_DOUBLE_EQ(row[request_col], 0.0) << "t " << t;
+    EXPECT_LE(row[force_col], 0.0) << "t " << t;  // the -x mounting pushes -x only
+    strongest = std::min(strongest, row[force_col]);
+  }
+  EXPECT_GE(during, 195);
+  EXPECT_LT(strongest, -2.5);  // the propeller spun up (0.05 s lag) within the 0.2 s pulse
 }
 
 // A run whose robot falls exits 1 (not 2: the input was fine), and says so on stdout and in
