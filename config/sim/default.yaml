@@ -58,5 +58,8 @@ terrain:
 
 # Scheduled pushes on the disturbance rig's propellers (the rig itself: config/rig/default.yaml,
 # docs/disturbances.md): {propeller: horizontal|vertical, type: step|ramp|pulse|random, start_s,
-# magnitude_N, + end_s (ramp, random), duration_s (pulse), period_s (random)}.
+# magnitude_N, + end_s (ramp, random), duration_s (pulse), period_s (random)}. A push the rig
+# cannot make (beyond its thrust curve, alone or with the schedules it overlaps on the same
+# propeller, or against the propeller's mounting) is refused. From the command line:
+# --set 'sim.disturbances=[{...}]' or --push fore:3@15/0.2.
 disturbances: []

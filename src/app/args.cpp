@@ -7,6 +7,8 @@
 #include <functional>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <thread>
 
 #include "render/render_params.hpp"
@@ -63,14 +65,18 @@ struct Push {
 
 // A number of a --push as YAML writes it back ("15", "0.2"): the shortest text that reads back as
 // the same double, so config.yaml shows what was given.
-std::optional<std::string> push_number(std::string_view text) {
+struct PushNumber {
+  double value = 0.0;
+  std::string yaml;
+};
+std::optional<PushNumber> push_number(std::string_view text) {
   double v = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
     return std::nullopt;
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  return PushNumber{v, std::string(buf, r.ptr)};
 }
 
 Push parse_push(const std::string& text, const std::string& path) {
@@ -96,21 +102,21 @@ Push parse_push(const std::string& text, const std::string& path) {
   if (slash != std::string::npos) {
     const auto d = push_number(std::string_view(rest).substr(slash + 1));
     if (!d) throw fail("the duration '" + rest.substr(slash + 1) + "' is not a number (s)");
-    p.duration = *d;
+    p.duration = d->yaml;
     rest.resize(slash);
   }
   const auto at = rest.find('@');
   if (at != std::string::npos) {
     const auto t = push_number(std::string_view(rest).substr(at + 1));
     if (!t) throw fail("the start '" + rest.substr(at + 1) + "' is not a number (s)");
-    p.start = *t;
+    p.start = t->yaml;
     rest.resize(at);
   }
   const auto f = push_number(rest);
   if (!f) throw fail("the force '" + rest + "' is not a number (N)");
   // The direction word gives the sign: a signed force would say the direction twice.
-  if (!(std::stod(*f) > 0.0)) throw fail("the force must be > 0 N; " + dir + " gives its sign");
-  p.magnitude = p.direction < 0 ? "-" + *f : *f;
+  if (!(f->value > 0.0)) throw fail("the force must be > 0 N; " + dir + " gives its sign");
+  p.magnitude = p.direction < 0 ? "-" + f->yaml : f->yaml;
   return p;
 }
 

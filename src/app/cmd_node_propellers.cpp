@@ -2,15 +2,19 @@
 // WrenchStamped on /stride/propeller_command: force.x along the track, force.z vertical, N) become
 // PropellerCommand thrusts through the rig description's propeller directions; the firmware's
 // telemetry (thrust after its ramp) is published as the applied force on /stride/push_force, as
-// the sim publishes its propellers' force. No request for propellers.request_timeout_s -> zero
-// thrust; link loss, Ctrl-C or any error -> zero thrust and Disarm (the firmware's own failsafe is
-// the backstop).
+// the sim publishes its propellers' force. A request the rig cannot meet (against a propeller's
+// mounting: zero; beyond the thrust curve: its top) is said once per propeller on stderr, in the
+// words a scheduled push's config error uses, and counted at the end (unlike a schedule in a
+// file it arrives while the rig runs, so there is nothing to refuse before it starts). No
+// request for propellers.request_timeout_s -> zero thrust; link loss, Ctrl-C or any error -> zero
+// thrust and Disarm (the firmware's own failsafe is the backstop).
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "app/hw_support.hpp"
 #include "app/node_support.hpp"
@@ -92,6 +96,7 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
   const auto t0 = std::chrono::steady_clock::now();
   double last_request_s = -1e9, last_telemetry_s = 0.0, next_send_s = 0.0;
   double want_h = 0.0, want_v = 0.0;
+  std::array<long, model::kNumPropellers> unmet{};  // requests the rig could not meet
   long requests_taken = 0, published = 0, last_published_count = 0;
   msg::Stamp stamp;
   std::string why;
@@ -109,12 +114,25 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
                               {sample.bytes.data(), sample.size});
           ++logged;
         }
+        const double top = pcfg.thrust_N[pcfg.points - 1];
         // The ESCs do not reverse: a push against a propeller's direction is not possible.
-        want_h = std::clamp(w.force[0] * dir_h, 0.0,
-                            static_cast<double>(pcfg.thrust_N[pcfg.points - 1]));
-        want_v = std::clamp(w.force[2] * dir_v, 0.0,
-                            static_cast<double>(pcfg.thrust_N[pcfg.points - 1]));
+        want_h = std::clamp(w.force[0] * dir_h, 0.0, top);
+        want_v = std::clamp(w.force[2] * dir_v, 0.0, top);
         if (!std::isfinite(want_h) || !std::isfinite(want_v)) want_h = want_v = 0.0;
+        // A request is a stream, not a file to refuse before the run: the rig gives what it
+        // can (/stride/push_force shows it) and says, once per propeller, what it could not.
+        const double requested[] = {w.force[0], w.force[2]}, sent[] = {want_h, want_v};
+        for (int p = 0; p < model::kNumPropellers; ++p) {
+          if (!std::isfinite(requested[p])) continue;
+          const std::string problem =
+              rig.request_problem(static_cast<model::PropellerAxis>(p), requested[p]);
+          if (problem.empty() || unmet[p]++ > 0) continue;
+          std::fprintf(stderr,
+                       "stride node propellers: %s force.%s: %s; sending %.3f N (said once per "
+                       "propeller)\n",
+                       std::string(kRequestTopic).c_str(), p == 0 ? "x" : "z", problem.c_str(),
+                       sent[p]);
+        }
       }
       const double now = seconds_since(t0);
       if (now - last_request_s > link.request_timeout_s) want_h = want_v = 0.0;
@@ -170,6 +188,12 @@ int run_propellers_node(const NodeArgs& a, const std::string& hw_file) {
   std::printf("propellers: %s; %ld requests, %ld applied-force messages in %.1f s\n",
               code ? ("LINK LOST: " + why).c_str() : "stopped", requests_taken, published,
               seconds_since(t0));
+  if (unmet[0] + unmet[1] > 0) {
+    std::printf(
+        "not met: %ld horizontal, %ld vertical requests beyond the rig's thrust or "
+        "against a propeller's mounting\n",
+        unmet[0], unmet[1]);
+  }
   std::printf("link: %s\n", client.stats().summary().c_str());
   if (mcap) {
     mcap->close();

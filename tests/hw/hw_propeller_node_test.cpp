@@ -194,6 +194,75 @@ TEST(HwPropellerNode, RequestedForceBecomesThrottleAndCtrlCDisarms) {
   Wait(avr);
 }
 
+// A request the rig cannot meet (beyond the thrust curve, against a mounting) is met as far as
+// it can be and said: once per propeller on stderr, naming the rig's limit as a config error
+// would, and counted when the node stops.
+TEST(HwPropellerNode, RequestsTheRigCannotMeetAreSaid) {
+  const fs::path dir = FreshTestDir("hw_propeller_node");
+  const fs::path tty = dir / "ttyUNO";
+  const pid_t avr = Spawn(dir,
+                          {STRIDE_SIMAVR_HOST, STRIDE_DIST_ELF, "--mcu", "atmega328p", "--baud",
+                           "250000", "--realtime", "--link", tty.string()},
+                          "avr.out", "avr.err");
+  ASSERT_TRUE(WaitFor(dir / "avr.out", "ready", 10.0)) << ReadFile(dir / "avr.err");
+  const pid_t node =
+      Spawn(dir,
+            {STRIDE_EXE, "node", "propellers", "--set", "hw.propellers.device=" + tty.string(),
+             "--set", "hw.propellers.first_telemetry_timeout_s=5", "--set",
+             "hw.propellers.ack_timeout_s=1", "--set", "hw.propellers.telemetry_timeout_s=1"},
+            "node.out", "node.err");
+  const bool armed = WaitFor(dir / "node.err", "ARMED on", 10.0);
+  bus::Participant p(bus::load_bus_config(bus::default_bus_config_path(), {}), "test_requester");
+  bus::Writer& req =
+      p.writer("/stride/propeller_command", "geometry_msgs::msg::dds_::WrenchStamped_",
+               bus::Qos::kReliable, msg::kMaxMessageBytes);
+  Diagnostics want{};
+  want.push_force_N = {40.0, -2.0};  // both propellers are mounted +1 (config/rig/default.yaml)
+  bus::CdrSample s(msg::kMaxMessageBytes);
+  bool said = false;
+  for (int i = 0; armed && i < 500 && !said; ++i) {  // 5 s at most
+    s.size = static_cast<std::uint32_t>(msg::encode_push_force(want, 0.01 * i, s.bytes));
+    req.publish(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const std::string err = ReadFile(dir / "node.err");
+    said = err.find("force.x:") != std::string::npos && err.find("force.z:") != std::string::npos;
+  }
+  for (int i = 0; i < 20; ++i) {  // more of the same: said once only
+    s.size = static_cast<std::uint32_t>(msg::encode_push_force(want, 5.0 + 0.01 * i, s.bytes));
+    req.publish(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(node, SIGINT);
+  const int code = Wait(node);
+  const std::string out = ReadFile(dir / "node.out"), err = ReadFile(dir / "node.err");
+  EXPECT_TRUE(armed) << err;
+  EXPECT_EQ(code, 0) << out << err;
+  const std::string x_line =
+      "stride node propellers: /stride/propeller_command force.x: 40 N is beyond the horizontal "
+      "propeller's thrust (12.47 N at full throttle, rig.thrust_curve); sending 12.469 N (said "
+      "once per propeller)\n";
+  const std::string z_line =
+      "stride node propellers: /stride/propeller_command force.z: -2 N pushes against the "
+      "vertical propeller's mounting (rig.vertical.direction 1 thrusts +z only); mount it the "
+      "other way round (rig.vertical.direction: -1) to push -z; sending 0.000 N (said once per "
+      "propeller)\n";
+  EXPECT_NE(err.find(x_line), std::string::npos) << err;
+  EXPECT_NE(err.find(z_line), std::string::npos) << err;
+  EXPECT_EQ(err.find("force.x:"), err.rfind("force.x:")) << err;
+  long requests = -1, unmet_x = -1, unmet_z = -1;
+  if (const auto at = out.find("propellers: stopped; "); at != std::string::npos) {
+    std::sscanf(out.c_str() + at, "propellers: stopped; %ld requests", &requests);
+  }
+  if (const auto at = out.find("not met: "); at != std::string::npos) {
+    std::sscanf(out.c_str() + at, "not met: %ld horizontal, %ld vertical", &unmet_x, &unmet_z);
+  }
+  EXPECT_GT(requests, 20) << out;
+  EXPECT_EQ(unmet_x, requests) << out;
+  EXPECT_EQ(unmet_z, requests) << out;
+  kill(avr, SIGTERM);
+  Wait(avr);
+}
+
 TEST(HwPropellerNode, KilledNodeTripsTheFirmwareFailsafe) {
   const fs::path dir = FreshTestDir("hw_propeller_node");
   const fs::path tty = dir / "ttyUNO";
