@@ -156,7 +156,7 @@ int run_evaluate(const EvaluateArgs& opt, const std::vector<std::string>& raw_ar
     markdown +=
         "## Figures\n\nDrawn by `stride report` into report/ (index.html has the fault "
         "table).\n\n";
-    for (const char* stem : {"eval_push_success", "eval_terrain"}) {
+    for (const char* stem : {"eval_push_success", "eval_terrain", "eval_energy"}) {
       if (fs::exists(dir / "report" / (std::string(stem) + ".png"))) {
         markdown += std::string("![") + stem + "](report/" + stem + ".png)\n\n";
       }

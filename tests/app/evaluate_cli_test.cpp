@@ -102,6 +102,9 @@ TEST_F(EvaluateCliTest, TinyBenchmarkScoresEveryControllerAndAResumeRunsNothing)
   EXPECT_THAT(ReadFile(work / "ev/cells/fixed__mismatch_randomized__t001/config.yaml"),
               HasSubstr("mass_scale: "));
   EXPECT_THAT(ReadFile(work / "ev/scorecard.md"), HasSubstr("| mismatch_randomized | "));
+  // The figures come from `stride report` on the folder: the speed battery gives the energy one.
+  EXPECT_TRUE(fs::exists(work / "ev/report/eval_energy.png"));
+  EXPECT_THAT(ReadFile(work / "ev/scorecard.md"), HasSubstr("](report/eval_energy.png)"));
 
   const CliRun again = Stride("evaluate bench.yaml --out ev --jobs 2");
   ASSERT_EQ(again.exit_code, 0) << again.err;

@@ -98,6 +98,42 @@ def fig_terrain(card, out_dir):
     return save(fig, out_dir, "eval_terrain", "Terrains: success rate", caption)
 
 
+def fig_energy(card, out_dir):
+    """Mean electrical power and cost of transport against the desired speed (the speed
+    battery), every controller on one axis; speeds where no trial walked are left out."""
+    controllers = card["controllers"]
+    series = []
+    for c in controllers:
+        pts = sorted((cell["condition"]["speed_mps"], cell["metrics"]["power_mean_W"],
+                      cell["metrics"]["cot"])
+                     for cell in c["cells"]
+                     if cell["battery"] == "speed" and cell["metrics"]["power_mean_W"] is not None)
+        series.append(pts)
+    if not any(series):
+        return None
+    fig, (ax_p, ax_c) = plt.subplots(1, 2, figsize=(8.0, 2.8))
+    for i, (c, pts) in enumerate(zip(controllers, series)):
+        if not pts:
+            continue
+        v = np.array([p[0] for p in pts])
+        ax_p.plot(v, [p[1] for p in pts], "o-", color=f"C{i}", ms=3, label=c["name"])
+        cot = [(x, p[2]) for x, p in zip(v, pts) if p[2] is not None]
+        if cot:
+            ax_c.plot([x for x, _ in cot], [y for _, y in cot], "o-", color=f"C{i}", ms=3,
+                      label=c["name"])
+    ax_p.set_xlabel("desired speed (m/s)")
+    ax_p.set_ylabel("electrical power (W)")
+    ax_c.set_xlabel("desired speed (m/s)")
+    ax_c.set_ylabel("cost of transport (–)")
+    ax_c.set_yscale("log")
+    ax_p.legend(loc="upper center")
+    fig.tight_layout()
+    caption = ("Mean electrical power of the four motors and cost of transport (electrical "
+               "energy / (mass × g × distance), docs/metrics.md) over each speed cell's last half, "
+               "mean over the trials that walked. Near 0 m/s the COT grows without bound.")
+    return save(fig, out_dir, "eval_energy", "Energy: power and COT against speed", caption)
+
+
 def fault_table(card):
     """HTML table: a row per fault cell, a column per controller, successes/trials (interval) and
     what the failures were."""

@@ -137,7 +137,8 @@ def report_evaluation(path, out_dir, args):  # pylint: disable=unused-argument
     except (ValueError, KeyError, IndexError, TypeError) as e:
         fail(f"stride report: {path}/scorecard.json: not a scorecard ({e})")
     figs = [f for f in (scorecard_figures.fig_push_success(card, out_dir),
-                        scorecard_figures.fig_terrain(card, out_dir)) if f]
+                        scorecard_figures.fig_terrain(card, out_dir),
+                        scorecard_figures.fig_energy(card, out_dir)) if f]
     notes = [f"{card['command']} on {card['date']}; {card['trials_per_cell']} trials per cell"
              + (" (quick battery)" if card.get("quick") else "") + ".",
              "Success: " + card["method"]["success"] + "."]
