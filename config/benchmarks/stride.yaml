@@ -77,3 +77,26 @@ benchmark:
       coulomb_friction_scale: [0.0, 2.0]
       latency_s: [0.0, 0.006]
     quick: {duration_s: 20}
+
+  # One injected fault per cell at 10 s while walking at 0.2 m/s (sim.faults, docs/simulation.md
+  # "Fault injection"). A trial passes when the stack recovered (walked on, tracking its speed)
+  # or reached the safe state within 50 ms of the fault being detectable (the summary's
+  # faults.handled); walking on with nonsense never passes.
+  faults:
+    duration_s: 20
+    speed_mps: 0.2
+    cases:
+      - {name: encoder_glitch, set: {sim.faults: "[{type: encoder_glitch, joint: right_knee, start_s: 10.0, counts: 300}]"}}
+      - {name: encoder_lost_counts, set: {sim.faults: "[{type: encoder_lost_counts, joint: left_hip, start_s: 10.0, duration_s: 1.0, fraction: 0.5}]"}}
+      - {name: imu_dropout_pelvis, set: {sim.faults: "[{type: imu_dropout, imu: pelvis, start_s: 10.0, duration_s: 0.5}]"}}
+      - {name: imu_dropout_boom, set: {sim.faults: "[{type: imu_dropout, imu: boom, start_s: 10.0, duration_s: 0.5}]"}}
+      - {name: imu_nan, set: {sim.faults: "[{type: imu_nan, imu: pelvis, start_s: 10.0, duration_s: 0.1}]"}}
+      - {name: imu_gyro_bias_step, set: {sim.faults: "[{type: imu_bias, imu: pelvis, start_s: 10.0, gyro_radps: [0.0, 0.05, 0.0]}]"}}
+      - {name: imu_accel_bias_step, set: {sim.faults: "[{type: imu_bias, imu: pelvis, start_s: 10.0, accel_mps2: [0.5, 0.0, 0.0]}]"}}
+      - {name: contact_stuck_closed, set: {sim.faults: "[{type: contact_stuck, foot: right, start_s: 10.0, duration_s: 1.0, state: closed}]"}}
+      - {name: contact_stuck_open, set: {sim.faults: "[{type: contact_stuck, foot: left, start_s: 10.0, duration_s: 1.0, state: open}]"}}
+      - {name: contact_bounce, set: {sim.faults: "[{type: contact_bounce, foot: right, start_s: 10.0, duration_s: 2.0, rate_hz: 50, pulse_s: 0.002}]"}}
+      - {name: link_loss_20pct, set: {sim.faults: "[{type: link_loss, start_s: 10.0, duration_s: 2.0, fraction: 0.2}]"}}
+      - {name: link_delay_20ms, set: {sim.faults: "[{type: link_delay, start_s: 10.0, duration_s: 2.0, delay_s: 0.02}]"}}
+      - {name: controller_stall, set: {sim.faults: "[{type: controller_stall, start_s: 10.0, duration_s: 0.1}]"}}
+      - {name: controller_dead, set: {sim.faults: "[{type: controller_dead, start_s: 10.0}]"}}
