@@ -24,9 +24,9 @@ ALLOWED = {
     "config": set(),
     "protocol": {"core"},  # host_convert.hpp only converts to core's structs
     "control/servo": set(),
-    # The host's sensor processing (pitch filter, boom speed, debouncer): plain C++, no layer below
-    # it, so that both back-ends can run it.
-    "sensing": set(),
+    # The host's sensor processing (pitch filter, boom speed, debouncer) and its fault checks: plain
+    # C++ on core's vocabulary only, so that both back-ends can run it.
+    "sensing": {"core"},
     "msg": {"core"},
     "model": {"core", "config"},
     "registry": {"core", "config", "model"},

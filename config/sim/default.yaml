@@ -15,6 +15,10 @@ sensors:
   # Firmware joint velocity: difference over a window of servo samples, then a low-pass.
   encoder_velocity_window_samples: 10   # 10 ms at 1 kHz: one encoder count is 0.3 rad/s
   encoder_velocity_cutoff_hz: 100
+  # The IMUs' gyro full-scale ranges (250 | 500 | 1000 | 2000), as hw.i2c.pelvis_imu / boom_imu
+  # set the chips: a reading saturates there, and the host faults beyond 98 % of it.
+  pelvis_gyro_range_dps: 500
+  boom_gyro_range_dps: 250
 motors:
   bus_voltage_V: 12.0
   servo_limit_margin_rad: 0.2     # servo falls back to damping this far past a joint limit
@@ -36,7 +40,18 @@ motors:
   # The firmware's 20 kHz PWM applies the servo's duty in whole 1/800 periods (pwm_duty.h, the
   # same function): 1.25e-3 duty = 15 mV at 12 V.
   pwm_duty_quantization: true
-  safe_damping_kd_Nms_per_rad: 1.0
+  safe_damping_kd_Nms_per_rad: 1.0  # the host's stop command (hw.safety.stop_damping_kd_Nms_per_rad)
+  # The motor controller's command watchdog (hw.firmware.watchdog_timeout_ms, the firmware's
+  # safety.h, the same source): armed and no command for this long -> fault latched, motors braked
+  # until the next Arm; the host sees the fault in the next telemetry frame.
+  watchdog_timeout_ms: 50
+# The host's fault checks, the ones HardwareRobot latches a fault on (src/sensing/host_checks.hpp),
+# with config/hw/default.yaml's values (sim_faults_test keeps them equal). A latched fault: link_ok
+# false (the controller goes to its safe state) and the host's stop command from then on.
+host_checks:
+  max_joint_speed_radps: 30.0     # hw.safety.max_joint_speed_radps: faster = implausible
+  joint_range_margin_rad: 0.5     # hw.safety.joint_range_margin_rad: beyond range + this = implausible
+  imu_max_failed_reads: 3         # hw.i2c.imu_max_failed_reads: failed reads in a row = IMU lost
 fall_height_m: 0.15               # pitch axis below this height: collapsed
 start:                            # the operator's hands
   hold_s: 0.5                     # held still in the air
@@ -60,3 +75,21 @@ terrain:
 # docs/disturbances.md): {propeller: horizontal|vertical, type: step|ramp|pulse|random, start_s,
 # magnitude_N, + end_s (ramp, random), duration_s (pulse), period_s (random)}.
 disturbances: []
+
+# Injected faults (docs/simulation.md, "Fault injection"); [] = none. Each entry has a type and
+# start_s (s), plus its type's keys:
+#   encoder_glitch       joint, counts (the counter jumps by this many, signed, and stays off)
+#   encoder_lost_counts  joint, duration_s, fraction (each edge missed with this probability)
+#   imu_dropout          imu (pelvis | boom), duration_s (every read fails)
+#   imu_nan              imu, duration_s (reads are NaN)
+#   imu_bias             imu, gyro_radps and/or accel_mps2 [x, y, z] (pelvis only), optional
+#                        duration_s (default: to the end of the run)
+#   contact_stuck        foot (right | left), duration_s, state (open | closed)
+#   contact_bounce       foot, duration_s, rate_hz (mean pulses per second), pulse_s (longest pulse)
+#   link_loss            duration_s, fraction (of the command frames lost)
+#   link_delay           duration_s, delay_s (extra latency, whole control periods, <= 0.5 s)
+#   controller_stall     duration_s (no command frames)
+#   controller_dead      (no command frames from start_s on)
+# joint: right_hip | right_knee | left_hip | left_knee. E.g.
+#   faults: [{type: encoder_glitch, joint: right_knee, start_s: 4.0, counts: 200}]
+faults: []

@@ -10,10 +10,10 @@
 #include <stdint.h>  // C header on purpose: avr-libc has no <cstdint>
 
 #include "control/servo/fixed_servo.h"
+#include "control/servo/safety.h"
 #include "markers.h"
 #include "protocol/protocol.h"
 #include "pwm_duty.h"
-#include "safety.h"
 
 namespace stride {
 namespace firmware {
@@ -76,7 +76,7 @@ inline bool config_derive(ControllerConfig& c) {
 /// so nothing can move before the host has sent its Config (Arm is refused until then anyway).
 inline ControllerConfig default_config() {
   ControllerConfig c;
-  c.watchdog_timeout_ms = kDefaultWatchdogTimeoutMs;
+  c.watchdog_timeout_ms = servo::kDefaultWatchdogTimeoutMs;
   c.encoder_invert_mask = 0;
   c.motor_invert_mask = 0;
   c.velocity.cutoff_hz = 100.0f;
@@ -140,7 +140,7 @@ inline bool config_from_msg(const protocol::ConfigMsg& m, ControllerConfig& out)
 
 struct Controller {
   ControllerConfig config;
-  Safety safety;
+  servo::Safety safety;
   uint8_t configured;   ///< a valid Config was applied since reset
   uint8_t zeroed_mask;  ///< joints zeroed since reset
   uint8_t config_rejected;
@@ -182,7 +182,7 @@ inline void command_disabled(Controller& c) {
 inline void controller_init(Controller& c) {
   __builtin_memset(&c, 0, sizeof c);
   c.config = default_config();
-  safety_init(c.safety);
+  servo::safety_init(c.safety);
   command_disabled(c);
   const BridgeCommand brake = {kPwmPeriodClocks, 0};
   for (uint8_t j = 0; j < kJoints; ++j) {
@@ -218,7 +218,7 @@ inline void controller_handle(Controller& c, const protocol::Message& msg, uint3
         s.tau_ff_mNm = w.tau_ff_mNm;
       }
       c.command_age = 0;
-      safety_command(c.safety, now_ms);
+      servo::safety_command(c.safety, now_ms);
       break;
     }
     case protocol::kMsgSetZero: {
@@ -254,11 +254,11 @@ inline void controller_handle(Controller& c, const protocol::Message& msg, uint3
     }
     case protocol::kMsgArm: {
       const bool permitted = c.configured && c.zeroed_mask == 0x0Fu;
-      if (safety_arm(c.safety, now_ms, permitted)) command_disabled(c);
+      if (servo::safety_arm(c.safety, now_ms, permitted)) command_disabled(c);
       break;
     }
     case protocol::kMsgDisarm:
-      safety_disarm(c.safety);
+      servo::safety_disarm(c.safety);
       command_disabled(c);
       break;
     default:  // Heartbeat, and Telemetry (not meant for the firmware): only last_seq
@@ -280,10 +280,10 @@ __attribute__((noinline)) inline void controller_cycle(Controller& c,
     bus = bus_voltage_V;
     if (bus_voltage_V < kBusUndervoltageV) {
       status |= protocol::kStatusBusUndervoltage;
-      safety_fault(c.safety, kFaultUndervoltage);
+      servo::safety_fault(c.safety, servo::kFaultUndervoltage);
     }
   }
-  safety_tick(c.safety, now_ms);
+  servo::safety_tick(c.safety, now_ms);
   // Unmeasured, the bus is the nominal constant: no float comparison per cycle.
   if (c.drive_stale || (protocol::finite_f(bus_voltage_V) &&
                         servo::abs_f(bus - c.drive_bus_V) > kBusRederiveFraction * c.drive_bus_V)) {
@@ -297,7 +297,7 @@ __attribute__((noinline)) inline void controller_cycle(Controller& c,
   uint8_t any_flags = 0;
   // Loop invariants hoisted (the safety state changes only after the loop) and the masks walked
   // bit by bit: a variable shift by j costs the AVR a loop per use.
-  const bool enabled = safety_enabled(c.safety);
+  const bool enabled = servo::safety_enabled(c.safety);
   const uint8_t age = c.command_age;
   uint8_t enc_invert = c.config.encoder_invert_mask;
   uint8_t mot_invert = c.config.motor_invert_mask;
@@ -336,9 +336,9 @@ __attribute__((noinline)) inline void controller_cycle(Controller& c,
   }
   if (any_flags & servo::kFlagPositionLimit) status |= protocol::kStatusPositionLimit;
   const bool invalid = (any_flags & servo::kFlagInvalidInput) != 0;
-  if (invalid) safety_fault(c.safety, kFaultInvalidCommand);
+  if (invalid) servo::safety_fault(c.safety, servo::kFaultInvalidCommand);
   // Decided after all four joints: a fault in any joint stops all of them in this same cycle.
-  const bool drive = safety_enabled(c.safety);
+  const bool drive = servo::safety_enabled(c.safety);
   for (uint8_t j = 0; j < kJoints; ++j) c.bridge[j] = bridge_from_duty_e4(drive ? duty[j] : 0);
   c.joint_flags = joint_flags;
   c.cycle_status = status;
@@ -364,7 +364,7 @@ inline void controller_telemetry(const Controller& c, uint16_t loop_time_us, uin
     out.bus_voltage_mV = protocol::kInvalidU16;
   }
   uint16_t status = static_cast<uint16_t>(c.cycle_status | extra_status | c.safety.fault);
-  if (safety_enabled(c.safety)) status |= protocol::kStatusArmed;
+  if (servo::safety_enabled(c.safety)) status |= protocol::kStatusArmed;
   if (c.configured) status |= protocol::kStatusConfigured;
   if (c.zeroed_mask == 0x0Fu) status |= protocol::kStatusZeroed;
   if (c.safety.fault) status |= protocol::kStatusFaultLatched;

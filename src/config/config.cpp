@@ -219,7 +219,9 @@ void Config::set(std::string_view dotted_path, std::string_view value, std::stri
     parent[leaf] = parsed;
   }
   erase_below(state_->leaf_source, path);
-  state_->leaf_source[path] = std::move(source);
+  // A list of sections (`sim.faults=[{type: ..., start_s: ...}]`) gets one leaf per key, as from a
+  // file: each is checked for being read, and named in errors, on its own.
+  record_leaves(parsed, path, source, state_->leaf_source);
 }
 
 void Config::add_default_section(std::string_view key, const fs::path& file) {

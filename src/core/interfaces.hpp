@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "core/types.hpp"
@@ -82,6 +83,29 @@ class TelemetrySource {
   virtual std::span<const double> telemetry() const { return {}; }
 };
 
+/// The faults a back-end injected into its own run (the simulation's `sim.faults`) and what the
+/// stack below the controller made of the first of them: ground truth for the metrics' fault
+/// verdict (summary.json `faults`, docs/simulation.md "Fault injection"). Times are back-end
+/// seconds; NaN: never. Only the back-end's own detectors are here: the controller's reaction is
+/// in its ControllerState, which the metrics see.
+struct FaultReport {
+  int scheduled = 0;      ///< faults the run's configuration lists
+  int injected = 0;       ///< of them, those whose start the run reached
+  std::string_view type;  ///< the first fault's type (static text, e.g. "imu_nan"; "" none)
+  double start_s = NAN;   ///< its configured start
+  /// When it stopped acting: start_s for a one-off (a glitch), +inf for one that lasts to the end.
+  double end_s = NAN;
+  /// The first time it changed what the host or the motor controller received (a sample, a count,
+  /// a line level, a missing or late command frame); NaN: it never did.
+  double detectable_s = NAN;
+  double host_detected_s = NAN;      ///< the host latched a fault (link_ok false from here on)
+  double firmware_detected_s = NAN;  ///< the motor controller latched one (its command watchdog)
+  /// The first time at or after start_s that every motor was damped or braked.
+  double safe_state_s = NAN;
+  std::string host_reason;      ///< the host's fault, one line ("" : none)
+  std::string firmware_reason;  ///< the motor controller's fault ("" : none)
+};
+
 /// A robot the loop can drive. In simulation write() advances physics by one control period
 /// (lockstep); on hardware it sends the command and the loop's pacer holds the cycle.
 class Backend : public TelemetrySource {
@@ -97,6 +121,9 @@ class Backend : public TelemetrySource {
   virtual void stop() noexcept = 0;
   /// Ground truth / electrical state for metrics, or nullptr if the back-end has none.
   virtual const Diagnostics* diagnostics() const { return nullptr; }
+  /// The faults this back-end injects and its own detectors' record of them (read after the
+  /// run), or nullptr if it injects none by design (the real robot).
+  virtual const FaultReport* fault_report() const { return nullptr; }
 };
 
 /// Named states of a walking controller's state machine (logged as integers, see name()).

@@ -74,28 +74,6 @@ Sensors open_sensors(const HwParams& hw, const DeviceFactory& factory) {
   return s;
 }
 
-std::string describe_status(std::uint16_t st) {
-  using namespace protocol;
-  std::string out;
-  auto add = [&](bool on, const char* w) {
-    if (!on) return;
-    if (!out.empty()) out += ' ';
-    out += w;
-  };
-  add(st & kStatusArmed, "armed");
-  add(st & kStatusConfigured, "configured");
-  add(st & kStatusZeroed, "zeroed");
-  add(st & kStatusFaultLatched, "FAULT");
-  add(st & kStatusWatchdog, "watchdog");
-  add(st & kStatusInvalidCommand, "invalid-command");
-  add(st & kStatusPositionLimit, "position-limit");
-  add(st & kStatusBusUndervoltage, "undervoltage");
-  add(st & kStatusLoopOverrun, "loop-overrun");
-  add(st & kStatusConfigRejected, "config-rejected");
-  add(st & kStatusRxOverflow, "rx-overflow");
-  return out.empty() ? "disarmed, not configured, not zeroed" : out;
-}
-
 void connect_firmware(const HwParams& hw, SerialPort& port, ProtocolClient& client) {
   port.open(hw.serial);
   client.send_delimiter();
@@ -128,7 +106,15 @@ HardwareRobot::HardwareRobot(const HwParams& hw, const model::RobotDescription& 
                      robot.sensors.orientation_filter.accel_gate_mps2, hw.gravity_mps2}),
       boom_speed_(robot.boom.radius_m, hw.boom_speed_sign, robot.sensors.boom_speed_lowpass_hz),
       right_debounce_(robot.sensors.contact_debounce_s),
-      left_debounce_(robot.sensors.contact_debounce_s) {
+      left_debounce_(robot.sensors.contact_debounce_s),
+      pelvis_failures_(hw.imu_max_failed_reads),
+      boom_failures_(hw.imu_max_failed_reads) {
+  for (int j = 0; j < kNumJoints; ++j) {
+    plausibility_.joint_min_rad[j] = robot.joint_range(j).min;
+    plausibility_.joint_max_rad[j] = robot.joint_range(j).max;
+  }
+  plausibility_.joint_range_margin_rad = hw.joint_range_margin_rad;
+  plausibility_.max_joint_speed_radps = hw.max_joint_speed_radps;
   counts_per_rad_ = robot.sensors.encoder_counts_per_rev / (2.0 * std::numbers::pi);
   period_s_ = 1.0 / options.rate_hz;
   const double ratio = options.rate_hz / hw.link_rate_hz;
@@ -337,7 +323,7 @@ void HardwareRobot::read_imus(Observation& obs, double dt_s) noexcept {
   if (Icm20948* imu = sensors_.pelvis_imu.get()) {
     ImuSample s;
     if (imu->read(s)) {
-      pelvis_failures_ = 0;
+      pelvis_failures_.ok();
       if (!pitch_started_) {
         pitch_filter_.reset(s.accel_mps2);
         pitch_started_ = true;
@@ -346,16 +332,16 @@ void HardwareRobot::read_imus(Observation& obs, double dt_s) noexcept {
       obs.pelvis_pitch_rate_radps = s.gyro_radps[1];
       obs.pelvis_accel_mps2 = s.accel_mps2;
       const double range = imu->config().gyro_range_dps * std::numbers::pi / 180.0;
-      for (double w : s.gyro_radps) {
-        if (std::abs(w) > 0.98 * range) latch_fault(imu->where() + ": gyro saturated");
+      if (sensing::gyro_saturated(s.gyro_radps, range)) {
+        latch_fault(imu->where() + ": gyro saturated");
       }
     } else {
       ++imu_failed_reads_;
       obs.pelvis_pitch_rad = last_.pelvis_pitch_rad;
       obs.pelvis_pitch_rate_radps = last_.pelvis_pitch_rate_radps;
       obs.pelvis_accel_mps2 = last_.pelvis_accel_mps2;
-      if (++pelvis_failures_ >= hw_.imu_max_failed_reads) {
-        latch_fault(imu->where() + ": " + std::to_string(pelvis_failures_) +
+      if (pelvis_failures_.fail()) {
+        latch_fault(imu->where() + ": " + std::to_string(pelvis_failures_.count()) +
                     " reads failed in a row: " + imu->last_error());
       }
     }
@@ -367,13 +353,13 @@ void HardwareRobot::read_imus(Observation& obs, double dt_s) noexcept {
   if (Icm20948* imu = sensors_.boom_imu.get()) {
     ImuSample s;
     if (imu->read(s)) {
-      boom_failures_ = 0;
+      boom_failures_.ok();
       obs.boom_forward_speed_mps = boom_speed_.update(s.gyro_radps[2], dt_s);
     } else {
       ++imu_failed_reads_;
       obs.boom_forward_speed_mps = last_.boom_forward_speed_mps;
-      if (++boom_failures_ >= hw_.imu_max_failed_reads) {
-        latch_fault(imu->where() + ": " + std::to_string(boom_failures_) +
+      if (boom_failures_.fail()) {
+        latch_fault(imu->where() + ": " + std::to_string(boom_failures_.count()) +
                     " reads failed in a row: " + imu->last_error());
       }
     }
@@ -394,37 +380,6 @@ void HardwareRobot::read_switches(Observation& obs, double now_s) noexcept {
   };
   obs.contact_right = one(sensors_.right_foot.get(), right_debounce_, last_.contact_right);
   obs.contact_left = one(sensors_.left_foot.get(), left_debounce_, last_.contact_left);
-}
-
-bool HardwareRobot::plausible(const Observation& obs, std::string& why) const noexcept {
-  for (int j = 0; j < kNumJoints; ++j) {
-    const double q = obs.joint_position_rad[j], qd = obs.joint_velocity_radps[j];
-    const model::Range r = robot_.joint_range(j);
-    const std::string name(kJointNames[j]);
-    if (!std::isfinite(qd)) {
-      why = name + " velocity is NaN (firmware estimator invalid)";
-      return false;
-    }
-    if (!std::isfinite(q) || q < r.min - hw_.joint_range_margin_rad ||
-        q > r.max + hw_.joint_range_margin_rad) {
-      why = name + " angle " + fmt("%.3f rad", q) + " outside its range + margin (zero lost?)";
-      return false;
-    }
-    if (std::abs(qd) > hw_.max_joint_speed_radps) {
-      why = name + " speed " + fmt("%.1f rad/s", qd) + " implausible";
-      return false;
-    }
-  }
-  const double vals[] = {obs.pelvis_pitch_rad,     obs.pelvis_pitch_rate_radps,
-                         obs.pelvis_accel_mps2[0], obs.pelvis_accel_mps2[1],
-                         obs.pelvis_accel_mps2[2], obs.boom_forward_speed_mps};
-  for (double v : vals) {
-    if (!std::isfinite(v)) {
-      why = "IMU value is NaN";
-      return false;
-    }
-  }
-  return true;
 }
 
 Observation HardwareRobot::read() {
@@ -468,7 +423,9 @@ Observation HardwareRobot::read() {
   }
   read_imus(obs, dt);
   read_switches(obs, now);
-  if (std::string why; !plausible(obs, why)) latch_fault("implausible sensor: " + why);
+  if (std::string why; !sensing::plausible(obs, plausibility_, why)) {
+    latch_fault("implausible sensor: " + why);
+  }
   obs.link_ok = fault_.empty();
   diag_.q_rad = obs.joint_position_rad;
   diag_.qd_radps = obs.joint_velocity_radps;

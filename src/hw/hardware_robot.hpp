@@ -23,7 +23,9 @@
 #include "hw/realtime.hpp"
 #include "hw/serial_port.hpp"
 #include "model/robot_description.hpp"
+#include "protocol/host_convert.hpp"
 #include "sensing/estimators.hpp"
+#include "sensing/host_checks.hpp"
 
 namespace stride::hw {
 
@@ -45,8 +47,8 @@ struct Sensors {
 /// Opens and initialises every sensor, recording why each absent one is absent. Never throws.
 Sensors open_sensors(const HwParams& hw, const DeviceFactory& factory);
 
-/// Firmware state words for messages: "armed configured zeroed" / "fault(watchdog)".
-std::string describe_status(std::uint16_t status);
+/// Firmware state words for messages (protocol's, which the simulation's host shares).
+using protocol::describe_status;
 
 /// Opens the serial port and waits for the firmware's first telemetry; throws DeviceError with
 /// the device and the reason (no device, no telemetry: not flashed / wrong baud / other protocol).
@@ -124,7 +126,6 @@ class HardwareRobot final : public Backend {
   bool poll_link(double now_s) noexcept;
   void read_imus(Observation& obs, double dt_s) noexcept;
   void read_switches(Observation& obs, double now_s) noexcept;
-  bool plausible(const Observation& obs, std::string& why) const noexcept;
 
   HwParams hw_;
   model::RobotDescription robot_;
@@ -150,7 +151,8 @@ class HardwareRobot final : public Backend {
   long last_telemetry_count_ = 0;
   double last_telemetry_s_ = 0.0;
   double last_reconnect_try_s_ = -1e9;
-  int pelvis_failures_ = 0, boom_failures_ = 0;
+  sensing::FailedReads pelvis_failures_, boom_failures_;
+  sensing::PlausibilityLimits plausibility_;
   long imu_failed_reads_ = 0;
   long stop_commands_sent_ = 0;
   long writes_ = 0;

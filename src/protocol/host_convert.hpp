@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "core/types.hpp"
 #include "protocol/convert.h"
@@ -72,6 +73,28 @@ inline std::uint16_t encode_joint_command(const JointCommand& cmd, std::uint16_t
   if (flags != nullptr) *flags = f;
   if (f & kConvertInvalid) return 0;
   return encode_joint_command(msg, seq, out, out_size);
+}
+
+/// Firmware state words for messages: "armed configured zeroed" / "FAULT watchdog".
+inline std::string describe_status(std::uint16_t st) {
+  std::string out;
+  auto add = [&](bool on, const char* w) {
+    if (!on) return;
+    if (!out.empty()) out += ' ';
+    out += w;
+  };
+  add(st & kStatusArmed, "armed");
+  add(st & kStatusConfigured, "configured");
+  add(st & kStatusZeroed, "zeroed");
+  add(st & kStatusFaultLatched, "FAULT");
+  add(st & kStatusWatchdog, "watchdog");
+  add(st & kStatusInvalidCommand, "invalid-command");
+  add(st & kStatusPositionLimit, "position-limit");
+  add(st & kStatusBusUndervoltage, "undervoltage");
+  add(st & kStatusLoopOverrun, "loop-overrun");
+  add(st & kStatusConfigRejected, "config-rejected");
+  add(st & kStatusRxOverflow, "rx-overflow");
+  return out.empty() ? "disarmed, not configured, not zeroed" : out;
 }
 
 }  // namespace stride::protocol

@@ -38,6 +38,11 @@ std::string_view headline(Outcome outcome) {
   return kHeadlines[static_cast<int>(outcome)];
 }
 
+std::string_view name(FaultHandling handling) {
+  constexpr std::array<std::string_view, 4> kNames = {"", "recovered", "safe_state", "unhandled"};
+  return kNames[static_cast<int>(handling)];
+}
+
 std::string outcome_note(const Summary& summary) {
   return summary.outcome == Outcome::kWalked ? std::string() : " (" + summary.outcome_reason + ")";
 }
@@ -63,6 +68,16 @@ std::string result_line(std::string_view label, const Summary& s) {
   line.append(fixed3(s.velocity_desired_mps)).append(", error ");
   line.append(fixed3(s.velocity_error_mps)).append(")");
   return line;
+}
+
+void attribute_backend_fault(Summary& summary, const LoopResult& loop,
+                             const std::string& backend_fault) {
+  if (backend_fault.empty()) return;
+  const bool link_fault = summary.outcome == Outcome::kFault && loop.end != LoopEnd::kStopRequested;
+  if (summary.outcome != Outcome::kWalked && !link_fault) return;
+  summary.outcome = Outcome::kFault;
+  summary.outcome_reason = "the back-end: " + backend_fault;
+  summary.fell = false;
 }
 
 MetricsAccumulator::MetricsAccumulator(const MetricsSetup& setup)
@@ -312,8 +327,139 @@ void MetricsAccumulator::fill_outcome(Summary& s, const LoopResult& loop) const 
   s.fell = s.outcome == Outcome::kFell;
 }
 
-Summary MetricsAccumulator::finish(double duration_s, double wall_time_s,
-                                   const LoopResult& loop) const {
+double MetricsAccumulator::mean_speed(double from_s, double to_s) const {
+  const auto a = std::lower_bound(trace_.begin(), trace_.end(), from_s - 1e-9,
+                                  [](const Sample& smp, double t) { return smp.t < t; });
+  if (a == trace_.end()) return kNaN;
+  const Sample* b = &now_;
+  if (to_s < now_.t - 1e-9) {
+    const auto after = std::upper_bound(trace_.begin(), trace_.end(), to_s + 1e-9,
+                                        [](double t, const Sample& smp) { return t < smp.t; });
+    if (after == trace_.begin()) return kNaN;
+    b = &*(after - 1);
+  }
+  if (!(b->t > a->t)) return kNaN;
+  return (b->x - a->x) / (b->t - a->t);
+}
+
+void MetricsAccumulator::fill_faults(Summary& s, const FaultReport& r) const {
+  constexpr double kTol = 1e-9;
+  FaultTrial& f = s.faults;
+  s.has_faults = true;
+  f.scheduled = r.scheduled;
+  f.injected = r.injected;
+  f.type = std::string(r.type);
+  f.start_s = r.start_s;
+  f.end_s = r.end_s;
+  f.detectable_s = r.detectable_s;
+  f.safe_state_s = r.safe_state_s;
+  if (std::isfinite(r.safe_state_s) && std::isfinite(r.detectable_s)) {
+    f.safe_state_latency_s = r.safe_state_s - r.detectable_s;
+  }
+  char line[400];
+  const auto at_or_after_start = [&](double t) { return t + kTol >= r.start_s; };
+  // Who noticed first, at or after the fault's start: the host's checks, the motor controller's
+  // watchdog, or the controller going to its own safe state.
+  const auto consider = [&](double t, const char* who, const std::string& why) {
+    if (std::isnan(t) || !at_or_after_start(t)) return;
+    if (std::isnan(f.detected_s) || t < f.detected_s) {
+      f.detected_s = t;
+      f.detected_by = who;
+      f.reason = why;
+    }
+  };
+  consider(r.host_detected_s, "host", r.host_reason);
+  consider(r.firmware_detected_s, "motor_controller", r.firmware_reason);
+  if (!std::isnan(fell_at_s_)) {
+    std::snprintf(line, sizeof line, "the controller went to its safe state, fault_flags 0x%x",
+                  static_cast<unsigned>(fall_fault_flags_));
+    consider(fell_at_s_, "controller", line);
+  }
+  const double before_start =
+      earliest(earliest(fell_at_s_, collapsed_at_s_),
+               earliest(link_down_at_s_, earliest(r.host_detected_s, r.firmware_detected_s)));
+  const auto verdict = [&](FaultHandling h, const char* why) {
+    f.handled = h;
+    f.handled_reason = why;
+  };
+  if (f.injected == 0 || std::isnan(r.start_s)) {
+    std::snprintf(line, sizeof line, "the run ended at t = %.3f s, before the fault's start",
+                  s.duration_s);
+    verdict(FaultHandling::kNotJudged, line);
+    return;
+  }
+  if (!std::isnan(before_start) && !at_or_after_start(before_start)) {
+    std::snprintf(line, sizeof line,
+                  "the run had failed at t = %.3f s, before the fault started (%s)", before_start,
+                  s.outcome_reason.c_str());
+    verdict(FaultHandling::kNotJudged, line);
+    return;
+  }
+  if (std::isfinite(f.safe_state_latency_s) &&
+      f.safe_state_latency_s <= kSafeStateDeadline_s + kTol) {
+    std::snprintf(line, sizeof line,
+                  "every motor damped or braked %.1f ms after the fault was detectable (within "
+                  "%.0f ms)",
+                  f.safe_state_latency_s * 1e3, kSafeStateDeadline_s * 1e3);
+    verdict(FaultHandling::kSafeState, line);
+    return;
+  }
+  if (std::isfinite(f.safe_state_s)) {
+    if (std::isfinite(f.safe_state_latency_s)) {
+      std::snprintf(line, sizeof line,
+                    "the motors reached the safe state %.1f ms after the fault was detectable, "
+                    "later than %.0f ms (%s)",
+                    f.safe_state_latency_s * 1e3, kSafeStateDeadline_s * 1e3,
+                    s.outcome_reason.c_str());
+    } else {
+      std::snprintf(line, sizeof line,
+                    "the motors reached the safe state at t = %.3f s, though the fault never "
+                    "changed what the stack saw (%s)",
+                    f.safe_state_s, s.outcome_reason.c_str());
+    }
+    verdict(FaultHandling::kUnhandled, line);
+    return;
+  }
+  if (s.outcome != Outcome::kWalked) {
+    std::snprintf(line, sizeof line, "never reached the safe state: %s", s.outcome_reason.c_str());
+    verdict(FaultHandling::kUnhandled, line);
+    return;
+  }
+  // Walked on: judged by its speed once the fault is over (a fault that lasts to the end: from its
+  // start, with the fault acting).
+  const double from = std::isfinite(r.end_s) ? std::max(r.end_s, r.start_s) : r.start_s;
+  const double to = std::min(from + kRecoveryWindow_s, now_.t);
+  if (!measured(fields_.boom) || !have_diag_) {
+    verdict(FaultHandling::kNotJudged,
+            "walked on; the back-end measures no boom speed to judge it");
+    return;
+  }
+  // The last cycle is one period short of the run's end: a window to the end counts as whole.
+  if (to - from + dt_s_ < kRecoveryWindowMin_s - kTol) {
+    std::snprintf(line, sizeof line,
+                  "walked on, but the run ended %.2f s after the fault, less than the %.0f s a "
+                  "recovery is judged over",
+                  std::max(0.0, now_.t - from), kRecoveryWindowMin_s);
+    verdict(FaultHandling::kNotJudged, line);
+    return;
+  }
+  f.recovery_window_start_s = from;
+  f.recovery_window_end_s = to;
+  f.recovery_speed_error_mps = std::abs(mean_speed(from, to) - v_des_);
+  if (std::isnan(f.recovery_speed_error_mps)) {
+    verdict(FaultHandling::kNotJudged, "walked on; no boom speed over the recovery window");
+    return;
+  }
+  const bool tracked = f.recovery_speed_error_mps <= kRecoverySpeedBound_mps;
+  std::snprintf(line, sizeof line,
+                "walked on: mean speed %.3f m/s off the desired over %.1f s after the fault (bound "
+                "%.2f m/s)",
+                f.recovery_speed_error_mps, to - from, kRecoverySpeedBound_mps);
+  verdict(tracked ? FaultHandling::kRecovered : FaultHandling::kUnhandled, line);
+}
+
+Summary MetricsAccumulator::finish(double duration_s, double wall_time_s, const LoopResult& loop,
+                                   const FaultReport* faults) const {
   Summary s;
   s.fault_flags = faults_;
   s.final_state = final_state_;
@@ -340,6 +486,10 @@ Summary MetricsAccumulator::finish(double duration_s, double wall_time_s,
   }
   fill_summary_windows(s, duration_s);
   fill_outcome(s, loop);
+  if (faults != nullptr) {
+    attribute_backend_fault(s, loop, faults->host_reason);
+    if (faults->scheduled > 0) fill_faults(s, *faults);
+  }
   return s;
 }
 

@@ -40,6 +40,46 @@ enum class Provenance : std::uint8_t {
   kAbsent,     ///< the back-end measures nothing it could come from
 };
 
+/// What became of a run's first injected fault (summary.json `faults`; docs/simulation.md, "Fault
+/// injection", defines each verdict).
+enum class FaultHandling : std::uint8_t {
+  kNotJudged,  ///< no verdict: the fault never started, the run had failed before it, or the run
+               ///< ended too soon after it to judge a recovery (null in summary.json)
+  kRecovered,  ///< walked to the end, tracking its speed after the fault, never in the safe state
+  kSafeState,  ///< every motor damped or braked within kSafeStateDeadline_s of the fault being
+               ///< detectable
+  kUnhandled,  ///< anything else: a fall, a late safe state, walking on off its speed
+};
+std::string_view name(FaultHandling handling);
+
+/// The safe state must follow the fault's first effect within this (s).
+inline constexpr double kSafeStateDeadline_s = 0.05;
+/// "Recovered": the mean boom speed over this long after the fault ended (s), or up to the end
+/// of the run if that is sooner but at least kRecoveryWindowMin_s, within kRecoverySpeedBound_mps
+/// of the desired speed.
+inline constexpr double kRecoveryWindow_s = 10.0;
+inline constexpr double kRecoveryWindowMin_s = 2.0;
+inline constexpr double kRecoverySpeedBound_mps = 0.05;
+
+/// The first injected fault of a run and the stack's reaction. NaN: never / not measured.
+struct FaultTrial {
+  int scheduled = 0;  ///< faults the configuration lists
+  int injected = 0;   ///< those whose start the run reached
+  std::string type;
+  double start_s = NAN;
+  double end_s = NAN;  ///< +inf: it lasts to the end of the run
+  double detectable_s = NAN;
+  double detected_s = NAN;  ///< the first of the host, the motor controller and the controller
+  std::string detected_by;  ///< "host", "motor_controller", "controller" ("" never)
+  std::string reason;       ///< what the detector said
+  double safe_state_s = NAN;
+  double safe_state_latency_s = NAN;  ///< safe_state_s - detectable_s
+  double recovery_window_start_s = NAN, recovery_window_end_s = NAN;
+  double recovery_speed_error_mps = NAN;  ///< |mean boom speed over the window - v_des|
+  FaultHandling handled = FaultHandling::kNotJudged;
+  std::string handled_reason;  ///< one line: why this verdict
+};
+
 /// The numbers `summary.json` reports. NaN: not measured (null in summary.json). The window of
 /// each family is stated in summary.json's `windows` and in docs/metrics.md.
 struct Summary {
@@ -91,6 +131,9 @@ struct Summary {
   double push_step_velocity_error_before_mps = NAN;
   double push_step_velocity_error_after_mps = NAN;
   double push_step_length_mean_after_m = NAN;
+  // A run whose back-end injects faults (a FaultReport with faults scheduled).
+  bool has_faults = false;
+  FaultTrial faults;
 };
 
 /// What follows the headline on the commands' one result line: "" when the run walked, else
@@ -104,6 +147,13 @@ std::string result_line(std::string_view label, const Summary& summary);
 
 /// "%.3f" of value_m without a negative zero; "none" for a value that was not measured (NaN).
 std::string fixed3(double value);
+
+/// A fault the back-end latched (the hardware's fault(): "serial link lost: ...", the simulated
+/// host's FaultReport::host_reason), for the outcome: it names the fault a dead link caused, and
+/// makes a run the records show as walked (the fault latched in its last cycle) a fault. A fall or
+/// a stop request before it stands.
+void attribute_backend_fault(Summary& summary, const LoopResult& loop,
+                             const std::string& backend_fault);
 
 /// What the metrics need to know of the robot and its world (set up once per run).
 struct MetricsSetup {
@@ -124,8 +174,9 @@ class MetricsAccumulator final : public CycleSink {
   void write(const CycleRecord& record) override;
   /// The summary over every cycle written; `duration_s` is the back-end time of the run, `loop`
   /// how the loop ended (for the outcome). The push metrics are computed when the last
-  /// Diagnostics name a push start.
-  Summary finish(double duration_s, double wall_time_s, const LoopResult& loop = {}) const;
+  /// Diagnostics name a push start; the fault verdict when `faults` schedules any.
+  Summary finish(double duration_s, double wall_time_s, const LoopResult& loop = {},
+                 const FaultReport* faults = nullptr) const;
 
  private:
   // Sums from the first cycle up to and including this one; a window's value is the difference
@@ -142,6 +193,10 @@ class MetricsAccumulator final : public CycleSink {
   };
   void fill_summary_windows(Summary& s, double duration_s) const;
   void fill_outcome(Summary& s, const LoopResult& loop) const;
+  void fill_faults(Summary& s, const FaultReport& report) const;
+  /// Boom-axis speed (m/s) from the first sample at or after from_s to the last at or before
+  /// to_s (the last cycle when to_s is past it); NaN without two distinct samples.
+  double mean_speed(double from_s, double to_s) const;
 
   double mass_kg_, v_limit_V_, dt_s_, gravity_mps2_;
   model::MotorConstants motor_;

@@ -88,6 +88,11 @@ std::string summary_json(const Scenario& scenario, const Summary& s) {
     windows["push_before"] = "steps landing in the 3 s before push.start_s";
     windows["push_after"] = "steps landing in the last 5 s of the run";
   }
+  if (s.has_faults) {
+    windows["fault_recovery"] =
+        "10 s from the end of the first fault (from its start if it lasts to the end of the run), "
+        "or to the end of the run if at least 2 s";
+  }
   j["windows"] = windows;
   j["velocity_desired_mps"] = s.velocity_desired_mps;
   j["mean_velocity_mps"] = num(s.mean_velocity_mps);
@@ -115,6 +120,32 @@ std::string summary_json(const Scenario& scenario, const Summary& s) {
     p["step_velocity_error_after_mps"] = num(s.push_step_velocity_error_after_mps);
     p["step_length_mean_after_m"] = num(s.push_step_length_mean_after_m);
     j["push"] = p;
+  }
+  if (s.has_faults) {
+    const FaultTrial& f = s.faults;
+    const auto text = [](const std::string& t) {
+      return t.empty() ? nlohmann::json(nullptr) : nlohmann::json(t);
+    };
+    nlohmann::json fj;
+    fj["scheduled"] = f.scheduled;
+    fj["injected"] = f.injected;
+    fj["type"] = text(f.type);
+    fj["start_s"] = num(f.start_s);
+    fj["end_s"] = num(f.end_s);  // null: it lasts to the end of the run
+    fj["detectable_s"] = num(f.detectable_s);
+    fj["detected_s"] = num(f.detected_s);
+    fj["detected_by"] = text(f.detected_by);
+    fj["detected_reason"] = text(f.reason);
+    fj["safe_state_s"] = num(f.safe_state_s);
+    fj["safe_state_latency_s"] = num(f.safe_state_latency_s);
+    fj["recovery_window_s"] =
+        std::isfinite(f.recovery_window_start_s)
+            ? nlohmann::json{num(f.recovery_window_start_s), num(f.recovery_window_end_s)}
+            : nlohmann::json(nullptr);
+    fj["recovery_speed_error_mps"] = num(f.recovery_speed_error_mps);
+    fj["handled"] = text(std::string(name(f.handled)));
+    fj["handled_reason"] = f.handled_reason;
+    j["faults"] = fj;
   }
   put(j, "peak_torque_Nm", s.peak_torque_Nm, s.mechanical);
   j["voltage_saturation_fraction"] = num(s.voltage_saturation_fraction);
@@ -165,6 +196,17 @@ std::string summary_markdown(const Scenario& scenario, const Summary& s) {
   row("peak motor torque",
       value(s.peak_torque_Nm, "%.2f N m", s.mechanical) + " (voltage at the limit in " +
           value(100.0 * s.voltage_saturation_fraction, "%.1f %%") + " of cycles)");
+  if (s.has_faults) {
+    const FaultTrial& f = s.faults;
+    const std::string handled =
+        f.handled == FaultHandling::kNotJudged ? "not judged" : std::string(name(f.handled));
+    row("first injected fault",
+        (f.type.empty() ? "none" : f.type) + " at " + value(f.start_s, "%.3f s") + ": " + handled +
+            " (" + f.handled_reason + "); detectable " + value(f.detectable_s, "%.4f s") +
+            ", detected " + value(f.detected_s, "%.4f s") +
+            (f.detected_by.empty() ? "" : " by the " + f.detected_by) + ", safe state " +
+            value(f.safe_state_s, "%.4f s"));
+  }
   row("wall time",
       value(s.wall_time_s, "%.2f s") + " (" + value(s.real_time_factor, "%.1fx") + " real time)");
   md +=
@@ -172,16 +214,6 @@ std::string summary_markdown(const Scenario& scenario, const Summary& s) {
       "resolved configuration: `stride sim config.yaml` reruns it), `cycles.csv` (one row per "
       "control cycle), `log.mcap` (every topic, ROS 2 CDR: `stride log info log.mcap`).\n";
   return md;
-}
-
-void attribute_backend_fault(Summary& summary, const LoopResult& loop,
-                             const std::string& backend_fault) {
-  if (backend_fault.empty()) return;
-  const bool link_fault = summary.outcome == Outcome::kFault && loop.end != LoopEnd::kStopRequested;
-  if (summary.outcome != Outcome::kWalked && !link_fault) return;
-  summary.outcome = Outcome::kFault;
-  summary.outcome_reason = "the back-end: " + backend_fault;
-  summary.fell = false;
 }
 
 MetricsSetup metrics_setup(const Scenario& s) {
@@ -208,7 +240,7 @@ RunOutput run(const Scenario& scenario, Backend& backend, Controller& controller
   out.loop = run_lockstep(backend, controller, loop, sinks);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.summary = metrics.finish(static_cast<double>(out.loop.cycles) / scenario.control_rate_hz,
-                               wall, out.loop);
+                               wall, out.loop, backend.fault_report());
   if (options.folder != nullptr)
     out.summary.log_records_dropped = options.folder->dropped_records();
   return out;

@@ -57,12 +57,6 @@ std::string summary_json(const Scenario& scenario, const Summary& summary);
 /// report.md content: the summary as a human-readable table.
 std::string summary_markdown(const Scenario& scenario, const Summary& summary);
 
-/// A fault the back-end latched (the hardware's fault(): "serial link lost: ..."), for the
-/// outcome: it names the fault a dead link caused, and makes a run the records show as walked
-/// (the fault latched in its last cycle) a fault. A fall or a stop request before it stands.
-void attribute_backend_fault(Summary& summary, const LoopResult& loop,
-                             const std::string& backend_fault);
-
 /// What a run needs beyond the scenario, the back-end and the controller.
 struct RunOptions {
   RunFolder* folder = nullptr;  ///< null: nothing written

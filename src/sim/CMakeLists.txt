@@ -10,7 +10,7 @@ target_link_libraries(stride_sim_loader PUBLIC stride_core mujoco::mujoco)
 # --- end stride_sim_loader ---
 
 # ---- stride_sim: the MuJoCo back-end (physics + servo + sensors, lockstep) ----------------------
-add_library(stride_sim STATIC mujoco_backend.cpp sim_params.cpp terrain.cpp propellers.cpp
+add_library(stride_sim STATIC mujoco_backend.cpp sim_params.cpp faults.cpp terrain.cpp propellers.cpp
             register_backend.cpp)
 target_link_libraries(stride_sim PUBLIC stride_sim_loader stride_sim_sensors stride_model
                       stride_servo stride_config stride_protocol stride_registry stride_sensing)

@@ -111,8 +111,36 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const model::
       boom_speed_(robot.boom.radius_m, 1.0, robot.sensors.boom_speed_lowpass_hz),
       debouncers_{sensing::Debouncer(robot.sensors.contact_debounce_s),
                   sensing::Debouncer(robot.sensors.contact_debounce_s)},
-      rig_(rig, params.disturbances, stream_seed(seed, SeedStream::kDisturbanceRig)) {
+      rig_(rig, params.disturbances, stream_seed(seed, SeedStream::kDisturbanceRig)),
+      pelvis_failures_(params.host_checks.imu_max_failed_reads),
+      boom_failures_(params.host_checks.imu_max_failed_reads),
+      faults_(params.faults, stream_seed(seed, SeedStream::kFaults)) {
   track_.bind(model_.get());
+  for (int j = 0; j < kNumJoints; ++j) {
+    plausibility_.joint_min_rad[j] = robot.joint_range(j).min;
+    plausibility_.joint_max_rad[j] = robot.joint_range(j).max;
+  }
+  plausibility_.joint_range_margin_rad = params.host_checks.joint_range_margin_rad;
+  plausibility_.max_joint_speed_radps = params.host_checks.max_joint_speed_radps;
+  stop_command_.mode = JointMode::kDamping;
+  stop_command_.kd_Nms_per_rad.fill(params.safe_damping_kd_Nms_per_rad);
+  servo::safety_init(firmware_);
+  firmware_.timeout_ms = static_cast<std::uint16_t>(params.watchdog_timeout_ms);
+  // At most one frame per cycle, none on the wire longer than the latency plus every injected
+  // delay that may overlap: the ring never fills.
+  int extra_delay = 0;
+  for (const FaultSpec& f : params.faults) {
+    if (f.type == FaultType::kLinkDelay) extra_delay += f.delay_cycles;
+  }
+  in_flight_.resize(static_cast<std::size_t>(params.link_latency_cycles + extra_delay + 2));
+  first_fault_ = first_fault(params.faults);
+  fault_report_.scheduled = static_cast<int>(params.faults.size());
+  if (first_fault_ >= 0) {
+    const FaultSpec& f = params.faults[static_cast<std::size_t>(first_fault_)];
+    fault_report_.type = name(f.type);
+    fault_report_.start_s = f.start_s;
+    fault_report_.end_s = f.end_s();
+  }
   for (int j = 0; j < kNumJoints; ++j) {
     telemetry_[kTelEncoderZero + j] = sensor_errors_.encoder_zero_rad[j];
   }
@@ -121,6 +149,10 @@ MujocoBackend::MujocoBackend(const model::RobotDescription& robot, const model::
     telemetry_[kTelPelvisAccelBias + k] = sensor_errors_.pelvis_accel_bias_mps2[k];
   }
   telemetry_[kTelBoomGyroBias] = sensor_errors_.boom_gyro_bias_radps;
+  telemetry_[kTelFaultActive] = 0.0;
+  telemetry_[kTelHostFault] = 0.0;
+  telemetry_[kTelFirmwareFault] = 0.0;
+  telemetry_[kTelMotorsSafe] = 1.0;  // disabled until the first command arrives
   substeps_ = static_cast<int>(std::lround(params_.control_period_s / model_->opt.timestep));
   const auto alpha = [&](double hz) {
     return hz > 0.0 ? 1.0 - std::exp(-2.0 * std::numbers::pi * hz * model_->opt.timestep) : 1.0;
@@ -218,35 +250,69 @@ void MujocoBackend::physics_step() {
     }
   }
   // Joint servo at the firmware's rate, on what the encoders report (as on the Arduino); its
-  // voltages hold between its samples.
+  // voltages hold between its samples. Its watchdog ticks first, as in controller_cycle().
   std::uint32_t flags = 0;
   const bool servo_tick = physics_steps_++ % params_.servo_period_steps == 0;
-  for (int j = 0; servo_tick && j < kNumJoints; ++j) {
-    const int dof = model::dof_of_joint(j);
-    encoders_[j].update(t, d->qpos[dof]);
-    // What the firmware's servo sees: counts -> 1e-4 rad and its own velocity estimate.
-    const bool ideal = params_.ideal_joint_sensing;
-    const std::int16_t q_e4 =
-        ideal ? servo::angle_e4_from_rad(static_cast<float>(d->qpos[dof]))
-              : servo::fixed_counts_to_angle_e4(encoders_[j].last_counts(), fixed_limits_[j]);
-    const std::int16_t qd_mradps =
-        ideal ? servo::velocity_mradps_from_radps(static_cast<float>(d->qvel[dof]))
-              : encoders_[j].velocity_mradps();
-    servo::FixedServoCommand cmd = servo_cmd_[j];
-    cmd.q_des_e4 = servo::fixed_extrapolate_q_des(cmd, command_age_, extrapolation_);
-    const servo::FixedServoOutput out =
-        servo::fixed_servo_update(cmd, q_e4, qd_mradps, fixed_limits_[j], fixed_drive_);
-    // The bridge applies what its 20 kHz timer can: whole 1/800 periods (pwm_duty.h; exactly
-    // h / 800, of which telemetry's 1e-4 units are a rounding).
-    double duty = out.duty_e4 * 1e-4;
-    if (params_.pwm_duty_quantization) {
-      const servo::BridgeCommand bridge = servo::bridge_from_duty_e4(out.duty_e4);
-      duty = bridge.direction * static_cast<double>(bridge.high_clocks) / servo::kPwmPeriodClocks;
+  if (servo_tick) {
+    servo::safety_tick(firmware_, firmware_ms(t));
+    const bool enabled = servo::safety_enabled(firmware_);
+    std::array<double, kNumJoints> duty{};
+    bool driven = false;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const int dof = model::dof_of_joint(j);
+      if (faults_.has_encoder_faults()) {
+        encoders_[j].set_error_counts(
+            faults_.encoder_error(j, t, encoders_[j].counts(d->qpos[dof])));
+      }
+      encoders_[j].update(t, d->qpos[dof]);
+      // What the firmware's servo sees: counts -> 1e-4 rad and its own velocity estimate.
+      const bool ideal = params_.ideal_joint_sensing;
+      const std::int16_t q_e4 =
+          ideal ? servo::angle_e4_from_rad(static_cast<float>(d->qpos[dof]))
+                : servo::fixed_counts_to_angle_e4(encoders_[j].last_counts(), fixed_limits_[j]);
+      const std::int16_t qd_mradps =
+          ideal ? servo::velocity_mradps_from_radps(static_cast<float>(d->qvel[dof]))
+                : encoders_[j].velocity_mradps();
+      // Disarmed or faulted, the firmware still runs the servo, disabled (its flags are reported).
+      static constexpr servo::FixedServoCommand kOff = {servo::kModeDisabled, 0, 0, 0, 0, 0};
+      servo::FixedServoCommand cmd = enabled ? servo_cmd_[j] : kOff;
+      cmd.q_des_e4 = servo::fixed_extrapolate_q_des(cmd, command_age_, extrapolation_);
+      const servo::FixedServoOutput out =
+          servo::fixed_servo_update(cmd, q_e4, qd_mradps, fixed_limits_[j], fixed_drive_);
+      // The bridge applies what its 20 kHz timer can: whole 1/800 periods (pwm_duty.h; exactly
+      // h / 800, of which telemetry's 1e-4 units are a rounding).
+      duty[j] = out.duty_e4 * 1e-4;
+      if (params_.pwm_duty_quantization) {
+        const servo::BridgeCommand bridge = servo::bridge_from_duty_e4(out.duty_e4);
+        duty[j] =
+            bridge.direction * static_cast<double>(bridge.high_clocks) / servo::kPwmPeriodClocks;
+      }
+      driven |= cmd.mode == servo::kModeActive && (out.flags & servo::kFlagPositionLimit) == 0;
+      flags |= out.flags;
     }
-    d->ctrl[j] = duty * params_.bus_voltage_V;
-    flags |= out.flags;
+    if (flags & servo::kFlagInvalidInput) {
+      servo::safety_fault(firmware_, servo::kFaultInvalidCommand);
+    }
+    // Decided after all four joints, as the firmware does: a fault in one stops all of them now.
+    const bool drive = servo::safety_enabled(firmware_);
+    for (int j = 0; j < kNumJoints; ++j) d->ctrl[j] = drive ? duty[j] * params_.bus_voltage_V : 0.0;
+    driven &= drive;
+    motors_driven_once_ |= driven;
+    telemetry_[kTelMotorsSafe] = driven ? 0.0 : 1.0;
+    // The safe state after a fault: every motor damped or braked, having been driven before (the
+    // motors are off until the first command arrives; that is no reaction to anything).
+    if (!driven && motors_driven_once_ && first_fault_ >= 0 &&
+        std::isnan(fault_report_.safe_state_s) && t + 1e-9 >= fault_report_.start_s) {
+      fault_report_.safe_state_s = t;
+    }
+    if (firmware_.fault != 0 && std::isnan(fault_report_.firmware_detected_s)) {
+      fault_report_.firmware_detected_s = t;
+      fault_report_.firmware_reason = protocol::describe_status(
+          static_cast<std::uint16_t>(protocol::kStatusFaultLatched | firmware_.fault));
+      telemetry_[kTelFirmwareFault] = 1.0;
+    }
+    if (command_age_ < 255) ++command_age_;
   }
-  if (servo_tick && command_age_ < 255) ++command_age_;
   diag_.servo_flags |= flags;
   // Propellers on the boom: their thrust reaches the pelvis at the pitch axis (no pitch torque).
   rig_.step(t, m->opt.timestep);
@@ -316,25 +382,20 @@ void MujocoBackend::update_truth() {
   }
 }
 
-Observation MujocoBackend::read() {
+std::uint32_t MujocoBackend::firmware_ms(double t_s) {
+  return static_cast<std::uint32_t>(std::lround(t_s * 1e3));
+}
+
+void MujocoBackend::latch_host_fault(const std::string& why, double t_s) {
+  if (!host_fault_.empty()) return;
+  host_fault_ = why;
+  fault_report_.host_detected_s = t_s;
+  fault_report_.host_reason = why;
+  telemetry_[kTelHostFault] = 1.0;
+}
+
+void MujocoBackend::read_imus(Observation& o, double t_s) {
   const mjData* d = data_.get();
-  Observation o;
-  o.time_s = d->time;
-  // The joints as the last telemetry frame reported them (the link's cadence, as on the robot).
-  if (reads_++ % params_.link_period_cycles == 0) {
-    for (int j = 0; j < kNumJoints; ++j) {
-      const int dof = model::dof_of_joint(j);
-      reported_q_rad_[j] = params_.ideal_joint_sensing ? d->qpos[dof] : encoders_[j].position_rad();
-      reported_qd_radps_[j] =
-          params_.ideal_joint_sensing ? d->qvel[dof] : encoders_[j].velocity_radps();
-    }
-  }
-  for (int j = 0; j < kNumJoints; ++j) {
-    o.joint_position_rad[j] = reported_q_rad_[j];
-    o.joint_velocity_radps[j] = reported_qd_radps_[j];
-  }
-  // The IMUs and switches as HardwareRobot reads them, once per control cycle, through the same
-  // pitch filter, boom-speed low-pass and debouncer (sensing/).
   const double dt = params_.control_period_s;
   ImuTruth truth;
   truth.pitch_rate_radps = d->qvel[kDofPitch];
@@ -352,34 +413,140 @@ Observation MujocoBackend::read() {
     imu_accel_lp_mps2_ = truth.accel_mps2;
     imu_rate_lp_radps_ = truth.pitch_rate_radps;
   }
-  const ImuReading imu = imu_.sample(truth);
-  if (!pitch_started_) {  // the filter starts from the accelerometer's pitch, as on the robot
-    pitch_filter_.reset(imu.accel_mps2);
-    pitch_started_ = true;
+  // Sampled whether or not a fault eats the read, so the noise streams stay aligned.
+  ImuReading imu = imu_.sample(truth);
+  const bool pelvis_ok = faults_.empty() || faults_.imu_read(ImuSite::kPelvis, t_s,
+                                                             imu.pitch_rate_radps, &imu.accel_mps2);
+  // The chip's output saturates at its full scale (a NaN stays NaN).
+  const double pelvis_range = params_.pelvis_gyro_range_radps;
+  if (imu.pitch_rate_radps > pelvis_range) imu.pitch_rate_radps = pelvis_range;
+  if (imu.pitch_rate_radps < -pelvis_range) imu.pitch_rate_radps = -pelvis_range;
+  if (pelvis_ok) {
+    pelvis_failures_.ok();
+    if (!pitch_started_) {  // the filter starts from the accelerometer's pitch, as on the robot
+      pitch_filter_.reset(imu.accel_mps2);
+      pitch_started_ = true;
+    }
+    o.pelvis_pitch_rad = pitch_filter_.update(imu.accel_mps2, imu.pitch_rate_radps, dt);
+    o.pelvis_pitch_rate_radps = imu.pitch_rate_radps;
+    o.pelvis_accel_mps2 = imu.accel_mps2;
+    if (sensing::gyro_saturated({&imu.pitch_rate_radps, 1}, pelvis_range)) {
+      latch_host_fault("pelvis IMU: gyro saturated", t_s);
+    }
+  } else {
+    o.pelvis_pitch_rad = last_pitch_rad_;
+    o.pelvis_pitch_rate_radps = last_pitch_rate_radps_;
+    o.pelvis_accel_mps2 = last_accel_mps2_;
+    if (pelvis_failures_.fail()) {
+      latch_host_fault("pelvis IMU: " + std::to_string(pelvis_failures_.count()) +
+                           " reads failed in a row: no answer (injected dropout)",
+                       t_s);
+    }
   }
-  o.pelvis_pitch_rad = pitch_filter_.update(imu.accel_mps2, imu.pitch_rate_radps, dt);
-  o.pelvis_pitch_rate_radps = imu.pitch_rate_radps;
-  o.pelvis_accel_mps2 = imu.accel_mps2;
-  o.boom_forward_speed_mps = boom_speed_.update(boom_imu_.sample(d->qvel[kDofX]), dt);
+  double yaw_rate = boom_imu_.sample(d->qvel[kDofX]);
+  const bool boom_ok = faults_.empty() || faults_.imu_read(ImuSite::kBoom, t_s, yaw_rate, nullptr);
+  const double boom_range = params_.boom_gyro_range_radps;
+  if (yaw_rate > boom_range) yaw_rate = boom_range;
+  if (yaw_rate < -boom_range) yaw_rate = -boom_range;
+  if (boom_ok) {
+    boom_failures_.ok();
+    o.boom_forward_speed_mps = boom_speed_.update(yaw_rate, dt);
+    if (sensing::gyro_saturated({&yaw_rate, 1}, boom_range)) {
+      latch_host_fault("boom IMU: gyro saturated", t_s);
+    }
+  } else {
+    o.boom_forward_speed_mps = last_boom_speed_mps_;
+    if (boom_failures_.fail()) {
+      latch_host_fault("boom IMU: " + std::to_string(boom_failures_.count()) +
+                           " reads failed in a row: no answer (injected dropout)",
+                       t_s);
+    }
+  }
+  last_pitch_rad_ = o.pelvis_pitch_rad;
+  last_pitch_rate_radps_ = o.pelvis_pitch_rate_radps;
+  last_accel_mps2_ = o.pelvis_accel_mps2;
+  last_boom_speed_mps_ = o.boom_forward_speed_mps;
+}
+
+Observation MujocoBackend::read() {
+  const mjData* d = data_.get();
+  Observation o;
+  o.time_s = d->time;
+  // The joints as the last telemetry frame reported them (the link's cadence, as on the robot),
+  // and with the frame the firmware's status: a fault it latched reaches the host here.
+  if (reads_++ % params_.link_period_cycles == 0) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      const int dof = model::dof_of_joint(j);
+      reported_q_rad_[j] = params_.ideal_joint_sensing ? d->qpos[dof] : encoders_[j].position_rad();
+      reported_qd_radps_[j] =
+          params_.ideal_joint_sensing ? d->qvel[dof] : encoders_[j].velocity_radps();
+    }
+    if (firmware_.fault != 0) {
+      latch_host_fault("firmware fault latched: " + fault_report_.firmware_reason, o.time_s);
+    }
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    o.joint_position_rad[j] = reported_q_rad_[j];
+    o.joint_velocity_radps[j] = reported_qd_radps_[j];
+  }
+  // The IMUs and switches as HardwareRobot reads them, once per control cycle, through the same
+  // pitch filter, boom-speed low-pass and debouncer (sensing/), then the same checks.
+  read_imus(o, o.time_s);
   for (const Side s : {Side::kRight, Side::kLeft}) {
     const int i = static_cast<int>(s);
-    const bool pressed = debouncers_[i].update(switches_[i].read(o.time_s), o.time_s);
+    bool line = switches_[i].read(o.time_s);
+    if (!faults_.empty()) line = faults_.contact_line(s, o.time_s, line);
+    const bool pressed = debouncers_[i].update(line, o.time_s);
     (s == Side::kRight ? o.contact_right : o.contact_left) = pressed;
   }
   o.bus_voltage_V = params_.bus_voltage_V;
-  o.link_ok = true;
+  if (!faults_.empty()) {
+    telemetry_[kTelFaultActive] = faults_.any_acting(o.time_s, params_.control_period_s);
+  }
+  if (std::string why; !sensing::plausible(o, plausibility_, why)) {
+    latch_host_fault("implausible sensor: " + why, o.time_s);
+  }
+  o.link_ok = host_fault_.empty();
   return o;
 }
 
 void MujocoBackend::write(const JointCommand& command) {
-  // The link takes every link_period_cycles-th command (the hardware back-end sends only those);
-  // it reaches the servo link_latency_cycles later. The physics advances either way.
   const long k = writes_++;
-  if (k % params_.link_period_cycles == 0) {
-    const int tail = (in_flight_head_ + in_flight_count_) % static_cast<int>(in_flight_.size());
-    in_flight_[tail] = encode_command(command, k + params_.link_latency_cycles);
-    ++in_flight_count_;  // at most one per cycle, and none older than the latency: never full
+  const double t = data_->time;
+  // The host's side of the link, as HardwareRobot::write: a command that cannot go on the wire
+  // latches a fault, and after a fault the stop command goes instead of the controller's. The
+  // host's first command arms the firmware and starts its watchdog.
+  if (host_fault_.empty()) {
+    protocol::JointCommandMsg wire{};
+    if (protocol::to_wire(command, wire) & protocol::kConvertInvalid) {
+      latch_host_fault(
+          "the controller produced an invalid command (NaN/inf or negative gain); sent the stop "
+          "command instead",
+          t);
+    }
   }
+  const JointCommand& sent = host_fault_.empty() ? command : stop_command_;
+  if (!armed_once_) {
+    armed_once_ = servo::safety_arm(firmware_, firmware_ms(t), host_fault_.empty());
+  }
+  // The link takes every link_period_cycles-th command (the hardware back-end sends only those);
+  // it reaches the servo link_latency_cycles later, unless a fault delays, loses or never sends
+  // it. The physics advances either way.
+  if (k % params_.link_period_cycles == 0) {
+    const long due = k + params_.link_latency_cycles;
+    const FaultInjector::Frame frame =
+        faults_.empty()
+            ? FaultInjector::Frame{}
+            : faults_.command_frame(t, t + params_.link_latency_cycles * params_.control_period_s);
+    if (frame.sent && !frame.lost) {
+      const int size = static_cast<int>(in_flight_.size());
+      const int tail = (in_flight_head_ + in_flight_count_) % size;
+      in_flight_[tail] = encode_command(sent, due + frame.extra_delay_cycles);
+      ++in_flight_count_;  // sized for the longest latency the run can see: never full
+    }
+  }
+  // First in, first out, as on a serial line: a frame that a delay held back holds back the
+  // frames behind it.
   while (in_flight_count_ > 0 && in_flight_[in_flight_head_].arrives_at_write <= k) {
     take_command(in_flight_[in_flight_head_]);
     in_flight_head_ = (in_flight_head_ + 1) % static_cast<int>(in_flight_.size());
@@ -390,6 +557,12 @@ void MujocoBackend::write(const JointCommand& command) {
   track_.update(model_.get(), data_->qpos[kDofX]);
   for (int i = 0; i < substeps_; ++i) physics_step();
   update_truth();
+  if (!faults_.empty()) {
+    int injected = 0;
+    for (const FaultSpec& f : faults_.faults()) injected += f.start_s <= t + 1e-9 ? 1 : 0;
+    fault_report_.injected = injected;
+    fault_report_.detectable_s = faults_.detectable_s(first_fault_);
+  }
 }
 
 MujocoBackend::InFlightCommand MujocoBackend::encode_command(const JointCommand& command,
@@ -416,6 +589,7 @@ MujocoBackend::InFlightCommand MujocoBackend::encode_command(const JointCommand&
 void MujocoBackend::take_command(const InFlightCommand& command) {
   servo_cmd_ = command.joints;
   command_age_ = 0;
+  servo::safety_command(firmware_, firmware_ms(data_->time));
 }
 
 void MujocoBackend::stop() noexcept {

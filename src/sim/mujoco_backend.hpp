@@ -8,20 +8,28 @@
 // JointCommand into voltages at every physics step from encoder-quantized positions. Sensors are
 // reported as the hardware reports them: encoder counts; the IMUs' raw gyro and accelerometer
 // samples and the switches' lines, through the host's own pitch filter, boom-speed low-pass and
-// debouncer (sensing/). write() advances one control period: the loop is lockstep and
+// debouncer (sensing/). The host's fault checks (sensing/host_checks.hpp) run on them as
+// HardwareRobot runs them, and the motor controller's command watchdog (control/servo/safety.h) on
+// the commands that reach it; injected faults (sim/faults.hpp) break the sensors and the link
+// where the robot's would break. write() advances one control period: the loop is lockstep and
 // deterministic.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "control/servo/joint_servo.h"
+#include "control/servo/safety.h"
 #include "core/interfaces.hpp"
 #include "model/mjcf.hpp"
 #include "model/planar_model.hpp"
 #include "model/rig_description.hpp"
 #include "model/robot_description.hpp"
 #include "sensing/estimators.hpp"
+#include "sensing/host_checks.hpp"
+#include "sim/faults.hpp"
 #include "sim/mujoco_loader.hpp"
 #include "sim/propellers.hpp"
 #include "sim/sensor_models.hpp"
@@ -32,7 +40,9 @@ namespace stride::sim {
 
 /// The simulation's telemetry (beyond Diagnostics): the terrain material under each foot (index
 /// into sim.terrain.materials, -1 the rigid floor), the DShot throttle each propeller is sent, and
-/// the run's constant sensor errors drawn from its seed (SensorErrors), so a run folder shows them.
+/// the run's constant sensor errors drawn from its seed (SensorErrors), so a run folder shows them;
+/// then the state of the stack's safety: 1 while an injected fault acts, 1 once the host has
+/// latched a fault, 1 once the motor controller has, 1 while every motor is damped or braked.
 enum SimTelemetryIndex : int {
   kTelTerrainRight = 0,
   kTelTerrainLeft,
@@ -42,6 +52,10 @@ enum SimTelemetryIndex : int {
   kTelPelvisGyroBias = kTelEncoderZero + kNumJoints,
   kTelPelvisAccelBias,  // x, y, z
   kTelBoomGyroBias = kTelPelvisAccelBias + 3,
+  kTelFaultActive,
+  kTelHostFault,
+  kTelFirmwareFault,
+  kTelMotorsSafe,
   kNumSimTelemetry,
 };
 inline constexpr std::array<std::string_view, kNumSimTelemetry> kSimTelemetryNames = {
@@ -57,7 +71,11 @@ inline constexpr std::array<std::string_view, kNumSimTelemetry> kSimTelemetryNam
     "pelvis_accel_bias_x_mps2",
     "pelvis_accel_bias_y_mps2",
     "pelvis_accel_bias_z_mps2",
-    "boom_gyro_bias_radps"};
+    "boom_gyro_bias_radps",
+    "fault_active",
+    "host_fault",
+    "firmware_fault",
+    "motors_safe"};
 
 class MujocoBackend final : public Backend {
  public:
@@ -72,6 +90,10 @@ class MujocoBackend final : public Backend {
   const Diagnostics* diagnostics() const override { return &diag_; }
   std::span<const std::string_view> telemetry_names() const override { return kSimTelemetryNames; }
   std::span<const double> telemetry() const override { return telemetry_; }
+  /// The injected faults (sim.faults) and what the host and the motor controller made of them.
+  const FaultReport* fault_report() const override { return &fault_report_; }
+  /// The fault the simulated host latched, as HardwareRobot::fault() says it ("" if none).
+  const std::string& host_fault() const { return host_fault_; }
 
   const mjModel* model() const { return model_.get(); }
   const mjData* data() const { return data_.get(); }
@@ -103,6 +125,13 @@ class MujocoBackend final : public Backend {
   /// The command through the wire format, as the hardware back-end sends it.
   static InFlightCommand encode_command(const JointCommand& command, long arrives_at_write);
   void take_command(const InFlightCommand& command);
+  /// The host's fault latch, as HardwareRobot keeps it: the first fault's reason stays, and from
+  /// then on link_ok is false and every command is replaced by the stop command.
+  void latch_host_fault(const std::string& why, double t_s);
+  /// One read of both IMUs, as HardwareRobot::read_imus: a failed read holds the last values.
+  void read_imus(Observation& o, double t_s);
+  /// The firmware's millisecond tick at physics time t_s (its watchdog's clock).
+  static std::uint32_t firmware_ms(double t_s);
   void update_truth();
   void foot_forces(std::array<double, 2>& out) const;
 
@@ -139,8 +168,9 @@ class MujocoBackend final : public Backend {
   DisturbanceRig rig_;
   std::array<servo::FixedServoCommand, kNumJoints> servo_cmd_{};  // as received over the wire
   std::uint8_t command_age_ = 0;  // servo ticks since the last command (q_des extrapolation)
-  // Commands on their way to the servo (sim.motors.link_latency_s): a fixed ring, oldest first.
-  std::array<InFlightCommand, kMaxLinkLatencyCycles + 1> in_flight_{};
+  // Commands on their way to the servo (sim.motors.link_latency_s, plus any injected delay): a
+  // ring sized at construction for the longest latency the run can see, oldest first.
+  std::vector<InFlightCommand> in_flight_;
   int in_flight_head_ = 0;
   int in_flight_count_ = 0;
   long writes_ = 0;  // write() calls: the link takes every link_period_cycles-th
@@ -148,6 +178,22 @@ class MujocoBackend final : public Backend {
   std::array<double, kNumJoints> reported_q_rad_{}, reported_qd_radps_{};
   Diagnostics diag_;
   std::array<double, kNumSimTelemetry> telemetry_{-1.0, -1.0};  // the rest set by the constructor
+  // The host's fault checks (sensing/host_checks.hpp) and its latch.
+  sensing::PlausibilityLimits plausibility_;
+  sensing::FailedReads pelvis_failures_, boom_failures_;
+  std::string host_fault_;
+  JointCommand stop_command_;  // HardwareRobot's stop command: damping, safe_damping_kd
+  // What the host holds when an IMU read fails.
+  double last_pitch_rad_ = 0.0, last_pitch_rate_radps_ = 0.0, last_boom_speed_mps_ = 0.0;
+  std::array<double, 3> last_accel_mps2_{};
+  // The motor controller's arming state and command watchdog (the firmware's source); armed at the
+  // host's first command, as HardwareRobot arms it.
+  servo::Safety firmware_{};
+  bool armed_once_ = false;
+  bool motors_driven_once_ = false;  // some motor was driven by an active command at some tick
+  FaultInjector faults_;
+  int first_fault_ = -1;  // index into faults_.faults() of the first to start
+  FaultReport fault_report_;
   std::array<double, 2> pelvis_force_{};
   // Start sequence state.
   double hold_z_m_ = 0.0;

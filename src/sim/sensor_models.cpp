@@ -103,7 +103,7 @@ void EncoderModel::update(double time_s, double q_true_rad) {
 }
 
 void EncoderModel::sample(double time_s, double q_true_rad) {
-  last_counts_ = counts(q_true_rad);
+  last_counts_ = counts(q_true_rad) + error_counts_;
   position_rad_ = counts_to_rad(last_counts_);
   // One sample per firmware period, as its tick-driven loop takes them.
   servo::fixed_velocity_update(estimator_, filter_, last_counts_, 1);

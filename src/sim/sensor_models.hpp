@@ -104,6 +104,9 @@ class EncoderModel {
   std::int16_t velocity_mradps() const { return servo::fixed_velocity_mradps(estimator_); }
   /// Last sampled counter value.
   std::int32_t last_counts() const { return last_counts_; }
+  /// From the next sample on, the counter reads its true value plus error_counts (an injected
+  /// glitch or lost edges, sim/faults.hpp); the firmware's estimator sees the jump as motion.
+  void set_error_counts(std::int32_t error_counts) { error_counts_ = error_counts; }
 
  private:
   void sample(double time_s, double q_true_rad);
@@ -116,6 +119,7 @@ class EncoderModel {
   double next_sample_time_s_ = 0.0;
   double position_rad_ = 0.0;
   std::int32_t last_counts_ = 0;
+  std::int32_t error_counts_ = 0;
   bool started_ = false;
 };
 

@@ -1,17 +1,30 @@
 #include "sim/sim_params.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "control/servo/velocity_estimator.h"
 
 namespace stride::sim {
 
-std::uint64_t stream_seed(std::uint64_t run_seed, SeedStream stream) {
-  std::uint64_t z = run_seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(stream) + 1);
+namespace {
+
+std::uint64_t splitmix(std::uint64_t seed, std::uint64_t index) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (index + 1);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
+}
+
+}  // namespace
+
+std::uint64_t stream_seed(std::uint64_t run_seed, SeedStream stream) {
+  return splitmix(run_seed, static_cast<std::uint64_t>(stream));
+}
+
+std::uint64_t substream_seed(std::uint64_t stream_seed, std::uint64_t index) {
+  return splitmix(stream_seed, index);
 }
 
 std::uint64_t terrain_seed(std::uint64_t run_seed) {
@@ -46,6 +59,12 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s, do
   p.encoder_velocity_cutoff_hz = se.number("encoder_velocity_cutoff_hz", 0.0, 100000.0);
   p.encoder_velocity_window_samples =
       se.integer("encoder_velocity_window_samples", 1, servo::kVelocityWindowMax - 1);
+  // The ICM-20948's full-scale choices (GYRO_FS_SEL), as hw.i2c.*_imu.gyro_range_dps.
+  const auto gyro_range = [&](std::string_view key) {
+    return std::stod(se.choice(key, {"250", "500", "1000", "2000"})) * std::numbers::pi / 180.0;
+  };
+  p.pelvis_gyro_range_radps = gyro_range("pelvis_gyro_range_dps");
+  p.boom_gyro_range_radps = gyro_range("boom_gyro_range_dps");
   const auto mo = s.child("motors");
   p.bus_voltage_V = mo.number("bus_voltage_V", 1.0, 60.0);
   p.servo_limit_margin_rad = mo.number("servo_limit_margin_rad", 0.0, 1.0);
@@ -75,6 +94,11 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s, do
   }
   p.link_latency_cycles = static_cast<int>(std::round(latency_cycles));
   p.safe_damping_kd_Nms_per_rad = mo.number("safe_damping_kd_Nms_per_rad", 0.0, 50.0);
+  p.watchdog_timeout_ms = mo.integer("watchdog_timeout_ms", 1, 1000);  // hw.firmware's range
+  const auto hc = s.child("host_checks");
+  p.host_checks.max_joint_speed_radps = hc.number("max_joint_speed_radps", 0.1, 1000.0);
+  p.host_checks.joint_range_margin_rad = hc.number("joint_range_margin_rad", 0.0, 3.0);
+  p.host_checks.imu_max_failed_reads = hc.integer("imu_max_failed_reads", 1, 1000);
   p.fall_height_m = s.number("fall_height_m", 0.0, 1.0);
   const auto st = s.child("start");
   p.start.hold_s = st.number("hold_s", 0.0, 60.0);
@@ -88,6 +112,7 @@ SimParams parse_sim_params(const config::Section& s, double control_period_s, do
     s.fail("propellers", "moved to the top-level `rig` section (config/rig/default.yaml)");
   }
   p.disturbances = parse_disturbance_schedules(s);
+  p.faults = parse_faults(s, control_period_s);
   return p;
 }
 

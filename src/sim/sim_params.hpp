@@ -6,10 +6,12 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "config/config.hpp"
 #include "model/mjcf.hpp"
+#include "sim/faults.hpp"
 #include "sim/propellers.hpp"
 #include "sim/terrain.hpp"
 
@@ -26,6 +28,14 @@ struct StartParams {
 
 /// Longest link latency the back-end's command ring holds (control periods).
 inline constexpr int kMaxLinkLatencyCycles = 64;
+
+/// The host's fault checks as HardwareRobot applies them (sensing/host_checks.hpp), with the
+/// values of the robot's `hw` section (`sim.host_checks`; config/sim/default.yaml says which).
+struct HostCheckParams {
+  double max_joint_speed_radps = 30.0;  ///< hw.safety.max_joint_speed_radps
+  double joint_range_margin_rad = 0.5;  ///< hw.safety.joint_range_margin_rad
+  int imu_max_failed_reads = 3;         ///< hw.i2c.imu_max_failed_reads
+};
 
 struct SimParams {
   model::MjcfOptions mjcf;
@@ -52,8 +62,19 @@ struct SimParams {
   /// (`motors.link_latency_s` in control periods): the link's transport and waits between the
   /// observation the controller used and the servo applying its command.
   int link_latency_cycles = 0;
-  double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s damping command
-  double fall_height_m = 0.15;               ///< pitch axis below this: the robot has collapsed
+  double safe_damping_kd_Nms_per_rad = 1.0;  ///< kd of stop()'s and the host's stop command
+  /// The motor controller's command watchdog (`motors.watchdog_timeout_ms`, the firmware's
+  /// hw.firmware.watchdog_timeout_ms): no command for this long latches a fault, motors braked.
+  int watchdog_timeout_ms = 50;
+  /// The IMUs' gyro full-scale ranges (`sensors.pelvis_gyro_range_dps`, `boom_gyro_range_dps`,
+  /// as hw.i2c.*_imu.gyro_range_dps configure the chips): readings saturate there, and the host
+  /// faults near it.
+  double pelvis_gyro_range_radps = 500.0 * std::numbers::pi / 180.0;
+  double boom_gyro_range_radps = 250.0 * std::numbers::pi / 180.0;
+  HostCheckParams host_checks;
+  /// `faults`: what this run breaks, and when (docs/simulation.md, "Fault injection").
+  std::vector<FaultSpec> faults;
+  double fall_height_m = 0.15;  ///< pitch axis below this: the robot has collapsed
   StartParams start;
   TerrainParams terrain;
   /// `disturbances`: the pushes this run schedules on the rig's propellers.
@@ -76,9 +97,14 @@ enum class SeedStream : std::uint64_t {
   kSensorErrors = 5,        ///< the constant encoder zeros and IMU biases of the run
   kContactBounceRight = 6,  ///< the right foot switch's bounce
   kContactBounceLeft = 7,
+  kFaults = 8,  ///< the injected faults' random parts, one sub-stream per entry of sim.faults
 };
 /// The seed of one stream for a run seed (splitmix64 finaliser).
 std::uint64_t stream_seed(std::uint64_t run_seed, SeedStream stream);
+
+/// The index-th sub-stream of a stream's seed (the same finaliser), e.g. one per injected fault,
+/// so that adding a fault leaves the others' draws as they were.
+std::uint64_t substream_seed(std::uint64_t stream_seed, std::uint64_t index);
 
 /// The seed of the terrain track's grain layout for a run seed (what the back-end uses), so a
 /// viewer can rebuild the exact track of a run.

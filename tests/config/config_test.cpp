@@ -149,5 +149,21 @@ TEST(Config, ListsOfSectionsAreAddressableAndChecked) {
               HasSubstr("--set: d.items.0.f"));
 }
 
+// A whole list of sections from the command line (`--set sim.faults=[{...}]`) is read and checked
+// key by key, as one from a file.
+TEST(Config, ListOfSectionsSetAsAWholeIsCheckedKeyByKey) {
+  auto c = Config::from_string("d: {none: []}", "t.yaml");
+  c.set("d.none", "[{type: step, f: 3.0}, {type: pulse, g: 1.0}]");
+  const auto items = c.section("d").list("none");
+  ASSERT_EQ(items.size(), 2u);
+  EXPECT_EQ(items[0].choice("type", {"step", "pulse"}), "step");
+  EXPECT_DOUBLE_EQ(items[0].number("f", 0, 10), 3.0);
+  EXPECT_EQ(items[1].choice("type", {"step", "pulse"}), "pulse");
+  EXPECT_EQ(c.source_of("d.none.1.g"), "--set");
+  EXPECT_THAT(error_of([&] { c.check_all_used(); }), HasSubstr("--set: d.none.1.g: unknown key"));
+  items[1].number("g", 0, 10);
+  EXPECT_NO_THROW(c.check_all_used());
+}
+
 }  // namespace
 }  // namespace stride::config

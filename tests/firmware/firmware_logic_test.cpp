@@ -5,15 +5,16 @@
 #include <cmath>
 #include <cstdint>
 
+#include "control/servo/safety.h"
 #include "disturbance/dshot.h"
 #include "disturbance/propeller.h"
 #include "motor_controller/controller.h"
 #include "motor_controller/pwm_duty.h"
 #include "motor_controller/quadrature.h"
 #include "motor_controller/ring_buffer.h"
-#include "motor_controller/safety.h"
 
 namespace fw = stride::firmware;
+namespace servo = stride::servo;
 namespace proto = stride::protocol;
 
 namespace {
@@ -139,62 +140,62 @@ TEST(Ring, HoldsTwoHundredFiftyFiveBytesAndWraps) {
 // ---- Safety ----------------------------------------------------------------------------------
 
 TEST(Safety, StartsDisarmedAndArmNeedsPermission) {
-  fw::Safety s;
-  fw::safety_init(s);
-  EXPECT_FALSE(fw::safety_enabled(s));
-  EXPECT_FALSE(fw::safety_arm(s, 5, false));
-  EXPECT_FALSE(fw::safety_enabled(s));
-  EXPECT_TRUE(fw::safety_arm(s, 5, true));
-  EXPECT_TRUE(fw::safety_enabled(s));
-  fw::safety_disarm(s);
-  EXPECT_FALSE(fw::safety_enabled(s));
+  servo::Safety s;
+  servo::safety_init(s);
+  EXPECT_FALSE(servo::safety_enabled(s));
+  EXPECT_FALSE(servo::safety_arm(s, 5, false));
+  EXPECT_FALSE(servo::safety_enabled(s));
+  EXPECT_TRUE(servo::safety_arm(s, 5, true));
+  EXPECT_TRUE(servo::safety_enabled(s));
+  servo::safety_disarm(s);
+  EXPECT_FALSE(servo::safety_enabled(s));
   EXPECT_EQ(s.fault, 0);
 }
 
 TEST(Safety, WatchdogFiresExactlyAtTheTimeout) {
-  fw::Safety s;
-  fw::safety_init(s);
+  servo::Safety s;
+  servo::safety_init(s);
   EXPECT_EQ(s.timeout_ms, 50);
-  fw::safety_arm(s, 1000, true);
-  fw::safety_command(s, 1010);
-  fw::safety_tick(s, 1059);  // 49 ms without a command
-  EXPECT_TRUE(fw::safety_enabled(s));
-  fw::safety_tick(s, 1060);  // 50 ms
-  EXPECT_FALSE(fw::safety_enabled(s));
-  EXPECT_EQ(s.fault, fw::kFaultWatchdog);
+  servo::safety_arm(s, 1000, true);
+  servo::safety_command(s, 1010);
+  servo::safety_tick(s, 1059);  // 49 ms without a command
+  EXPECT_TRUE(servo::safety_enabled(s));
+  servo::safety_tick(s, 1060);  // 50 ms
+  EXPECT_FALSE(servo::safety_enabled(s));
+  EXPECT_EQ(s.fault, servo::kFaultWatchdog);
   // Latched: a command alone does not clear it, only Arm does.
-  fw::safety_command(s, 1061);
-  fw::safety_tick(s, 1061);
-  EXPECT_FALSE(fw::safety_enabled(s));
-  fw::safety_arm(s, 1062, true);
-  EXPECT_TRUE(fw::safety_enabled(s));
+  servo::safety_command(s, 1061);
+  servo::safety_tick(s, 1061);
+  EXPECT_FALSE(servo::safety_enabled(s));
+  servo::safety_arm(s, 1062, true);
+  EXPECT_TRUE(servo::safety_enabled(s));
   EXPECT_EQ(s.fault, 0);
 }
 
 TEST(Safety, ArmStartsAFreshWatchdogWindow) {
-  fw::Safety s;
-  fw::safety_init(s);
+  servo::Safety s;
+  servo::safety_init(s);
   s.timeout_ms = 20;
-  fw::safety_command(s, 0);  // before arming
-  fw::safety_arm(s, 500, true);
-  fw::safety_tick(s, 519);
-  EXPECT_TRUE(fw::safety_enabled(s));
-  fw::safety_tick(s, 520);  // no command since the Arm
-  EXPECT_FALSE(fw::safety_enabled(s));
+  servo::safety_command(s, 0);  // before arming
+  servo::safety_arm(s, 500, true);
+  servo::safety_tick(s, 519);
+  EXPECT_TRUE(servo::safety_enabled(s));
+  servo::safety_tick(s, 520);  // no command since the Arm
+  EXPECT_FALSE(servo::safety_enabled(s));
 }
 
 TEST(Safety, WatchdogIdleWhileDisarmedAndSurvivesTickWrap) {
-  fw::Safety s;
-  fw::safety_init(s);
-  fw::safety_tick(s, 1000000);
+  servo::Safety s;
+  servo::safety_init(s);
+  servo::safety_tick(s, 1000000);
   EXPECT_EQ(s.fault, 0);
-  fw::safety_fault(s, fw::kFaultInvalidCommand);  // disarmed: nothing to latch
+  servo::safety_fault(s, servo::kFaultInvalidCommand);  // disarmed: nothing to latch
   EXPECT_EQ(s.fault, 0);
-  fw::safety_arm(s, 0xFFFFFFF0u, true);
-  fw::safety_tick(s, 0x0000001Fu);  // 47 ms later, across the wrap
-  EXPECT_TRUE(fw::safety_enabled(s));
-  fw::safety_tick(s, 0x00000022u);  // 50 ms
-  EXPECT_FALSE(fw::safety_enabled(s));
+  servo::safety_arm(s, 0xFFFFFFF0u, true);
+  servo::safety_tick(s, 0x0000001Fu);  // 47 ms later, across the wrap
+  EXPECT_TRUE(servo::safety_enabled(s));
+  servo::safety_tick(s, 0x00000022u);  // 50 ms
+  EXPECT_FALSE(servo::safety_enabled(s));
 }
 
 // ---- Controller: the firmware's cycle ----------------------------------------------------------
@@ -278,13 +279,13 @@ TEST_F(ControllerTest, PowerOnIsDisarmedBrakedAndUnconfigured) {
 
 TEST_F(ControllerTest, ArmRefusedUntilConfiguredAndZeroed) {
   handle(message(proto::kMsgArm, 1));
-  EXPECT_FALSE(fw::safety_enabled(c_.safety));
+  EXPECT_FALSE(servo::safety_enabled(c_.safety));
   handle(config_message(valid_config(), 2));
   handle(message(proto::kMsgArm, 3));
-  EXPECT_FALSE(fw::safety_enabled(c_.safety));
+  EXPECT_FALSE(servo::safety_enabled(c_.safety));
   handle(zero_message(4));
   handle(message(proto::kMsgArm, 5));
-  EXPECT_TRUE(fw::safety_enabled(c_.safety));
+  EXPECT_TRUE(servo::safety_enabled(c_.safety));
   EXPECT_EQ(c_.last_seq_received, 5);
   cycle();
   const auto t = telemetry();

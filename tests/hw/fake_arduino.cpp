@@ -145,7 +145,7 @@ void FakeArduino::run() {
       }
     }
     firmware::controller_cycle(controller_, counts_.data(), tick_ms_, 1, protocol::nan_f());
-    if ((controller_.safety.fault & firmware::kFaultWatchdog) && watchdog_ms_ < 0) {
+    if ((controller_.safety.fault & servo::kFaultWatchdog) && watchdog_ms_ < 0) {
       watchdog_ms_ = tick_ms_;
     }
     if (silent_) continue;

@@ -1,4 +1,6 @@
-// Arming state machine and command watchdog, freestanding (firmware + host tests).
+// Arming state machine and command watchdog of the motor controller, freestanding C++11: the
+// firmware (firmware/motor_controller) runs it, and the simulation's model of the Mega
+// (src/sim/mujoco_backend) runs the same source, so a stalled host trips the same 50 ms watchdog.
 //
 // States: disarmed (power-on), armed, faulted (latched). Motors may be driven only when armed and
 // no fault is latched; in every other state the firmware brakes all four H-bridges.
@@ -17,7 +19,7 @@
 #include <stdint.h>  // C header on purpose: avr-libc has no <cstdint>
 
 namespace stride {
-namespace firmware {
+namespace servo {
 
 /// Causes of a latched fault (bit values equal protocol::StatusFlag's, so they OR into status).
 enum FaultCause : uint16_t {
@@ -72,5 +74,5 @@ inline void safety_tick(Safety& s, uint32_t now_ms) {
   if (now_ms - s.last_command_ms >= s.timeout_ms) s.fault |= kFaultWatchdog;
 }
 
-}  // namespace firmware
+}  // namespace servo
 }  // namespace stride
