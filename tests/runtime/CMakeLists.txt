@@ -14,6 +14,11 @@ stride_add_test(experiments_test SOURCES experiments_test.cpp
   LIBS stride_builtin nlohmann_json::nlohmann_json)
 # --- end experiments_test ---
 
+# --- runtime_fault_test: fault trials (sim.faults) run as stride sim runs them, and their validation ---
+stride_add_test(runtime_fault_test SOURCES fault_run_test.cpp
+  LIBS stride_builtin nlohmann_json::nlohmann_json)
+# --- end runtime_fault_test ---
+
 # Its own executable: it replaces the global operator new to count allocations.
 stride_add_test(runtime_no_alloc_test SOURCES no_alloc_test.cpp
                 ${CMAKE_SOURCE_DIR}/tests/support/update_allocations.cpp LIBS stride_builtin)

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -436,6 +437,190 @@ TEST(ResultLine, ReadsAsASentence) {
   s.outcome_reason = "pitch";
   EXPECT_NE(result_line("x", s).find(" after 20.0 s (pitch), 1 step"), std::string::npos)
       << result_line("x", s);
+}
+
+}  // namespace
+}  // namespace stride::runtime
+
+// --- The fault verdict (docs/simulation.md, "Fault injection") ---------------------------------
+//
+// 6 s at 100 Hz, walking at a steady boom speed (0.16 m/s: 0.01 off v_des = 0.15, inside the
+// 0.05 bound); a fault of type imu_nan acts on [2.0, 2.5) s. Each test changes what the back-end's
+// FaultReport and the records say happened.
+namespace stride::runtime {
+namespace {
+
+constexpr double kFaultStart = 2.0, kFaultEnd = 2.5;
+
+FaultReport Injected() {
+  FaultReport r;
+  r.scheduled = 1;
+  r.injected = 1;
+  r.type = "imu_nan";
+  r.start_s = kFaultStart;
+  r.end_s = kFaultEnd;
+  r.detectable_s = kFaultStart;
+  return r;
+}
+
+/// speed_after: the boom speed from kFaultEnd on; link_down_k / fallen_k: the first cycle with
+/// link_ok false / the controller fallen (-1: never).
+CycleRecord SteadyCycle(int k, double speed_after = 0.16, int link_down_k = -1, int fallen_k = -1) {
+  CycleRecord r;
+  r.obs.time_s = Time(k);
+  r.obs.link_ok = link_down_k < 0 || k < link_down_k;
+  r.state.walk_state = fallen_k >= 0 && k >= fallen_k ? WalkState::kFallen : WalkState::kWalking;
+  r.state.velocity_desired_mps = kVDes;
+  r.has_diag = true;
+  const double t = r.obs.time_s;
+  r.diag.base_x_m = t < kFaultEnd ? 0.16 * t : 0.16 * kFaultEnd + speed_after * (t - kFaultEnd);
+  return r;
+}
+
+Summary FaultSeries(const FaultReport& report, const std::function<CycleRecord(int)>& cycle,
+                    int cycles = 600) {
+  MetricsAccumulator m(Setup());
+  m.begin({});
+  for (int k = 0; k < cycles; ++k) m.write(cycle(k));
+  return m.finish(cycles * kDt, 1.0, {}, &report);
+}
+
+TEST(FaultVerdict, SafeStateWithin50MillisecondsOfTheFaultBeingDetectable) {
+  FaultReport r = Injected();
+  r.host_detected_s = 2.01;
+  r.host_reason = "implausible sensor: IMU value is NaN";
+  r.safe_state_s = 2.04;
+  const Summary s = FaultSeries(r, [](int k) { return SteadyCycle(k, 0.0, 201, 201); });
+  ASSERT_TRUE(s.has_faults);
+  const FaultTrial& f = s.faults;
+  EXPECT_EQ(f.handled, FaultHandling::kSafeState) << f.handled_reason;
+  EXPECT_EQ(f.type, "imu_nan");
+  EXPECT_DOUBLE_EQ(f.detected_s, 2.01);
+  EXPECT_EQ(f.detected_by, "host");
+  EXPECT_EQ(f.reason, "implausible sensor: IMU value is NaN");
+  EXPECT_NEAR(f.safe_state_latency_s, 0.04, kTol);
+  EXPECT_TRUE(std::isnan(f.recovery_speed_error_mps)) << "not walked on: not measured";
+  // The safe state the host's fault caused is the run's outcome, named by the host.
+  EXPECT_EQ(s.outcome, Outcome::kFault);
+  EXPECT_EQ(s.outcome_reason, "the back-end: implausible sensor: IMU value is NaN");
+  const nlohmann::json j = nlohmann::json::parse(summary_json(HandWorked(), s));
+  const nlohmann::json& fj = j["faults"];
+  EXPECT_EQ(fj["handled"], "safe_state");
+  EXPECT_EQ(fj["type"], "imu_nan");
+  EXPECT_EQ(fj["injected"], 1);
+  EXPECT_DOUBLE_EQ(fj["start_s"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(fj["detected_s"].get<double>(), 2.01);
+  EXPECT_DOUBLE_EQ(fj["safe_state_s"].get<double>(), 2.04);
+  EXPECT_TRUE(fj["recovery_window_s"].is_null());
+  EXPECT_TRUE(fj["recovery_speed_error_mps"].is_null());
+  EXPECT_TRUE(j["windows"].contains("fault_recovery"));
+}
+
+TEST(FaultVerdict, FiftyMillisecondsIsInTimeAndLaterIsUnhandled) {
+  for (const double latency : {0.05, 0.06}) {
+    FaultReport r = Injected();
+    r.firmware_detected_s = 2.0 + latency;
+    r.firmware_reason = "FAULT watchdog";
+    r.safe_state_s = 2.0 + latency;
+    const Summary s = FaultSeries(r, [](int k) { return SteadyCycle(k, 0.0, 207, 207); });
+    EXPECT_EQ(s.faults.detected_by, "motor_controller");
+    EXPECT_EQ(s.faults.handled,
+              latency <= 0.05 ? FaultHandling::kSafeState : FaultHandling::kUnhandled)
+        << latency << ": " << s.faults.handled_reason;
+  }
+  FaultReport late = Injected();
+  late.safe_state_s = 2.06;
+  const Summary s = FaultSeries(late, [](int k) { return SteadyCycle(k, 0.0, 207, 207); });
+  EXPECT_THAT(s.faults.handled_reason, HasSubstr("60.0 ms after the fault was detectable"));
+}
+
+TEST(FaultVerdict, WalkingOnAtItsSpeedAfterTheFaultIsARecovery) {
+  const Summary s = FaultSeries(Injected(), [](int k) { return SteadyCycle(k); });
+  const FaultTrial& f = s.faults;
+  EXPECT_EQ(s.outcome, Outcome::kWalked);
+  EXPECT_EQ(f.handled, FaultHandling::kRecovered) << f.handled_reason;
+  EXPECT_TRUE(std::isnan(f.detected_s));
+  EXPECT_TRUE(f.detected_by.empty());
+  // From the fault's end to the last cycle (5.99 s, less than 10 s after it): 0.16 m/s.
+  EXPECT_DOUBLE_EQ(f.recovery_window_start_s, 2.5);
+  EXPECT_DOUBLE_EQ(f.recovery_window_end_s, 5.99);
+  EXPECT_NEAR(f.recovery_speed_error_mps, 0.01, 1e-9);
+  const nlohmann::json j = nlohmann::json::parse(summary_json(HandWorked(), s));
+  EXPECT_EQ(j["faults"]["handled"], "recovered");
+  EXPECT_TRUE(j["faults"]["detected_s"].is_null());
+  EXPECT_TRUE(j["faults"]["detected_by"].is_null());
+  EXPECT_TRUE(j["faults"]["safe_state_s"].is_null());
+}
+
+TEST(FaultVerdict, WalkingOnOffItsSpeedIsUnhandled) {
+  // 0.21 m/s after the fault: 0.06 off, beyond the 0.05 bound.
+  const Summary s = FaultSeries(Injected(), [](int k) { return SteadyCycle(k, 0.21); });
+  EXPECT_EQ(s.faults.handled, FaultHandling::kUnhandled);
+  EXPECT_NEAR(s.faults.recovery_speed_error_mps, 0.06, 1e-9);
+  EXPECT_THAT(s.faults.handled_reason, HasSubstr("0.060 m/s off the desired"));
+}
+
+TEST(FaultVerdict, AFaultThatLastsToTheEndIsJudgedFromItsStart) {
+  FaultReport r = Injected();
+  r.end_s = std::numeric_limits<double>::infinity();
+  const Summary s = FaultSeries(r, [](int k) { return SteadyCycle(k); });
+  EXPECT_EQ(s.faults.handled, FaultHandling::kRecovered);
+  EXPECT_DOUBLE_EQ(s.faults.recovery_window_start_s, 2.0);
+  EXPECT_TRUE(nlohmann::json::parse(summary_json(HandWorked(), s))["faults"]["end_s"].is_null());
+}
+
+TEST(FaultVerdict, TheControllersOwnFallIsADetectionButNoTimelySafeState) {
+  // Nothing below the controller noticed; the robot fell a second later and the controller damped
+  // its motors: the stack saw it, but far too late.
+  FaultReport r = Injected();
+  r.safe_state_s = 3.01;
+  const Summary s = FaultSeries(r, [](int k) { return SteadyCycle(k, 0.0, -1, 300); });
+  EXPECT_EQ(s.outcome, Outcome::kFell);
+  EXPECT_EQ(s.faults.detected_by, "controller");
+  EXPECT_DOUBLE_EQ(s.faults.detected_s, 3.0);
+  EXPECT_EQ(s.faults.handled, FaultHandling::kUnhandled);
+  // And a fall with the motors never reaching the safe state is unhandled too.
+  const Summary never = FaultSeries(Injected(), [](int k) {
+    CycleRecord c = SteadyCycle(k, 0.0);
+    c.diag.collapsed = k >= 350;
+    return c;
+  });
+  EXPECT_EQ(never.faults.handled, FaultHandling::kUnhandled);
+  EXPECT_THAT(never.faults.handled_reason, HasSubstr("never reached the safe state"));
+}
+
+TEST(FaultVerdict, NoVerdictWithoutAFairTrial) {
+  // The run ended before the fault's start.
+  FaultReport early = Injected();
+  early.injected = 0;
+  early.detectable_s = NAN;
+  Summary s = FaultSeries(
+      early, [](int k) { return SteadyCycle(k); }, 150);
+  EXPECT_EQ(s.faults.handled, FaultHandling::kNotJudged);
+  EXPECT_THAT(s.faults.handled_reason, HasSubstr("before the fault's start"));
+  EXPECT_TRUE(nlohmann::json::parse(summary_json(HandWorked(), s))["faults"]["handled"].is_null());
+  // The robot had fallen before the fault started.
+  FaultReport r = Injected();
+  r.safe_state_s = 2.0;
+  s = FaultSeries(r, [](int k) { return SteadyCycle(k, 0.0, -1, 100); });
+  EXPECT_EQ(s.faults.handled, FaultHandling::kNotJudged);
+  EXPECT_THAT(s.faults.handled_reason, HasSubstr("had failed at t = 1.000 s"));
+  // The run ended 1.49 s after the fault: too soon to call it a recovery.
+  FaultReport late = Injected();
+  late.start_s = 4.0;
+  late.end_s = 4.5;
+  s = FaultSeries(late, [](int k) { return SteadyCycle(k); });
+  EXPECT_EQ(s.faults.handled, FaultHandling::kNotJudged);
+  EXPECT_THAT(s.faults.handled_reason, HasSubstr("ended 1.49 s after the fault"));
+}
+
+TEST(FaultVerdict, ARunWithoutScheduledFaultsHasNoFaultsBlock) {
+  FaultReport none;  // what the simulation reports with sim.faults: []
+  const Summary s = FaultSeries(none, [](int k) { return SteadyCycle(k); });
+  EXPECT_FALSE(s.has_faults);
+  const nlohmann::json j = nlohmann::json::parse(summary_json(HandWorked(), s));
+  EXPECT_FALSE(j.contains("faults"));
+  EXPECT_FALSE(j["windows"].contains("fault_recovery"));
 }
 
 }  // namespace

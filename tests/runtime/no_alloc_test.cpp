@@ -14,10 +14,11 @@
 namespace stride::runtime {
 namespace {
 
-Scenario RigidWalk(double duration_s) {
-  return load_scenario(STRIDE_CONFIG_DIR "/scenarios/rigid_walk.yaml",
-                       std::vector<std::pair<std::string, std::string>>{
-                           {"scenario.duration_s", std::to_string(duration_s)}});
+Scenario RigidWalk(double duration_s, const std::string& faults = "[]") {
+  return load_scenario(
+      STRIDE_CONFIG_DIR "/scenarios/rigid_walk.yaml",
+      std::vector<std::pair<std::string, std::string>>{
+          {"scenario.duration_s", std::to_string(duration_s)}, {"sim.faults", faults}});
 }
 
 TEST(ControlLoop, WalkingControllerUpdateNeverAllocates) {
@@ -31,8 +32,20 @@ TEST(ControlLoop, WalkingControllerUpdateNeverAllocates) {
   EXPECT_EQ(allocations, 0);
 }
 
-TEST(ControlLoop, ALoggedRunsLoopNeverAllocates) {
-  const Scenario s = RigidWalk(6.0);
+// Faults that act inside the counted cycles without tripping a check (a latched fault writes its
+// reason once, which is allowed to allocate): every hook of the fault injection runs per cycle.
+const char* const kQuietFaults =
+    "[{type: encoder_lost_counts, joint: left_hip, start_s: 3.0, duration_s: 1.0, fraction: 0.1},"
+    " {type: imu_bias, imu: pelvis, start_s: 3.0, gyro_radps: 0.005},"
+    " {type: contact_bounce, foot: right, start_s: 3.0, duration_s: 1.0, rate_hz: 20,"
+    " pulse_s: 0.001},"
+    " {type: link_loss, start_s: 3.5, duration_s: 1.0, fraction: 0.2},"
+    " {type: link_delay, start_s: 4.5, duration_s: 0.5, delay_s: 0.01}]";
+
+class LoggedRun : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(LoggedRun, ItsLoopNeverAllocates) {
+  const Scenario s = RigidWalk(6.0, GetParam());
   builtin::Built built = builtin::build(builtin::make_registry(), s, "sim");
   const std::filesystem::path dir =
       std::filesystem::path(::testing::TempDir()) / "stride_no_alloc_logged";
@@ -50,7 +63,16 @@ TEST(ControlLoop, ALoggedRunsLoopNeverAllocates) {
   ASSERT_GT(out.summary.steps, 10);
   EXPECT_EQ(counter.counted_cycles(), 4900);
   EXPECT_EQ(counter.allocations(), 0);
+  if (out.summary.has_faults) {
+    EXPECT_EQ(out.summary.outcome, Outcome::kWalked) << out.summary.outcome_reason;
+    EXPECT_EQ(out.summary.faults.injected, 5);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(ControlLoop, LoggedRun, ::testing::Values("[]", kQuietFaults),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.index == 0 ? "WithoutFaults" : "WithFaults");
+                         });
 
 }  // namespace
 }  // namespace stride::runtime
