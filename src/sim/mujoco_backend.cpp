@@ -386,6 +386,8 @@ std::uint32_t MujocoBackend::firmware_ms(double t_s) {
   return static_cast<std::uint32_t>(std::lround(t_s * 1e3));
 }
 
+// Every caller checks host_fault_ first: the reason is text, and text after the first fault would
+// be an allocation per cycle for nothing.
 void MujocoBackend::latch_host_fault(const std::string& why, double t_s) {
   if (!host_fault_.empty()) return;
   host_fault_ = why;
@@ -430,14 +432,14 @@ void MujocoBackend::read_imus(Observation& o, double t_s) {
     o.pelvis_pitch_rad = pitch_filter_.update(imu.accel_mps2, imu.pitch_rate_radps, dt);
     o.pelvis_pitch_rate_radps = imu.pitch_rate_radps;
     o.pelvis_accel_mps2 = imu.accel_mps2;
-    if (sensing::gyro_saturated({&imu.pitch_rate_radps, 1}, pelvis_range)) {
+    if (host_fault_.empty() && sensing::gyro_saturated({&imu.pitch_rate_radps, 1}, pelvis_range)) {
       latch_host_fault("pelvis IMU: gyro saturated", t_s);
     }
   } else {
     o.pelvis_pitch_rad = last_pitch_rad_;
     o.pelvis_pitch_rate_radps = last_pitch_rate_radps_;
     o.pelvis_accel_mps2 = last_accel_mps2_;
-    if (pelvis_failures_.fail()) {
+    if (pelvis_failures_.fail() && host_fault_.empty()) {
       latch_host_fault("pelvis IMU: " + std::to_string(pelvis_failures_.count()) +
                            " reads failed in a row: no answer (injected dropout)",
                        t_s);
@@ -451,12 +453,12 @@ void MujocoBackend::read_imus(Observation& o, double t_s) {
   if (boom_ok) {
     boom_failures_.ok();
     o.boom_forward_speed_mps = boom_speed_.update(yaw_rate, dt);
-    if (sensing::gyro_saturated({&yaw_rate, 1}, boom_range)) {
+    if (host_fault_.empty() && sensing::gyro_saturated({&yaw_rate, 1}, boom_range)) {
       latch_host_fault("boom IMU: gyro saturated", t_s);
     }
   } else {
     o.boom_forward_speed_mps = last_boom_speed_mps_;
-    if (boom_failures_.fail()) {
+    if (boom_failures_.fail() && host_fault_.empty()) {
       latch_host_fault("boom IMU: " + std::to_string(boom_failures_.count()) +
                            " reads failed in a row: no answer (injected dropout)",
                        t_s);
@@ -481,7 +483,7 @@ Observation MujocoBackend::read() {
       reported_qd_radps_[j] =
           params_.ideal_joint_sensing ? d->qvel[dof] : encoders_[j].velocity_radps();
     }
-    if (firmware_.fault != 0) {
+    if (firmware_.fault != 0 && host_fault_.empty()) {
       latch_host_fault("firmware fault latched: " + fault_report_.firmware_reason, o.time_s);
     }
   }
@@ -501,9 +503,10 @@ Observation MujocoBackend::read() {
   }
   o.bus_voltage_V = params_.bus_voltage_V;
   if (!faults_.empty()) {
-    telemetry_[kTelFaultActive] = faults_.any_acting(o.time_s, params_.control_period_s);
+    telemetry_[kTelFaultActive] =
+        faults_.any_acting(o.time_s, params_.control_period_s) ? 1.0 : 0.0;
   }
-  if (std::string why; !sensing::plausible(o, plausibility_, why)) {
+  if (std::string why; host_fault_.empty() && !sensing::plausible(o, plausibility_, why)) {
     latch_host_fault("implausible sensor: " + why, o.time_s);
   }
   o.link_ok = host_fault_.empty();
