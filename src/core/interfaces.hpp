@@ -100,7 +100,8 @@ struct FaultReport {
   double detectable_s = NAN;
   double host_detected_s = NAN;      ///< the host latched a fault (link_ok false from here on)
   double firmware_detected_s = NAN;  ///< the motor controller latched one (its command watchdog)
-  /// The first time at or after start_s that every motor was damped or braked.
+  /// The first time at or after start_s that no motor was driven by an active command (damped,
+  /// braked or disabled) after some had been, or after a fault was latched.
   double safe_state_s = NAN;
   std::string host_reason;      ///< the host's fault, one line ("" : none)
   std::string firmware_reason;  ///< the motor controller's fault ("" : none)

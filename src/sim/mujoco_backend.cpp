@@ -300,9 +300,11 @@ void MujocoBackend::physics_step() {
     motors_driven_once_ |= driven;
     telemetry_[kTelMotorsSafe] = driven ? 0.0 : 1.0;
     // The safe state after a fault: every motor damped or braked, having been driven before (the
-    // motors are off until the first command arrives; that is no reaction to anything).
-    if (!driven && motors_driven_once_ && first_fault_ >= 0 &&
-        std::isnan(fault_report_.safe_state_s) && t + 1e-9 >= fault_report_.start_s) {
+    // motors are off until the first command arrives; that is no reaction to anything), or with
+    // a fault latched before they ever were (caught before anything moved).
+    const bool reacted = motors_driven_once_ || !host_fault_.empty() || firmware_.fault != 0;
+    if (!driven && reacted && first_fault_ >= 0 && std::isnan(fault_report_.safe_state_s) &&
+        t + 1e-9 >= fault_report_.start_s) {
       fault_report_.safe_state_s = t;
     }
     if (firmware_.fault != 0 && std::isnan(fault_report_.firmware_detected_s)) {
