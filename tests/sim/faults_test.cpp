@@ -259,6 +259,24 @@ TEST(SimulatedHost, InvalidCommandLatchesAFaultAndTheStopCommandGoesInstead) {
   EXPECT_EQ(backend.fault_report()->scheduled, 0);
 }
 
+// A fault the host catches before the first command has driven anything: the motors were never
+// out of the safe state, and the report says so at once (not "never").
+TEST(SimulatedHost, AFaultCaughtBeforeTheFirstCommandIsTheSafeStateAtOnce) {
+  World w = LoadWorld(kRigidWalk);
+  FaultSpec nan = Spec(FaultType::kImuNan, 0.0, 0.1);
+  w.sim.faults = {nan};
+  MujocoBackend backend(w.robot, w.rig, w.sim, w.seed);
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_FALSE(backend.read().link_ok) << k;
+    backend.write(Hold());
+  }
+  const FaultReport& r = *backend.fault_report();
+  EXPECT_EQ(r.host_reason, "implausible sensor: IMU value is NaN");
+  EXPECT_DOUBLE_EQ(r.host_detected_s, 0.0);
+  EXPECT_DOUBLE_EQ(r.safe_state_s, 0.0);
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_EQ(backend.data()->ctrl[j], 0.0) << "never armed";
+}
+
 // The simulated host uses the hardware's thresholds: config/sim/default.yaml's host checks,
 // gyro ranges, watchdog and stop damping equal config/hw/default.yaml's.
 TEST(SimulatedHost, ChecksUseTheHardwaresValues) {
