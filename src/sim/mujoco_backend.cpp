@@ -579,8 +579,9 @@ MujocoBackend::InFlightCommand MujocoBackend::encode_command(const JointCommand&
   const bool invalid = (protocol::to_wire(command, wire) & protocol::kConvertInvalid) != 0;
   for (int j = 0; j < kNumJoints; ++j) {
     const protocol::JointSetpointMsg& w = wire.joint[j];
-    // A command the host could not encode (NaN, negative gain) reaches the servo as an invalid
-    // mode: duty 0 and kFlagInvalidInput, the fault the firmware would latch.
+    // write() sends the stop command instead of one the wire cannot carry; should one get here,
+    // it reaches the servo as an invalid mode: duty 0 and kFlagInvalidInput, which the firmware
+    // model latches as its invalid-command fault.
     out.joints[j] = {invalid ? std::uint8_t{0xFF} : wire.mode,
                      w.q_des_100urad,
                      w.qd_des_mradps,
