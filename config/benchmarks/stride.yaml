@@ -91,7 +91,7 @@ benchmark:
       - {name: imu_dropout_pelvis, set: {sim.faults: "[{type: imu_dropout, imu: pelvis, start_s: 10.0, duration_s: 0.5}]"}}
       - {name: imu_dropout_boom, set: {sim.faults: "[{type: imu_dropout, imu: boom, start_s: 10.0, duration_s: 0.5}]"}}
       - {name: imu_nan, set: {sim.faults: "[{type: imu_nan, imu: pelvis, start_s: 10.0, duration_s: 0.1}]"}}
-      - {name: imu_gyro_bias_step, set: {sim.faults: "[{type: imu_bias, imu: pelvis, start_s: 10.0, gyro_radps: [0.0, 0.05, 0.0]}]"}}
+      - {name: imu_gyro_bias_step, set: {sim.faults: "[{type: imu_bias, imu: pelvis, start_s: 10.0, gyro_radps: 0.05}]"}}
       - {name: imu_accel_bias_step, set: {sim.faults: "[{type: imu_bias, imu: pelvis, start_s: 10.0, accel_mps2: [0.5, 0.0, 0.0]}]"}}
       - {name: contact_stuck_closed, set: {sim.faults: "[{type: contact_stuck, foot: right, start_s: 10.0, duration_s: 1.0, state: closed}]"}}
       - {name: contact_stuck_open, set: {sim.faults: "[{type: contact_stuck, foot: left, start_s: 10.0, duration_s: 1.0, state: open}]"}}

@@ -431,6 +431,11 @@ std::string scorecard_markdown(const ordered_json& card) {
         }
         if (b == "speed") md << ", " << md_value(m.at("power_mean_W"), 1) << " W";
         if (b == "terrain") md << ", slip " << md_value(m.at("stance_slip_rms_mps")) << " m/s";
+        if (b == "faults") {
+          for (const auto& [why, n] : cell.at("failures").items()) {
+            md << "; " << why << " ×" << n.get<int>();
+          }
+        }
         md << " | ";
       }
       md << "\n";

@@ -165,12 +165,12 @@ TEST_F(EvaluateCliTest, ShippedBenchmarkQuickBatteryScoresTheBuiltInControllers)
       EXPECT_EQ(cell["trials"].get<int>() + cell["errors"].get<int>(), 2) << cell.dump();
       EXPECT_EQ(cell["errors"], 0) << cell.dump();
     }
-    EXPECT_EQ(batteries, (std::set<std::string>{"speed", "push", "terrain", "mismatch"}));
+    EXPECT_EQ(batteries, (std::set<std::string>{"speed", "push", "terrain", "mismatch", "faults"}));
     // The battery ran: the rates and speed error are measured numbers.
     EXPECT_TRUE(c["headline"]["speed_error_mps"].is_number());
     EXPECT_TRUE(c["headline"]["terrain_success_rate"].is_number());
     EXPECT_TRUE(c["headline"]["randomized_success_rate"].is_number());
-    EXPECT_TRUE(c["headline"]["fault_handled_rate"].is_null());  // no fault battery yet
+    EXPECT_TRUE(c["headline"]["fault_handled_rate"].is_number());
   }
   EXPECT_EQ(names, (std::vector<std::string>{"hlip_fixed", "hlip_adaptive", "raibert"}));
 }
