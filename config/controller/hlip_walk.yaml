@@ -31,6 +31,9 @@ adaptive:                      # adaptive S2S, paper eq. (2)-(3)
   enabled: false
   gamma: 0.4                   # Gamma = gamma I (paper: 0.4 I)
   max_abs_param: 100.0         # box bound on the entries of Theta
+  push_observer: false
+  push_observer_noise_mps3: 3.0
+  push_observer_phase: [0.2, 3.0]
 
 gait:
   swing_height_m: 0.04         # swing-foot apex at mid-step
@@ -42,6 +45,9 @@ gait:
   touchdown_min_phase: 0.5     # swing contact accepted from this fraction of t_ssp
   step_timeout_phase: 1.5      # stance switches anyway at this fraction (late touchdown)
   late_descent_mps: 0.2        # after t_ssp the swing target keeps descending at this speed
+  step_time_adaptation: true
+  step_time_min_s: 0.18
+  step_time_adapt_above_m: 0.2
 
 ik:
   max_iterations: 10
@@ -99,3 +105,4 @@ safety:
   pitch_limit_rad: 0.7
   com_height_min_m: 0.2
   ik_failures_max: 50
+  ik_fallback_error: 0.03

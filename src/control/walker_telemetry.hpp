@@ -32,14 +32,32 @@ enum WalkerTelemetryIndex : int {
   /// Centroidal angular momentum over m z0 (m/s): the swing leg's share of the H-LIP velocity
   /// when that is the angular momentum about the contact point (estimator.velocity), else 0.
   kTelHlipCentroidal,
+  /// The push observer's external acceleration of the H-LIP velocity (m/s^2; 0 when it is off).
+  kTelHlipDisturbance,
   kNumWalkerTelemetry,
 };
 
 inline constexpr std::array<std::string_view, kNumWalkerTelemetry> kWalkerTelemetryNames = {
-    "com_x_target_m", "y_des_com_z",   "y_des_swing_x", "y_des_swing_z",      "y_des_pitch",
-    "com_x_m",        "y_act_com_z",   "y_act_swing_x", "y_act_swing_z",      "y_act_pitch",
-    "hlip_p_m",       "hlip_v_mps",    "hlip_p_pred_m", "hlip_v_pred_mps",    "step_length_m",
-    "ik_error",       "ik_iterations", "ik_ok",         "hlip_centroidal_mps"};
+    "com_x_target_m",
+    "y_des_com_z",
+    "y_des_swing_x",
+    "y_des_swing_z",
+    "y_des_pitch",
+    "com_x_m",
+    "y_act_com_z",
+    "y_act_swing_x",
+    "y_act_swing_z",
+    "y_act_pitch",
+    "hlip_p_m",
+    "hlip_v_mps",
+    "hlip_p_pred_m",
+    "hlip_v_pred_mps",
+    "step_length_m",
+    "ik_error",
+    "ik_iterations",
+    "ik_ok",
+    "hlip_centroidal_mps",
+    "hlip_disturbance_mps2"};
 
 /// The values, refreshed by the controller each tick.
 struct WalkerTelemetry {

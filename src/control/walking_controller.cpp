@@ -65,6 +65,8 @@ WalkingController::WalkingController(const model::RobotDescription& robot,
         e.lambda_per_s = hlip_.lambda_per_s;
         e.foot_roll_ratio = params_.hlip.foot_roll_ratio;
         e.dt_s = 1.0 / params.rate_hz;
+        // The push observer belongs to the adaptive variant (the fixed H-LIP is the paper's).
+        e.estimate_disturbance = params.adaptive && params.estimator.estimate_disturbance;
         return e;
       }()),
       armature_ff_(params_.armature_feedforward ? robot.joint_armature_kgm2() : 0.0,
@@ -91,6 +93,8 @@ void WalkingController::reset(const Observation& first) {
   v_cmd_ = 0.0;
   v_correction_ = 0.0;
   have_prev_impact_ = false;
+  shortened_steps_ = 0;
+  t_step_end_ = params_.hlip.t_ssp_s;
   adaptive_->reset();
   t_ = first.time_s;
   t_state_start_ = first.time_s;
@@ -133,6 +137,7 @@ void WalkingController::begin_step(double t, Side stance) {
   boom_speed_sum_ = 0.0;
   boom_speed_count_ = 0;
   t_step_start_ = t;
+  t_step_end_ = params_.hlip.t_ssp_s;
   const Eigen::Vector2d swing = model::foot_relative_to_foot(data_, other(stance), stance);
   x_sw_plus_ = swing.x();
   z_sw_plus_ = swing.y();
@@ -191,6 +196,12 @@ void WalkingController::plan_step_targets() {
   }
 }
 
+double WalkingController::planned_step(const Eigen::Vector2d& x_now, double t_phase, double t_end,
+                                       Eigen::Vector2d& x_pred) const {
+  x_pred = ssp_transition(hlip_, std::max(0.0, t_end - t_phase)) * x_now;
+  return step_length(gain_, x_pred, x_star_, u_star_);
+}
+
 JointCommand WalkingController::fall(std::uint32_t fault) {
   state_.walk_state = WalkState::kFallen;
   state_.fault_flags |= fault;
@@ -206,12 +217,15 @@ JointCommand WalkingController::track(const Output5& y_des, const Output5& yd_de
                                have_ik_seed_ ? ik_seed_ : q_, params_.ik, ik_work_);
   telemetry_.set_ik(ik);
   model::Vector7 q_des = ik.q;
+  // Out of reach by a little (a long step, a straight leg): the best iterate is the nearest pose;
+  // it is commanded as any failed solve's is, but does not count towards the fault.
+  const bool near_miss = !ik.ok && ik.q.allFinite() && ik.error <= params_.ik_fallback_error;
   if (ik.ok) {
     ik_failures_ = 0;
     ik_seed_ = ik.q;
     have_ik_seed_ = true;
   } else {
-    ++ik_failures_;
+    if (!near_miss) ++ik_failures_;
     have_ik_seed_ = false;  // restart from the measurement next tick
     if (!q_des.allFinite()) q_des = q_;
   }
@@ -249,10 +263,21 @@ JointCommand WalkingController::update(const Observation& obs) {
   // Walking: the filtered state; standing: the filter just follows the measurement.
   const bool walking = state_.walk_state == WalkState::kWalking;
   if (!walking || !params_.lip_estimator) estimator_.reset(x_kin);
-  const Eigen::Vector2d x =
-      walking && params_.lip_estimator ? estimator_.update(x_kin, kin.centroidal_mps) : x_kin;
-  telemetry_.values[kTelHlipP] = x[0];
-  telemetry_.values[kTelHlipV] = x[1];
+  // The push observer learns only away from the impact (see adaptive.push_observer_phase).
+  const double step_phase = (t_ - t_step_start_) / params_.hlip.t_ssp_s;
+  const bool learn_push =
+      step_phase >= params_.push_observer_phase[0] && step_phase <= params_.push_observer_phase[1];
+  const Eigen::Vector2d x_filtered = walking && params_.lip_estimator
+                                         ? estimator_.update(x_kin, kin.centroidal_mps, learn_push)
+                                         : x_kin;
+  // With the push observer, the state the step law and the adaptation see is the LIP's about
+  // its shifted equilibrium: v' = lambda^2 p + d = lambda^2 (p + d / lambda^2), so a held push is
+  // the nominal H-LIP with the COM d / lambda^2 further ahead (0 without the observer).
+  const double p_shift = estimator_.disturbance() / (hlip_.lambda_per_s * hlip_.lambda_per_s);
+  const Eigen::Vector2d x = x_filtered + Eigen::Vector2d(p_shift, 0.0);
+  telemetry_.values[kTelHlipP] = x_filtered[0];
+  telemetry_.values[kTelHlipV] = x_filtered[1];
+  telemetry_.values[kTelHlipDisturbance] = estimator_.disturbance();
 
   const double z0 = params_.hlip.z0_m;
   const double pitch = params_.pitch_desired_rad;
@@ -315,11 +340,16 @@ JointCommand WalkingController::update(const Observation& obs) {
   double t_phase = t_ - t_step_start_;
   const Side swing = other(state_.stance);
   const bool swing_down = contact_of(obs, swing);
+  // The contact debounce stays the nominal step's (a shortened step lands no sooner than that).
   if ((t_phase >= params_.touchdown_min_phase * t_ssp && swing_down) ||
-      t_phase >= params_.step_timeout_phase * t_ssp) {
+      t_phase >= params_.step_timeout_phase * t_step_end_) {
     // Touchdown of the swing foot: x is the pre-impact state in the old stance frame.
     const double u_real = model::foot_relative_to_foot(data_, swing, state_.stance).x();
-    if (params_.adaptive && have_prev_impact_) adaptive_->update(x_prev_impact_, u_prev_impact_, x);
+    // A step the step-time adaptation shortened is no sample of the S2S map of period t_ssp.
+    const bool nominal_step = t_step_end_ >= t_ssp - 1e-9;
+    if (params_.adaptive && have_prev_impact_ && nominal_step) {
+      adaptive_->update(x_prev_impact_, u_prev_impact_, x);
+    }
     x_prev_impact_ = x;
     // The S2S model maps the step the controller commands, not the one the contact points show:
     // the controller can only choose the former, and the rolling feet and the swing leg's
@@ -356,23 +386,43 @@ JointCommand WalkingController::update(const Observation& obs) {
   boom_speed_sum_ += obs.boom_forward_speed_mps;
   ++boom_speed_count_;
 
-  const Eigen::Vector2d xs = params_.lip_estimator ? estimator_.state() : x_kin;
-  const Eigen::Vector2d x_pred = predict_pre_impact(hlip_, xs, t_phase);
+  const Eigen::Vector2d xs =
+      (params_.lip_estimator ? estimator_.state() : x_kin) + Eigen::Vector2d(p_shift, 0.0);
+  Eigen::Vector2d x_pred;
+  double u_plan = planned_step(xs, t_phase, t_step_end_, x_pred);
+  const double u_adapt = params_.step_time_adapt_above_m;
+  const double t_min = std::max(params_.step_time_min_s, t_phase);
+  if (params_.step_time_adaptation && !stop_step_ && std::abs(u_plan) > u_adapt &&
+      t_step_end_ > t_min) {
+    // The latest end in [t_min, t_step_end_] whose step is within u_adapt, by bisection: |u|
+    // grows with the remaining time while the state runs away. The end only moves earlier.
+    Eigen::Vector2d x_try;
+    double lo = t_min, hi = t_step_end_;
+    if (std::abs(planned_step(xs, t_phase, lo, x_try)) <= u_adapt) {
+      for (int i = 0; i < 12; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (std::abs(planned_step(xs, t_phase, mid, x_try)) <= u_adapt ? lo : hi) = mid;
+      }
+    }
+    if (t_step_end_ >= t_ssp - 1e-9) ++shortened_steps_;
+    t_step_end_ = lo;
+    u_plan = planned_step(xs, t_phase, t_step_end_, x_pred);
+  }
   const double u_max = params_.step_length_max_m;
-  const double u = stop_step_
-                       ? params_.hold_foot_spacing_m
-                       : std::clamp(step_length(gain_, x_pred, x_star_, u_star_), -u_max, u_max);
+  const double u = stop_step_ ? params_.hold_foot_spacing_m : std::clamp(u_plan, -u_max, u_max);
   telemetry_.values[kTelHlipPPred] = x_pred[0];
   telemetry_.values[kTelHlipVPred] = x_pred[1];
   telemetry_.values[kTelStepLength] = u;
   u_commanded_ = u;
 
+  GaitParams gait = params_.gait;
+  gait.t_ssp_s = t_step_end_;  // the Bezier curves over the (possibly shortened) step
   const OutputTargets g =
-      gait_outputs(params_.gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_, u, pitch);
+      gait_outputs(gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_, u, pitch);
   double swing_z = g.swing_z_m, swing_zd = g.swing_z_dot_mps;
-  if (t_phase > t_ssp) {
+  if (t_phase > t_step_end_) {
     // Late touchdown: keep reaching for the ground instead of hovering at the end point.
-    swing_z = params_.gait.swing_z_end_m - params_.late_descent_mps * (t_phase - t_ssp);
+    swing_z = params_.gait.swing_z_end_m - params_.late_descent_mps * (t_phase - t_step_end_);
     swing_zd = -params_.late_descent_mps;
   }
   // COM x follows the measurement: the pendulum moves it; the stance leg holds height and pitch.

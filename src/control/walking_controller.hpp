@@ -4,6 +4,7 @@
 // and PD + least-squares gravity compensation as the JointCommand for the servos below.
 #pragma once
 
+#include <array>
 #include <optional>
 
 #include "config/config.hpp"
@@ -46,11 +47,21 @@ struct WalkingParams {
   bool adaptive = false;        ///< adaptive S2S (paper eq. 2-3)
   double adaptive_gamma = 0.4;  ///< Gamma = gamma I
   double adaptive_max_abs_param = 100.0;
+  /// The push observer (estimator.estimate_disturbance, adaptive only) corrects its estimate only
+  /// in this window of the step's phase t / t_ssp: the impact's jumps are no push.
+  std::array<double, 2> push_observer_phase = {0.0, 10.0};
   GaitParams gait;
   double pitch_desired_rad = 0.0;
   double touchdown_min_phase = 0.5;  ///< swing contact accepted after this fraction of t_ssp
   double step_timeout_phase = 1.5;   ///< stance switches anyway after this fraction
   double late_descent_mps = 0.2;     ///< swing target keeps descending after t_ssp
+  /// Step-time adaptation: when the step law asks for more than step_time_adapt_above_m at the
+  /// nominal t_ssp, the step in progress ends earlier (no earlier than step_time_min_s), at the
+  /// latest time whose predicted step is within it: the capture point runs away as e^(omega t),
+  /// so landing sooner needs a shorter step.
+  bool step_time_adaptation = false;
+  double step_time_min_s = 0.18;
+  double step_time_adapt_above_m = 0.2;
   IkParams ik;
   bool lip_estimator = true;     ///< Kalman-filter [p, v] with the LIP (else kinematic)
   LipEstimatorParams estimator;  ///< (lambda and dt are filled from hlip and rate_hz)
@@ -76,6 +87,10 @@ struct WalkingParams {
   double pitch_limit_rad = 0.7;
   double com_height_min_m = 0.2;
   int ik_failures_max = 50;  ///< consecutive failed IK solves before "fallen"
+  /// A failed IK solve whose best iterate is within this of the targets (max |y - y_des|, m /
+  /// rad) is commanded and not counted towards ik_failures_max: it is the nearest pose the legs
+  /// reach, e.g. a step the leg is too short for. 0: every failure counts.
+  double ik_fallback_error = 0.0;
 };
 
 /// Reads and validates `controller` (file, key and range in every error).
@@ -117,6 +132,8 @@ class WalkingController final : public Controller {
   const WalkingParams& params() const { return params_; }
   const AdaptiveS2S& adaptive_estimator() const { return *adaptive_; }
   double velocity_correction_mps() const { return v_correction_; }
+  /// Steps the step-time adaptation has shortened since reset().
+  int shortened_steps() const { return shortened_steps_; }
 
  private:
   void estimate(const Observation& obs);
@@ -125,6 +142,9 @@ class WalkingController final : public Controller {
   JointCommand track(const Output5& y_des, const Output5& yd_des, bool right_contact,
                      bool left_contact);
   JointCommand fall(std::uint32_t fault);
+  /// The step law's step for the (shifted) state x_now at t_phase when the SSP lasts t_end.
+  double planned_step(const Eigen::Vector2d& x_now, double t_phase, double t_end,
+                      Eigen::Vector2d& x_pred) const;
   /// Kinematic H-LIP state [p, v] of the current stance from the measurement.
   /// The H-LIP state [p, v] measured from the kinematics (see estimator.velocity), and the
   /// centroidal share c of v (0 for the COM velocity), the estimator's input.
@@ -159,7 +179,8 @@ class WalkingController final : public Controller {
   double t_ = 0.0;
   double t_state_start_ = 0.0;  // when the current walk state began
   double t_step_start_ = 0.0;
-  double v_cmd_ = 0.0;           // ramped desired speed used by the current step
+  double t_step_end_ = 0.0;  // planned SSP duration of the step in progress (step-time adaptation)
+  double v_cmd_ = 0.0;       // ramped desired speed used by the current step
   double v_correction_ = 0.0;    // speed-integrator output
   double boom_speed_sum_ = 0.0;  // boom-IMU forward speed summed over the step in progress
   long boom_speed_count_ = 0;
@@ -173,6 +194,7 @@ class WalkingController final : public Controller {
   Eigen::Vector2d x_prev_impact_ = Eigen::Vector2d::Zero();
   double u_prev_impact_ = 0.0;
   double u_commanded_ = 0.0;  // the step planned at the last tick (the adaptation's input)
+  int shortened_steps_ = 0;   // steps ended early by the step-time adaptation (for the tests)
   // Standing after a stop: the feet stay where they landed, the COM between them.
   double stopped_swing_x_ = 0.0;
   bool stop_step_ = false;  // the step in progress is the last one, to the standing spacing

@@ -37,6 +37,13 @@ WalkingParams parse_walking_params(const config::Section& c) {
   p.adaptive = ad.boolean("enabled");
   p.adaptive_gamma = ad.number("gamma", 0.0, 1.99);
   p.adaptive_max_abs_param = ad.number("max_abs_param", 1e-3, 1e6);
+  // The push observer is part of the adaptive variant: the fixed H-LIP stays the paper's.
+  const bool push_observer = ad.boolean("push_observer");
+  p.estimator.estimate_disturbance = p.adaptive && push_observer;
+  p.estimator.disturbance_noise_mps3 = ad.number("push_observer_noise_mps3", 0.01, 1000.0);
+  const auto window = ad.numbers("push_observer_phase", 2, 0.0, 3.0);
+  if (!(window[0] < window[1])) ad.fail("push_observer_phase", "must be [from, to] with from < to");
+  p.push_observer_phase = {window[0], window[1]};
   if (p.adaptive && p.orbit != Orbit::kP1) {
     ad.fail("enabled", "adaptive S2S is implemented for the P1 orbit only (hlip.orbit: p1)");
   }
@@ -50,6 +57,12 @@ WalkingParams parse_walking_params(const config::Section& c) {
   p.touchdown_min_phase = g.number("touchdown_min_phase", 0.0, 1.0);
   p.step_timeout_phase = g.number("step_timeout_phase", 1.0, 3.0);
   p.late_descent_mps = g.number("late_descent_mps", 0.0, 2.0);
+  p.step_time_adaptation = g.boolean("step_time_adaptation");
+  p.step_time_min_s = g.number("step_time_min_s", 0.05, 2.0);
+  p.step_time_adapt_above_m = g.number("step_time_adapt_above_m", 0.01, 0.4);
+  if (p.step_time_min_s > p.hlip.t_ssp_s) {
+    g.fail("step_time_min_s", "must not exceed controller.hlip.t_ssp_s");
+  }
 
   const auto ik = c.child("ik");
   p.ik.max_iterations = ik.integer("max_iterations", 1, 100);
@@ -92,6 +105,7 @@ WalkingParams parse_walking_params(const config::Section& c) {
   p.pitch_limit_rad = sf.number("pitch_limit_rad", 0.05, 1.5);
   p.com_height_min_m = sf.number("com_height_min_m", 0.0, 0.5);
   p.ik_failures_max = sf.integer("ik_failures_max", 0, 100000);
+  p.ik_fallback_error = sf.number("ik_fallback_error", 0.0, 0.2);
   if (p.com_height_min_m >= p.hlip.z0_m) {
     sf.fail("com_height_min_m", "must be below controller.hlip.z0_m");
   }
