@@ -31,9 +31,14 @@ adaptive:                      # adaptive S2S, paper eq. (2)-(3)
   enabled: false
   gamma: 0.4                   # Gamma = gamma I (paper: 0.4 I)
   max_abs_param: 100.0         # box bound on the entries of Theta
+  # Push observer (adaptive only): the LIP filter also estimates an external acceleration d of v
+  # (v' = lambda^2 p + d, a push seen as the COM drifting from the LIP), and the step law and the
+  # adaptation plan about the shifted equilibrium p + d / lambda^2. Off: at 5 N it kept the speed
+  # under held pushes (0.04 m/s error after instead of 0.31) but walked 4-6 of 8 aft-push runs
+  # instead of 8 (docs/disturbances.md).
   push_observer: false
-  push_observer_noise_mps3: 3.0
-  push_observer_phase: [0.2, 3.0]
+  push_observer_noise_mps3: 3.0   # random-walk density of d: how fast it follows a push
+  push_observer_phase: [0.2, 3.0] # step phases (t / t_ssp) in which d is corrected (not at impact)
 
 gait:
   swing_height_m: 0.04         # swing-foot apex at mid-step
@@ -45,8 +50,14 @@ gait:
   touchdown_min_phase: 0.5     # swing contact accepted from this fraction of t_ssp
   step_timeout_phase: 1.5      # stance switches anyway at this fraction (late touchdown)
   late_descent_mps: 0.2        # after t_ssp the swing target keeps descending at this speed
+  # Step-time adaptation: when the step law asks for a step longer than step_time_adapt_above_m
+  # at t_ssp, the step in progress ends earlier, at the latest time (>= step_time_min_s) whose
+  # planned step is within it: the capture point runs away as e^(omega t), so landing sooner
+  # needs a shorter step. It took 5 N pushes from 0-4 of 4 runs walked to 8 of 8
+  # (docs/disturbances.md, "Surviving pushes"); walking unpushed (0.055 m steps at 0.2 m/s)
+  # never asks for it.
   step_time_adaptation: true
-  step_time_min_s: 0.18
+  step_time_min_s: 0.18        # shortest swing; the hips already saturate at 12 V in it
   step_time_adapt_above_m: 0.2
 
 ik:
@@ -105,4 +116,6 @@ safety:
   pitch_limit_rad: 0.7
   com_height_min_m: 0.2
   ik_failures_max: 50
+  # A failed IK solve whose best iterate misses its targets by at most this (m / rad) is the
+  # nearest reachable pose (a long step, a straight leg): commanded, not counted as a failure.
   ik_fallback_error: 0.03

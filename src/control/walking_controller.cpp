@@ -346,6 +346,9 @@ JointCommand WalkingController::update(const Observation& obs) {
     // Touchdown of the swing foot: x is the pre-impact state in the old stance frame.
     const double u_real = model::foot_relative_to_foot(data_, swing, state_.stance).x();
     // A step the step-time adaptation shortened is no sample of the S2S map of period t_ssp.
+    // Fed to the update (as landed, or carried on to t_ssp by the LIP), such samples restored the
+    // speed under held pushes but made the walk against an aft push chaotic: 5 N held aft walked
+    // 1-4 of 8 seeds instead of 7-8 (docs/disturbances.md).
     const bool nominal_step = t_step_end_ >= t_ssp - 1e-9;
     if (params_.adaptive && have_prev_impact_ && nominal_step) {
       adaptive_->update(x_prev_impact_, u_prev_impact_, x);

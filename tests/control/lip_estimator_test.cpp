@@ -155,6 +155,39 @@ TEST(LipEstimatorTest, NanMeasurementIsIgnored) {
   EXPECT_TRUE(x.allFinite());
 }
 
+// The push observer (estimate_disturbance): on an exact LIP pushed by a constant acceleration d
+// of v, the estimate of d converges to it and the state's error vanishes; with the correction
+// held (an impact) d does not move; without the option d stays 0.
+TEST(LipEstimatorTest, DisturbanceObserverFindsAConstantPush) {
+  LipEstimatorParams params = WalkParams();
+  params.estimate_disturbance = true;
+  params.disturbance_noise_mps3 = 3.0;
+  LipStateEstimator est(params);
+  const double d = 2.5, lam = params.lambda_per_s, dt = params.dt_s;
+  const Eigen::Matrix2d phi = ssp_transition(lam, dt);
+  const Eigen::Vector2d gamma((std::cosh(lam * dt) - 1.0) / (lam * lam), std::sinh(lam * dt) / lam);
+  // At its equilibrium -d / lambda^2 (the LIP stays there); the filter starts there with d = 0.
+  Eigen::Vector2d x(-d / (lam * lam), 0.0);
+  est.reset(x);
+  for (int k = 0; k < 1500; ++k) {
+    x = phi * x + gamma * d;
+    est.update(Eigen::Vector2d(x[0], 0.0));  // v unfused: its gain column is zero
+  }
+  EXPECT_NEAR(est.disturbance(), d, 0.01 * d);
+  EXPECT_NEAR(est.state()[1], x[1], 1e-3);
+  const double held = est.disturbance();
+  x = phi * x + gamma * (d + 5.0);  // a jump the LIP does not explain
+  est.update(Eigen::Vector2d(x[0], 0.0), 0.0, /*correct_disturbance=*/false);
+  EXPECT_DOUBLE_EQ(est.disturbance(), held);
+
+  LipStateEstimator plain(WalkParams());
+  plain.update(Eigen::Vector2d(0.01, 0.0));
+  EXPECT_DOUBLE_EQ(plain.disturbance(), 0.0);
+  EXPECT_DOUBLE_EQ(plain.disturbance_gain().norm(), 0.0);
+  params.disturbance_noise_mps3 = 0.0;
+  EXPECT_THROW(LipStateEstimator{params}, std::invalid_argument);
+}
+
 TEST(LipEstimatorTest, RejectsNonPositiveParameters) {
   LipEstimatorParams p = WalkParams();
   p.dt_s = 0.0;

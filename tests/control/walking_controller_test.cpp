@@ -415,6 +415,31 @@ TEST_F(WalkingParamsTest, WrongTypeAndBadChoiceAreRejected) {
   EXPECT_THAT(msg, HasSubstr("integer"));
 }
 
+// The push-robustness keys (docs/controller.md): shipped values, ranges and cross-key checks.
+TEST_F(WalkingParamsTest, PushRobustnessKeysAreParsedAndChecked) {
+  config::Config cfg = config::Config::load_file(kControllerYaml);
+  const WalkingParams p = parse_walking_params(cfg.section(""));
+  EXPECT_TRUE(p.step_time_adaptation);
+  EXPECT_DOUBLE_EQ(p.step_time_min_s, 0.18);
+  EXPECT_DOUBLE_EQ(p.step_time_adapt_above_m, 0.2);
+  EXPECT_DOUBLE_EQ(p.ik_fallback_error, 0.03);
+  EXPECT_FALSE(p.estimator.estimate_disturbance);  // off as shipped, and only with adaptive
+
+  cfg.set("gait.step_time_min_s", "0.35");  // in its range, but longer than t_ssp = 0.3
+  EXPECT_THAT(ParseError(cfg), HasSubstr("gait.step_time_min_s"));
+  cfg = config::Config::load_file(kControllerYaml);
+  cfg.set("safety.ik_fallback_error", "0.5");
+  EXPECT_THAT(ParseError(cfg), HasSubstr("safety.ik_fallback_error"));
+  cfg = config::Config::load_file(kControllerYaml);
+  cfg.set("adaptive.push_observer_phase", "[0.6, 0.2]");
+  EXPECT_THAT(ParseError(cfg), HasSubstr("adaptive.push_observer_phase"));
+  cfg = config::Config::load_file(kControllerYaml);
+  cfg.set("adaptive.push_observer", "true");
+  EXPECT_FALSE(parse_walking_params(cfg.section("")).estimator.estimate_disturbance);
+  cfg.set("adaptive.enabled", "true");
+  EXPECT_TRUE(parse_walking_params(cfg.section("")).estimator.estimate_disturbance);
+}
+
 TEST_F(WalkingParamsTest, CrossKeyChecksNameTheKey) {
   config::Config cfg = config::Config::load_file(kControllerYaml);
   cfg.set("safety.com_height_min_m", "0.4");  // in its own range, but above z0 = 0.34

@@ -561,5 +561,49 @@ TEST(ScenarioRunTest, SlowServoTracksWorse) {
   EXPECT_GT(slow.joint_error_rms_rad, 1.15 * fast.joint_error_rms_rad);
 }
 
+// Pushes while walking (docs/disturbances.md, "Surviving pushes"): the adaptive H-LIP walks on
+// through 5 N held and 1 s pushes, fore and aft, each started at two gait phases (7.05 s: early
+// in a step, where the shipped controller before the step-time adaptation fell in 7 of 8 of
+// these runs; 7.2 s: late in it). Seeds 1 and 2, 12 s of which 5 under the push.
+struct PushCase {
+  const char* name;
+  double magnitude_N;  ///< negative: aft (the propeller mounted the other way round)
+  double duration_s;   ///< 0: held to the end
+  int seed;
+};
+class PushRecovery : public ::testing::TestWithParam<PushCase> {};
+
+TEST_P(PushRecovery, AdaptiveHlipWalksOn) {
+  const PushCase& c = GetParam();
+  for (const double start_s : {7.05, 7.2}) {
+    std::string push =
+        "[{propeller: horizontal, type: " + std::string(c.duration_s > 0.0 ? "pulse" : "step") +
+        ", start_s: " + std::to_string(start_s) + ", magnitude_N: " + std::to_string(c.magnitude_N);
+    if (c.duration_s > 0.0) push += ", duration_s: " + std::to_string(c.duration_s);
+    push += "}]";
+    const Sets sets = {{"scenario.seed", std::to_string(c.seed)},
+                       {"controller.adaptive.enabled", "true"},
+                       {"rig.horizontal.direction", c.magnitude_N < 0.0 ? "-1" : "1"},
+                       {"sim.disturbances", push}};
+    const RunOutput out = run_simulation(RigidWalk(12.0, sets), "");
+    EXPECT_EQ(out.summary.outcome, Outcome::kWalked)
+        << c.name << " from " << start_s << " s: " << out.summary.outcome_reason;
+    EXPECT_EQ(out.summary.fault_flags, 0u) << c.name << " from " << start_s << " s";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(FiveNewtons, PushRecovery,
+                         ::testing::Values(PushCase{"held_fore_seed1", 5.0, 0.0, 1},
+                                           PushCase{"held_fore_seed2", 5.0, 0.0, 2},
+                                           PushCase{"held_aft_seed1", -5.0, 0.0, 1},
+                                           PushCase{"held_aft_seed2", -5.0, 0.0, 2},
+                                           PushCase{"pulse_fore_seed1", 5.0, 1.0, 1},
+                                           PushCase{"pulse_fore_seed2", 5.0, 1.0, 2},
+                                           PushCase{"pulse_aft_seed1", -5.0, 1.0, 1},
+                                           PushCase{"pulse_aft_seed2", -5.0, 1.0, 2}),
+                         [](const ::testing::TestParamInfo<PushCase>& info) {
+                           return std::string(info.param.name);
+                         });
+
 }  // namespace
 }  // namespace stride::runtime
