@@ -187,10 +187,15 @@ TrialVerdict judge(const Condition& condition, const json& summary) {
   v.outcome = summary.value("outcome", std::string());
   const SuccessRule& rule = condition.success;
   if (rule.fault_handled) {
-    const std::string handled =
-        summary.contains("faults") && summary["faults"].is_object()
-            ? summary["faults"].value("handled", std::string("not reported"))
-            : std::string("not reported");
+    // null (no fair trial of the fault), absent or not a word: not a handled fault.
+    const json* h = summary.contains("faults") && summary["faults"].is_object() &&
+                            summary["faults"].contains("handled")
+                        ? &summary["faults"]["handled"]
+                        : nullptr;
+    const std::string handled = h == nullptr     ? std::string("not reported")
+                                : h->is_string() ? h->get<std::string>()
+                                : h->is_null()   ? std::string("not judged (null)")
+                                                 : std::string("not reported");
     v.success = handled == "recovered" || handled == "safe_state";
     if (!v.success) v.why = "fault " + handled;
     return v;

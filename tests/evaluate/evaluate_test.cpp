@@ -99,6 +99,10 @@ TEST(Judge, WalkedWithinTheSpeedBoundSucceedsAndEveryOtherOutcomeFails) {
       judge(fault, {{"outcome", "walked"}, {"faults", {{"handled", "unhandled"}}}}).success);
   // A summary that does not say how the fault went is not a handled fault.
   EXPECT_FALSE(judge(fault, {{"outcome", "walked"}}).success);
+  const TrialVerdict unfair =
+      judge(fault, {{"outcome", "fell"}, {"faults", {{"handled", nullptr}}}});
+  EXPECT_FALSE(unfair.success);
+  EXPECT_EQ(unfair.why, "fault not judged (null)");
 }
 
 TEST(LoadBenchmark, PushGridIsDirectionsTimesDurationsTimesForcesWithReversedMounts) {
