@@ -49,6 +49,14 @@ gait:
   pitch_desired_rad: 0.0
   touchdown_min_phase: 0.5     # swing contact accepted from this fraction of t_ssp
   step_timeout_phase: 1.5      # stance switches anyway at this fraction (late touchdown)
+  # A closed swing switch counts only with the foot at most this high above the stance foot (by
+  # the encoders and the pitch) and after it was seen open in the step: a switch stuck closed or
+  # chattering in the air ends no step. Touchdowns measured on rigid ground and pebbles: -0.006
+  # to +0.008 m (docs/controller.md).
+  touchdown_switch_height_max_m: 0.015
+  # After the planned end, a foot this far above its descending target is held by the ground: a
+  # touchdown without the switch (a switch stuck open), instead of pressing on to the timeout.
+  touchdown_blocked_margin_m: 0.01
   late_descent_mps: 0.2        # after t_ssp the swing target keeps descending at this speed
   # Step-time adaptation: when the step law asks for a step longer than step_time_adapt_above_m
   # at t_ssp, the step in progress ends earlier, at the latest time (>= step_time_min_s) whose

@@ -20,6 +20,14 @@ raibert:
   step_length_max_m: 0.25
   touchdown_min_phase: 0.5     # swing contact accepted from this fraction of T
   step_timeout_phase: 1.5      # stance switches anyway at this fraction
+  # A closed swing switch counts only with the foot at most this high above the stance foot (by
+  # the encoders and the pitch) and after it was seen open in the step: a switch stuck closed or
+  # chattering in the air ends no step. Touchdowns measured on rigid ground and pebbles: -0.006
+  # to +0.008 m (docs/controller.md).
+  touchdown_switch_height_max_m: 0.015
+  # After T, a foot this far above its target (swing_z_end_m, below the ground) is held by the
+  # ground: a touchdown without the switch (a switch stuck open), before the timeout.
+  touchdown_blocked_margin_m: 0.01
   swing_height_m: 0.04
   swing_z_end_m: -0.01
   settle_s: 0.3

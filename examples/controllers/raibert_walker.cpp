@@ -21,8 +21,10 @@ RaibertParams parse_raibert_params(const config::Section& c) {
   p.speed_integral_gain = r.number("speed_integral_gain", 0.0, 1.0);
   p.speed_integral_limit_mps = r.number("speed_integral_limit_mps", 0.0, 0.5);
   p.step_length_max_m = r.number("step_length_max_m", 0.01, 0.4);
-  p.touchdown_min_phase = r.number("touchdown_min_phase", 0.0, 1.0);
-  p.step_timeout_phase = r.number("step_timeout_phase", 1.0, 3.0);
+  p.touchdown.min_phase = r.number("touchdown_min_phase", 0.0, 1.0);
+  p.touchdown.timeout_phase = r.number("step_timeout_phase", 1.0, 3.0);
+  p.touchdown.switch_height_max_m = r.number("touchdown_switch_height_max_m", 0.0, 0.2);
+  p.touchdown.blocked_margin_m = r.number("touchdown_blocked_margin_m", 0.0, 0.1);
   p.gait.t_ssp_s = p.step_period_s;
   p.gait.z0_m = p.com_height_m;
   p.gait.swing_height_m = r.number("swing_height_m", 0.005, 0.2);
@@ -89,6 +91,8 @@ void RaibertWalker::begin_step(Side stance) {
   x_sw_plus_ = swing.x();
   z_sw_plus_ = swing.y();
   z_com_plus_ = model::com_relative_to_foot(data_, stance).position_m.y();
+  touchdown_.begin_step();
+  swing_z_target_ = z_sw_plus_;
   const double goal = stop_requested_ ? 0.0 : params_.velocity_desired_mps;
   const double dv = params_.velocity_ramp_mps2 * params_.step_period_s;
   v_goal_ += std::clamp(goal - v_goal_, -dv, dv);
@@ -174,8 +178,9 @@ JointCommand RaibertWalker::update(const Observation& obs) {
   double t_phase = t_ - t_step_start_;
   const Side swing = other(state_.stance);
   const bool swing_down = swing == Side::kRight ? obs.contact_right : obs.contact_left;
-  if ((t_phase >= params_.touchdown_min_phase * T && swing_down) ||
-      t_phase >= params_.step_timeout_phase * T) {
+  const double swing_z = model::foot_relative_to_foot(data_, swing, state_.stance).y();
+  if (touchdown_.update(params_.touchdown, t_phase, T, T, swing_down, swing_z, swing_z_target_) !=
+      control::TouchdownCause::kNone) {
     const double u_real = model::foot_relative_to_foot(data_, swing, state_.stance).x();
     state_.last_step_length_m = u_real;
     estimator_.change_stance(u_real);
@@ -212,6 +217,7 @@ JointCommand RaibertWalker::update(const Observation& obs) {
 
   const control::OutputTargets g =
       control::gait_outputs(params_.gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_, u, 0.0);
+  swing_z_target_ = g.swing_z_m;
   y_des << p, g.com_z_m, g.swing_x_m, g.swing_z_m, g.pitch_rad;
   yd_des << xs[1], g.com_z_dot_mps, g.swing_x_dot_mps, g.swing_z_dot_mps, 0.0;
   return track(y_des, yd_des, state_.stance == Side::kRight, state_.stance == Side::kLeft);

@@ -17,6 +17,7 @@
 #include "control/bezier.hpp"
 #include "control/ik.hpp"
 #include "control/lip_estimator.hpp"
+#include "control/touchdown.hpp"
 #include "control/walker_telemetry.hpp"
 #include "core/interfaces.hpp"
 #include "model/planar_model.hpp"
@@ -37,9 +38,8 @@ struct RaibertParams {
   double speed_integral_gain = 0.3;           ///< fraction of a step's speed error added per step
   double speed_integral_limit_mps = 0.15;
   double step_length_max_m = 0.25;
-  double touchdown_min_phase = 0.5;  ///< swing contact accepted after this fraction of T
-  double step_timeout_phase = 1.5;   ///< the stance switches anyway after this fraction
-  control::GaitParams gait;          ///< swing height and end, COM height (t_ssp = T)
+  control::TouchdownParams touchdown;  ///< the walking controller's touchdown rules
+  control::GaitParams gait;            ///< swing height and end, COM height (t_ssp = T)
   control::IkParams ik;
   JointArray kp{};
   JointArray kd{};
@@ -100,6 +100,8 @@ class RaibertWalker final : public Controller {
   double step_speed_sum_ = 0.0;
   long step_speed_count_ = 0;
   double x_sw_plus_ = 0.0, z_sw_plus_ = 0.0, z_com_plus_ = 0.0;  // at the start of the step
+  control::TouchdownDetector touchdown_;
+  double swing_z_target_ = 0.0;  // the swing height asked for at the last walking tick
 };
 
 }  // namespace stride::examples

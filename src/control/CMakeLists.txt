@@ -5,6 +5,7 @@ add_library(stride_control_s2s STATIC
   hlip.cpp
   adaptive_s2s.cpp
   bezier.cpp
+  touchdown.cpp
 )
 target_link_libraries(stride_control_s2s PUBLIC Eigen3::Eigen stride_core)
 # ---- end stride_control_s2s -------------------------------------------------------------------

@@ -141,6 +141,8 @@ void WalkingController::begin_step(double t, Side stance) {
   const Eigen::Vector2d swing = model::foot_relative_to_foot(data_, other(stance), stance);
   x_sw_plus_ = swing.x();
   z_sw_plus_ = swing.y();
+  touchdown_.begin_step();
+  swing_z_target_ = z_sw_plus_;
   z_com_plus_ = model::com_relative_to_foot(data_, stance).position_m.y();
   plan_step_targets();
 }
@@ -339,10 +341,10 @@ JointCommand WalkingController::update(const Observation& obs) {
   const double t_ssp = params_.hlip.t_ssp_s;
   double t_phase = t_ - t_step_start_;
   const Side swing = other(state_.stance);
-  const bool swing_down = contact_of(obs, swing);
-  // The contact debounce stays the nominal step's (a shortened step lands no sooner than that).
-  if ((t_phase >= params_.touchdown_min_phase * t_ssp && swing_down) ||
-      t_phase >= params_.step_timeout_phase * t_step_end_) {
+  // The switch's min phase stays the nominal step's (a shortened step lands no sooner than that).
+  const double swing_z = model::foot_relative_to_foot(data_, swing, state_.stance).y();
+  if (touchdown_.update(params_.touchdown, t_phase, t_ssp, t_step_end_, contact_of(obs, swing),
+                        swing_z, swing_z_target_) != TouchdownCause::kNone) {
     // Touchdown of the swing foot: x is the pre-impact state in the old stance frame.
     const double u_real = model::foot_relative_to_foot(data_, swing, state_.stance).x();
     // A step the step-time adaptation shortened is no sample of the S2S map of period t_ssp.
@@ -422,15 +424,16 @@ JointCommand WalkingController::update(const Observation& obs) {
   gait.t_ssp_s = t_step_end_;  // the Bezier curves over the (possibly shortened) step
   const OutputTargets g =
       gait_outputs(gait, t_phase, x_sw_plus_, z_sw_plus_, z_com_plus_, u, pitch);
-  double swing_z = g.swing_z_m, swing_zd = g.swing_z_dot_mps;
+  double swing_z_des = g.swing_z_m, swing_zd = g.swing_z_dot_mps;
   if (t_phase > t_step_end_) {
     // Late touchdown: keep reaching for the ground instead of hovering at the end point.
-    swing_z = params_.gait.swing_z_end_m - params_.late_descent_mps * (t_phase - t_step_end_);
+    swing_z_des = params_.gait.swing_z_end_m - params_.late_descent_mps * (t_phase - t_step_end_);
     swing_zd = -params_.late_descent_mps;
   }
   // COM x follows the measurement: the pendulum moves it; the stance leg holds height and pitch.
   const double p_kin = x_kin[0];
-  y_des << p_kin, g.com_z_m, g.swing_x_m, swing_z, g.pitch_rad;
+  swing_z_target_ = swing_z_des;
+  y_des << p_kin, g.com_z_m, g.swing_x_m, swing_z_des, g.pitch_rad;
   // The IK's feed-forward is p' itself: the state's v less the swing leg's share, less the roll.
   const double p_rate = (xs[1] - kin.centroidal_mps) / (1.0 + params_.hlip.foot_roll_ratio);
   yd_des << p_rate, g.com_z_dot_mps, g.swing_x_dot_mps, swing_zd, g.pitch_dot_radps;

@@ -15,6 +15,7 @@
 #include "control/hlip.hpp"
 #include "control/ik.hpp"
 #include "control/lip_estimator.hpp"
+#include "control/touchdown.hpp"
 #include "control/walker_telemetry.hpp"
 #include "core/interfaces.hpp"
 #include "model/planar_model.hpp"
@@ -52,9 +53,9 @@ struct WalkingParams {
   std::array<double, 2> push_observer_phase = {0.0, 10.0};
   GaitParams gait;
   double pitch_desired_rad = 0.0;
-  double touchdown_min_phase = 0.5;  ///< swing contact accepted after this fraction of t_ssp
-  double step_timeout_phase = 1.5;   ///< stance switches anyway after this fraction
-  double late_descent_mps = 0.2;     ///< swing target keeps descending after t_ssp
+  TouchdownParams
+      touchdown;  ///< switch, blocked-foot and timeout touchdown (control/touchdown.hpp)
+  double late_descent_mps = 0.2;  ///< swing target keeps descending after t_ssp
   /// Step-time adaptation: when the step law asks for more than step_time_adapt_above_m at the
   /// nominal t_ssp, the step in progress ends earlier (no earlier than step_time_min_s), at the
   /// latest time whose predicted step is within it: the capture point runs away as e^(omega t),
@@ -195,6 +196,8 @@ class WalkingController final : public Controller {
   double u_prev_impact_ = 0.0;
   double u_commanded_ = 0.0;  // the step planned at the last tick (the adaptation's input)
   int shortened_steps_ = 0;   // steps ended early by the step-time adaptation (for the tests)
+  TouchdownDetector touchdown_;
+  double swing_z_target_ = 0.0;  // the swing height asked for at the last walking tick
   // Standing after a stop: the feet stay where they landed, the COM between them.
   double stopped_swing_x_ = 0.0;
   bool stop_step_ = false;  // the step in progress is the last one, to the standing spacing

@@ -1,8 +1,8 @@
 # Control-layer tests. Each executable lives in its own delimited block; add new ones below.
 
-# ---- control_s2s_test: H-LIP, adaptive S2S, Bezier gait outputs -------------------------------
+# ---- control_s2s_test: H-LIP, adaptive S2S, Bezier gait outputs, touchdown rules --------------
 stride_add_test(control_s2s_test
-  SOURCES hlip_test.cpp adaptive_s2s_test.cpp bezier_test.cpp
+  SOURCES hlip_test.cpp adaptive_s2s_test.cpp bezier_test.cpp touchdown_test.cpp
   LIBS stride_control_s2s
 )
 # ---- end control_s2s_test ---------------------------------------------------------------------

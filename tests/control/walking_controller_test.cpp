@@ -55,7 +55,7 @@ class WalkingControllerTest : public ::testing::Test {
     obs.contact_right = right;
     obs.contact_left = left;
     const JointCommand cmd = controller->update(obs);
-    if (cmd.mode == JointMode::kActive) {
+    if (cmd.mode == JointMode::kActive && !hold_joints) {
       obs.joint_position_rad = cmd.q_des_rad;
       obs.joint_velocity_radps = cmd.qd_des_radps;
     }
@@ -98,6 +98,7 @@ class WalkingControllerTest : public ::testing::Test {
   WalkingParams params = DefaultParams();
   std::optional<WalkingController> controller;
   Observation obs;
+  bool hold_joints = false;  ///< the joints stay where they are (a foot held by the ground)
   double dt = 0.001;
   long tick = 0;
 };
@@ -252,7 +253,7 @@ TEST_F(WalkingControllerTest, NegativePitchBeyondLimitFalls) {
 TEST_F(WalkingControllerTest, EarlySwingContactDoesNotSwitchStance) {
   TouchDownAndWalk();
   ASSERT_EQ(State().stance, Side::kRight);
-  const double t_min = params.touchdown_min_phase * params.hlip.t_ssp_s;
+  const double t_min = params.touchdown.min_phase * params.hlip.t_ssp_s;
   while (State().phase_time_s < t_min - 2.0 * dt) {
     Tick(true, State().phase_time_s > 0.2 * t_min);  // left (swing) switch closed early on
     ASSERT_EQ(State().steps, 0) << "stance switched at phase " << State().phase_time_s;
@@ -262,11 +263,14 @@ TEST_F(WalkingControllerTest, EarlySwingContactDoesNotSwitchStance) {
 
 // Swing contact after touchdown_min_phase ends the step at once: the other foot is the stance
 // foot. The old stance foot is still on its switch right after the switch; that must not flip
-// the stance straight back (no chatter).
+// the stance straight back (no chatter). (The height rule is lifted here: the commanded swing
+// is still in the air at the min phase; ClosureInTheAirDoesNotEndTheStep tests it.)
 TEST_F(WalkingControllerTest, SwingContactAfterMinPhaseSwitchesStanceOnce) {
+  params.touchdown.switch_height_max_m = 1.0;
+  Start();
   TouchDownAndWalk();
   const double t_walk = T();
-  const double t_min = params.touchdown_min_phase * params.hlip.t_ssp_s;
+  const double t_min = params.touchdown.min_phase * params.hlip.t_ssp_s;
   // Swing switch closed all the time from 0.8 t_min on: the switch happens at the first tick
   // at or past t_min.
   double last_phase = 0.0;
@@ -286,11 +290,13 @@ TEST_F(WalkingControllerTest, SwingContactAfterMinPhaseSwitchesStanceOnce) {
     ASSERT_EQ(State().steps, 1) << "chattered at phase " << State().phase_time_s;
   }
   EXPECT_EQ(State().stance, Side::kLeft);
-  // Contact of the new swing foot (right) after the min phase ends the second step.
+  // A switch that has not opened since lift-off ends no step (it may be stuck closed): the new
+  // swing foot (right) lifts, its switch opens, and its closure after the min phase ends the
+  // second step.
   last_phase = 0.0;
   while (State().steps == 1) {
     last_phase = State().phase_time_s;
-    Tick(true, true);
+    Tick(last_phase > 0.8 * t_min, true);
     ASSERT_LT(T(), 2.0) << "never switched";
   }
   EXPECT_GE(last_phase + dt, t_min - 1e-9);
@@ -299,11 +305,47 @@ TEST_F(WalkingControllerTest, SwingContactAfterMinPhaseSwitchesStanceOnce) {
   EXPECT_EQ(State().stance, Side::kRight);
 }
 
-// A swing foot that never reports contact (broken switch, step into a hole): the stance switches
-// anyway at step_timeout_phase of t_ssp, and only then.
+// A switch that closes with its foot in the air (stuck closed, chatter) is no touchdown: the step
+// ends when the measured foot has come down to switch_height_max_m, not at the min phase.
+TEST_F(WalkingControllerTest, ClosureInTheAirDoesNotEndTheStep) {
+  TouchDownAndWalk();
+  const double t_min = params.touchdown.min_phase * params.hlip.t_ssp_s;
+  double last_phase = 0.0, last_swing_z = 1.0;
+  while (State().steps == 0) {
+    last_phase = State().phase_time_s;
+    last_swing_z = Telemetry().output_actual(kSwingZ);
+    Tick(true, last_phase > 0.8 * t_min);
+    ASSERT_LT(T(), 2.0) << "never switched";
+  }
+  EXPECT_GT(last_phase, t_min + 0.05) << "ended in the air";
+  EXPECT_LE(last_swing_z, params.touchdown.switch_height_max_m + 0.005);
+  EXPECT_LT(last_phase, params.hlip.t_ssp_s + dt);
+}
+
+// A foot on the ground whose switch stays open (stuck open): after the planned end the target
+// keeps descending and the foot does not follow; blocked_margin_m below it, the step ends, long
+// before the timeout.
+TEST_F(WalkingControllerTest, FootHeldByTheGroundEndsTheStepWithoutItsSwitch) {
+  TouchDownAndWalk();
+  const double t_ssp = params.hlip.t_ssp_s;
+  double last_phase = 0.0;
+  while (State().steps == 0) {
+    last_phase = State().phase_time_s;
+    hold_joints = last_phase >= t_ssp - dt;  // the foot has reached the ground: it stays there
+    Tick(true, false);
+    ASSERT_LT(T(), 2.0) << "never switched";
+  }
+  const double expected = t_ssp + params.touchdown.blocked_margin_m / params.late_descent_mps;
+  EXPECT_NEAR(last_phase, expected, 0.005);
+  EXPECT_LT(last_phase, params.touchdown.timeout_phase * t_ssp - 0.05);
+  EXPECT_EQ(State().stance, Side::kLeft);
+}
+
+// A swing foot that never reports contact and follows its target down (a broken switch over a
+// hole): the stance switches anyway at step_timeout_phase of t_ssp, and only then.
 TEST_F(WalkingControllerTest, NoSwingContactSwitchesAtTimeout) {
   TouchDownAndWalk();
-  const double t_timeout = params.step_timeout_phase * params.hlip.t_ssp_s;
+  const double t_timeout = params.touchdown.timeout_phase * params.hlip.t_ssp_s;
   double last_phase = 0.0;
   while (State().steps == 0) {
     last_phase = State().phase_time_s;
