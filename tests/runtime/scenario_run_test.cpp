@@ -217,6 +217,52 @@ TEST(ScenarioRunTest, P2AndLqrWalkFromMinusPointThreeToPointThree) {
   }
 }
 
+// P2 is not P1 at any speed: its left-stance steps are (1 + a) v T and its right-stance ones
+// (1 - a) v T (a = hlip.p2_step_asymmetry, 0.3: a ratio of 1.86 in the H-LIP), so the commanded
+// steps of the two stances differ in the ratio's direction at every nonzero speed, while P1's
+// are equal. The walk's deadbeat corrections pull the ratio toward 1 (measured, 12 s, mean over
+// the steps after 6 s: 1.38 / 1.34 / 1.46 / 1.75 at -0.2 / 0.1 / 0.2 / 0.3 m/s; P1 0.997-1.005).
+// Exact joint sensing: seed 1's encoder zero errors alone make P1 limp (0.090 / 0.049 m steps).
+TEST(ScenarioRunTest, P2StepsDifferByStanceAndP1StepsDoNot) {
+  using testing_support::ReadCyclesCsv;
+  for (const double v : {-0.2, 0.1, 0.3}) {
+    for (const char* orbit : {"p1", "p2"}) {
+      SCOPED_TRACE(std::string(orbit) + " at " + std::to_string(v));
+      const fs::path dir = TestDir(std::string("orbit_") + orbit);
+      const RunOutput out = run_simulation(
+          RigidWalk(12.0, {{"controller.hlip.orbit", orbit},
+                           {"controller.hlip.velocity_desired_mps", std::to_string(v)},
+                           {"sim.sensors.ideal_joint_sensing", "true"}}),
+          dir);
+      ExpectWalked(out.summary, v, 0.05);
+      const auto csv = ReadCyclesCsv(dir / "cycles.csv");
+      // The step commanded at the last cycle of each stance, by stance, after the ramp.
+      double sum[2] = {0.0, 0.0};
+      int n[2] = {0, 0};
+      for (std::size_t r = 0; r + 1 < csv.rows.size(); ++r) {
+        if (csv.at(r + 1, "steps") > csv.at(r, "steps") && csv.at(r, "time_s") > 6.0) {
+          const int stance = static_cast<int>(csv.at(r, "stance"));
+          ASSERT_TRUE(stance == static_cast<int>(Side::kRight) ||
+                      stance == static_cast<int>(Side::kLeft));
+          sum[stance] += csv.at(r, "step_length_m");
+          ++n[stance];
+        }
+      }
+      ASSERT_GE(n[0], 5);
+      ASSERT_GE(n[1], 5);
+      const double left = sum[static_cast<int>(Side::kLeft)] / n[static_cast<int>(Side::kLeft)];
+      const double right = sum[static_cast<int>(Side::kRight)] / n[static_cast<int>(Side::kRight)];
+      const double ratio = left / right;
+      if (std::string(orbit) == "p2") {
+        EXPECT_GT(ratio, 1.25) << "left " << left << " m, right " << right << " m";
+        EXPECT_LT(ratio, 1.0 + 2.0 * 0.3 / (1.0 - 0.3) + 0.1) << "beyond the H-LIP's own ratio";
+      } else {
+        EXPECT_NEAR(ratio, 1.0, 0.05) << "left " << left << " m, right " << right << " m";
+      }
+    }
+  }
+}
+
 // A robot that cannot stand (no joint stiffness, no feed-forward) is reported as fallen, with the
 // reason, and the run ends shortly (LoopOptions::after_fall_s) after the fall.
 TEST(ScenarioRunTest, CollapseIsReportedAsFall) {
