@@ -27,6 +27,14 @@ velocity_integrator:
   gain: 0.3
   limit_mps: 0.15
 
+# Once-per-step integral of the step's own command (its length over its period) against the
+# desired speed: no measurement enters it. It holds the mean commanded step at v T where the S2S
+# feedback settles off it (docs/controller.md). Off: not the paper's controller.
+step_integrator:
+  enabled: false
+  gain: 0.3
+  limit_mps: 0.15
+
 adaptive:                      # adaptive S2S, paper eq. (2)-(3)
   enabled: false
   gamma: 0.4                   # Gamma = gamma I (paper: 0.4 I)

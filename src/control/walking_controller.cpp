@@ -369,6 +369,14 @@ JointCommand WalkingController::update(const Observation& obs) {
       v_correction_ = std::clamp(
           v_correction_ + params_.velocity_integrator_gain * (v_cmd_ - v_step), -lim, lim);
     }
+    if (params_.step_integrator && nominal_step) {
+      // The step's commanded speed: its last planned length over its period. A shortened step is
+      // a recovery, not the gait the speed is set by.
+      const double v_step = u_commanded_ / hlip_.step_period_s;
+      const double lim = params_.step_integrator_limit_mps;
+      v_correction_ =
+          std::clamp(v_correction_ + params_.step_integrator_gain * (v_cmd_ - v_step), -lim, lim);
+    }
     state_.last_step_length_m = u_real;
     ++state_.steps;
     estimator_.change_stance(u_real);

@@ -45,6 +45,12 @@ struct WalkingParams {
   bool velocity_integrator = false;
   double velocity_integrator_gain = 0.3;  ///< fraction of the step's speed error added per step
   double velocity_integrator_limit_mps = 0.15;
+  /// Once-per-step integral of the step's own command: the speed the step commanded, its
+  /// length over its period, against the desired speed. It measures nothing (no boom, no
+  /// estimate): it holds the mean commanded step at v T where the S2S feedback settles off it.
+  bool step_integrator = false;
+  double step_integrator_gain = 0.3;  ///< fraction of the step's command error added per step
+  double step_integrator_limit_mps = 0.15;
   bool adaptive = false;        ///< adaptive S2S (paper eq. 2-3)
   double adaptive_gamma = 0.4;  ///< Gamma = gamma I
   double adaptive_max_abs_param = 100.0;

@@ -33,6 +33,16 @@ WalkingParams parse_walking_params(const config::Section& c) {
   p.velocity_integrator_gain = vi.number("gain", 0.0, 1.0);
   p.velocity_integrator_limit_mps = vi.number("limit_mps", 0.0, 0.5);
 
+  const auto si = c.child("step_integrator");
+  p.step_integrator = si.boolean("enabled");
+  p.step_integrator_gain = si.number("gain", 0.0, 1.0);
+  p.step_integrator_limit_mps = si.number("limit_mps", 0.0, 0.5);
+  if (p.step_integrator && p.velocity_integrator) {
+    si.fail("enabled",
+            "the step and the velocity integrator share the speed correction: "
+            "enable one (controller.velocity_integrator.enabled is true)");
+  }
+
   const auto ad = c.child("adaptive");
   p.adaptive = ad.boolean("enabled");
   p.adaptive_gamma = ad.number("gamma", 0.0, 1.99);

@@ -411,6 +411,17 @@ TEST_F(WalkingParamsTest, ShippedFileParses) {
   EXPECT_NO_THROW(cfg.check_all_used());  // every key of the file is read by the parser
 }
 
+// Both integrators write the one speed correction: asking for both is refused, naming the keys.
+TEST_F(WalkingParamsTest, StepAndVelocityIntegratorTogetherAreRefused) {
+  config::Config cfg = config::Config::load_file(kControllerYaml);
+  cfg.set("step_integrator.enabled", "true");
+  EXPECT_EQ(ParseError(cfg), "");
+  cfg.set("velocity_integrator.enabled", "true");
+  const std::string msg = ParseError(cfg);
+  EXPECT_THAT(msg, HasSubstr("step_integrator.enabled"));
+  EXPECT_THAT(msg, HasSubstr("velocity_integrator.enabled"));
+}
+
 TEST_F(WalkingParamsTest, OutOfRangeOverrideNamesSourceKeyAndRange) {
   config::Config cfg = config::Config::load_file(kControllerYaml);
   cfg.set("hlip.z0_m", "5");

@@ -263,6 +263,46 @@ TEST(ScenarioRunTest, P2StepsDifferByStanceAndP1StepsDoNot) {
   }
 }
 
+// The step integrator (controller.step_integrator) holds the mean commanded step of the nominal
+// steps at v T, which the adaptive S2S's feedback settles short of: at 0.3 m/s, seed 1, 30 s, the
+// commanded steps after 15 s average 0.077 m without it (0.09 asked) and the robot walks 0.253
+// m/s; with it 0.301 m/s (measured). The step lengths come from cycles.csv, the speed from the
+// boom's true motion, neither from the integrator.
+TEST(ScenarioRunTest, StepIntegratorHoldsTheCommandedStepAtVT) {
+  using testing_support::ReadCyclesCsv;
+  const double v = 0.3;
+  double error_without = 0.0;
+  for (const bool on : {false, true}) {
+    SCOPED_TRACE(on ? "with the step integrator" : "without");
+    const fs::path dir = TestDir(on ? "step_integrator_on" : "step_integrator_off");
+    const RunOutput out = run_simulation(
+        RigidWalk(30.0, {{"controller.adaptive.enabled", "true"},
+                         {"controller.hlip.velocity_desired_mps", std::to_string(v)},
+                         {"controller.step_integrator.enabled", on ? "true" : "false"}}),
+        dir);
+    const auto csv = ReadCyclesCsv(dir / "cycles.csv");
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t r = 0; r + 1 < csv.rows.size(); ++r) {
+      if (csv.at(r + 1, "steps") > csv.at(r, "steps") && csv.at(r, "time_s") > 15.0) {
+        sum += csv.at(r, "step_length_m");
+        ++n;
+      }
+    }
+    ASSERT_GE(n, 40);
+    const double vt = v * 0.3;  // hlip.t_ssp_s 0.3 s, no double support
+    if (on) {
+      EXPECT_NEAR(sum / n, vt, 0.03 * vt);
+      EXPECT_EQ(out.summary.outcome, Outcome::kWalked) << out.summary.outcome_reason;
+      EXPECT_LE(out.summary.velocity_error_mps, 0.01) << "mean " << out.summary.mean_velocity_mps;
+      EXPECT_LT(out.summary.velocity_error_mps, 0.5 * error_without);
+    } else {
+      EXPECT_LT(sum / n, 0.95 * vt) << "the settled-short steps this option is for";
+      error_without = out.summary.velocity_error_mps;
+    }
+  }
+}
+
 // A robot that cannot stand (no joint stiffness, no feed-forward) is reported as fallen, with the
 // reason, and the run ends shortly (LoopOptions::after_fall_s) after the fall.
 TEST(ScenarioRunTest, CollapseIsReportedAsFall) {
