@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "control/gravity_compensation.hpp"
+#include "control/walking_controller.hpp"
 
 namespace stride::examples {
 
@@ -21,10 +22,7 @@ RaibertParams parse_raibert_params(const config::Section& c) {
   p.speed_integral_gain = r.number("speed_integral_gain", 0.0, 1.0);
   p.speed_integral_limit_mps = r.number("speed_integral_limit_mps", 0.0, 0.5);
   p.step_length_max_m = r.number("step_length_max_m", 0.01, 0.4);
-  p.touchdown.min_phase = r.number("touchdown_min_phase", 0.0, 1.0);
-  p.touchdown.timeout_phase = r.number("step_timeout_phase", 1.0, 3.0);
-  p.touchdown.switch_height_max_m = r.number("touchdown_switch_height_max_m", 0.0, 0.2);
-  p.touchdown.blocked_margin_m = r.number("touchdown_blocked_margin_m", 0.0, 0.1);
+  p.touchdown = control::parse_touchdown_params(r);
   p.gait.t_ssp_s = p.step_period_s;
   p.gait.z0_m = p.com_height_m;
   p.gait.swing_height_m = r.number("swing_height_m", 0.005, 0.2);
@@ -178,10 +176,10 @@ JointCommand RaibertWalker::update(const Observation& obs) {
   double t_phase = t_ - t_step_start_;
   const Side swing = other(state_.stance);
   const bool swing_down = swing == Side::kRight ? obs.contact_right : obs.contact_left;
-  const double swing_z = model::foot_relative_to_foot(data_, swing, state_.stance).y();
-  if (touchdown_.update(params_.touchdown, t_phase, T, T, swing_down, swing_z, swing_z_target_) !=
-      control::TouchdownCause::kNone) {
-    const double u_real = model::foot_relative_to_foot(data_, swing, state_.stance).x();
+  const Eigen::Vector2d swing_foot = model::foot_relative_to_foot(data_, swing, state_.stance);
+  if (touchdown_.update(params_.touchdown, t_phase, T, T, swing_down, swing_foot.y(),
+                        swing_z_target_) != control::TouchdownCause::kNone) {
+    const double u_real = swing_foot.x();
     state_.last_step_length_m = u_real;
     estimator_.change_stance(u_real);
     ++state_.steps;

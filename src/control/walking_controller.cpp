@@ -204,6 +204,10 @@ double WalkingController::planned_step(const Eigen::Vector2d& x_now, double t_ph
   return step_length(gain_, x_pred, x_star_, u_star_);
 }
 
+void WalkingController::integrate_speed_correction(double v_step, double gain, double limit_mps) {
+  v_correction_ = std::clamp(v_correction_ + gain * (v_cmd_ - v_step), -limit_mps, limit_mps);
+}
+
 JointCommand WalkingController::fall(std::uint32_t fault) {
   state_.walk_state = WalkState::kFallen;
   state_.fault_flags |= fault;
@@ -342,11 +346,11 @@ JointCommand WalkingController::update(const Observation& obs) {
   double t_phase = t_ - t_step_start_;
   const Side swing = other(state_.stance);
   // The switch's min phase stays the nominal step's (a shortened step lands no sooner than that).
-  const double swing_z = model::foot_relative_to_foot(data_, swing, state_.stance).y();
+  const Eigen::Vector2d swing_foot = model::foot_relative_to_foot(data_, swing, state_.stance);
   if (touchdown_.update(params_.touchdown, t_phase, t_ssp, t_step_end_, contact_of(obs, swing),
-                        swing_z, swing_z_target_) != TouchdownCause::kNone) {
+                        swing_foot.y(), swing_z_target_) != TouchdownCause::kNone) {
     // Touchdown of the swing foot: x is the pre-impact state in the old stance frame.
-    const double u_real = model::foot_relative_to_foot(data_, swing, state_.stance).x();
+    const double u_real = swing_foot.x();
     // A step the step-time adaptation shortened is no sample of the S2S map of period t_ssp.
     // Fed to the update (as landed, or carried on to t_ssp by the LIP), such samples restored the
     // speed under held pushes but made the walk against an aft push chaotic: 5 N held aft walked
@@ -365,17 +369,14 @@ JointCommand WalkingController::update(const Observation& obs) {
     have_prev_impact_ = true;
     if (params_.velocity_integrator && boom_speed_count_ > 0) {
       const double v_step = boom_speed_sum_ / static_cast<double>(boom_speed_count_);
-      const double lim = params_.velocity_integrator_limit_mps;
-      v_correction_ = std::clamp(
-          v_correction_ + params_.velocity_integrator_gain * (v_cmd_ - v_step), -lim, lim);
+      integrate_speed_correction(v_step, params_.velocity_integrator_gain,
+                                 params_.velocity_integrator_limit_mps);
     }
     if (params_.step_integrator && nominal_step) {
       // The step's commanded speed: its last planned length over its period. A shortened step is
       // a recovery, not the gait the speed is set by.
-      const double v_step = u_commanded_ / hlip_.step_period_s;
-      const double lim = params_.step_integrator_limit_mps;
-      v_correction_ =
-          std::clamp(v_correction_ + params_.step_integrator_gain * (v_cmd_ - v_step), -lim, lim);
+      integrate_speed_correction(u_commanded_ / hlip_.step_period_s, params_.step_integrator_gain,
+                                 params_.step_integrator_limit_mps);
     }
     state_.last_step_length_m = u_real;
     ++state_.steps;

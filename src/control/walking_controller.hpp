@@ -103,6 +103,11 @@ struct WalkingParams {
 /// Reads and validates `controller` (file, key and range in every error).
 WalkingParams parse_walking_params(const config::Section& controller);
 
+/// The touchdown rules' keys (touchdown_min_phase, step_timeout_phase,
+/// touchdown_switch_height_max_m, touchdown_blocked_margin_m) of a controller's section: one
+/// parser for every walker that uses TouchdownDetector.
+TouchdownParams parse_touchdown_params(const config::Section& section);
+
 /// Fault bits of ControllerState::fault_flags.
 enum WalkFault : std::uint32_t {
   kFaultPitch = 1u << 0,        ///< |pitch| beyond pitch_limit_rad
@@ -162,6 +167,9 @@ class WalkingController final : public Controller {
   KinematicHlip kinematic_hlip_state() const;
   /// Standing: whether the weight shift has brought the measured COM x (p_m) to the start.
   bool shift_done(double p_m) const;
+  /// Once per step: v_correction_ += gain (v_cmd_ - v_step), clamped to +-limit_mps (the velocity
+  /// and the step integrator; only one is enabled).
+  void integrate_speed_correction(double v_step, double gain, double limit_mps);
 
   model::RobotDescription robot_;
   model::PlanarModel model_;

@@ -5,6 +5,15 @@
 
 namespace stride::control {
 
+TouchdownParams parse_touchdown_params(const config::Section& s) {
+  TouchdownParams p;
+  p.min_phase = s.number("touchdown_min_phase", 0.0, 1.0);
+  p.timeout_phase = s.number("step_timeout_phase", 1.0, 3.0);
+  p.switch_height_max_m = s.number("touchdown_switch_height_max_m", 0.0, 0.2);
+  p.blocked_margin_m = s.number("touchdown_blocked_margin_m", 0.0, 0.1);
+  return p;
+}
+
 WalkingParams parse_walking_params(const config::Section& c) {
   WalkingParams p;
   p.rate_hz = c.number("rate_hz", 50.0, 10000.0);
@@ -64,10 +73,7 @@ WalkingParams parse_walking_params(const config::Section& c) {
   p.gait.swing_height_m = g.number("swing_height_m", 0.005, 0.2);
   p.gait.swing_z_end_m = g.number("swing_z_end_m", -0.05, 0.0);
   p.pitch_desired_rad = g.number("pitch_desired_rad", -0.5, 0.5);
-  p.touchdown.min_phase = g.number("touchdown_min_phase", 0.0, 1.0);
-  p.touchdown.timeout_phase = g.number("step_timeout_phase", 1.0, 3.0);
-  p.touchdown.switch_height_max_m = g.number("touchdown_switch_height_max_m", 0.0, 0.2);
-  p.touchdown.blocked_margin_m = g.number("touchdown_blocked_margin_m", 0.0, 0.1);
+  p.touchdown = parse_touchdown_params(g);
   p.late_descent_mps = g.number("late_descent_mps", 0.0, 2.0);
   p.step_time_adaptation = g.boolean("step_time_adaptation");
   p.step_time_min_s = g.number("step_time_min_s", 0.05, 2.0);
