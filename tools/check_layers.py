@@ -45,6 +45,9 @@ ALLOWED = {
     "sweep": {"core", "config", "runtime", "builtin"},
     # The benchmark: conditions expanded into sweep cells, their summaries scored.
     "evaluate": {"core", "config", "runtime", "builtin", "sweep"},
+    # The learning environment's core: a run built by builtin, the H-LIP's residual hook, the
+    # benchmark's model ranges for domain randomization.
+    "learn": {"core", "config", "model", "registry", "runtime", "builtin", "control", "evaluate"},
     "bench": {"core", "config", "model", "msg", "log", "runtime", "builtin", "sim"},
     "web": {"core", "config", "model", "runtime", "sim"},
     "app": None,  # the command-line tool may use everything

@@ -95,6 +95,7 @@ void WalkingController::reset(const Observation& first) {
   have_prev_impact_ = false;
   shortened_steps_ = 0;
   t_step_end_ = params_.hlip.t_ssp_s;
+  residual_ = {};
   adaptive_->reset();
   t_ = first.time_s;
   t_state_start_ = first.time_s;
@@ -137,7 +138,7 @@ void WalkingController::begin_step(double t, Side stance) {
   boom_speed_sum_ = 0.0;
   boom_speed_count_ = 0;
   t_step_start_ = t;
-  t_step_end_ = params_.hlip.t_ssp_s;
+  t_step_end_ = nominal_step_duration();
   const Eigen::Vector2d swing = model::foot_relative_to_foot(data_, other(stance), stance);
   x_sw_plus_ = swing.x();
   z_sw_plus_ = swing.y();
@@ -202,6 +203,17 @@ double WalkingController::planned_step(const Eigen::Vector2d& x_now, double t_ph
                                        Eigen::Vector2d& x_pred) const {
   x_pred = ssp_transition(hlip_, std::max(0.0, t_end - t_phase)) * x_now;
   return step_length(gain_, x_pred, x_star_, u_star_);
+}
+
+void WalkingController::set_step_residual(const StepResidual& r) {
+  residual_.step_length_m = std::isfinite(r.step_length_m) ? r.step_length_m : 0.0;
+  residual_.step_time_s = std::isfinite(r.step_time_s) ? r.step_time_s : 0.0;
+}
+
+double WalkingController::nominal_step_duration() const {
+  // A residual may lengthen the step to twice its period, or shorten it to the adaptation's floor.
+  const double t_ssp = params_.hlip.t_ssp_s;
+  return std::clamp(t_ssp + residual_.step_time_s, params_.step_time_min_s, 2.0 * t_ssp);
 }
 
 void WalkingController::integrate_speed_correction(double v_step, double gain, double limit_mps) {
@@ -355,7 +367,7 @@ JointCommand WalkingController::update(const Observation& obs) {
     // Fed to the update (as landed, or carried on to t_ssp by the LIP), such samples restored the
     // speed under held pushes but made the walk against an aft push chaotic: 5 N held aft walked
     // 1-4 of 8 seeds instead of 7-8 (docs/disturbances.md).
-    const bool nominal_step = t_step_end_ >= t_ssp - 1e-9;
+    const bool nominal_step = std::abs(t_step_end_ - t_ssp) <= 1e-9;
     if (params_.adaptive && have_prev_impact_ && nominal_step) {
       adaptive_->update(x_prev_impact_, u_prev_impact_, x);
     }
@@ -418,12 +430,13 @@ JointCommand WalkingController::update(const Observation& obs) {
         (std::abs(planned_step(xs, t_phase, mid, x_try)) <= u_adapt ? lo : hi) = mid;
       }
     }
-    if (t_step_end_ >= t_ssp - 1e-9) ++shortened_steps_;
+    if (t_step_end_ >= nominal_step_duration() - 1e-9) ++shortened_steps_;
     t_step_end_ = lo;
     u_plan = planned_step(xs, t_phase, t_step_end_, x_pred);
   }
   const double u_max = params_.step_length_max_m;
-  const double u = stop_step_ ? params_.hold_foot_spacing_m : std::clamp(u_plan, -u_max, u_max);
+  const double u = stop_step_ ? params_.hold_foot_spacing_m
+                              : std::clamp(u_plan + residual_.step_length_m, -u_max, u_max);
   telemetry_.values[kTelHlipPPred] = x_pred[0];
   telemetry_.values[kTelHlipVPred] = x_pred[1];
   telemetry_.values[kTelStepLength] = u;

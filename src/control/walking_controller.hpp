@@ -116,6 +116,13 @@ enum WalkFault : std::uint32_t {
   kFaultObservation = 1u << 3,  ///< non-finite measurement or lost link
 };
 
+/// A correction of the step the H-LIP plans, from outside the controller (a learned residual
+/// policy, `stride.envs.StrideWalk(action="step_residual")`): zero is the paper's controller.
+struct StepResidual {
+  double step_length_m = 0.0;  ///< added to the planned step length, before its clamp
+  double step_time_s = 0.0;    ///< added to the nominal step duration at the next step's start
+};
+
 class WalkingController final : public Controller {
  public:
   /// Throws std::invalid_argument / ConfigError for inconsistent parameters.
@@ -144,6 +151,9 @@ class WalkingController final : public Controller {
   const WalkingParams& params() const { return params_; }
   const AdaptiveS2S& adaptive_estimator() const { return *adaptive_; }
   double velocity_correction_mps() const { return v_correction_; }
+  /// Holds `r` from now on (until changed or reset()). Non-finite values count as zero.
+  void set_step_residual(const StepResidual& r);
+  const StepResidual& step_residual() const { return residual_; }
   /// Steps the step-time adaptation has shortened since reset().
   int shortened_steps() const { return shortened_steps_; }
 
@@ -169,6 +179,7 @@ class WalkingController final : public Controller {
   bool shift_done(double p_m) const;
   /// Once per step: v_correction_ += gain (v_cmd_ - v_step), clamped to +-limit_mps (the velocity
   /// and the step integrator; only one is enabled).
+  double nominal_step_duration() const;
   void integrate_speed_correction(double v_step, double gain, double limit_mps);
 
   model::RobotDescription robot_;
@@ -196,7 +207,8 @@ class WalkingController final : public Controller {
   double t_step_start_ = 0.0;
   double t_step_end_ = 0.0;  // planned SSP duration of the step in progress (step-time adaptation)
   double v_cmd_ = 0.0;       // ramped desired speed used by the current step
-  double v_correction_ = 0.0;    // speed-integrator output
+  double v_correction_ = 0.0;  // speed-integrator output
+  StepResidual residual_;
   double boom_speed_sum_ = 0.0;  // boom-IMU forward speed summed over the step in progress
   long boom_speed_count_ = 0;
   // Per-step constants.

@@ -423,6 +423,36 @@ Spec load_benchmark(const fs::path& file, const LoadOptions& options) {
   return spec;
 }
 
+ModelDraw draw_model_error(const ModelRanges& m, std::mt19937_64& rng, const std::string& source) {
+  ModelDraw d;
+  const std::string me = "sim.model_error.";
+  auto put = [&](const std::string& key, double v, const std::string& name) {
+    d.draws[name] = v;
+    d.overrides.push_back({me + key, number_text(v), source});
+  };
+  for (const char* body : {"pelvis", "right_thigh", "right_shin", "left_thigh", "left_shin"}) {
+    const std::string b = std::string("bodies.") + body + ".";
+    put(b + "mass_scale", uniform(rng, m.mass_scale), std::string(body) + ".mass_scale");
+    put(b + "inertia_scale", uniform(rng, m.inertia_scale), std::string(body) + ".inertia_scale");
+    const double cx = uniform(rng, {-m.com_offset_m, m.com_offset_m});
+    const double cz = uniform(rng, {-m.com_offset_m, m.com_offset_m});
+    d.draws[std::string(body) + ".com_offset_x_m"] = cx;
+    d.draws[std::string(body) + ".com_offset_z_m"] = cz;
+    d.overrides.push_back(
+        {me + b + "com_offset_m", "[" + number_text(cx) + ", 0, " + number_text(cz) + "]", source});
+  }
+  put("thigh_length_scale", uniform(rng, m.link_length_scale), "thigh_length_scale");
+  put("shin_length_scale", uniform(rng, m.link_length_scale), "shin_length_scale");
+  put("motor_constant_scale", uniform(rng, m.motor_constant_scale), "motor_constant_scale");
+  put("rotor_inertia_scale", uniform(rng, m.rotor_inertia_scale), "rotor_inertia_scale");
+  put("coulomb_friction_scale", uniform(rng, m.coulomb_friction_scale), "coulomb_friction_scale");
+  // Whole milliseconds: the link's latency is a whole number of 1 kHz control periods.
+  const double latency = std::round(uniform(rng, m.latency_s) * 1e3) / 1e3;
+  d.draws["link_latency_s"] = latency;
+  d.overrides.push_back({"sim.motors.link_latency_s", number_text(latency), source});
+  return d;
+}
+
 std::vector<Trial> expand_trials(const Spec& spec) {
   std::vector<Trial> trials;
   const registry::Registry registry = builtin::make_registry();
@@ -454,37 +484,10 @@ std::vector<Trial> expand_trials(const Spec& spec) {
           cell.overrides.push_back({"sim.disturbances", push_disturbance(cond, rounded),
                                     src + ".push (start drawn per trial)"});
         } else if (cond.draw == Condition::Draw::kModel) {
-          const ModelRanges& m = spec.model_ranges;
-          const std::string me = "sim.model_error.";
-          auto put = [&](const std::string& key, double v, const std::string& name) {
-            t.draws[name] = v;
-            cell.overrides.push_back({me + key, number_text(v), src + ".mismatch (drawn)"});
-          };
-          for (const char* body :
-               {"pelvis", "right_thigh", "right_shin", "left_thigh", "left_shin"}) {
-            const std::string b = std::string("bodies.") + body + ".";
-            put(b + "mass_scale", uniform(rng, m.mass_scale), std::string(body) + ".mass_scale");
-            put(b + "inertia_scale", uniform(rng, m.inertia_scale),
-                std::string(body) + ".inertia_scale");
-            const double cx = uniform(rng, {-m.com_offset_m, m.com_offset_m});
-            const double cz = uniform(rng, {-m.com_offset_m, m.com_offset_m});
-            t.draws[std::string(body) + ".com_offset_x_m"] = cx;
-            t.draws[std::string(body) + ".com_offset_z_m"] = cz;
-            cell.overrides.push_back({me + b + "com_offset_m",
-                                      "[" + number_text(cx) + ", 0, " + number_text(cz) + "]",
-                                      src + ".mismatch (drawn)"});
-          }
-          put("thigh_length_scale", uniform(rng, m.link_length_scale), "thigh_length_scale");
-          put("shin_length_scale", uniform(rng, m.link_length_scale), "shin_length_scale");
-          put("motor_constant_scale", uniform(rng, m.motor_constant_scale), "motor_constant_scale");
-          put("rotor_inertia_scale", uniform(rng, m.rotor_inertia_scale), "rotor_inertia_scale");
-          put("coulomb_friction_scale", uniform(rng, m.coulomb_friction_scale),
-              "coulomb_friction_scale");
-          // Whole milliseconds: the link's latency is a whole number of 1 kHz control periods.
-          const double latency = std::round(uniform(rng, m.latency_s) * 1e3) / 1e3;
-          t.draws["link_latency_s"] = latency;
-          cell.overrides.push_back(
-              {"sim.motors.link_latency_s", number_text(latency), src + ".mismatch (drawn)"});
+          const auto drawn = draw_model_error(spec.model_ranges, rng, src + ".mismatch (drawn)");
+          t.draws.insert(drawn.draws.begin(), drawn.draws.end());
+          cell.overrides.insert(cell.overrides.end(), drawn.overrides.begin(),
+                                drawn.overrides.end());
         }
         const std::uint64_t seed = spec.seed_base + static_cast<std::uint64_t>(k);
         cell.overrides.push_back({"scenario.seed", std::to_string(seed), src + ".seed_base"});

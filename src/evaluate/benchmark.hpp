@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -103,6 +104,16 @@ struct Trial {
 /// with its overrides (a bad key in any throws before anything runs). `cell.index` is the
 /// position, what --shard splits on.
 std::vector<Trial> expand_trials(const Spec& spec);
+
+/// One robot drawn from `ranges`: the sim.model_error (and link latency) overrides, and the
+/// values drawn, by name. Used by the randomized-model battery and by the learning environment's
+/// domain randomization, so both draw the same robots.
+struct ModelDraw {
+  std::vector<runtime::Override> overrides;
+  std::map<std::string, double> draws;
+};
+ModelDraw draw_model_error(const ModelRanges& ranges, std::mt19937_64& rng,
+                           const std::string& source);
 
 /// The override that sets a condition's push given the drawn start time (exposed for tests).
 std::string push_disturbance(const Condition& c, double start_s);
