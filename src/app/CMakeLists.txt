@@ -15,6 +15,9 @@ target_link_libraries(stride PRIVATE stride_cli stride_runtime stride_hw stride_
 target_sources(stride PRIVATE node_support.cpp cmd_node.cpp cmd_launch.cpp cmd_topic.cpp
                               cmd_bench_dds.cpp cmd_node_propellers.cpp)
 target_link_libraries(stride PRIVATE stride_bus)
-target_compile_definitions(stride PRIVATE STRIDE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
+target_compile_definitions(stride PRIVATE STRIDE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools"
+                                         STRIDE_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
+# `stride bench` measures the Python environment too (python/stride/bench.py).
+add_dependencies(stride stride_python)
 # The tool lands at the top of the build tree: build/release/stride
 set_target_properties(stride PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

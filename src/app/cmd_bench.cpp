@@ -3,11 +3,15 @@
 // prints them as aligned lines or one JSON object.
 #include <mujoco/mujoco.h>
 #include <sched.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -85,6 +89,90 @@ std::string build_type() {
   return s;
 }
 
+// The Python environment's throughput (python/stride/bench.py), measured by running that module
+// in a child /usr/bin/python3 with the build tree's module on its path, right after the closed
+// loop: what the issue compares is the two in the same run on the same machine.
+struct EnvBench {
+  nlohmann::json steps_per_s = nullptr;
+  nlohmann::json per_repetition = nullptr;
+  nlohmann::json env_count = nullptr;
+  std::string error;  // why there is no number ("" : measured)
+};
+
+EnvBench run_env_bench(const BenchArgs& args) {
+  EnvBench b;
+  const std::filesystem::path module_dir = STRIDE_PYTHON_DIR;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(module_dir / "stride" / "bench.py", ec)) {
+    b.error = module_dir.string() + "/stride: no Python module (build the stride_python target)";
+    return b;
+  }
+  char seconds[32], reps[16];
+  std::snprintf(seconds, sizeof(seconds), "%g", args.settings.seconds);
+  std::snprintf(reps, sizeof(reps), "%d", args.settings.repetitions);
+  const std::vector<std::string> argv = {
+      "/usr/bin/python3", "-m",    "stride.bench",  "--scenario", args.scenario,
+      "--seconds",        seconds, "--repetitions", reps};
+  int fd[2];
+  if (pipe(fd) != 0) {
+    b.error = "pipe failed";
+    return b;
+  }
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fd[0]);
+    close(fd[1]);
+    b.error = "fork failed";
+    return b;
+  }
+  if (pid == 0) {
+    dup2(fd[1], STDOUT_FILENO);
+    dup2(fd[1], STDERR_FILENO);
+    close(fd[0]);
+    close(fd[1]);
+    setenv("PYTHONPATH", module_dir.c_str(), 1);
+    setenv("PYTHONDONTWRITEBYTECODE", "1", 1);
+    std::vector<char*> cargv;
+    for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+    cargv.push_back(nullptr);
+    execv(cargv[0], cargv.data());
+    _exit(127);
+  }
+  close(fd[1]);
+  std::string out;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = read(fd[0], buf, sizeof(buf));
+    if (n > 0) {
+      out.append(buf, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  close(fd[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  // The module prints one JSON line last; anything before it is Python's own output.
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  const std::size_t nl = out.find_last_of('\n');
+  const std::string last_line = nl == std::string::npos ? out : out.substr(nl + 1);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    b.error = "python3 -m stride.bench failed: " + last_line;
+    return b;
+  }
+  try {
+    const auto j = nlohmann::json::parse(last_line);
+    b.steps_per_s = j.at("env_steps_per_s");
+    b.per_repetition = j.at("env_steps_per_s_per_repetition");
+    b.env_count = j.at("env_count");
+  } catch (const std::exception& e) {
+    b.error = std::string("python3 -m stride.bench: unreadable output: ") + e.what();
+  }
+  return b;
+}
+
 struct Line {
   std::string name;
   nlohmann::json value;
@@ -92,10 +180,18 @@ struct Line {
   int decimals = 0;  // plain output only
 };
 
-std::vector<Line> result_lines(const BenchArgs& args, const bench::BenchResult& r, double wall_s) {
+std::vector<Line> result_lines(const BenchArgs& args, const bench::BenchResult& r,
+                               const EnvBench& env, double wall_s) {
   auto num = [](double v) -> nlohmann::json {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
   };
+  // The closed loop's rate counts physics steps; the environment's steps are control cycles.
+  const double cycles_per_s =
+      r.physics_steps_per_cycle > 0 ? r.closed_loop_steps_per_s / r.physics_steps_per_cycle : NAN;
+  nlohmann::json env_ratio = nullptr;
+  if (env.steps_per_s.is_number() && std::isfinite(cycles_per_s) && cycles_per_s > 0.0) {
+    env_ratio = env.steps_per_s.get<double>() / cycles_per_s;
+  }
   return {
       {"scenario", args.scenario, "", 0},
       {"seconds", num(args.settings.seconds), "s (simulated, per timed window)", 2},
@@ -115,6 +211,7 @@ std::vector<Line> result_lines(const BenchArgs& args, const bench::BenchResult& 
       {"ik_iterations_mean", num(r.ik_iterations_mean), "per tick", 2},
       {"timer_overhead_ns", num(r.timer_overhead_ns), "ns (steady_clock::now pair)", 0},
       {"sim_closed_loop_steps_per_s", num(r.closed_loop_steps_per_s), "steps/s", 0},
+      {"sim_closed_loop_cycles_per_s", num(cycles_per_s), "control cycles/s", 0},
       {"sim_closed_loop_logged_steps_per_s", num(r.closed_loop_logged_steps_per_s),
        "steps/s (+ cycles.csv, log.mcap; until closed)", 0},
       {"logged_over_closed_loop_ratio", num(r.logged_over_closed_loop), "x", 3},
@@ -132,6 +229,12 @@ std::vector<Line> result_lines(const BenchArgs& args, const bench::BenchResult& 
        "ns (logged - unlogged closed loop, per cycle)", 0},
       {"log_csv_bytes_per_cycle", num(r.log_csv_bytes_per_cycle), "bytes", 0},
       {"log_mcap_bytes_per_cycle", num(r.log_mcap_bytes_per_cycle), "bytes", 0},
+      {"env_steps_per_s", env.steps_per_s,
+       "steps/s (stride.envs.VecStrideWalk, 1 control period per step, one thread)", 0},
+      {"env_count", env.env_count, "environments stepped per call", 0},
+      {"env_over_closed_loop_ratio", env_ratio, "x (env steps / closed-loop control cycles)", 3},
+      {"env_bench_error", env.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(env.error),
+       "", 0},
       {"nproc", cpus_available(), "", 0},
       {"cpu_model", cpu_model(), "", 0},
       {"load_average_1min", num(load_average_1min()), "", 2},
@@ -160,7 +263,7 @@ void print_plain(const std::vector<Line>& lines) {
   }
 }
 
-void print_json(const std::vector<Line>& lines, const bench::BenchResult& r) {
+void print_json(const std::vector<Line>& lines, const bench::BenchResult& r, const EnvBench& env) {
   nlohmann::json j;
   for (const auto& l : lines) j[l.name] = l.value;
   // The individual repetitions, to judge how noisy the medians are.
@@ -169,7 +272,8 @@ void print_json(const std::vector<Line>& lines, const bench::BenchResult& r) {
       {"sim_closed_loop_steps_per_s", r.per_rep_closed_loop_steps_per_s},
       {"sim_closed_loop_logged_steps_per_s", r.per_rep_closed_loop_logged_steps_per_s},
       {"mj_step_raw_steps_per_s", r.per_rep_raw_steps_per_s},
-      {"mj_step_replay_steps_per_s", r.per_rep_replay_steps_per_s}};
+      {"mj_step_replay_steps_per_s", r.per_rep_replay_steps_per_s},
+      {"env_steps_per_s", env.per_repetition}};
   std::printf("%s\n", j.dump(2).c_str());
 }
 
@@ -184,11 +288,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
     builtin::validate(builtin::make_registry(), scenario);
     const auto t0 = std::chrono::steady_clock::now();
     const bench::BenchResult r = bench::run_bench(scenario, args.settings);
+    const EnvBench env = run_env_bench(args);
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto lines = result_lines(args, r, wall_s);
+    const auto lines = result_lines(args, r, env, wall_s);
     if (args.json) {
-      print_json(lines, r);
+      print_json(lines, r, env);
     } else {
       print_plain(lines);
     }

@@ -85,6 +85,26 @@ TEST(BenchTest, LoggedClosedLoopIsReportedPerRepetition) {
   }
 }
 
+TEST(BenchTest, TheEnvironmentIsMeasuredInTheSameRun) {
+  // stride.envs.VecStrideWalk's steps per second (python/stride/bench.py in a child python3),
+  // beside the closed loop's control cycles. The ratio's target (>= 0.7) is the benchmark's
+  // finding on a quiet machine, not a unit test's; the bookkeeping must hold.
+  const nlohmann::json& j = short_bench();
+  ASSERT_TRUE(j.is_object());
+  ASSERT_TRUE(j["env_bench_error"].is_null()) << j["env_bench_error"].dump();
+  ASSERT_TRUE(j["env_steps_per_s"].is_number()) << j["env_steps_per_s"].dump();
+  EXPECT_GT(j["env_steps_per_s"].get<double>(), 0.0);
+  EXPECT_EQ(j["env_count"].get<int>(), 8);
+  EXPECT_NEAR(j["sim_closed_loop_cycles_per_s"].get<double>(),
+              j["sim_closed_loop_steps_per_s"].get<double>() /
+                  j["physics_steps_per_control_cycle"].get<double>(),
+              1e-6 * j["sim_closed_loop_cycles_per_s"].get<double>());
+  EXPECT_NEAR(j["env_over_closed_loop_ratio"].get<double>(),
+              j["env_steps_per_s"].get<double>() / j["sim_closed_loop_cycles_per_s"].get<double>(),
+              1e-9);
+  ASSERT_EQ(j["per_repetition"]["env_steps_per_s"].size(), 5u);
+}
+
 TEST(BenchTest, PercentilesAreOrdered) {
   const nlohmann::json& j = short_bench();
   ASSERT_TRUE(j.is_object());
