@@ -1,7 +1,7 @@
 # The Python module `stride` (docs/python.md): the compiled part `stride._stride` (pybind11, from
 # Debian's pybind11-dev) and the pure-Python package around it, put together in
 # <build>/python/stride so that `PYTHONPATH=build/release/python /usr/bin/python3 -c "import stride"`
-# works after the build, and installed with the rest (`cmake --install`).
+# works after the build.
 find_package(Python3 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 REQUIRED CONFIG)
 
@@ -23,7 +23,3 @@ foreach(src ${STRIDE_PY_SOURCES})
 endforeach()
 add_custom_target(stride_python_package ALL DEPENDS ${STRIDE_PY_COPIES})
 add_dependencies(stride_python stride_python_package)
-
-# Installed next to Debian's own modules' site (lib/python3/dist-packages under the prefix).
-install(TARGETS stride_python LIBRARY DESTINATION lib/python3/dist-packages/stride)
-install(FILES ${STRIDE_PY_SOURCES} DESTINATION lib/python3/dist-packages/stride)

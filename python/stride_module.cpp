@@ -19,6 +19,7 @@
 
 #include "builtin/builtin.hpp"
 #include "config/config.hpp"
+#include "control/walking_controller.hpp"
 #include "core/interfaces.hpp"
 #include "learn/walk_env.hpp"
 #include "log/mcap_reader.hpp"
@@ -156,14 +157,19 @@ class ControllerHandle {
  public:
   ControllerHandle(const runtime::Scenario& s, std::optional<std::string> type)
       : scenario_(s), registry_(builtin::make_registry()) {
-    controller_ =
-        registry_.make_controller(type.value_or(scenario_.controller_type),
-                                  {scenario_.robot, scenario_.config.section("controller")});
+    controller_ = registry_.make_controller(
+        type.value_or(scenario_.controller_type),
+        {scenario_.robot, scenario_.config.section("controller"), &scenario_.config});
   }
   void reset(const Observation& o) { controller_->reset(o); }
   JointCommand update(const Observation& o) { return controller_->update(o); }
   void request_stop() { controller_->request_stop(); }
-  py::dict state() const { return state_dict(controller_->state()); }
+  ControllerState state() const { return controller_->state(); }
+  void set_step_residual(double length_m, double time_s) {
+    auto* walker = dynamic_cast<control::WalkingController*>(controller_.get());
+    if (walker == nullptr) throw py::type_error("set_step_residual: not an H-LIP controller");
+    walker->set_step_residual({length_m, time_s});
+  }
   py::dict telemetry() const { return telemetry_dict(*controller_); }
   double velocity_desired() const { return controller_->velocity_desired_mps(); }
   void set_velocity_desired(double v) { controller_->set_velocity_desired(v); }
@@ -342,6 +348,27 @@ PYBIND11_MODULE(_stride, m) {
       .value("DAMPING", JointMode::kDamping)
       .value("ACTIVE", JointMode::kActive);
 
+  py::enum_<WalkState>(m, "WalkState")
+      .value("HOLD", WalkState::kHold)
+      .value("TOUCHDOWN", WalkState::kTouchdown)
+      .value("WALKING", WalkState::kWalking)
+      .value("STOPPED", WalkState::kStopped)
+      .value("FALLEN", WalkState::kFallen);
+  py::enum_<Side>(m, "Side").value("RIGHT", Side::kRight).value("LEFT", Side::kLeft);
+
+  py::class_<ControllerState>(m, "ControllerState",
+                              "What every walking controller reports each cycle (a Python "
+                              "controller's state() returns one).")
+      .def(py::init<>())
+      .def_readwrite("walk_state", &ControllerState::walk_state)
+      .def_readwrite("stance", &ControllerState::stance)
+      .def_readwrite("steps", &ControllerState::steps)
+      .def_readwrite("phase_time_s", &ControllerState::phase_time_s)
+      .def_readwrite("velocity_desired_mps", &ControllerState::velocity_desired_mps)
+      .def_readwrite("velocity_command_mps", &ControllerState::velocity_command_mps)
+      .def_readwrite("last_step_length_m", &ControllerState::last_step_length_m)
+      .def_readwrite("fault_flags", &ControllerState::fault_flags);
+
   py::class_<Observation>(m, "Observation", "What the robot measures (SI units, radians).")
       .def(py::init<>())
       .def_readwrite("time_s", &Observation::time_s)
@@ -450,6 +477,9 @@ PYBIND11_MODULE(_stride, m) {
       .def("reset", &ControllerHandle::reset, py::arg("first"))
       .def("update", &ControllerHandle::update, py::arg("observation"))
       .def("request_stop", &ControllerHandle::request_stop)
+      .def("set_step_residual", &ControllerHandle::set_step_residual, py::arg("step_length_m"),
+           py::arg("step_time_s") = 0.0,
+           "H-LIP only: held from now on (control::StepResidual); zero is the paper's controller.")
       .def("state", &ControllerHandle::state)
       .def("telemetry", &ControllerHandle::telemetry)
       .def("safe_command", &ControllerHandle::safe_command)

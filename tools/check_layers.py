@@ -31,6 +31,8 @@ ALLOWED = {
     "model": {"core", "config"},
     "registry": {"core", "config", "model"},
     "control": {"core", "config", "model", "registry"},
+    # controller.type python: the registry entry and the interpreter plug-in it loads.
+    "pyctl": {"core", "config", "model", "registry"},
     "log": {"core", "msg"},
     "runtime": {"core", "config", "model", "msg", "log"},
     # The back-ends: siblings that know core, the descriptions, the servo and the host's sensor
@@ -40,8 +42,8 @@ ALLOWED = {
     "bus": {"core", "config", "msg"},
     "render": {"core", "config", "model", "sim"},
     # Above the runtime: the composition root and the tools built on it.
-    "builtin": {"core", "config", "model", "registry", "runtime", "control", "controllers", "sim",
-                "hw"},
+    "builtin": {"core", "config", "model", "registry", "runtime", "control", "controllers", "pyctl",
+                "sim", "hw"},
     "sweep": {"core", "config", "runtime", "builtin"},
     # The benchmark: conditions expanded into sweep cells, their summaries scored.
     "evaluate": {"core", "config", "runtime", "builtin", "sweep"},

@@ -19,18 +19,22 @@ from ._stride import (  # noqa: F401  (the module's public names)
     JOINT_NAMES,
     ConfigError,
     Controller,
+    ControllerState,
     JointCommand,
     JointMode,
     Observation,
     Scenario,
+    Side,
     Simulation,
+    WalkState,
     controller_types,
 )
 from . import _stride
 from .runs import Run, read_log, read_run  # noqa: F401
 
 __all__ = [
-    "JOINT_NAMES", "ConfigError", "Controller", "JointCommand", "JointMode", "Observation",
+    "JOINT_NAMES", "ConfigError", "Controller", "ControllerState", "Side", "WalkState",
+    "scenario_from_yaml", "JointCommand", "JointMode", "Observation",
     "Scenario", "Simulation", "controller_types", "load_scenario", "run", "Run", "read_run",
     "read_log",
 ]

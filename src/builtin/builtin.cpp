@@ -3,6 +3,7 @@
 #include "control/register_controllers.hpp"
 #include "controllers/register_controllers.hpp"
 #include "hw/register_backend.hpp"
+#include "pyctl/register_controller.hpp"
 #include "sim/register_backend.hpp"
 
 namespace stride::builtin {
@@ -11,6 +12,7 @@ registry::Registry make_registry() {
   registry::Registry r;
   control::register_controllers(r);
   examples::register_controllers(r);
+  pyctl::register_controller(r);
   sim::register_backend(r);
   hw::register_backend(r);
   return r;
@@ -22,7 +24,8 @@ registry::BackendContext backend_context(const runtime::Scenario& s, bool dry_ru
 
 std::unique_ptr<Controller> make_controller(const registry::Registry& registry,
                                             const runtime::Scenario& s) {
-  return registry.make_controller(s.controller_type, {s.robot, s.config.section("controller")});
+  return registry.make_controller(s.controller_type,
+                                  {s.robot, s.config.section("controller"), &s.config});
 }
 
 void validate(const registry::Registry& registry, const runtime::Scenario& s) {

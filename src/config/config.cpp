@@ -348,6 +348,25 @@ void Section::fail(std::string_view key, const std::string& what) const {
 
 void Section::mark_used(std::string_view key) const { state_->used.insert(key_path(key)); }
 
+std::string Section::take_yaml() const {
+  const std::string prefix = path_.empty() ? "" : path_ + ".";
+  for (auto it = state_->leaf_source.lower_bound(prefix); it != state_->leaf_source.end(); ++it) {
+    if (it->first.compare(0, prefix.size(), prefix) != 0) break;
+    state_->used.insert(it->first);
+  }
+  YAML::Emitter out;
+  out.SetIndent(2);
+  out.SetDoublePrecision(17);
+  out << node_;
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string Section::source_of(std::string_view key) const {
+  Config c;
+  c.state_ = state_;
+  return c.source_of(key_path(key));
+}
+
 YAML::Node Section::get(std::string_view key, const char* expected) const {
   const YAML::Node& n = node_;
   YAML::Node v = n[std::string(key)];

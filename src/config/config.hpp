@@ -109,6 +109,11 @@ class Section {
   std::vector<Section> list(std::string_view key) const;
   /// A list of strings (may be empty).
   std::vector<std::string> strings(std::string_view key) const;
+  /// This map as YAML, every leaf under it counted as read: for a section a reader outside C++
+  /// validates itself (a Python controller's own keys).
+  std::string take_yaml() const;
+  /// The file a key of this map came from (or the nearest enclosing node's).
+  std::string source_of(std::string_view key) const;
   /// Throws ConfigError "file: section.key: what" (for checks that span several keys).
   [[noreturn]] void fail(std::string_view key, const std::string& what) const;
 

@@ -155,6 +155,11 @@ struct ControllerState {
   std::uint32_t fault_flags = 0;      ///< why kFallen was entered (controller-specific bits)
 };
 
+/// ControllerState::fault_flags bit every controller may set, the others being its own: its code
+/// failed (an exception in a Python controller), so it went to its safe state. The run's
+/// outcome is then "fault", not "fell": the robot did not fall, the controller died.
+inline constexpr std::uint32_t kFaultControllerFailed = 1u << 31;
+
 /// A controller: pure function of observations and its own state; owns no clock or thread.
 class Controller : public TelemetrySource {
  public:

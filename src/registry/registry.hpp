@@ -24,6 +24,9 @@ namespace stride::registry {
 struct ControllerContext {
   const model::RobotDescription& robot;
   config::Section section;
+  /// The whole resolved tree (for a controller that hands the scenario on: the Python one);
+  /// null where none is at hand.
+  const config::Config* tree = nullptr;
 };
 
 /// What a back-end factory gets: the whole resolved tree (it reads its own section), the robot,

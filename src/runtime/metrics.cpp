@@ -299,6 +299,13 @@ void MetricsAccumulator::fill_outcome(Summary& s, const LoopResult& loop) const 
                   "the back-end reported a fault at t = %.3f s, link_ok false: the controller "
                   "went to its safe state",
                   link_down_at_s_);
+  } else if (!std::isnan(fall_s) && fell_at_s_ == fall_s &&
+             (fall_fault_flags_ & kFaultControllerFailed) != 0) {
+    s.outcome = Outcome::kFault;
+    std::snprintf(line, sizeof line,
+                  "the controller failed at t = %.3f s (fault_flags 0x%x) and went to its safe "
+                  "state",
+                  fell_at_s_, static_cast<unsigned>(fall_fault_flags_));
   } else if (!std::isnan(fall_s) && fell_at_s_ == fall_s) {
     s.outcome = Outcome::kFell;
     std::snprintf(line, sizeof line, "the controller fell at t = %.3f s, fault_flags 0x%x",

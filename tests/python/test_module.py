@@ -74,7 +74,7 @@ class RunTest(unittest.TestCase):
             sim.write(ctrl.update(obs))
             obs = sim.read()
         q = np.array(q)
-        self.assertEqual(ctrl.state()["walk_state"], "walking")
+        self.assertEqual(ctrl.state().walk_state, stride.WalkState.WALKING)
         for j, name in enumerate(stride.JOINT_NAMES):
             logged = cycles[f"q_{name}_rad"]
             # cycles.csv prints a fixed number of digits

@@ -334,6 +334,20 @@ TEST(Outcome, AFallWithTheLinkUpIsAFall) {
   EXPECT_EQ(s.fault_flags, 0x4u);
 }
 
+TEST(Outcome, AControllerWhoseCodeFailedIsAFaultNotAFall) {
+  const Summary s = RunSeries(200, [](int k) {
+    CycleRecord r = WalkCycle(k);
+    if (k >= 150) {
+      r.state.walk_state = WalkState::kFallen;
+      r.state.fault_flags = kFaultControllerFailed;
+    }
+    return r;
+  });
+  EXPECT_EQ(s.outcome, Outcome::kFault);
+  EXPECT_FALSE(s.fell);
+  EXPECT_THAT(s.outcome_reason, HasSubstr("the controller failed at t = 1.500 s"));
+}
+
 TEST(Outcome, AFallTheDeadLinkCausedIsAFault) {
   // The hardware latches a fault: link_ok false from t = 1.5 s; the controller falls to its safe
   // state on that cycle or the next.
