@@ -10,7 +10,7 @@ pybind11_add_module(stride_python MODULE stride_module.cpp)
 set_target_properties(stride_python PROPERTIES OUTPUT_NAME _stride
                       LIBRARY_OUTPUT_DIRECTORY ${STRIDE_PYTHON_DIR})
 target_include_directories(stride_python PRIVATE ${STRIDE_SRC})
-target_link_libraries(stride_python PRIVATE stride_learn stride_builtin stride_render stride_log stride_msg)
+target_link_libraries(stride_python PRIVATE stride_learn stride_policy stride_builtin stride_render stride_log stride_msg)
 
 file(GLOB STRIDE_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stride/*.py)
 set(STRIDE_PY_COPIES)

@@ -24,6 +24,8 @@
 #include "learn/walk_env.hpp"
 #include "log/mcap_reader.hpp"
 #include "msg/msg_flatten.hpp"
+#include "policy/mlp.hpp"
+#include "policy/observation.hpp"
 #include "render/gl_context.hpp"
 #include "render/render_params.hpp"
 #include "render/scene_renderer.hpp"
@@ -570,6 +572,34 @@ PYBIND11_MODULE(_stride, m) {
       .def("scenario", [](learn::WalkEnvBatch& b, int i) { return b.env(i).scenario(); });
 
   m.def("_read_log", &read_log, py::arg("path"), py::arg("topics"));
+
+  m.attr("POLICY_OBSERVATION_NAMES") = names_of(policy::kObservationNames);
+  py::class_<policy::Mlp>(m, "MlpPolicy",
+                          "A policy file evaluated by the C++ evaluator hlip_policy runs.")
+      .def(py::init([](const std::string& path) { return policy::load_mlp(path); }),
+           py::arg("path"))
+      .def_property_readonly("input_size", &policy::Mlp::input_size)
+      .def_property_readonly("output_size", &policy::Mlp::output_size)
+      .def(
+          "act",
+          [](policy::Mlp& mlp,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& obs) {
+            const auto ni = static_cast<py::ssize_t>(mlp.input_size());
+            const auto no = static_cast<py::ssize_t>(mlp.output_size());
+            if (obs.ndim() < 1 || obs.shape(obs.ndim() - 1) != ni) {
+              throw py::value_error("MlpPolicy.act: observations of " + std::to_string(ni) +
+                                    " values expected");
+            }
+            const py::ssize_t rows = obs.size() / ni;
+            py::array_t<double> out(obs.ndim() == 1 ? std::vector<py::ssize_t>{no}
+                                                    : std::vector<py::ssize_t>{rows, no});
+            for (py::ssize_t r = 0; r < rows; ++r) {
+              mlp.evaluate({obs.data() + r * ni, static_cast<std::size_t>(ni)},
+                           {out.mutable_data() + r * no, static_cast<std::size_t>(no)});
+            }
+            return out;
+          },
+          py::arg("observation"));
 
   py::class_<EnvRenderer>(m, "_Renderer")
       .def(py::init<>())

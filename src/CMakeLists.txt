@@ -1,4 +1,4 @@
-foreach(dir core config protocol msg model registry control pyctl sensing sim render log bus hw runtime builtin sweep evaluate learn bench web app)
+foreach(dir core config protocol msg model registry control pyctl policy sensing sim render log bus hw runtime builtin sweep evaluate learn bench web app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

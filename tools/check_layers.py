@@ -33,6 +33,8 @@ ALLOWED = {
     "control": {"core", "config", "model", "registry"},
     # controller.type python: the registry entry and the interpreter plug-in it loads.
     "pyctl": {"core", "config", "model", "registry"},
+    # Deployed policies: the observation layout, the MLP, controller.type hlip_policy.
+    "policy": {"core", "config", "model", "registry", "control"},
     "log": {"core", "msg"},
     "runtime": {"core", "config", "model", "msg", "log"},
     # The back-ends: siblings that know core, the descriptions, the servo and the host's sensor
@@ -43,13 +45,14 @@ ALLOWED = {
     "render": {"core", "config", "model", "sim"},
     # Above the runtime: the composition root and the tools built on it.
     "builtin": {"core", "config", "model", "registry", "runtime", "control", "controllers", "pyctl",
-                "sim", "hw"},
+                "policy", "sim", "hw"},
     "sweep": {"core", "config", "runtime", "builtin"},
     # The benchmark: conditions expanded into sweep cells, their summaries scored.
     "evaluate": {"core", "config", "runtime", "builtin", "sweep"},
     # The learning environment's core: a run built by builtin, the H-LIP's residual hook, the
     # benchmark's model ranges for domain randomization.
-    "learn": {"core", "config", "model", "registry", "runtime", "builtin", "control", "evaluate"},
+    "learn": {"core", "config", "model", "registry", "runtime", "builtin", "control", "policy",
+              "evaluate"},
     "bench": {"core", "config", "model", "msg", "log", "runtime", "builtin", "sim"},
     "web": {"core", "config", "model", "runtime", "sim"},
     "app": None,  # the command-line tool may use everything

@@ -3,6 +3,7 @@
 #include "control/register_controllers.hpp"
 #include "controllers/register_controllers.hpp"
 #include "hw/register_backend.hpp"
+#include "policy/policy_controller.hpp"
 #include "pyctl/register_controller.hpp"
 #include "sim/register_backend.hpp"
 
@@ -13,6 +14,7 @@ registry::Registry make_registry() {
   control::register_controllers(r);
   examples::register_controllers(r);
   pyctl::register_controller(r);
+  policy::register_controllers(r);
   sim::register_backend(r);
   hw::register_backend(r);
   return r;

@@ -10,44 +10,13 @@
 #include "builtin/builtin.hpp"
 #include "control/walker_telemetry.hpp"
 #include "control/walking_controller.hpp"
+#include "policy/observation.hpp"
 
 namespace stride::learn {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// The hardware's measurements (Observation, in its order), the operator's command, and at the
-// residual level the H-LIP's state: stance, phase and its estimate of (p, v).
-constexpr std::array<std::string_view, 21> kNames = {"right_hip_rad",
-                                                     "right_knee_rad",
-                                                     "left_hip_rad",
-                                                     "left_knee_rad",
-                                                     "right_hip_radps",
-                                                     "right_knee_radps",
-                                                     "left_hip_radps",
-                                                     "left_knee_radps",
-                                                     "pelvis_pitch_rad",
-                                                     "pelvis_pitch_rate_radps",
-                                                     "pelvis_accel_x_mps2",
-                                                     "pelvis_accel_y_mps2",
-                                                     "pelvis_accel_z_mps2",
-                                                     "boom_forward_speed_mps",
-                                                     "contact_right",
-                                                     "contact_left",
-                                                     "velocity_desired_mps",
-                                                     "hlip_stance_right",
-                                                     "hlip_step_phase",
-                                                     "hlip_p_m",
-                                                     "hlip_v_mps"};
-constexpr int kBaseSize = 17;
-constexpr int kResidualSize = 21;
-
-constexpr std::array<double, 21> kLow = {-kInf, -kInf, -kInf, -kInf, -kInf, -kInf, -kInf,
-                                         -kInf, -kInf, -kInf, -kInf, -kInf, -kInf, -kInf,
-                                         0.0,   0.0,   -kInf, 0.0,   0.0,   -kInf, -kInf};
-constexpr std::array<double, 21> kHigh = {kInf, kInf, kInf, kInf, kInf, kInf, kInf,
-                                          kInf, kInf, kInf, kInf, kInf, kInf, kInf,
-                                          1.0,  1.0,  kInf, 1.0,  kInf, kInf, kInf};
+constexpr int kBaseSize = policy::kBaseObservationSize;
+constexpr int kResidualSize = policy::kResidualObservationSize;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("stride.envs: " + what);
@@ -109,13 +78,13 @@ int WalkEnv::action_size() const {
   return options_.action == ActionLevel::kStepResidual ? 2 : kNumJoints;
 }
 std::span<const std::string_view> WalkEnv::observation_names() const {
-  return std::span(kNames).first(static_cast<std::size_t>(observation_size()));
+  return std::span(policy::kObservationNames).first(static_cast<std::size_t>(observation_size()));
 }
 std::span<const double> WalkEnv::observation_low() const {
-  return std::span(kLow).first(static_cast<std::size_t>(observation_size()));
+  return std::span(policy::kObservationLow).first(static_cast<std::size_t>(observation_size()));
 }
 std::span<const double> WalkEnv::observation_high() const {
-  return std::span(kHigh).first(static_cast<std::size_t>(observation_size()));
+  return std::span(policy::kObservationHigh).first(static_cast<std::size_t>(observation_size()));
 }
 
 double WalkEnv::time_s() const { return obs_.time_s; }
@@ -167,30 +136,10 @@ void WalkEnv::reset(std::uint64_t seed, std::span<double> obs) {
 }
 
 void WalkEnv::observe(std::span<double> out) const {
-  const Observation& o = obs_;
-  for (int j = 0; j < kNumJoints; ++j) {
-    out[j] = o.joint_position_rad[j];
-    out[kNumJoints + j] = o.joint_velocity_radps[j];
-  }
-  out[8] = o.pelvis_pitch_rad;
-  out[9] = o.pelvis_pitch_rate_radps;
-  out[10] = o.pelvis_accel_mps2[0];
-  out[11] = o.pelvis_accel_mps2[1];
-  out[12] = o.pelvis_accel_mps2[2];
-  out[13] = o.boom_forward_speed_mps;
-  out[14] = o.contact_right ? 1.0 : 0.0;
-  out[15] = o.contact_left ? 1.0 : 0.0;
-  out[16] = velocity_desired_mps_;
-  if (options_.action == ActionLevel::kStepResidual) {
-    const ControllerState& s = controller_->state();
-    const std::span<const double> tel = controller_->telemetry();
-    out[17] = s.stance == Side::kRight ? 1.0 : 0.0;
-    out[18] = std::max(0.0, s.phase_time_s / walker_->params().hlip.t_ssp_s);
-    out[19] = tel[control::kTelHlipP];
-    out[20] = tel[control::kTelHlipV];
-  }
-  // A NaN from a sensor stays a NaN for the policy to see, but never an infinity that breaks the
-  // space's bounds check: the bounds are infinite there anyway.
+  // The layout a deployed policy sees too (policy/observation.hpp). A NaN from a sensor stays a
+  // NaN for the policy to see; the bounds are infinite there.
+  policy::fill_observation(obs_, velocity_desired_mps_,
+                           options_.action == ActionLevel::kStepResidual ? walker_ : nullptr, out);
 }
 
 void WalkEnv::tick(const JointCommand& command) {

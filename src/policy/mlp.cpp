@@ -65,7 +65,8 @@ Eigen::VectorXd vector_of(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array()) throw std::runtime_error(where + ": expected a list of numbers");
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
   for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number()) throw std::runtime_error(where + "[" + std::to_string(i) + "]: not a number");
+    if (!j[i].is_number())
+      throw std::runtime_error(where + "[" + std::to_string(i) + "]: not a number");
     v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
   }
   return v;
@@ -99,18 +100,20 @@ Mlp load_mlp(const std::filesystem::path& file, PolicyInfo* info) {
       const auto& w = jl[i].at("weight");
       MlpLayer l;
       l.bias = vector_of(jl[i].at("bias"), at + ".bias");
-      l.weight.resize(static_cast<Eigen::Index>(w.size()), w.empty() ? 0 : static_cast<Eigen::Index>(w[0].size()));
+      l.weight.resize(static_cast<Eigen::Index>(w.size()),
+                      w.empty() ? 0 : static_cast<Eigen::Index>(w[0].size()));
       for (std::size_t r = 0; r < w.size(); ++r) {
         const Eigen::VectorXd row = vector_of(w[r], at + ".weight[" + std::to_string(r) + "]");
         if (row.size() != l.weight.cols()) throw std::runtime_error(at + ".weight: ragged rows");
         l.weight.row(static_cast<Eigen::Index>(r)) = row;
       }
       const std::string act = jl[i].value("activation", "tanh");
-      l.activation = act == "tanh"     ? Activation::kTanh
-                     : act == "relu"   ? Activation::kRelu
-                     : act == "linear" ? Activation::kLinear
-                                       : throw std::runtime_error(at + ".activation: '" + act +
-                                                                  "' (tanh, relu, linear)");
+      l.activation =
+          act == "tanh"   ? Activation::kTanh
+          : act == "relu" ? Activation::kRelu
+          : act == "linear"
+              ? Activation::kLinear
+              : throw std::runtime_error(at + ".activation: '" + act + "' (tanh, relu, linear)");
       layers.push_back(std::move(l));
     }
     Mlp mlp(std::move(layers), vector_of(j.at("obs_mean"), "obs_mean"),

@@ -43,7 +43,9 @@ class Mlp {
   Mlp(std::vector<MlpLayer> layers, Eigen::VectorXd obs_mean, Eigen::VectorXd obs_std);
 
   int input_size() const { return static_cast<int>(mean_.size()); }
-  int output_size() const { return layers_.empty() ? 0 : static_cast<int>(layers_.back().bias.size()); }
+  int output_size() const {
+    return layers_.empty() ? 0 : static_cast<int>(layers_.back().bias.size());
+  }
   /// out = clip(f((in - mean) / std), -1, 1). No allocation; sizes must match.
   void evaluate(std::span<const double> in, std::span<double> out) noexcept;
 

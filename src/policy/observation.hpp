@@ -21,13 +21,27 @@ inline constexpr int kBaseObservationSize = 17;      ///< the joint-target level
 inline constexpr int kResidualObservationSize = 21;  ///< the step-residual level
 
 inline constexpr std::array<std::string_view, kResidualObservationSize> kObservationNames = {
-    "right_hip_rad",          "right_knee_rad",         "left_hip_rad",
-    "left_knee_rad",          "right_hip_radps",        "right_knee_radps",
-    "left_hip_radps",         "left_knee_radps",        "pelvis_pitch_rad",
-    "pelvis_pitch_rate_radps", "pelvis_accel_x_mps2",   "pelvis_accel_y_mps2",
-    "pelvis_accel_z_mps2",    "boom_forward_speed_mps", "contact_right",
-    "contact_left",           "velocity_desired_mps",   "hlip_stance_right",
-    "hlip_step_phase",        "hlip_p_m",               "hlip_v_mps"};
+    "right_hip_rad",
+    "right_knee_rad",
+    "left_hip_rad",
+    "left_knee_rad",
+    "right_hip_radps",
+    "right_knee_radps",
+    "left_hip_radps",
+    "left_knee_radps",
+    "pelvis_pitch_rad",
+    "pelvis_pitch_rate_radps",
+    "pelvis_accel_x_mps2",
+    "pelvis_accel_y_mps2",
+    "pelvis_accel_z_mps2",
+    "boom_forward_speed_mps",
+    "contact_right",
+    "contact_left",
+    "velocity_desired_mps",
+    "hlip_stance_right",
+    "hlip_step_phase",
+    "hlip_p_m",
+    "hlip_v_mps"};
 
 namespace detail {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
