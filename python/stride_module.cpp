@@ -530,13 +530,18 @@ PYBIND11_MODULE(_stride, m) {
           py::arg("seeds"), py::arg("obs"))
       .def(
           "reset_one",
-          [](learn::WalkEnvBatch& b, int i, std::uint64_t seed, py::array_t<double>& obs) {
+          [](learn::WalkEnvBatch& b, int i, std::uint64_t seed, py::array_t<double>& obs,
+             const std::vector<std::pair<std::string, std::string>>& sets) {
             auto& e = b.env(i);
             auto o = out_buffer(obs, static_cast<std::size_t>(e.observation_size()), "observation");
+            std::vector<runtime::Override> overrides;
+            for (const auto& [k, v] : sets)
+              overrides.push_back({k, v, "stride.envs episode override"});
             py::gil_scoped_release release;
-            e.reset(seed, o);
+            e.reset(seed, o, overrides);
           },
-          py::arg("index"), py::arg("seed"), py::arg("obs"))
+          py::arg("index"), py::arg("seed"), py::arg("obs"),
+          py::arg("overrides") = std::vector<std::pair<std::string, std::string>>{})
       .def(
           "step",
           [](learn::WalkEnvBatch& b,

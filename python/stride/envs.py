@@ -28,6 +28,19 @@ from .spaces import Box
 _SEED_MAX = 2**31 - 1
 
 
+def _episode_sets(episode_overrides, seed):
+    """The episode's own overrides: ``episode_overrides(rng)`` with a generator seeded by the
+    episode's seed (so an episode is reproducible from its seed alone), as (key, YAML) pairs."""
+    if episode_overrides is None:
+        return []
+    from . import _yaml_value
+
+    drawn = episode_overrides(np.random.default_rng([int(seed), 1]))
+    if not isinstance(drawn, dict):
+        raise TypeError("stride.envs: episode_overrides must return a dict of overrides")
+    return [(str(k), _yaml_value(v)) for k, v in drawn.items()]
+
+
 class _EnvBase:
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
@@ -63,18 +76,22 @@ class StrideWalk(_EnvBase):
     ``overrides``: as :func:`stride.load_scenario`; ``randomize``: draw the robot model from the
     benchmark's randomized-model ranges (``benchmark``: its file, default
     config/benchmarks/stride.yaml) at every reset; ``options``: ``step_length_scale_m``,
-    ``step_time_scale_s``, ``joint_scale_rad``, ``reward_speed_scale_mps``, ``fall_penalty``.
+    ``step_time_scale_s``, ``joint_scale_rad``, ``reward_speed_scale_mps``, ``fall_penalty``;
+    ``episode_overrides``: a function ``rng -> {key: value}`` called at every reset with a
+    generator seeded by the episode's seed, whose overrides apply to that episode only (a push
+    drawn per episode: ``{"sim.disturbances": "[{propeller: horizontal, ...}]"}``).
     """
 
     def __init__(self, scenario="rigid_walk", overrides=None, action="step_residual",
                  ticks_per_step=1, episode_s=20.0, randomize=False, benchmark=None,
-                 render_mode=None, **options):
+                 render_mode=None, episode_overrides=None, **options):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"stride.envs: render_mode {render_mode!r}: expected None or "
                              f"'rgb_array'")
         self._make(scenario, overrides, action, ticks_per_step, episode_s, randomize, benchmark,
                    options, 1)
         self.render_mode = render_mode
+        self.episode_overrides = episode_overrides
         self.observation_space = self._single_obs_space
         self.action_space = self._single_act_space
         self.spec = None
@@ -115,7 +132,8 @@ class StrideWalk(_EnvBase):
             episode_seed = seed
         else:
             episode_seed = int(self.np_random.integers(0, _SEED_MAX))
-        self._batch.reset_one(0, episode_seed, self._obs)
+        self._batch.reset_one(0, episode_seed, self._obs,
+                              _episode_sets(self.episode_overrides, episode_seed))
         self._needs_reset = False
         self.episode_seed = episode_seed
         return self._obs.copy(), {"seed": episode_seed, "draws": self._batch.draws(0),
@@ -157,15 +175,17 @@ class VecStrideWalk(_EnvBase):
     semantics): ``reset(seed=s)`` seeds environment i with s + i; an environment whose episode
     ends is reset within the same ``step()``, its last observation and info in
     ``infos["final_observation"]`` / ``infos["final_info"]`` (masks ``"_final_observation"``).
-    ``copy=False`` returns the environment's own buffers (valid until the next call)."""
+    ``copy=False`` returns the environment's own buffers (valid until the next call);
+    ``episode_overrides`` as for :class:`StrideWalk`."""
 
     def __init__(self, num_envs=8, scenario="rigid_walk", overrides=None,
                  action="step_residual", ticks_per_step=1, episode_s=20.0, randomize=False,
-                 benchmark=None, copy=True, **options):
+                 benchmark=None, copy=True, episode_overrides=None, **options):
         self._make(scenario, overrides, action, ticks_per_step, episode_s, randomize, benchmark,
                    options, num_envs)
         self.num_envs = int(num_envs)
         self.copy = bool(copy)
+        self.episode_overrides = episode_overrides
         self.single_observation_space = self._single_obs_space
         self.single_action_space = self._single_act_space
         n = self.num_envs
@@ -195,7 +215,11 @@ class VecStrideWalk(_EnvBase):
             seeds = [int(seed) + i for i in range(n)]
         if seed is not None:
             self._rngs = [np.random.default_rng(s) for s in seeds]
-        self._batch.reset_all(seeds, self._obs)
+        if self.episode_overrides is None:
+            self._batch.reset_all(seeds, self._obs)
+        else:
+            for i, s in enumerate(seeds):
+                self._batch.reset_one(i, s, self._obs[i], _episode_sets(self.episode_overrides, s))
         self._started = True
         return (self._obs.copy() if self.copy else self._obs), {"seed": np.array(seeds)}
 
@@ -217,8 +241,9 @@ class VecStrideWalk(_EnvBase):
             for i in ended:
                 final_obs[i] = self._obs[i].copy()
                 final_info[i] = {"controller_state": self._batch.controller_state(int(i))}
-                self._batch.reset_one(int(i), int(self._rngs[i].integers(0, _SEED_MAX)),
-                                      self._obs[i])
+                seed = int(self._rngs[i].integers(0, _SEED_MAX))
+                self._batch.reset_one(int(i), seed, self._obs[i],
+                                      _episode_sets(self.episode_overrides, seed))
             mask = np.zeros(self.num_envs, dtype=bool)
             mask[ended] = True
             infos = {"final_observation": final_obs, "_final_observation": mask,

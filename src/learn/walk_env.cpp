@@ -98,7 +98,8 @@ const Controller& WalkEnv::controller() const {
   return *controller_;
 }
 
-void WalkEnv::reset(std::uint64_t seed, std::span<double> obs) {
+void WalkEnv::reset(std::uint64_t seed, std::span<double> obs,
+                    const std::vector<runtime::Override>& overrides) {
   require(obs.size() == static_cast<std::size_t>(observation_size()),
           "reset: observation buffer has " + std::to_string(obs.size()) + " values, expected " +
               std::to_string(observation_size()));
@@ -113,6 +114,7 @@ void WalkEnv::reset(std::uint64_t seed, std::span<double> obs) {
     for (const auto& o : d.overrides) c.set(o.key, o.value, o.source);
     draws_ = d.draws;
   }
+  for (const auto& o : overrides) c.set(o.key, o.value, o.source);
   scenario_ = std::make_unique<runtime::Scenario>(runtime::scenario_from_config(std::move(c)));
   builtin::Built b = builtin::build(registry_, *scenario_, "sim");
   backend_ = std::move(b.backend);

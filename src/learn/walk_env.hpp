@@ -81,7 +81,10 @@ class WalkEnv {
   /// A new episode: the scenario with `scenario.seed` = seed (sensor errors, noise, terrain) and,
   /// with randomize, a model drawn from a generator seeded by `seed`. Writes the first
   /// observation into `obs` (observation_size() values).
-  void reset(std::uint64_t seed, std::span<double> obs);
+  /// `overrides` (dotted key, YAML value) apply to this episode only, after the seed and the
+  /// model draw: a push drawn per episode, a speed, a terrain.
+  void reset(std::uint64_t seed, std::span<double> obs,
+             const std::vector<runtime::Override>& overrides = {});
   /// Applies `action` (action_size() values in [-1, 1]; clipped) for ticks_per_step periods.
   /// Throws std::invalid_argument for a non-finite action or a step after the episode ended.
   StepResult step(std::span<const double> action, std::span<double> obs);

@@ -169,6 +169,31 @@ class ConformanceTest(unittest.TestCase):
             if k == "motor_constant_scale":
                 self.assertTrue(0.9 <= v <= 1.1, (k, v))
 
+    def test_episode_overrides_are_drawn_per_episode_from_its_seed(self):
+        def push(rng):
+            start = float(rng.uniform(1.0, 1.5))
+            return {"sim.disturbances": f"[{{propeller: horizontal, type: step, "
+                                        f"start_s: {start:.4f}, magnitude_N: 3}}]"}
+
+        env = stride.envs.StrideWalk(ticks_per_step=100, episode_s=2.0, episode_overrides=push)
+
+        def pushes(seed):
+            env.reset(seed=seed)
+            forces = []
+            while True:
+                _, _, term, trunc, _ = env.step(np.zeros(2))
+                forces.append(env.diagnostics()["push_force_N"][0])
+                if term or trunc:
+                    return forces
+
+        a, b, c = pushes(1), pushes(2), pushes(1)
+        self.assertEqual(a, c)
+        self.assertNotEqual(a, b)
+        self.assertAlmostEqual(max(a), 3.0, places=1)
+        self.assertEqual(a[0], 0.0)
+        with self.assertRaises(TypeError):
+            stride.envs.StrideWalk(episode_overrides=lambda rng: 3).reset(seed=1)
+
     def test_render_gives_an_rgb_frame(self):
         env = stride.envs.StrideWalk(render_mode="rgb_array")
         env.reset(seed=1)
