@@ -208,10 +208,12 @@ learn::EnvOptions env_options(const std::string& action, int ticks_per_step, dou
       o.reward_speed_scale_mps = x;
     else if (key == "fall_penalty")
       o.fall_penalty = x;
+    else if (key == "alive_reward_per_s")
+      o.alive_reward_per_s = x;
     else
       throw py::value_error("stride.envs: unknown option '" + key +
                             "' (step_length_scale_m, step_time_scale_s, joint_scale_rad, "
-                            "reward_speed_scale_mps, fall_penalty)");
+                            "reward_speed_scale_mps, fall_penalty, alive_reward_per_s)");
   }
   learn::check(o);
   return o;

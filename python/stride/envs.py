@@ -15,7 +15,8 @@ levels, the reward and the termination; in short:
   posture (x ``joint_scale_rad``, 0.5 rad) with its PD gains;
 * reward per step: the integral over the step's control periods of
   ``exp(-((v - v_des) / 0.1)^2)`` (v the simulation's true boom speed), so 1 per simulated
-  second of perfect tracking, minus ``fall_penalty`` (1) once when the robot falls;
+  second of perfect tracking, plus ``alive_reward_per_s`` (0) per second, minus
+  ``fall_penalty`` (1) once when the robot falls;
 * terminated: the robot collapsed (its pitch axis below ``sim.fall_height_m``) or the H-LIP
   latched its safe state; truncated: ``episode_s`` of simulated time.
 """
@@ -76,7 +77,8 @@ class StrideWalk(_EnvBase):
     ``overrides``: as :func:`stride.load_scenario`; ``randomize``: draw the robot model from the
     benchmark's randomized-model ranges (``benchmark``: its file, default
     config/benchmarks/stride.yaml) at every reset; ``options``: ``step_length_scale_m``,
-    ``step_time_scale_s``, ``joint_scale_rad``, ``reward_speed_scale_mps``, ``fall_penalty``;
+    ``step_time_scale_s``, ``joint_scale_rad``, ``reward_speed_scale_mps``, ``fall_penalty``,
+    ``alive_reward_per_s``;
     ``episode_overrides``: a function ``rng -> {key: value}`` called at every reset with a
     generator seeded by the episode's seed, whose overrides apply to that episode only (a push
     drawn per episode: ``{"sim.disturbances": "[{propeller: horizontal, ...}]"}``).

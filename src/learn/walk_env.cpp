@@ -51,6 +51,8 @@ void check(const EnvOptions& o) {
   require(std::isfinite(o.reward_speed_scale_mps) && o.reward_speed_scale_mps > 0.0,
           "reward_speed_scale_mps: expected > 0 m/s");
   require(std::isfinite(o.fall_penalty) && o.fall_penalty >= 0.0, "fall_penalty: expected >= 0");
+  require(std::isfinite(o.alive_reward_per_s) && o.alive_reward_per_s >= 0.0,
+          "alive_reward_per_s: expected >= 0");
 }
 
 WalkEnv::WalkEnv(const runtime::Scenario& scenario, const EnvOptions& options)
@@ -179,7 +181,7 @@ StepResult WalkEnv::step(std::span<const double> action, std::span<double> obs) 
     }
     tick(cmd);
     const double dv = (diag->base_xd_mps - velocity_desired_mps_) / options_.reward_speed_scale_mps;
-    r.reward += dt * std::exp(-dv * dv);
+    r.reward += dt * (std::exp(-dv * dv) + options_.alive_reward_per_s);
     const bool fell = diag->collapsed || controller_->state().walk_state == WalkState::kFallen;
     if (fell) {
       r.terminated = true;

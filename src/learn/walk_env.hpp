@@ -46,6 +46,7 @@ struct EnvOptions {
   double joint_scale_rad = 0.5;       ///< joint action 1 moves the target this far from neutral
   double reward_speed_scale_mps = 0.1;  ///< reward exp(-((v - v_des) / this)^2) per second
   double fall_penalty = 1.0;            ///< subtracted once when the episode ends in a fall
+  double alive_reward_per_s = 0.0;      ///< added per second the robot has not fallen
   /// Draw the robot model from `ranges` at every reset (the benchmark's randomized-model battery).
   bool randomize = false;
   evaluate::ModelRanges ranges;
