@@ -8,7 +8,7 @@ function(stride_add_test name)
 endfunction()
 
 foreach(dir config protocol msg model control servo sensing sim render log bus hw runtime evaluate app firmware simavr
-            examples python)
+            examples policy python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
