@@ -14,7 +14,6 @@ benchmark:
       scenario: rigid_walk
     - name: residual_policy
       scenario: policy_walk
-      speed_key: controller.hlip.velocity_desired_mps
   speed:
     duration_s: 30
     speeds_mps: [0.2]

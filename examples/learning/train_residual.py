@@ -37,19 +37,18 @@ import stride
 import stride.envs
 import stride.policy
 
-TICKS_PER_STEP = 50
 EPISODE_S = 9.0
 # Surviving the push is the point: 1 per second upright on top of the speed tracking (at most 1
 # per second), and a fall costs what 5 s upright earn.
 REWARD = {"alive_reward_per_s": 1.0, "fall_penalty": 5.0}
 
 
-def push_overrides(no_push_share):
+def push_overrides(no_push_share, force_range):
     def draw(rng):
         if rng.uniform() < no_push_share:
             return {"sim.disturbances": "[]"}
         start = rng.uniform(3.0, 3.6)
-        force = rng.uniform(5.0, 10.0)
+        force = rng.uniform(*force_range)
         return {"sim.disturbances": f"[{{propeller: horizontal, type: step, "
                                     f"start_s: {start:.4f}, magnitude_N: {force:.3f}}}]"}
     return draw
@@ -61,11 +60,11 @@ def mlp(n_in, hidden, n_out):
 
 
 class ActorCritic(nn.Module):
-    def __init__(self, n_obs, n_act, hidden):
+    def __init__(self, n_obs, n_act, hidden, init_std):
         super().__init__()
         self.pi = mlp(n_obs, hidden, n_act)
         self.v = mlp(n_obs, hidden, 1)
-        self.log_std = nn.Parameter(torch.full((n_act,), -0.7))
+        self.log_std = nn.Parameter(torch.full((n_act,), float(np.log(init_std))))
         with torch.no_grad():  # start at the plain H-LIP: a near-zero mean residual
             self.pi[-1].weight.mul_(0.01)
             self.pi[-1].bias.zero_()
@@ -98,20 +97,20 @@ class Normalizer:
         return (x - self.mean) / self.std
 
 
-def export(path, model, norm, meta):
+def export(path, model, norm, meta, ticks):
     layers = []
     linears = [m for m in model.pi if isinstance(m, nn.Linear)]
     for i, lin in enumerate(linears):
         layers.append((lin.weight.detach().double().numpy(), lin.bias.detach().double().numpy(),
                        "tanh"))
-    stride.policy.export_mlp(path, layers, norm.mean, norm.std, ticks_per_step=TICKS_PER_STEP,
+    stride.policy.export_mlp(path, layers, norm.mean, norm.std, ticks_per_step=ticks,
                              metadata=meta)
 
 
-def evaluate(model, norm, seeds, no_push_share=0.0):
+def evaluate(model, norm, seeds, ticks, force_range):
     """Mean return and falls of the deterministic policy on fixed episodes (held-out seeds)."""
-    env = stride.envs.StrideWalk(ticks_per_step=TICKS_PER_STEP, episode_s=EPISODE_S,
-                                 episode_overrides=push_overrides(no_push_share), **REWARD)
+    env = stride.envs.StrideWalk(ticks_per_step=ticks, episode_s=EPISODE_S,
+                                 episode_overrides=push_overrides(0.0, force_range), **REWARD)
     returns, falls = [], 0
     for s in seeds:
         obs, _ = env.reset(seed=int(s))
@@ -140,17 +139,22 @@ def main(argv=None):
     p.add_argument("--eval-every", type=int, default=10)
     p.add_argument("--eval-episodes", type=int, default=8)
     p.add_argument("--lr", type=float, default=3e-4)
+    p.add_argument("--init-std", type=float, default=0.5, help="exploration noise at the start")
+    p.add_argument("--ticks", type=int, default=50, help="control periods per decision")
+    p.add_argument("--force", type=float, nargs=2, default=[5.0, 10.0], metavar=("MIN", "MAX"),
+                   help="held push force range, N")
     a = p.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     torch.set_num_threads(1)
     torch.manual_seed(a.seed)
     np.random.seed(a.seed)
 
-    vec = stride.envs.VecStrideWalk(num_envs=a.envs, ticks_per_step=TICKS_PER_STEP,
-                                    episode_s=EPISODE_S, episode_overrides=push_overrides(0.25),
+    vec = stride.envs.VecStrideWalk(num_envs=a.envs, ticks_per_step=a.ticks,
+                                    episode_s=EPISODE_S,
+                                    episode_overrides=push_overrides(0.25, a.force),
                                     **REWARD)
     n_obs, n_act = vec.single_observation_space.shape[0], vec.single_action_space.shape[0]
-    model = ActorCritic(n_obs, n_act, a.hidden)
+    model = ActorCritic(n_obs, n_act, a.hidden, a.init_std)
     opt = torch.optim.Adam(model.parameters(), lr=a.lr)
     norm = Normalizer(n_obs)
     gamma, lam, clip, epochs, minibatch = 0.99, 0.95, 0.2, 5, 256
@@ -166,7 +170,7 @@ def main(argv=None):
     log = csv.writer(progress)
     log.writerow(["iteration", "env_steps", "wall_s", "episodes", "train_return_mean",
                   "train_falls", "eval_return_mean", "eval_falls", "policy_std"])
-    base_eval = evaluate(model, norm, eval_seeds)
+    base_eval = evaluate(model, norm, eval_seeds, a.ticks, a.force)
     log.writerow([0, 0, 0.0, 0, "", "", base_eval[0], base_eval[1],
                   float(model.log_std.exp().mean())])
     print(f"iteration 0: eval return {base_eval[0]:.3f}, falls {base_eval[1]}/{len(eval_seeds)}",
@@ -240,14 +244,14 @@ def main(argv=None):
         done = (a.iterations and it >= a.iterations) or wall > 60.0 * a.minutes
         ev = ("", "")
         if it % a.eval_every == 0 or done:
-            ev = evaluate(model, norm, eval_seeds)
+            ev = evaluate(model, norm, eval_seeds, a.ticks, a.force)
             meta = {"iteration": it, "env_steps": env_steps, "eval_return_mean": ev[0],
                     "eval_falls": ev[1], "seed": a.seed, "trainer": "examples/learning/"
                     "train_residual.py"}
-            export(os.path.join(a.out, "policy_last.json"), model, norm, meta)
+            export(os.path.join(a.out, "policy_last.json"), model, norm, meta, a.ticks)
             if ev[0] > best:
                 best = ev[0]
-                export(os.path.join(a.out, "policy.json"), model, norm, meta)
+                export(os.path.join(a.out, "policy.json"), model, norm, meta, a.ticks)
         log.writerow([it, env_steps, round(wall, 1), len(finished),
                       float(np.mean(finished)) if finished else "", falls, ev[0], ev[1],
                       float(model.log_std.exp().mean())])

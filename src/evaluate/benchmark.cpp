@@ -109,10 +109,13 @@ std::vector<runtime::Override> set_overrides(const Section& owner, const YAML::N
   return out;
 }
 
-// The speed key of a scenario's controller: `controller.<type>.velocity_desired_mps`.
+// The speed key of a scenario's controller: `controller.<type>.velocity_desired_mps`, or the
+// H-LIP's for a controller built on it (hlip_policy reads the H-LIP's keys).
 std::string speed_key_of(const fs::path& scenario) {
   const runtime::Scenario s = runtime::load_scenario(scenario, std::vector<runtime::Override>{});
   const std::string key = "controller." + s.controller_type + ".velocity_desired_mps";
+  const std::string hlip_key = "controller.hlip.velocity_desired_mps";
+  if (!s.config.has(key) && s.config.has(hlip_key)) return hlip_key;
   if (!s.config.has(key)) {
     throw ConfigError(scenario.string() + ": controller type '" + s.controller_type + "' has no " +
                       key + "; add it to a benchmark file's controllers with its speed_key");

@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <random>
 #include <stdexcept>
 
 #include "builtin/builtin.hpp"
-#include "control/walker_telemetry.hpp"
 #include "control/walking_controller.hpp"
 #include "policy/observation.hpp"
 
