@@ -8,8 +8,9 @@ Debian's python3-torch, and export it for the C++ loop (controller.type: hlip_po
 
 The task (docs/tutorials/train-a-policy.md): walk at 0.2 m/s on rigid ground (rigid_walk, the
 plain H-LIP underneath), and from a time drawn in [3.0, 3.6] s a held push fore of a force drawn
-in [5, 10] N (a quarter of the episodes have none, so the policy learns not to spoil a plain
-walk). The policy acts every 50 control periods (20 Hz) with the environment's step residual:
+in [6, 9] N (--force; a quarter of the episodes have none, so the policy learns not to spoil a
+plain walk). The policy acts every 100 control periods (10 Hz, --ticks) with the environment's
+step residual:
 a correction of the H-LIP's step length (x 0.05 m) and of its next step's duration (x 0.05 s).
 Reward: the environment's speed tracking, plus 1 per second upright, minus 5 for a fall.
 
@@ -38,9 +39,11 @@ import stride.envs
 import stride.policy
 
 EPISODE_S = 9.0
-# Surviving the push is the point: 1 per second upright on top of the speed tracking (at most 1
-# per second), and a fall costs what 5 s upright earn.
-REWARD = {"alive_reward_per_s": 1.0, "fall_penalty": 5.0}
+# Surviving the push is the point, but not by walking away from the commanded speed: 0.2 per
+# second upright next to the speed tracking (at most 1 per second), and a fall costs 5. (With 1
+# per second upright the first policy learned to survive by walking 0.45 m/s too fast:
+# docs/tutorials/train-a-policy.md.)
+REWARD = {"alive_reward_per_s": 0.2, "fall_penalty": 5.0}
 
 
 def push_overrides(no_push_share, force_range):
@@ -135,13 +138,13 @@ def main(argv=None):
     p.add_argument("--envs", type=int, default=8)
     p.add_argument("--steps", type=int, default=128, help="environment steps per env and iteration")
     p.add_argument("--hidden", type=int, default=64)
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=int, default=3)
     p.add_argument("--eval-every", type=int, default=10)
-    p.add_argument("--eval-episodes", type=int, default=8)
+    p.add_argument("--eval-episodes", type=int, default=16)
     p.add_argument("--lr", type=float, default=3e-4)
-    p.add_argument("--init-std", type=float, default=0.5, help="exploration noise at the start")
-    p.add_argument("--ticks", type=int, default=50, help="control periods per decision")
-    p.add_argument("--force", type=float, nargs=2, default=[5.0, 10.0], metavar=("MIN", "MAX"),
+    p.add_argument("--init-std", type=float, default=0.3, help="exploration noise at the start")
+    p.add_argument("--ticks", type=int, default=100, help="control periods per decision")
+    p.add_argument("--force", type=float, nargs=2, default=[6.0, 9.0], metavar=("MIN", "MAX"),
                    help="held push force range, N")
     a = p.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
