@@ -142,6 +142,19 @@ TEST(LoadBenchmark, QuickReplacesTheListedKeysAndTrials) {
   EXPECT_EQ(picked.controllers[0].name, "adaptive");
 }
 
+TEST(LoadBenchmark, TheShippedPolicyBenchmarkGivesTheDeployedPolicyTheHlipSpeedKey) {
+  // hlip_policy reads the H-LIP's keys: a scenario added by name gets controller.hlip's speed.
+  const Spec spec = load_benchmark(STRIDE_CONFIG_DIR "/benchmarks/policy.yaml");
+  ASSERT_EQ(spec.controllers.size(), 2u);
+  EXPECT_EQ(spec.controllers[1].name, "residual_policy");
+  EXPECT_EQ(spec.controllers[1].speed_key, "controller.hlip.velocity_desired_mps");
+  LoadOptions added;
+  added.controllers = {"policy_walk"};
+  const Spec picked = load_benchmark(STRIDE_CONFIG_DIR "/benchmarks/policy.yaml", added);
+  ASSERT_EQ(picked.controllers.size(), 1u);
+  EXPECT_EQ(picked.controllers[0].speed_key, "controller.hlip.velocity_desired_mps");
+}
+
 TEST(LoadBenchmark, BadFilesNameTheKey) {
   auto error = [](const std::string& name, const std::string& body, LoadOptions o = {}) {
     try {
