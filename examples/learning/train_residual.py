@@ -3,7 +3,7 @@
 Debian's python3-torch, and export it for the C++ loop (controller.type: hlip_policy).
 
     PYTHONPATH=build/release/python /usr/bin/python3 examples/learning/train_residual.py \\
-        --minutes 30 --out runs/train_residual
+        --minutes 30 --out runs/train_residual     # or --iterations 662 to repeat it exactly
     ./build/release/stride evaluate config/benchmarks/policy.yaml       # scored beside the H-LIP
 
 The task (docs/tutorials/train-a-policy.md): walk at 0.2 m/s on rigid ground (rigid_walk, the
@@ -39,11 +39,11 @@ import stride.envs
 import stride.policy
 
 EPISODE_S = 9.0
-# Surviving the push is the point, but not by walking away from the commanded speed: 0.2 per
-# second upright next to the speed tracking (at most 1 per second), and a fall costs 5. (With 1
-# per second upright the first policy learned to survive by walking 0.45 m/s too fast:
-# docs/tutorials/train-a-policy.md.)
-REWARD = {"alive_reward_per_s": 0.2, "fall_penalty": 5.0}
+# Surviving the push is the point: 1 per second upright next to the speed tracking (at most 1
+# per second), and a fall costs 5. The policy this trained learned to survive partly by walking
+# fast (0.45 m/s off over 30 s); 0.2 per second upright gave no better speed (0.36 m/s off) and
+# fewer surviving pushes (docs/tutorials/train-a-policy.md, both measured).
+REWARD = {"alive_reward_per_s": 1.0, "fall_penalty": 5.0}
 
 
 def push_overrides(no_push_share, force_range):
