@@ -1,5 +1,5 @@
 # The learned residual policy (examples/policies/residual_push.json, controller.type
-# hlip_policy) beside the plain H-LIP it corrects, on the cells it was trained for -- held pushes
+# hlip_policy) beside the plain H-LIP it corrects and the adaptive one, on the cells it was trained for -- held pushes
 # fore -- and on what it must not spoil: walking without a push, an aft push, a 1 s pulse.
 #   stride evaluate config/benchmarks/policy.yaml --jobs 2     (docs/tutorials/train-a-policy.md)
 benchmark:
@@ -12,6 +12,9 @@ benchmark:
   controllers:
     - name: hlip_fixed
       scenario: rigid_walk
+    - name: hlip_adaptive          # the same with the adaptive S2S offset (Gamma = 0.4 I)
+      scenario: rigid_walk
+      set: {controller.adaptive.enabled: true, controller.adaptive.gamma: 0.4}
     - name: residual_policy
       scenario: policy_walk
   speed:

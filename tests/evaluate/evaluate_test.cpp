@@ -145,9 +145,9 @@ TEST(LoadBenchmark, QuickReplacesTheListedKeysAndTrials) {
 TEST(LoadBenchmark, TheShippedPolicyBenchmarkGivesTheDeployedPolicyTheHlipSpeedKey) {
   // hlip_policy reads the H-LIP's keys: a scenario added by name gets controller.hlip's speed.
   const Spec spec = load_benchmark(STRIDE_CONFIG_DIR "/benchmarks/policy.yaml");
-  ASSERT_EQ(spec.controllers.size(), 2u);
-  EXPECT_EQ(spec.controllers[1].name, "residual_policy");
-  EXPECT_EQ(spec.controllers[1].speed_key, "controller.hlip.velocity_desired_mps");
+  ASSERT_EQ(spec.controllers.size(), 3u);
+  EXPECT_EQ(spec.controllers[2].name, "residual_policy");
+  EXPECT_EQ(spec.controllers[2].speed_key, "controller.hlip.velocity_desired_mps");
   LoadOptions added;
   added.controllers = {"policy_walk"};
   const Spec picked = load_benchmark(STRIDE_CONFIG_DIR "/benchmarks/policy.yaml", added);
