@@ -22,8 +22,7 @@
 #include "control/walking_controller.hpp"
 #include "core/interfaces.hpp"
 #include "learn/walk_env.hpp"
-#include "log/mcap_reader.hpp"
-#include "msg/msg_flatten.hpp"
+#include "log/mcap_flatten.hpp"
 #include "policy/mlp.hpp"
 #include "policy/observation.hpp"
 #include "render/gl_context.hpp"
@@ -258,68 +257,48 @@ std::vector<std::string> names_of(std::span<const std::string_view> n) {
 // Every message of the chosen topics, flattened as `stride log export-csv` does: per topic, the
 // column names and one list of text values per column (the Python side makes numbers of them).
 py::dict read_log(const std::string& path, const std::vector<std::string>& topics) {
-  struct Topic {
-    std::unique_ptr<msg::MessageFlattener> flattener;
-    std::vector<std::string> header;
+  // Columns of text values per channel, filled row by row (log::flatten_mcap decodes).
+  struct Table {
     std::vector<std::vector<std::string>> columns;
     std::vector<double> time_s;
-    std::string error;
-    std::uint64_t bad = 0;
+    std::uint64_t ragged = 0;  // messages with other sequence lengths: not a table row
   };
   const std::set<std::string> wanted(topics.begin(), topics.end());
-  std::map<std::uint16_t, Topic> out;
-  std::vector<std::string> names, values;
-  const log::McapScan scan = log::scan_mcap(
-      path,
-      [&](const log::McapChannelInfo& ch, const log::McapMessageView& m) {
-        if (!wanted.empty() && wanted.count(ch.topic) == 0) return;
-        Topic& t = out[ch.id];
-        if (!t.error.empty() || !t.flattener) return;
-        if (!t.flattener->flatten(m.data, names, values)) {
-          ++t.bad;
-          return;
-        }
-        if (t.header.empty()) {
-          t.header = names;
-          t.columns.resize(names.size());
-        }
+  std::map<std::string, Table> tables_of;
+  const log::FlattenedLog flat = log::flatten_mcap(
+      path, wanted,
+      [&](log::FlattenedTopic& t, std::uint64_t log_time_ns, const std::vector<std::string>& names,
+          const std::vector<std::string>& values) {
+        Table& table = tables_of[t.topic];
         if (names != t.header) {
-          ++t.bad;  // a message with other sequence lengths: not a table row
+          ++table.ragged;
           return;
         }
-        t.time_s.push_back(static_cast<double>(m.log_time_ns) * 1e-9);
-        for (std::size_t k = 0; k < values.size(); ++k) t.columns[k].push_back(values[k]);
-      },
-      [&](const log::McapChannelInfo& ch, const log::McapSchemaInfo* schema) {
-        if (!wanted.empty() && wanted.count(ch.topic) == 0) return;
-        Topic& t = out[ch.id];
-        if (t.flattener || !t.error.empty()) return;
-        if (schema == nullptr || schema->encoding != "ros2msg" || ch.message_encoding != "cdr") {
-          t.error = "not a ros2msg/cdr channel";
-          return;
-        }
-        try {
-          t.flattener = std::make_unique<msg::MessageFlattener>(schema->name, schema->data);
-        } catch (const std::exception& e) {
-          t.error = e.what();
-        }
+        if (table.columns.empty()) table.columns.resize(names.size());
+        table.time_s.push_back(static_cast<double>(log_time_ns) * 1e-9);
+        for (std::size_t k = 0; k < values.size(); ++k) table.columns[k].push_back(values[k]);
       });
+  const log::McapScan& scan = flat.scan;
   py::dict result, tables, problems;
   std::set<std::string> seen;
   for (const auto& [id, ch] : scan.channels) {
     seen.insert(ch.topic);
-    auto it = out.find(id);
-    if (it == out.end()) continue;
-    Topic& t = it->second;
+    auto it = flat.topics.find(id);
+    if (it == flat.topics.end()) continue;
+    const log::FlattenedTopic& t = it->second;
     if (!t.error.empty()) {
       problems[py::str(ch.topic)] = t.error;
       continue;
     }
+    Table& tab = tables_of[ch.topic];
+    tab.columns.resize(t.header.size());
     py::dict table;
-    table["log_time_s"] = py::array_t<double>(t.time_s.size(), t.time_s.data());
-    for (std::size_t k = 0; k < t.header.size(); ++k) table[py::str(t.header[k])] = t.columns[k];
+    table["log_time_s"] = py::array_t<double>(tab.time_s.size(), tab.time_s.data());
+    for (std::size_t k = 0; k < t.header.size(); ++k) table[py::str(t.header[k])] = tab.columns[k];
     tables[py::str(ch.topic)] = table;
-    if (t.bad > 0) problems[py::str(ch.topic)] = std::to_string(t.bad) + " malformed messages";
+    if (t.bad + tab.ragged > 0) {
+      problems[py::str(ch.topic)] = std::to_string(t.bad + tab.ragged) + " malformed messages";
+    }
   }
   for (const auto& w : wanted) {
     if (seen.count(w) == 0) {

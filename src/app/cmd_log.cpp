@@ -10,8 +10,8 @@
 
 #include "app/args.hpp"
 #include "app/commands.hpp"
+#include "log/mcap_flatten.hpp"
 #include "log/mcap_reader.hpp"
-#include "msg/msg_flatten.hpp"
 
 namespace stride::app {
 namespace {
@@ -77,74 +77,43 @@ int log_export_csv(const LogArgs& args) {
   const std::set<std::string>& topics = args.topics;
   if (out_dir.empty()) out_dir = (fs::path(path).parent_path() / "csv").string();
 
-  // One pass: a topic's decoder is made when its Channel record is read, its file opened at its
-  // first message. Unknown --topic names are reported at the end.
-  struct Out {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file{nullptr, &std::fclose};
-    std::unique_ptr<msg::MessageFlattener> flattener;
-    std::vector<std::string> header;
-    std::uint64_t rows = 0, bad = 0;
-    std::string error;
-  };
-  std::map<std::uint16_t, Out> outs;
-  std::vector<std::string> names, values;
+  // One pass (log::flatten_mcap): a topic's file is opened at its first message.
+  using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+  std::map<std::string, File> files;  // by topic
   fs::create_directories(out_dir);
-  const log::McapScan scan = log::scan_mcap(
-      path,
-      [&](const log::McapChannelInfo& ch, const log::McapMessageView& m) {
-        if (!topics.empty() && topics.count(ch.topic) == 0) return;
-        Out& o = outs[ch.id];
-        if (!o.error.empty()) return;
-        if (!o.flattener) {
-          // Schemas precede their channels in the file, so the scan has seen this one.
-          o.error = "no schema";
-          return;
+  const log::FlattenedLog flat = log::flatten_mcap(
+      path, topics,
+      [&](log::FlattenedTopic& t, std::uint64_t log_time_ns, const std::vector<std::string>& names,
+          const std::vector<std::string>& values) {
+        auto it = files.find(t.topic);
+        if (it == files.end()) {
+          const fs::path file = fs::path(out_dir) / csv_name(t.topic);
+          File f(std::fopen(file.string().c_str(), "w"), &std::fclose);
+          if (!f) throw std::runtime_error(file.string() + ": cannot open for writing");
+          std::fputs("log_time_s", f.get());
+          for (const auto& n : t.header) std::fprintf(f.get(), ",%s", n.c_str());
+          std::fputc('\n', f.get());
+          it = files.emplace(t.topic, std::move(f)).first;
         }
-        if (!o.flattener->flatten(m.data, names, values)) {
-          ++o.bad;
-          return;
-        }
-        if (!o.file) {
-          const fs::path file = fs::path(out_dir) / csv_name(ch.topic);
-          o.file.reset(std::fopen(file.string().c_str(), "w"));
-          if (!o.file) throw std::runtime_error(file.string() + ": cannot open for writing");
-          o.header = names;
-          std::fputs("log_time_s", o.file.get());
-          for (const auto& n : names) std::fprintf(o.file.get(), ",%s", n.c_str());
-          std::fputc('\n', o.file.get());
-        }
-        std::fprintf(o.file.get(), "%.9f", static_cast<double>(m.log_time_ns) * 1e-9);
-        if (names == o.header) {
-          for (const auto& v : values) std::fprintf(o.file.get(), ",%s", v.c_str());
+        std::FILE* f = it->second.get();
+        std::fprintf(f, "%.9f", static_cast<double>(log_time_ns) * 1e-9);
+        if (names == t.header) {
+          for (const auto& v : values) std::fprintf(f, ",%s", v.c_str());
         } else {  // a message with other sequence lengths: fill by column name
           std::map<std::string, std::string> byname;
           for (std::size_t k = 0; k < names.size(); ++k) byname[names[k]] = values[k];
-          for (const auto& h : o.header) std::fprintf(o.file.get(), ",%s", byname[h].c_str());
+          for (const auto& h : t.header) std::fprintf(f, ",%s", byname[h].c_str());
         }
-        std::fputc('\n', o.file.get());
-        ++o.rows;
-      },
-      [&](const log::McapChannelInfo& ch, const log::McapSchemaInfo* schema) {
-        if (!topics.empty() && topics.count(ch.topic) == 0) return;
-        Out& o = outs[ch.id];
-        if (o.flattener || !o.error.empty()) return;
-        if (schema == nullptr || schema->encoding != "ros2msg" || ch.message_encoding != "cdr") {
-          o.error = "not a ros2msg/cdr channel";
-          return;
-        }
-        try {
-          o.flattener = std::make_unique<msg::MessageFlattener>(schema->name, schema->data);
-        } catch (const std::exception& e) {
-          o.error = e.what();
-        }
+        std::fputc('\n', f);
       });
+  const log::McapScan& scan = flat.scan;
   int rc = 0;
   std::set<std::string> seen;
   for (const auto& [id, ch] : scan.channels) {
     seen.insert(ch.topic);
-    auto it = outs.find(id);
-    if (it == outs.end()) continue;
-    const Out& o = it->second;
+    auto it = flat.topics.find(id);
+    if (it == flat.topics.end()) continue;
+    const log::FlattenedTopic& o = it->second;
     if (!o.error.empty()) {
       std::fprintf(stderr, "%s: %s: %s (not exported)\n", path.c_str(), ch.topic.c_str(),
                    o.error.c_str());
